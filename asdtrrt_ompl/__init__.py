@@ -16,9 +16,10 @@ _PUBLIC = {
     "make_planner": "asdtrrt_ompl.planners.registry",
     "planner_names": "asdtrrt_ompl.planners.registry",
     "implementation_of": "asdtrrt_ompl.planners.registry",
-    "load_planner_configs": "asdtrrt_ompl.planners.registry",
-    "load_problem": "asdtrrt_ompl.problem",
-    "ProblemError": "asdtrrt_ompl.validation",
+    "load_planner_configs": "asdtrrt_ompl.planners.configs",
+    "load_problem": "asdtrrt_ompl.problem.roadway",
+    "ProblemError": "asdtrrt_ompl.errors",
+    "AsdtrrtError": "asdtrrt_ompl.errors",
 }
 
 __all__ = sorted(_PUBLIC)

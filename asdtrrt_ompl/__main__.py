@@ -1,5 +1,5 @@
-"""``python -m asdtrrt_ompl`` runs the command line (see :mod:`asdtrrt_ompl.cli`)."""
+"""``python -m asdtrrt_ompl`` runs the command line (see :mod:`asdtrrt_ompl.cli.main`)."""
 
-from .cli import entry_point
+from asdtrrt_ompl.cli.main import entry_point
 
 entry_point()

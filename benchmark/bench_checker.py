@@ -25,10 +25,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from asdtrrt_ompl.checker import CollisionChecker  # noqa: E402
-from asdtrrt_ompl.problem import load_problem  # noqa: E402
-from asdtrrt_ompl.robot import Robot  # noqa: E402
-from asdtrrt_ompl.scene import Scene  # noqa: E402
+from asdtrrt_ompl.collision.checker import CollisionChecker  # noqa: E402
+from asdtrrt_ompl.model.robot import Robot  # noqa: E402
+from asdtrrt_ompl.model.scene import Scene  # noqa: E402
+from asdtrrt_ompl.problem.roadway import load_problem  # noqa: E402
 
 
 def _rate(fn, items, repeat=3):

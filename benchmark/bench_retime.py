@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from asdtrrt_ompl.retime import (
+from asdtrrt_ompl.trajectory.retime import (
     derated_limits,
     limit_ratios,
     polyline_distance,

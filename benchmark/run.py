@@ -69,8 +69,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("problem", help="problem file (problems/roadway.yaml, problems/plane2d.yaml)")
     p.add_argument("--planners", help="comma-separated display names (default: every file in "
                    "--planner-dir)")
-    p.add_argument("--planner-dir", default=str(ROOT / "planners"),
-                   help="directory of planner YAML files (default: planners/)")
+    p.add_argument("--planner-dir", default=None,
+                   help="directory of planner YAML files (default: the package's, also at planners/)")
     p.add_argument("--runs", type=_positive_int, help="runs per planner and experiment")
     p.add_argument("--time", type=_positive_float, help="time limit per run [s]")
     p.add_argument("--seed", type=_seed, default=0, help="campaign seed (default 0)")
@@ -124,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(args, argv) -> int:
-    from asdtrrt_ompl.validation import ProblemError
+    from asdtrrt_ompl.errors import ProblemError
 
     problem = Path(args.problem)
     if not problem.is_file():
@@ -132,12 +132,14 @@ def _run(args, argv) -> int:
     if args.scheduler and "://" not in args.scheduler:
         raise UsageError(f"--scheduler {args.scheduler!r}: expected an address like "
                          "tcp://host:8786")
-    from asdtrrt_ompl.experiments import load_experiments, problem_kind
-    from asdtrrt_ompl.planners.registry import PlannerError, load_planner_configs
+    from asdtrrt_ompl.bench.experiments import load_experiments, problem_kind
+    from asdtrrt_ompl.errors import PlannerError
+    from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
     try:
         protocol, experiments = load_experiments(problem)
-        configs = _select(load_planner_configs(args.planner_dir), args.planners)
+        configs = _select(load_planner_configs(args.planner_dir or default_planner_dir()),
+                          args.planners)
     except (ProblemError, PlannerError) as exc:
         raise UsageError(str(exc).splitlines()[0]) from None
     if args.quick:
@@ -251,9 +253,9 @@ def _whole_task(problem, configs, runs, seed, time_limit, out, stop) -> str:
                                should_stop=stop.flag.is_set,
                                report=lambda line: print(line, file=sys.stderr))
     except ModuleNotFoundError as exc:
-        if exc.name != "asdtrrt_ompl.task":
+        if exc.name != "asdtrrt_ompl.task.plan":
             raise
-        return "(not run: asdtrrt_ompl.task does not exist yet)"
+        return "(not run: asdtrrt_ompl.task.plan does not exist yet)"
     table.to_csv(out / "task_runs.csv", index=False)
     return task_table(table) if len(table) else "(no whole-task trial finished)"
 

@@ -25,9 +25,9 @@ import pytest
 
 from asdtrrt_ompl.bench.campaign import Campaign, StopSignal, run_campaign
 from asdtrrt_ompl.bench.database import build_database, read_runs
+from asdtrrt_ompl.bench.experiment import Experiment
 from asdtrrt_ompl.bench.spec import ExperimentSource, PlannerSpec, Protocol, derive_seed
 from asdtrrt_ompl.bench.summary import check_targets, planner_summary, task_table
-from asdtrrt_ompl.experiment import Experiment
 
 ROOT = Path(__file__).resolve().parents[1]
 HERE = str(Path(__file__).resolve())
@@ -409,8 +409,8 @@ def test_run_py_quick_plane2d(tmp_path):
     assert "## Targets" in (out / "summary.md").read_text()
 
 
-@pytest.mark.skipif(importlib.util.find_spec("asdtrrt_ompl.task") is None,
-                    reason="asdtrrt_ompl.task (roadway experiments) is not written yet")
+@pytest.mark.skipif(importlib.util.find_spec("asdtrrt_ompl.task.plan") is None,
+                    reason="asdtrrt_ompl.task.plan (roadway experiments) is not written yet")
 def test_run_py_quick_roadway(tmp_path):
     out = tmp_path / "roadway"
     done = _run_py(str(ROOT / "problems" / "roadway.yaml"), "--quick", "--out", str(out),

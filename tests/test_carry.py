@@ -1,4 +1,4 @@
-"""The pipe-level reduced carrying space (asdtrrt_ompl.carry) and the arm environment."""
+"""The pipe-level reduced carrying space (asdtrrt_ompl.collision.carry) and the arm environment."""
 
 from __future__ import annotations
 
@@ -8,15 +8,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.carry import (
+from asdtrrt_ompl.collision.carry import (
     CarrySpace,
     WristBranch,
     phi_of,
     pipe_tilt_batch,
     setup_carry_space,
 )
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.task import build_world
+from asdtrrt_ompl.problem.roadway import load_problem
+from asdtrrt_ompl.task.plan import build_world
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -91,7 +91,7 @@ def test_carried_motion_is_certified(world, carry):
 
 
 def test_arm_environment_pushes_away_from_obstacles(world, carry):
-    from asdtrrt_ompl.arm_environment import ArmEnvironment
+    from asdtrrt_ompl.planners.arm_environment import ArmEnvironment
 
     env = ArmEnvironment(world.robot, world.scene, True, length_scale=world.lever_arm,
                          state_to_q=carry.state_to_q, state_jacobian=carry.jacobian)

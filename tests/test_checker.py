@@ -11,16 +11,22 @@ import pinocchio as pin
 import pytest
 from ompl import base as ob
 
-from asdtrrt_ompl.checker import (
+from asdtrrt_ompl.collision.checker import (
     ArmValidityChecker,
     CollisionChecker,
     SweptMotionValidator,
     _sphere_cover,
     setup_space,
 )
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.robot import Robot, pose_matrix
-from asdtrrt_ompl.scene import GRASP_PIPE, Scene, SceneObject, export_scene, load_exported_scene
+from asdtrrt_ompl.model.robot import Robot, pose_matrix
+from asdtrrt_ompl.model.scene import (
+    GRASP_PIPE,
+    Scene,
+    SceneObject,
+    export_scene,
+    load_exported_scene,
+)
+from asdtrrt_ompl.problem.roadway import load_problem
 
 ROADWAY = Path(__file__).resolve().parents[1] / "problems" / "roadway.yaml"
 DEG = math.pi / 180

@@ -13,11 +13,11 @@ import pinocchio as pin
 import pytest
 import yaml
 
-from asdtrrt_ompl.checker import CollisionChecker
-from asdtrrt_ompl.cli import main
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.robot import Robot
-from asdtrrt_ompl.scene import Scene
+from asdtrrt_ompl.cli.main import main
+from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.model.robot import Robot
+from asdtrrt_ompl.model.scene import Scene
+from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 ROADWAY = ROOT / "problems" / "roadway.yaml"

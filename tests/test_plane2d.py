@@ -12,14 +12,14 @@ import pytest
 import yaml
 
 from asdtrrt_ompl import ASDTRRT
-from asdtrrt_ompl.plane2d import (
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.problem.plane2d import (
     asdtrrt_params,
     load_plane2d,
     make_environment,
     make_setup,
     obstacle_cloud,
 )
-from asdtrrt_ompl.validation import ProblemError
 
 ou.setLogLevel(ou.LOG_WARN)
 PLANE2D = Path(__file__).resolve().parents[1] / "problems" / "plane2d.yaml"

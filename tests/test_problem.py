@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.validation import ProblemError
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 ROADWAY = ROOT / "problems" / "roadway.yaml"

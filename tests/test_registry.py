@@ -11,19 +11,16 @@ import ompl.geometric as og
 import ompl.util as ou
 import pytest
 
-from asdtrrt_ompl.planners import registry
-from asdtrrt_ompl.planners.bitrrt import BiTRRT
-from asdtrrt_ompl.planners.registry import (
-    PlannerConfig,
+from asdtrrt_ompl.errors import (
     PlannerParamError,
     PlannerUnavailableError,
+    ProblemError,
     UnknownPlannerError,
-    implementation_of,
-    load_planner_configs,
-    make_planner,
-    planner_names,
 )
-from asdtrrt_ompl.validation import ProblemError
+from asdtrrt_ompl.planners import registry
+from asdtrrt_ompl.planners.bitrrt import BiTRRT
+from asdtrrt_ompl.planners.configs import PlannerConfig, load_planner_configs
+from asdtrrt_ompl.planners.registry import implementation_of, make_planner, planner_names
 
 ou.setLogLevel(ou.LOG_WARN)
 

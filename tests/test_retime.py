@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.retime import (
+from asdtrrt_ompl.trajectory.retime import (
     RetimingError,
     Trajectory,
     concatenate,

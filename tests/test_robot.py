@@ -11,8 +11,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.robot import Robot, dh_transform, pipe_level_rotation, pose_matrix
+from asdtrrt_ompl.model.robot import Robot, dh_transform, pipe_level_rotation, pose_matrix
+from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "roadway.yaml"

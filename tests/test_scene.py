@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.problem import PointCloudSpec, load_problem
-from asdtrrt_ompl.scene import (
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.model.scene import (
     GRASP_PIPE,
     Scene,
     SceneObject,
@@ -20,7 +20,7 @@ from asdtrrt_ompl.scene import (
     load_points,
     sensor_position,
 )
-from asdtrrt_ompl.validation import ProblemError
+from asdtrrt_ompl.problem.roadway import PointCloudSpec, load_problem
 
 ROADWAY = Path(__file__).resolve().parents[1] / "problems" / "roadway.yaml"
 

@@ -1,4 +1,4 @@
-"""The pipe-installation task (asdtrrt_ompl.task): planned once per retimer, checked here.
+"""The pipe-installation task (asdtrrt_ompl.task.plan): planned once per retimer, checked here.
 
 The checks below are the test's own (fresh checkers, its own sampling), independent of the
 re-check the task runs on itself.
@@ -13,18 +13,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.carry import pipe_tilt_batch
-from asdtrrt_ompl.checker import CollisionChecker
-from asdtrrt_ompl.cli import main
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.retime import limit_ratios
-from asdtrrt_ompl.task import (
+from asdtrrt_ompl.cli.main import main
+from asdtrrt_ompl.collision.carry import pipe_tilt_batch
+from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.outputs.trajectory_io import csv_columns, read_trajectory_csv
+from asdtrrt_ompl.problem.roadway import load_problem
+from asdtrrt_ompl.task.plan import (
     build_world,
     find_planner_config,
     roadway_experiments,
     run_task,
 )
-from asdtrrt_ompl.trajectory_io import csv_columns, read_trajectory_csv
+from asdtrrt_ompl.trajectory.retime import limit_ratios
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "roadway.yaml"

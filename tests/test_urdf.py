@@ -10,9 +10,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.robot import Robot
-from asdtrrt_ompl.urdf import export_urdf
+from asdtrrt_ompl.model.robot import Robot
+from asdtrrt_ompl.model.urdf import export_urdf
+from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "roadway.yaml"

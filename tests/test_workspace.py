@@ -8,14 +8,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.problem import load_problem
-from asdtrrt_ompl.robot import Robot
-from asdtrrt_ompl.workspace import (
+from asdtrrt_ompl.model.robot import Robot
+from asdtrrt_ompl.model.workspace import (
     pipe_axis_segment,
     plot_workspace,
     sample_workspace,
     write_workspace_csv,
 )
+from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "roadway.yaml"

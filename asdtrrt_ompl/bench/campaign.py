@@ -28,10 +28,10 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .database import build_database
-from .progress import Progress
-from .runner import RunEvent, ShardResult, run_shard
-from .spec import ExperimentSource, PlannerSpec, ShardTask
+from asdtrrt_ompl.bench.database import build_database
+from asdtrrt_ompl.bench.progress import Progress
+from asdtrrt_ompl.bench.runner import RunEvent, ShardResult, run_shard
+from asdtrrt_ompl.bench.spec import ExperimentSource, PlannerSpec, ShardTask
 
 
 @dataclass(frozen=True)

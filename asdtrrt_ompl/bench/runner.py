@@ -32,8 +32,14 @@ import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 
-from ..planners.base import seed_global_rng
-from .spec import IGNORES_COST_THRESHOLD, PlannerSpec, ShardTask, derive_seed, load_reference
+from asdtrrt_ompl.bench.spec import (
+    IGNORES_COST_THRESHOLD,
+    PlannerSpec,
+    ShardTask,
+    derive_seed,
+    load_reference,
+)
+from asdtrrt_ompl.planners.base import seed_global_rng
 
 #: Index of "Crash" in OMPL's ``status`` enum as the log writes it.
 STATUS_CRASH = 7

@@ -102,7 +102,7 @@ class ExperimentSource:
     ``loader`` is an import reference like :attr:`PlannerSpec.factory`.
     """
 
-    loader: str = "asdtrrt_ompl.experiments:load_experiments"
+    loader: str = "asdtrrt_ompl.bench.experiments:load_experiments"
     argument: str = ""
 
 

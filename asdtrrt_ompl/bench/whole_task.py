@@ -1,4 +1,4 @@
-"""The whole roadway task per planner (paper Table 3), through ``asdtrrt_ompl.task.run_task``.
+"""The whole roadway task per planner (paper Table 3), through ``asdtrrt_ompl.task.plan.run_task``.
 
 Every segment is planned and retimed by ``run_task``; each planner gets the same seeds
 (derived from the campaign seed and the trial index, not the planner), so the trials differ
@@ -12,7 +12,7 @@ from collections.abc import Callable
 
 import pandas as pd
 
-from .spec import derive_seed
+from asdtrrt_ompl.bench.spec import derive_seed
 
 
 def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limit: float,
@@ -24,10 +24,10 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
     Raises
     ------
     ModuleNotFoundError
-        While ``asdtrrt_ompl.task`` does not exist.
+        While ``asdtrrt_ompl.task.plan`` does not exist.
     """
-    from asdtrrt_ompl.problem import load_problem
-    from asdtrrt_ompl.task import run_task
+    from asdtrrt_ompl.problem.roadway import load_problem
+    from asdtrrt_ompl.task.plan import run_task
 
     problem = load_problem(problem_path)
     rows = []

@@ -29,15 +29,17 @@ import importlib.metadata
 import inspect
 import re
 import warnings
-from collections.abc import Callable, Iterable
-from dataclasses import dataclass
-from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import ompl.base as ob
 import ompl.geometric as og
 
-from asdtrrt_ompl.validation import ProblemError, read_yaml
+from asdtrrt_ompl.errors import (
+    PlannerParamError,
+    PlannerUnavailableError,
+    UnknownPlannerError,
+)
 
 ENTRY_POINT_GROUP = "asdtrrt_ompl.planners"
 DISPLAY_NAME = "display_name"
@@ -61,20 +63,8 @@ _NOT_PARAMS = {"setProjectionEvaluator", "setDefaultConnectionStrategy", "setNea
                "setName", "setProblemDefinition"}
 
 
-class PlannerError(ValueError):
-    """A planner cannot be made as asked; the message is one line for the user."""
 
 
-class UnknownPlannerError(PlannerError):
-    """No planner of that name is known."""
-
-
-class PlannerParamError(PlannerError):
-    """A parameter is unknown to the planner or has a bad value."""
-
-
-class PlannerUnavailableError(PlannerError):
-    """The planner's name is known but its code cannot be loaded."""
 
 
 # -- discovery ----------------------------------------------------------------------------
@@ -279,107 +269,3 @@ def implementation_of(planner: ob.Planner) -> str:
         public = module.replace("._ompl", "").replace("ompl..", "ompl.")
         return f"{public} (C++)"
     return f"{module.split('.')[0]} (Python)"
-
-
-# -- planner configuration files ----------------------------------------------------------
-@dataclass(frozen=True)
-class PlannerConfig:
-    """One planner setup from ``planners/*.yaml``.
-
-    Attributes
-    ----------
-    display_name : str
-        The name the benchmark database shows (the ``name`` field; default: the planner).
-    planner : str
-        The name :func:`make_planner` resolves.
-    params : tuple of (str, value) pairs
-        OMPL-named parameters, sorted by name.
-    source : str
-        The file it came from.
-    """
-
-    display_name: str
-    planner: str
-    params: tuple[tuple[str, Any], ...] = ()
-    source: str = ""
-
-    @property
-    def kwargs(self) -> dict[str, Any]:
-        """The parameters as a fresh dict."""
-        return dict(self.params)
-
-    def make(self, si: ob.SpaceInformation, **overrides: Any) -> ob.Planner:
-        """Make the planner; ``overrides`` (e.g. a problem's ``range``) win over the file."""
-        return make_planner(self.planner, si, **{**self.kwargs, **overrides,
-                                                  DISPLAY_NAME: self.display_name})
-
-
-_CONFIG_KEYS = ("planner", "name", "params")
-
-
-def load_planner_config(path: str | Path) -> PlannerConfig:
-    """Read and check one planner file (schema: ``planner``, optional ``name``, ``params``).
-
-    Raises
-    ------
-    ProblemError
-        One line naming the file and the field: unknown keys, an unknown planner (listing
-        the known ones), an unknown parameter of that planner, or a value that is not a
-        number, a boolean or a string.
-    """
-    fields, _ = read_yaml(path)
-    planner = fields.string("planner")
-    known = planner_names()
-    if planner not in known:
-        raise fields.error("planner", f"unknown planner {planner!r}; known planners: "
-                           + ", ".join(known))
-    display = fields.string("name", planner).strip()
-    if not display:
-        raise fields.error("name", "must not be empty")
-    block = fields.sub("params", {})
-    accepted = planner_params(planner)
-    params = []
-    for key in block.data:
-        if not isinstance(key, str):
-            raise block.error(str(key), "parameter names must be strings")
-        value = block.raw(key)
-        if not isinstance(value, bool | str | int | float):
-            raise block.error(key, f"expected a number, true/false or a string, got {value!r}")
-        if key == DISPLAY_NAME:
-            raise block.error(key, "set the display name with the top-level 'name' field")
-        if accepted is not None and key not in accepted:
-            raise block.error(key, f"unknown parameter of {planner} (known: "
-                              + (", ".join(sorted(accepted)) or "none") + ")")
-        params.append((key, value))
-    fields.reject_unknown()
-    return PlannerConfig(display_name=display, planner=planner, params=tuple(sorted(params)),
-                         source=str(path))
-
-
-def load_planner_configs(directory_or_files: str | Path | Iterable[str | Path]
-                         ) -> list[PlannerConfig]:
-    """Read planner files: a directory (its ``*.yaml``, sorted) or a list of files.
-
-    Display names must be unique across the files, since each names one planner in the
-    benchmark database.
-    """
-    if isinstance(directory_or_files, str | Path):
-        root = Path(directory_or_files)
-        if root.is_dir():
-            files = sorted(root.glob("*.yaml"))
-            if not files:
-                raise ProblemError(f"{root}: no planner files (*.yaml) in this directory")
-        else:
-            files = [root]
-    else:
-        files = [Path(f) for f in directory_or_files]
-    configs: list[PlannerConfig] = []
-    seen: dict[str, str] = {}
-    for file in files:
-        config = load_planner_config(file)
-        if config.display_name in seen:
-            raise ProblemError(f"{file}: name: display name {config.display_name!r} is already "
-                               f"used by {seen[config.display_name]}")
-        seen[config.display_name] = str(file)
-        configs.append(config)
-    return configs

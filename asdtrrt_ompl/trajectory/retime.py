@@ -42,6 +42,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from asdtrrt_ompl.errors import RetimingError
+
 logger = logging.getLogger(__name__)
 
 #: Largest limit ratio above 1.0 that any check of a retimed trajectory may find (rounding).
@@ -65,9 +67,6 @@ _TOPPRA_MARGIN = 1e-5
 # TOPP-RA passes allowed for meeting the limits (grid refinements, then rescalings).
 _MAX_LIMIT_ROUNDS = 12
 
-
-class RetimingError(RuntimeError):
-    """Retiming failed: TOPP-RA found no parametrisation, or the repair bound was reached."""
 
 
 # --------------------------------------------------------------------------------------

@@ -19,7 +19,7 @@ Segments
   :data:`DENSIFY_TILT` of level); every chord is certified by the swept checker
   (``CollisionChecker.check_motion``) of the right phase.
 * **Planned** carried segments (a2→f, f→d): an ``og.SimpleSetup`` over the reduced space
-  s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.carry` (pipe level on every state and motion,
+  s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.collision.carry` (pipe level on every state and motion,
   eqs 15-18 made exact), solved by the chosen planner, simplified with
   ``og.PathSimplifier`` (the same validity/motion checks; the planner's path is kept if the
   simplified one fails a re-check), mapped to joints and densified by bisection in s until
@@ -36,7 +36,7 @@ planner that takes a step gets S0 = 0.1 m / L (≈ 0.027 rad; for the prismatic 
 27 mm, conservative): ASDTRRT's ``step_size`` and the ``range`` of RRTConnect, RRT*, BiTRRT,
 AORRTC.  AS-DTRRT's α of eq (12) (the paper's 0.8 per mm) is converted the same way,
 α = 0.8 mm⁻¹ × 1000 × L per state unit, so ρ ≈ 1 except within a millimetre of the goal —
-as in the paper's units.  AS-DTRRT gets an :class:`~asdtrrt_ompl.arm_environment.ArmEnvironment`
+as in the paper's units.  AS-DTRRT gets an :class:`~asdtrrt_ompl.planners.arm_environment.ArmEnvironment`
 (Jᵀ F repulsion at control points on links and pipe, N_obs of eq 11).
 
 Retiming (§3.3, §4.2, eq 22)
@@ -75,12 +75,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .carry import CarrySpace, WristBranch, pipe_tilt_batch, state_values
-from .checker import CollisionChecker
-from .keyposes import key_pose_configurations
-from .planners.base import seed_global_rng
-from .problem import MM, Problem, load_problem
-from .retime import (
+from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch, pipe_tilt_batch, state_values
+from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.collision.keyposes import key_pose_configurations
+from asdtrrt_ompl.errors import SegmentError
+from asdtrrt_ompl.model.robot import Robot
+from asdtrrt_ompl.model.scene import Scene
+from asdtrrt_ompl.planners.base import seed_global_rng
+from asdtrrt_ompl.problem.roadway import MM, Problem, load_problem
+from asdtrrt_ompl.trajectory.retime import (
     RetimingError,
     Trajectory,
     concatenate,
@@ -88,8 +91,6 @@ from .retime import (
     retime_quintic,
     retime_toppra,
 )
-from .robot import Robot
-from .scene import Scene
 
 #: Paper's values the targets compare with (Table 3 / §4.2).
 PAPER_OPERATION_TIME_S = 142.0
@@ -126,15 +127,7 @@ BITRRT_FRONTIER_PER_RANGE = 0.01 / 0.035
 PAPER_ALPHA_PER_MM = 0.8
 
 RETIMERS = ("toppra", "quintic")
-ROOT = Path(__file__).resolve().parents[1]
 
-
-class SegmentError(RuntimeError):
-    """A segment of the task could not be planned; the message names it."""
-
-    def __init__(self, segment: str, message: str):
-        super().__init__(f"segment {segment}: {message}")
-        self.segment = segment
 
 
 # -- the world ---------------------------------------------------------------------------
@@ -316,8 +309,8 @@ def make_segment_setup(world: TaskWorld, name: str, q_start, q_goal,
     """
     import ompl.geometric as og
 
-    from .carry import setup_carry_space
-    from .checker import setup_space
+    from asdtrrt_ompl.collision.carry import setup_carry_space
+    from asdtrrt_ompl.collision.checker import setup_space
 
     q_start = np.asarray(q_start, dtype=float)
     q_goal = np.asarray(q_goal, dtype=float)
@@ -355,7 +348,7 @@ def planner_params_for(world: TaskWorld, planner: str, seg: SegmentSetup | None,
 
     Only parameters the planner accepts are returned.
     """
-    from .planners.registry import planner_params as accepted
+    from asdtrrt_ompl.planners.registry import planner_params as accepted
 
     known = accepted(planner)
     if known is None:          # a plugin taking **kwargs: nothing can be known safely
@@ -373,7 +366,7 @@ def planner_params_for(world: TaskWorld, planner: str, seg: SegmentSetup | None,
 
 def make_environment(world: TaskWorld, attached: bool, seg: SegmentSetup | None):
     """ArmEnvironment for the segment's space (reduced when attached)."""
-    from .arm_environment import ArmEnvironment
+    from asdtrrt_ompl.planners.arm_environment import ArmEnvironment
 
     if attached:
         carry = seg.carry
@@ -507,7 +500,7 @@ def plan_segment(world: TaskWorld, name: str, q_start, q_goal, attached: bool, c
     ss = seg.setup
     si = ss.getSpaceInformation()
     params = planner_params_for(world, config.planner, seg, attached, seed)
-    from .planners.registry import planner_params as accepted
+    from asdtrrt_ompl.planners.registry import planner_params as accepted
 
     known = accepted(config.planner)
     if known is not None and "max_iterations" in known:
@@ -516,7 +509,7 @@ def plan_segment(world: TaskWorld, name: str, q_start, q_goal, attached: bool, c
     ss.setPlanner(planner)
     import ompl.base as ob
 
-    from .bench.spec import OPTIMIZING_PLANNERS
+    from asdtrrt_ompl.bench.spec import OPTIMIZING_PLANNERS
 
     # The paper's protocol: every planner runs to its first solution (optimizing planners
     # such as RRT* and AORRTC too), within the time limit.  RRT* adds its path to the
@@ -766,9 +759,13 @@ def run_task(problem: Problem, config, seed: int, time_limit: float | None = Non
 # -- the command -------------------------------------------------------------------------
 def find_planner_config(name: str, directory: Path | None = None):
     """The planner file whose display name is ``name`` (else a bare config of that planner)."""
-    from .planners.registry import PlannerConfig, load_planner_configs
+    from asdtrrt_ompl.planners.configs import (
+        PlannerConfig,
+        default_planner_dir,
+        load_planner_configs,
+    )
 
-    directory = directory or (ROOT / "planners")
+    directory = directory or default_planner_dir()
     if directory.is_dir():
         for c in load_planner_configs(directory):
             if c.display_name == name:
@@ -830,8 +827,12 @@ def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit:
 
 def write_outputs(out_dir: Path, result: TaskResult, world: TaskWorld, summary: dict) -> None:
     """trajectory.csv, summary.json and the pictures into ``out_dir`` (must exist)."""
-    from .task_plots import plot_key_poses
-    from .trajectory_io import plot_ee_path_3d, plot_joint_curves, write_trajectory_csv
+    from asdtrrt_ompl.outputs.task_plots import plot_key_poses
+    from asdtrrt_ompl.outputs.trajectory_io import (
+        plot_ee_path_3d,
+        plot_joint_curves,
+        write_trajectory_csv,
+    )
 
     plan = result.plan
     traj, robot = plan.trajectory, world.robot
@@ -890,7 +891,7 @@ def plan_command(args) -> int:
     failure leaves no output directory.  Exit 0 on success, 1 when a segment fails (the
     message names it) or the final trajectory fails its re-check.
     """
-    from .cli import CommandError
+    from asdtrrt_ompl.cli.main import CommandError
 
     problem = load_problem(args.problem)
     retime = getattr(args, "retime", "toppra")
@@ -938,7 +939,7 @@ def plan_command(args) -> int:
 # -- benchmark experiments ---------------------------------------------------------------
 def _experiment(world_of: Callable[[], TaskWorld], name: str, a: str, b: str, attached: bool,
                 description: str):
-    from .experiment import Experiment
+    from asdtrrt_ompl.bench.experiment import Experiment
 
     def make_setup():
         world = world_of()

@@ -72,7 +72,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .problem import KeyPose, PipeSpec, RobotSpec
+from asdtrrt_ompl.problem.roadway import KeyPose, PipeSpec, RobotSpec
 
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi

@@ -13,9 +13,7 @@ from typing import Any
 
 import yaml
 
-
-class ProblemError(ValueError):
-    """A problem or planner file is invalid; the message is one line for the user."""
+from asdtrrt_ompl.errors import ProblemError
 
 
 class Fields:

@@ -10,17 +10,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from .validation import ProblemError
-
-
-class CommandError(RuntimeError):
-    """A command could not do its job; the message is one line for the user."""
+from asdtrrt_ompl.errors import CommandError, ProblemError
 
 
 def _world(problem):
     """Robot and scene built from a problem (imported here: they are heavy)."""
-    from .robot import Robot
-    from .scene import Scene
+    from asdtrrt_ompl.model.robot import Robot
+    from asdtrrt_ompl.model.scene import Scene
 
     robot = Robot(problem.robot, problem.pipe)
     scene = Scene.from_spec(problem.scene, problem.pipe)
@@ -31,9 +27,9 @@ def cmd_check(args) -> int:
     """Validate the file, summarise robot, scene and task, check every key pose."""
     import numpy as np
 
-    from .checker import CollisionChecker
-    from .keyposes import key_pose_configurations
-    from .problem import load_problem, to_display_units
+    from asdtrrt_ompl.collision.checker import CollisionChecker
+    from asdtrrt_ompl.collision.keyposes import key_pose_configurations
+    from asdtrrt_ompl.problem.roadway import load_problem, to_display_units
 
     problem = load_problem(args.problem)
     robot, scene = _world(problem)
@@ -81,14 +77,14 @@ def cmd_workspace(args) -> int:
     """The paper's Monte Carlo workspace (Fig 5) as a picture and CSV."""
     import numpy as np
 
-    from .problem import load_problem
-    from .robot import Robot
-    from .workspace import (
+    from asdtrrt_ompl.model.robot import Robot
+    from asdtrrt_ompl.model.workspace import (
         pipe_axis_segment,
         plot_workspace,
         sample_workspace,
         write_workspace_csv,
     )
+    from asdtrrt_ompl.problem.roadway import load_problem
 
     problem = load_problem(args.problem)
     robot = Robot(problem.robot, problem.pipe)
@@ -110,9 +106,9 @@ def cmd_workspace(args) -> int:
 
 def cmd_export(args) -> int:
     """URDF of the arm and scene.json + scene_points.npy of the collision world."""
-    from .problem import load_problem
-    from .scene import export_scene
-    from .urdf import export_urdf
+    from asdtrrt_ompl.model.scene import export_scene
+    from asdtrrt_ompl.model.urdf import export_urdf
+    from asdtrrt_ompl.problem.roadway import load_problem
 
     problem = load_problem(args.problem)
     robot, scene = _world(problem)
@@ -126,7 +122,7 @@ def cmd_export(args) -> int:
 
 def cmd_plan(args) -> int:
     """Plan, retime and write the whole pipe-installation task."""
-    from .task import plan_command
+    from asdtrrt_ompl.task.plan import plan_command
 
     return plan_command(args)
 

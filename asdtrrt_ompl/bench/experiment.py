@@ -1,6 +1,6 @@
 """What a benchmark experiment is: one planning query every planner is run on.
 
-Problem modules (``asdtrrt_ompl.plane2d`` for the paper's 2-D map, ``asdtrrt_ompl.task``
+Problem modules (``asdtrrt_ompl.problem.plane2d`` for the paper's 2-D map, ``asdtrrt_ompl.task.plan``
 for the roadway arm) turn a problem file into :class:`Experiment` objects; the benchmark
 runner (``benchmark/run.py``) knows nothing else about them.
 """

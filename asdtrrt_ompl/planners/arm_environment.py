@@ -36,8 +36,8 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial import cKDTree
 
-from .planners.environment import repulsive_magnitude
-from .scene import GRASP_PIPE
+from asdtrrt_ompl.model.scene import GRASP_PIPE
+from asdtrrt_ompl.planners.environment import repulsive_magnitude
 
 #: Spacing [m] of the surface samples of the scene primitives.
 SURFACE_SPACING = 0.1
@@ -106,8 +106,8 @@ class ArmEnvironment:
 
     Parameters
     ----------
-    robot : asdtrrt_ompl.robot.Robot
-    scene : asdtrrt_ompl.scene.Scene
+    robot : asdtrrt_ompl.model.robot.Robot
+    scene : asdtrrt_ompl.model.scene.Scene
     pipe_attached : bool
         Whether the pipe is carried (adds its control points, drops the grasp pipe).
     length_scale : float
@@ -116,7 +116,7 @@ class ArmEnvironment:
         State array → joint values (or None where undefined); default: the state is q.
     state_jacobian : callable, optional
         State array → ∂q/∂s (6 × dim) or None; default identity.  For the reduced space,
-        :meth:`asdtrrt_ompl.carry.CarrySpace.jacobian`.
+        :meth:`asdtrrt_ompl.collision.carry.CarrySpace.jacobian`.
     surface_spacing, control_spacing : float
         See :data:`SURFACE_SPACING`, :data:`CONTROL_SPACING`.
     """

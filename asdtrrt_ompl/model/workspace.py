@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .robot import Robot, pipe_level_rotation
+from asdtrrt_ompl.model.robot import Robot, pipe_level_rotation
 
 FREE_COLOR = "cyan"
 PIPE_COLOR = "red"

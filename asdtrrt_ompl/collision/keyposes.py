@@ -52,9 +52,9 @@ def key_pose_configurations(problem, robot, free_checker, carried_checker
 
     Parameters
     ----------
-    problem : asdtrrt_ompl.problem.Problem
-    robot : asdtrrt_ompl.robot.Robot
-    free_checker, carried_checker : asdtrrt_ompl.checker.CollisionChecker
+    problem : asdtrrt_ompl.problem.roadway.Problem
+    robot : asdtrrt_ompl.model.robot.Robot
+    free_checker, carried_checker : asdtrrt_ompl.collision.checker.CollisionChecker
         Checkers without and with the pipe attached.
 
     Returns

@@ -30,8 +30,8 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .problem import MM, PipeSpec, PointCloudSpec, SceneSpec
-from .validation import ProblemError
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.problem.roadway import MM, PipeSpec, PointCloudSpec, SceneSpec
 
 GRASP_PIPE = "grasp_pipe"
 SHELL_NAMES = ("floor", "roof", "wall_neg_y", "wall_pos_y")

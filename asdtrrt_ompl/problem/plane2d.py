@@ -20,8 +20,9 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 
-from .planners.environment import PointCloudEnvironment
-from .validation import Fields, ProblemError, check_vector, read_yaml
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.planners.environment import PointCloudEnvironment
+from asdtrrt_ompl.problem.fields import Fields, check_vector, read_yaml
 
 
 @dataclass(frozen=True)

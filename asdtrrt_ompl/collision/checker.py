@@ -45,7 +45,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial import cKDTree
 
-from .scene import GRASP_PIPE, Scene, SceneObject
+from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
 
 POINT_CLOUD = "point_cloud"
 
@@ -188,7 +188,7 @@ class CollisionChecker:
 
     Parameters
     ----------
-    robot : asdtrrt_ompl.robot.Robot
+    robot : asdtrrt_ompl.model.robot.Robot
         Needs ``model``, ``collision_model`` (bodies named ``column`` … ``gripper``,
         ``pipe``), ``self_collision_pairs(pipe_attached)``, ``reach_bounds(pipe_attached,
         body)``, ``lower`` and ``upper``.

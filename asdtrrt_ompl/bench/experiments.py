@@ -1,8 +1,8 @@
 """Problem file → (benchmark protocol, experiments), for ``benchmark/run.py``.
 
 The kind of problem is read from the file's top-level keys: a roadway problem has ``robot``
-(experiments from :func:`asdtrrt_ompl.task.roadway_experiments`), a 2-D map has ``bounds``
-(one experiment from :mod:`asdtrrt_ompl.plane2d`).  Problem modules are imported only for the
+(experiments from :func:`asdtrrt_ompl.task.plan.roadway_experiments`), a 2-D map has ``bounds``
+(one experiment from :mod:`asdtrrt_ompl.problem.plane2d`).  Problem modules are imported only for the
 kind asked for, so a 2-D benchmark does not pay for Pinocchio and coal.
 """
 
@@ -10,9 +10,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .bench.spec import Protocol
-from .experiment import Experiment
-from .validation import ProblemError, read_yaml
+from asdtrrt_ompl.bench.experiment import Experiment
+from asdtrrt_ompl.bench.spec import Protocol
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.problem.fields import read_yaml
 
 #: ``--quick`` preset of a 2-D map, whose file has no quick section: a few short runs.
 PLANE2D_QUICK_RUNS = 3
@@ -50,15 +51,15 @@ def load_experiments(problem_path: str | Path) -> tuple[Protocol, list[Experimen
 
 
 def _roadway(path) -> tuple[Protocol, list[Experiment]]:
-    from .problem import load_problem
+    from asdtrrt_ompl.problem.roadway import load_problem
 
     problem = load_problem(path)
     try:
-        from .task import roadway_experiments
+        from asdtrrt_ompl.task.plan import roadway_experiments
     except ModuleNotFoundError as exc:
-        if exc.name != "asdtrrt_ompl.task":
+        if exc.name != "asdtrrt_ompl.task.plan":
             raise
-        raise ProblemError(f"{path}: the roadway experiments need asdtrrt_ompl.task, which "
+        raise ProblemError(f"{path}: the roadway experiments need asdtrrt_ompl.task.plan, which "
                            "is not written yet") from None
     b = problem.benchmark
     protocol = Protocol(runs=b.runs, time_limit=b.time_limit, initial_step=b.initial_step,
@@ -68,7 +69,7 @@ def _roadway(path) -> tuple[Protocol, list[Experiment]]:
 
 
 def _plane2d(path) -> tuple[Protocol, list[Experiment]]:
-    from . import plane2d
+    from asdtrrt_ompl.problem import plane2d
 
     problem = plane2d.load_plane2d(path)
     b = problem.benchmark
@@ -77,7 +78,7 @@ def _plane2d(path) -> tuple[Protocol, list[Experiment]]:
                         quick_time_limit=min(PLANE2D_QUICK_TIME_LIMIT, b.time_limit))
 
     def planner_params(name: str) -> dict:
-        from .planners.registry import planner_params as accepted
+        from asdtrrt_ompl.planners.registry import planner_params as accepted
 
         known = accepted(name) or frozenset()
         key = _STEP_PARAM.get(name, "range")

@@ -39,7 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .robot import pipe_level_rotation
+from asdtrrt_ompl.errors import CarryMapError
+from asdtrrt_ompl.model.robot import pipe_level_rotation
 
 #: Default bounds of φ [rad]: π (gripper down) to 3π/2 (gripper facing the +y wall) with
 #: a quarter turn of margin on each side.
@@ -55,9 +56,6 @@ MAX_JOINT_JUMP = 0.3
 #: Dimension of the reduced space.
 DIM = 4
 
-
-class CarryMapError(ValueError):
-    """A state of a carried motion has no wrist solution (raised inside path checks)."""
 
 
 def pipe_tilt_batch(robot, Q: np.ndarray, carry_axis: Sequence[float]) -> np.ndarray:
@@ -75,7 +73,7 @@ def pipe_tilt_batch(robot, Q: np.ndarray, carry_axis: Sequence[float]) -> np.nda
 def phi_of(robot, q: Sequence[float], carry_axis: Sequence[float]) -> float:
     """Roll φ [rad, in (−π, π]] of the gripper about the pipe axis at configuration ``q``.
 
-    Inverse of :func:`~asdtrrt_ompl.robot.pipe_level_rotation`: with
+    Inverse of :func:`~asdtrrt_ompl.model.robot.pipe_level_rotation`: with
     ``R_tcp = Rz(yaw) Rx(φ)``, ``φ = atan2(M[2,1], M[1,1])`` for ``M = Rz(yaw)ᵀ R_tcp``.
     Meaningful only where the pipe is level (the x column of M is then e_x).
     """
@@ -117,7 +115,7 @@ class CarrySpace:
 
     Parameters
     ----------
-    robot : asdtrrt_ompl.robot.Robot
+    robot : asdtrrt_ompl.model.robot.Robot
     carry_axis : sequence of 3 floats
         Horizontal world direction of the pipe axis while carried.
     branch : WristBranch
@@ -271,7 +269,7 @@ if ob is not None:
         Parameters
         ----------
         si : ompl.base.SpaceInformation
-        checker : asdtrrt_ompl.checker.CollisionChecker
+        checker : asdtrrt_ompl.collision.checker.CollisionChecker
             With the pipe attached.
         carry : CarrySpace
         """
@@ -292,7 +290,7 @@ if ob is not None:
         (ompl.base.RealVectorStateSpace, ompl.base.SpaceInformation)
             ``si.setup()`` has been called (before it OMPL's checkMotion accepts anything).
         """
-        from .checker import ArmValidityChecker
+        from asdtrrt_ompl.collision.checker import ArmValidityChecker
 
         space = ob.RealVectorStateSpace(DIM)
         bounds = ob.RealVectorBounds(DIM)

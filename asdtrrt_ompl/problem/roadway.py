@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .validation import Fields, ProblemError, read_yaml
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.problem.fields import Fields, read_yaml
 
 MM = 1e-3
 DEG = math.pi / 180.0

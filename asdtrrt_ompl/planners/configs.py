@@ -1,0 +1,129 @@
+"""Planner setups: one YAML file per configured planner (``planner``, ``name``, ``params``).
+
+The defaults ship inside the package (``asdtrrt_ompl/data/planners/*.yaml``, read with
+:mod:`importlib.resources`, so a non-editable install finds them); the repository's top-level
+``planners/`` points at the same files for users to read and copy.  A user's own directory
+of planner files is passed as ``--planner-dir``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import ompl.base as ob
+
+from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.planners.registry import DISPLAY_NAME, make_planner, planner_names, planner_params
+from asdtrrt_ompl.problem.fields import read_yaml
+
+
+def default_planner_dir() -> Path:
+    """The planner files shipped with the package."""
+    return Path(str(resources.files("asdtrrt_ompl") / "data" / "planners"))
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """One planner setup from ``planners/*.yaml``.
+
+    Attributes
+    ----------
+    display_name : str
+        The name the benchmark database shows (the ``name`` field; default: the planner).
+    planner : str
+        The name :func:`make_planner` resolves.
+    params : tuple of (str, value) pairs
+        OMPL-named parameters, sorted by name.
+    source : str
+        The file it came from.
+    """
+
+    display_name: str
+    planner: str
+    params: tuple[tuple[str, Any], ...] = ()
+    source: str = ""
+
+    @property
+    def kwargs(self) -> dict[str, Any]:
+        """The parameters as a fresh dict."""
+        return dict(self.params)
+
+    def make(self, si: ob.SpaceInformation, **overrides: Any) -> ob.Planner:
+        """Make the planner; ``overrides`` (e.g. a problem's ``range``) win over the file."""
+        return make_planner(self.planner, si, **{**self.kwargs, **overrides,
+                                                  DISPLAY_NAME: self.display_name})
+
+
+_CONFIG_KEYS = ("planner", "name", "params")
+
+
+def load_planner_config(path: str | Path) -> PlannerConfig:
+    """Read and check one planner file (schema: ``planner``, optional ``name``, ``params``).
+
+    Raises
+    ------
+    ProblemError
+        One line naming the file and the field: unknown keys, an unknown planner (listing
+        the known ones), an unknown parameter of that planner, or a value that is not a
+        number, a boolean or a string.
+    """
+    fields, _ = read_yaml(path)
+    planner = fields.string("planner")
+    known = planner_names()
+    if planner not in known:
+        raise fields.error("planner", f"unknown planner {planner!r}; known planners: "
+                           + ", ".join(known))
+    display = fields.string("name", planner).strip()
+    if not display:
+        raise fields.error("name", "must not be empty")
+    block = fields.sub("params", {})
+    accepted = planner_params(planner)
+    params = []
+    for key in block.data:
+        if not isinstance(key, str):
+            raise block.error(str(key), "parameter names must be strings")
+        value = block.raw(key)
+        if not isinstance(value, bool | str | int | float):
+            raise block.error(key, f"expected a number, true/false or a string, got {value!r}")
+        if key == DISPLAY_NAME:
+            raise block.error(key, "set the display name with the top-level 'name' field")
+        if accepted is not None and key not in accepted:
+            raise block.error(key, f"unknown parameter of {planner} (known: "
+                              + (", ".join(sorted(accepted)) or "none") + ")")
+        params.append((key, value))
+    fields.reject_unknown()
+    return PlannerConfig(display_name=display, planner=planner, params=tuple(sorted(params)),
+                         source=str(path))
+
+
+def load_planner_configs(directory_or_files: str | Path | Iterable[str | Path]
+                         ) -> list[PlannerConfig]:
+    """Read planner files: a directory (its ``*.yaml``, sorted) or a list of files.
+
+    Display names must be unique across the files, since each names one planner in the
+    benchmark database.
+    """
+    if isinstance(directory_or_files, str | Path):
+        root = Path(directory_or_files)
+        if root.is_dir():
+            files = sorted(root.glob("*.yaml"))
+            if not files:
+                raise ProblemError(f"{root}: no planner files (*.yaml) in this directory")
+        else:
+            files = [root]
+    else:
+        files = [Path(f) for f in directory_or_files]
+    configs: list[PlannerConfig] = []
+    seen: dict[str, str] = {}
+    for file in files:
+        config = load_planner_config(file)
+        if config.display_name in seen:
+            raise ProblemError(f"{file}: name: display name {config.display_name!r} is already "
+                               f"used by {seen[config.display_name]}")
+        seen[config.display_name] = str(file)
+        configs.append(config)
+    return configs
