@@ -34,8 +34,10 @@ import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 
+from asdtrrt_ompl.ompl_bridge.plane2d import make_setup
 from asdtrrt_ompl.planners.asdtrrt import ASDTRRT
-from asdtrrt_ompl.problem.plane2d import asdtrrt_params, load_plane2d, make_setup
+from asdtrrt_ompl.problem.plane2d import load_plane2d
+from asdtrrt_ompl.task.plane2d import asdtrrt_params
 
 ROOT = Path(__file__).resolve().parents[1]
 EXACT = "6"  # PlannerStatus::EXACT_SOLUTION in the log's "status ENUM"

@@ -25,9 +25,10 @@ import pytest
 
 from asdtrrt_ompl.bench.campaign import Campaign, StopSignal, run_campaign
 from asdtrrt_ompl.bench.database import build_database, read_runs
-from asdtrrt_ompl.bench.experiment import Experiment
-from asdtrrt_ompl.bench.spec import ExperimentSource, PlannerSpec, Protocol, derive_seed
+from asdtrrt_ompl.bench.spec import ExperimentSource, PlannerSpec, Protocol
 from asdtrrt_ompl.bench.summary import check_targets, planner_summary, task_table
+from asdtrrt_ompl.planners.seeding import derive_seed
+from asdtrrt_ompl.task.experiment import Experiment
 
 ROOT = Path(__file__).resolve().parents[1]
 HERE = str(Path(__file__).resolve())

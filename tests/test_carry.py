@@ -13,8 +13,8 @@ from asdtrrt_ompl.collision.carry import (
     WristBranch,
     phi_of,
     pipe_tilt_batch,
-    setup_carry_space,
 )
+from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
 from asdtrrt_ompl.problem.roadway import load_problem
 from asdtrrt_ompl.task.plan import build_world
 

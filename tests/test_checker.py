@@ -11,13 +11,7 @@ import pinocchio as pin
 import pytest
 from ompl import base as ob
 
-from asdtrrt_ompl.collision.checker import (
-    ArmValidityChecker,
-    CollisionChecker,
-    SweptMotionValidator,
-    _sphere_cover,
-    setup_space,
-)
+from asdtrrt_ompl.collision.checker import CollisionChecker, _sphere_cover
 from asdtrrt_ompl.model.robot import Robot, pose_matrix
 from asdtrrt_ompl.model.scene import (
     GRASP_PIPE,
@@ -26,6 +20,7 @@ from asdtrrt_ompl.model.scene import (
     export_scene,
     load_exported_scene,
 )
+from asdtrrt_ompl.ompl_bridge.arm import ArmValidityChecker, SweptMotionValidator, setup_space
 from asdtrrt_ompl.problem.roadway import load_problem
 
 ROADWAY = Path(__file__).resolve().parents[1] / "problems" / "roadway.yaml"

@@ -13,13 +13,9 @@ import yaml
 
 from asdtrrt_ompl import ASDTRRT
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.problem.plane2d import (
-    asdtrrt_params,
-    load_plane2d,
-    make_environment,
-    make_setup,
-    obstacle_cloud,
-)
+from asdtrrt_ompl.ompl_bridge.plane2d import make_setup
+from asdtrrt_ompl.problem.plane2d import load_plane2d, obstacle_cloud
+from asdtrrt_ompl.task.plane2d import asdtrrt_params, make_environment
 
 ou.setLogLevel(ou.LOG_WARN)
 PLANE2D = Path(__file__).resolve().parents[1] / "problems" / "plane2d.yaml"

@@ -1,7 +1,7 @@
 """Problem file → (benchmark protocol, experiments), for ``benchmark/run.py``.
 
 The kind of problem is read from the file's top-level keys: a roadway problem has ``robot``
-(experiments from :func:`asdtrrt_ompl.task.plan.roadway_experiments`), a 2-D map has ``bounds``
+(experiments from :func:`asdtrrt_ompl.task.experiments.roadway_experiments`), a 2-D map has ``bounds``
 (one experiment from :mod:`asdtrrt_ompl.problem.plane2d`).  Problem modules are imported only for the
 kind asked for, so a 2-D benchmark does not pay for Pinocchio and coal.
 """
@@ -10,20 +10,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from asdtrrt_ompl.bench.experiment import Experiment
 from asdtrrt_ompl.bench.spec import Protocol
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.fields import read_yaml
+from asdtrrt_ompl.task.experiment import Experiment
 
 #: ``--quick`` preset of a 2-D map, whose file has no quick section: a few short runs.
 PLANE2D_QUICK_RUNS = 3
 PLANE2D_QUICK_TIME_LIMIT = 5.0
-
-# Planners whose step is set to the protocol's initial step on the 2-D map, so every planner
-# grows its tree in steps of the paper's S0 (10 mm): AS-DTRRT's S0 is ``step_size``, the RRT
-# family's is ``range``.
-_STEP_PARAM = {"ASDTRRT": "step_size"}
-
 
 def problem_kind(path: str | Path) -> str:
     """``"roadway"`` or ``"plane2d"``, from the file's top-level keys."""
@@ -55,7 +49,7 @@ def _roadway(path) -> tuple[Protocol, list[Experiment]]:
 
     problem = load_problem(path)
     try:
-        from asdtrrt_ompl.task.plan import roadway_experiments
+        from asdtrrt_ompl.task.experiments import roadway_experiments
     except ModuleNotFoundError as exc:
         if exc.name != "asdtrrt_ompl.task.plan":
             raise
@@ -69,30 +63,12 @@ def _roadway(path) -> tuple[Protocol, list[Experiment]]:
 
 
 def _plane2d(path) -> tuple[Protocol, list[Experiment]]:
-    from asdtrrt_ompl.problem import plane2d
+    from asdtrrt_ompl.problem.plane2d import load_plane2d
+    from asdtrrt_ompl.task.plane2d import plane2d_experiment
 
-    problem = plane2d.load_plane2d(path)
+    problem = load_plane2d(path)
     b = problem.benchmark
     protocol = Protocol(runs=b.runs, time_limit=b.time_limit, initial_step=b.initial_step,
                         max_iterations=b.max_iterations, quick_runs=min(PLANE2D_QUICK_RUNS, b.runs),
                         quick_time_limit=min(PLANE2D_QUICK_TIME_LIMIT, b.time_limit))
-
-    def planner_params(name: str) -> dict:
-        from asdtrrt_ompl.planners.registry import planner_params as accepted
-
-        known = accepted(name) or frozenset()
-        key = _STEP_PARAM.get(name, "range")
-        params = {key: b.initial_step} if key in known else {}
-        if "environment" in known:
-            params["environment"] = plane2d.make_environment(problem)
-        return params
-
-    def path_metrics(setup, path) -> dict[str, float]:
-        # The state is the point itself, in mm: its path is the "end-effector" path.
-        return {"ee path length mm REAL": float(path.length())}
-
-    experiment = Experiment(
-        name=problem.name, make_setup=lambda: plane2d.make_setup(problem),
-        planner_params=planner_params, path_metrics=path_metrics,
-        description=f"2-D map {Path(path).name}: {list(problem.start)} -> {list(problem.goal)} mm")
-    return protocol, [experiment]
+    return protocol, [plane2d_experiment(problem)]

@@ -26,20 +26,19 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 
 from asdtrrt_ompl.bench.spec import (
-    IGNORES_COST_THRESHOLD,
     PlannerSpec,
     ShardTask,
-    derive_seed,
     load_reference,
 )
-from asdtrrt_ompl.planners.base import seed_global_rng
+from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
+from asdtrrt_ompl.planners.first_solution import first_solution_planner, set_path_length_objective
+from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
 
 #: Index of "Crash" in OMPL's ``status`` enum as the log writes it.
 STATUS_CRASH = 7
@@ -161,35 +160,6 @@ def guard_python_solve(planner: ob.Planner) -> bool:
     return True
 
 
-class FirstSolution(ob.Planner):
-    """Runs a planner until its first exact solution (or the benchmark's limit).
-
-    For optimizing planners that ignore the objective's cost threshold (AORRTC in ompl
-    2.0.1): ``solve`` ORs the benchmark's condition with an exact-solution condition.  The
-    wrapper cannot forward ``getPlannerData`` (a Python override aborts the process), so the
-    graph size is read from the inner planner after the run and recorded separately.
-    """
-
-    def __init__(self, inner: ob.Planner):
-        super().__init__(inner.getSpaceInformation(), inner.getName())
-        self.inner = inner
-
-    def setup(self):
-        super().setup()
-        self.inner.setProblemDefinition(self.getProblemDefinition())
-        self.inner.setup()
-
-    def clear(self):
-        super().clear()
-        self.inner.clear()
-
-    def solve(self, ptc):
-        pdef = self.getProblemDefinition()
-        self.inner.setProblemDefinition(pdef)
-        stop = ob.plannerOrTerminationCondition(ptc, ob.exactSolnPlannerTerminationCondition(pdef))
-        return self.inner.solve(stop)
-
-
 # -- the shard ----------------------------------------------------------------------------
 @dataclass
 class _Entry:
@@ -215,31 +185,14 @@ def _configure_objective(ss: og.SimpleSetup, mode: str) -> None:
     Each objective mode has its own SimpleSetup, since a ProblemDefinition's objective cannot
     be unset and our BiTRRT reads it (a path-length objective would change its behaviour).
     """
-    if mode == "problem":
-        return
-    pdef = ss.getProblemDefinition()
-    si = ss.getSpaceInformation()
-    obj = (pdef.getOptimizationObjective() if pdef.hasOptimizationObjective()
-           else ob.PathLengthOptimizationObjective(si))
     if mode == "first-solution":
-        obj.setCostThreshold(ob.Cost(math.inf))  # any solution satisfies it
-    pdef.setOptimizationObjective(obj)
-    ss.setOptimizationObjective(obj)
-
-
-def _path_values(path, dim: int) -> np.ndarray:
-    return np.array([[path.getState(i)[k] for k in range(dim)]
-                     for i in range(path.getStateCount())], dtype=float).reshape(-1, dim)
-
-
-def _rebuild_path(si: ob.SpaceInformation, values: np.ndarray) -> og.PathGeometric:
-    path = og.PathGeometric(si)
-    state = si.allocState()
-    for row in values:
-        for k, v in enumerate(row):
-            state[k] = float(v)
-        path.append(state)  # append copies
-    return path
+        set_path_length_objective(ss, math.inf)
+    elif mode == "full-time":
+        pdef = ss.getProblemDefinition()
+        obj = (pdef.getOptimizationObjective() if pdef.hasOptimizationObjective()
+               else ob.PathLengthOptimizationObjective(ss.getSpaceInformation()))
+        pdef.setOptimizationObjective(obj)
+        ss.setOptimizationObjective(obj)
 
 
 def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,
@@ -273,13 +226,9 @@ def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,
         extra = {**experiment.planner_params(spec.planner), "max_iterations": task.max_iterations}
         inner = make_planner_for(spec, si, extra)
         guard_python_solve(inner)
-        planner = inner
-        stop_how = "n/a"
+        planner, stop_how = inner, "n/a"
         if mode == "first-solution":
-            stop_how = "objective cost threshold +inf"
-            if spec.planner in IGNORES_COST_THRESHOLD:
-                planner = FirstSolution(inner)
-                stop_how = "exact-solution termination condition"
+            planner, stop_how = first_solution_planner(inner, spec.planner)
         bench = ot.Benchmark(ss, experiment.name)
         bench.addPlanner(planner)
         record = PlannerRecord(name="")
@@ -337,7 +286,7 @@ def _capture(entry: _Entry):
         pdef = planner.getProblemDefinition()
         values = None
         if pdef.hasExactSolution():
-            values = _path_values(pdef.getSolutionPath(), dim)
+            values = path_values(pdef.getSolutionPath(), dim)
         graph = None
         if entry.inner is not entry.planner:
             data = ob.PlannerData(si)
@@ -416,7 +365,7 @@ def _extras(entry: _Entry, experiment, run: int, seed: int | None, values, graph
     if values is not None and len(values):
         si = entry.setup.getSpaceInformation()
         try:
-            metrics = experiment.path_metrics(entry.setup, _rebuild_path(si, values))
+            metrics = experiment.path_metrics(entry.setup, make_path(si, values))
         except Exception as exc:  # noqa: BLE001 - a metric bug must not lose the run
             ou.OMPL_WARN(f"{experiment.name}: path metrics failed: {type(exc).__name__}: {exc}")
             metrics = {}

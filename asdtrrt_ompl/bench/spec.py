@@ -17,19 +17,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-SEED_HIGH = 2**31 - 1
-
-#: Stock planners that optimise the path: under the first-solution protocol their objective's
-#: cost threshold is set to +inf; under ``--equal-time`` they get AS-DTRRT's median time.
-OPTIMIZING_PLANNERS = frozenset({
-    "RRTstar", "InformedRRTstar", "SORRTstar", "AORRTC", "BITstar", "ABITstar", "AITstar",
-    "EITstar", "FMT", "BFMT", "PRMstar", "LazyPRMstar", "RRTXstatic", "LBTRRT", "SST",
-    "CForest", "LazyLBTRRT",
-})
-#: Optimizing planners that keep optimising after a solution that satisfies the threshold
-#: (checked on ompl 2.0.1: AORRTC runs to the time limit with threshold +inf); the benchmark
-#: stops them at their first exact solution with an extra termination condition instead.
-IGNORES_COST_THRESHOLD = frozenset({"AORRTC"})
+from asdtrrt_ompl.planners.first_solution import OPTIMIZING_PLANNERS
 
 
 @dataclass(frozen=True)
@@ -151,12 +139,6 @@ class ShardTask:
 
     def limit_for(self, display_name: str) -> float:
         return dict(self.time_limits).get(display_name, self.time_limit)
-
-
-def derive_seed(*parts: object) -> int:
-    """A seed in 1 … 2**31-1 from any parts (stable across processes and machines)."""
-    digest = hashlib.sha256("\x1f".join(map(str, parts)).encode()).digest()
-    return int.from_bytes(digest[:8], "little") % (SEED_HIGH - 1) + 1
 
 
 def load_reference(ref: str) -> Callable:

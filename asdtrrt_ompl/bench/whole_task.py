@@ -12,7 +12,7 @@ from collections.abc import Callable
 
 import pandas as pd
 
-from asdtrrt_ompl.bench.spec import derive_seed
+from asdtrrt_ompl.planners.seeding import derive_seed
 
 
 def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limit: float,

@@ -21,32 +21,7 @@ import numpy as np
 import ompl.base as ob
 import ompl.util as ou
 
-_SEED_HIGH = 2**31 - 1
-
-
-def draw_global_seed() -> int:
-    """Return a seed drawn from OMPL's global RNG.
-
-    A fresh ``ou.RNG()`` takes its seed from OMPL's global seed generator, which
-    ``ompl.util.RNG.setSeed`` fixes when called at process start.
-    """
-    return int(ou.RNG().uniformInt(1, _SEED_HIGH))
-
-
-_GLOBAL_SEEDED: list[int] = []
-
-
-def seed_global_rng(seed: int) -> int:
-    """Fix OMPL's global seed once per process; return the seed in use.
-
-    ``ompl.util.RNG.setSeed`` only works before the process's first RNG (NOTES-ompl.md);
-    a later call logs "Random number generation already started" and changes nothing, so
-    only the first call here reaches OMPL, whoever makes it (the benchmark or the task).
-    """
-    if not _GLOBAL_SEEDED:
-        ou.RNG.setSeed(int(seed))
-        _GLOBAL_SEEDED.append(int(seed))
-    return int(ou.RNG.getSeed())
+from asdtrrt_ompl.planners.seeding import check_seed, draw_global_seed
 
 
 class PythonPlanner(ob.Planner):
@@ -80,9 +55,7 @@ class PythonPlanner(ob.Planner):
 
     @seed.setter
     def seed(self, value: int) -> None:
-        value = int(value)
-        if not 0 < value <= _SEED_HIGH:
-            raise ValueError(f"seed must be in 1..{_SEED_HIGH}, got {value}")
+        value = check_seed(value)
         self._seed = value
         self.rng = ou.RNG(value)
 

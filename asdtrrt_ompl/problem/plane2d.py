@@ -1,9 +1,10 @@
-"""The paper's 2-D comparison map (§3.1.3, Table 2): loader and OMPL setup.
+"""The paper's 2-D comparison map (§3.1.3, Table 2): schema, loader and geometry.
 
 ``load_plane2d(path)`` validates ``problems/plane2d.yaml`` (one-line errors naming the file
-and the field; unknown keys rejected) into a frozen :class:`Plane2DProblem`.
-``make_setup(problem)`` builds the ``og.SimpleSetup``; ``make_environment(problem)`` the
-point-cloud environment that guides AS-DTRRT.
+and the field; unknown keys rejected) into a frozen :class:`Plane2DProblem`;
+:class:`Plane2DGeometry` answers "is this point free" and "how far to the nearest
+obstacle".  The OMPL setup is :func:`asdtrrt_ompl.ompl_bridge.plane2d.make_setup`, the
+experiment and AS-DTRRT's environment :mod:`asdtrrt_ompl.task.plane2d`.
 
 Units: the state space is in **mm** (not SI), as the paper's map is: its ``alpha = 0.8``
 (eq 12) is per mm and its 10 mm initial step is a tenth of the map, and path lengths are
@@ -17,11 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import ompl.base as ob
-import ompl.geometric as og
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.planners.environment import PointCloudEnvironment
 from asdtrrt_ompl.problem.fields import Fields, check_vector, read_yaml
 
 
@@ -152,7 +150,7 @@ def load_plane2d(path: str | Path) -> Plane2DProblem:
         point_radius=point_radius,
         benchmark=settings,
     )
-    checker = _Geometry(problem)
+    checker = Plane2DGeometry(problem)
     for key, xy in (("start", start), ("goal", goal)):
         if checker.signed_distance(np.asarray(xy)) <= 0:
             raise top.error(key, f"{list(xy)} lies inside an obstacle")
@@ -167,7 +165,7 @@ def _inside(fields: Fields, key: str, low, high) -> tuple[float, float]:
 
 
 # -- geometry -----------------------------------------------------------------------------
-class _Geometry:
+class Plane2DGeometry:
     """Signed distance [mm] from a point to the nearest obstacle (negative inside)."""
 
     def __init__(self, problem: Plane2DProblem):
@@ -202,60 +200,6 @@ class _Geometry:
         return True
 
 
-class Plane2DValidityChecker(ob.StateValidityChecker):
-    """Valid = outside every obstacle (boundaries count as obstacle); clearance in mm.
-
-    ``clearance`` is the signed distance to the nearest obstacle: positive outside, negative
-    inside, so it serves :class:`~asdtrrt_ompl.planners.environment.ClearanceEnvironment`
-    and the benchmark's solution-clearance column.
-    """
-
-    def __init__(self, si: ob.SpaceInformation, problem: Plane2DProblem):
-        super().__init__(si)
-        self._geometry = _Geometry(problem)
-        self._p = np.empty(2)
-
-    def isValid(self, state) -> bool:  # noqa: N802 - OMPL's name
-        self._p[0], self._p[1] = state[0], state[1]
-        return self._geometry.is_free(self._p)
-
-    def clearance(self, state) -> float:
-        self._p[0], self._p[1] = state[0], state[1]
-        return self._geometry.signed_distance(self._p)
-
-
-# Python objects handed to C++ (validity checkers) must outlive the setup that uses them.
-_KEEP_ALIVE: list = []
-
-
-def make_setup(problem: Plane2DProblem) -> og.SimpleSetup:
-    """A SimpleSetup over the map: 2-D RealVectorStateSpace in mm, checker, start and goal.
-
-    Motions are checked by OMPL's discrete motion validator every
-    ``problem.collision_resolution`` mm.  The planner is left for the caller to set.
-    """
-    space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    for i in range(2):
-        bounds.setLow(i, problem.low[i])
-        bounds.setHigh(i, problem.high[i])
-    space.setBounds(bounds)
-    ss = og.SimpleSetup(space)
-    si = ss.getSpaceInformation()
-    checker = Plane2DValidityChecker(si, problem)
-    _KEEP_ALIVE.append(checker)
-    ss.setStateValidityChecker(checker)
-    si.setStateValidityCheckingResolution(problem.collision_resolution / space.getMaximumExtent())
-    start, goal = space.allocState(), space.allocState()
-    for i in range(2):
-        start[i], goal[i] = problem.start[i], problem.goal[i]
-    ss.setStartAndGoalStates(start, goal)
-    # Before setup the motion validator has no resolution and accepts every motion: set up
-    # now so that si.checkMotion is meaningful for callers that check before solving.
-    si.setup()
-    return ss
-
-
 def obstacle_cloud(problem: Plane2DProblem) -> np.ndarray:
     """Obstacle outlines sampled every ``cloud_spacing`` mm: the APF's point cloud (N, 2)."""
     h = problem.cloud_spacing
@@ -281,34 +225,3 @@ def obstacle_cloud(problem: Plane2DProblem) -> np.ndarray:
     if not chunks:
         raise ProblemError(f"{problem.file}: obstacles: the map has no obstacles to guide by")
     return np.concatenate(chunks)
-
-
-def make_environment(problem: Plane2DProblem, cell: float | None = None) -> PointCloudEnvironment:
-    """The :class:`PointCloudEnvironment` of the map's obstacle outlines.
-
-    ``cell`` (mm) is the bucket width; default twice the initial step, which is the
-    neighbourhood radius AS-DTRRT uses by default.
-    """
-    cloud = obstacle_cloud(problem)
-    return PointCloudEnvironment(cloud, cell or 2.0 * problem.benchmark.initial_step)
-
-
-def asdtrrt_params(problem: Plane2DProblem) -> dict:
-    """AS-DTRRT keywords for this map under the paper's protocol.
-
-    ``step_size`` and ``max_iterations`` come from the ``benchmark:`` section.  ``d_obs``
-    follows eq (11)'s definition of D_obs, "the maximum reasonable number of obstacle points
-    in the neighbourhood": the points a straight obstacle outline through the centre of the
-    neighbourhood ball (radius ``2 S0``, the planner's default) leaves in the cloud,
-    ``2 * radius / cloud_spacing``.  So ``delta`` is about ``exp(-1)`` beside one wall and
-    smaller in clutter.
-    """
-    s0 = problem.benchmark.initial_step
-    radius = 2.0 * s0
-    return {
-        "step_size": s0,
-        "max_iterations": problem.benchmark.max_iterations,
-        "radius": radius,
-        "d_obs": 2.0 * radius / problem.cloud_spacing,
-        "environment": make_environment(problem),
-    }

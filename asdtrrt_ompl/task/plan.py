@@ -75,13 +75,19 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch, pipe_tilt_batch, state_values
+from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch, pipe_tilt_batch
 from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.collision.keyposes import key_pose_configurations
 from asdtrrt_ompl.errors import SegmentError
 from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.model.scene import Scene
-from asdtrrt_ompl.planners.base import seed_global_rng
+from asdtrrt_ompl.ompl_bridge.convert import make_path, motions_valid, new_state, path_values
+from asdtrrt_ompl.planners.first_solution import (
+    OPTIMIZING_PLANNERS,
+    first_solution_planner,
+    set_path_length_objective,
+)
+from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
 from asdtrrt_ompl.problem.roadway import MM, Problem, load_problem
 from asdtrrt_ompl.trajectory.retime import (
     RetimingError,
@@ -210,12 +216,6 @@ def tcp_length(robot, Q: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1)))
 
 
-def derive_seed(seed: int, index: int) -> int:
-    """A planner seed in 1..2³¹−1 from the task seed and a segment index."""
-    state = np.random.SeedSequence([int(seed) & 0xFFFFFFFF, int(index)]).generate_state(1)
-    return int(state[0] % (2**31 - 2)) + 1
-
-
 # -- straight segments -------------------------------------------------------------------
 def straight_segment(world: TaskWorld, name: str, q_start, q_goal, attached: bool
                      ) -> np.ndarray:
@@ -309,8 +309,8 @@ def make_segment_setup(world: TaskWorld, name: str, q_start, q_goal,
     """
     import ompl.geometric as og
 
-    from asdtrrt_ompl.collision.carry import setup_carry_space
-    from asdtrrt_ompl.collision.checker import setup_space
+    from asdtrrt_ompl.ompl_bridge.arm import setup_space
+    from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
 
     q_start = np.asarray(q_start, dtype=float)
     q_goal = np.asarray(q_goal, dtype=float)
@@ -332,11 +332,7 @@ def make_segment_setup(world: TaskWorld, name: str, q_start, q_goal,
         _, si = setup_space(checker, world.robot)
         start, goal = q_start, q_goal
     ss = og.SimpleSetup(si)
-    s0, s1 = si.allocState(), si.allocState()
-    for i in range(len(start)):
-        s0[i] = float(start[i])
-        s1[i] = float(goal[i])
-    ss.setStartAndGoalStates(s0, s1)
+    ss.setStartAndGoalStates(new_state(si, start), new_state(si, goal))
     seg = SegmentSetup(ss, carry, start, goal, attached)
     ss._asdtrrt_segment = seg
     return seg
@@ -403,32 +399,6 @@ class SegmentResult:
     info: dict = field(default_factory=dict)
 
 
-def _path_states(path, dim: int) -> np.ndarray:
-    return np.array([state_values(path.getState(i), dim) for i in range(path.getStateCount())])
-
-
-def _path_from(si, S: np.ndarray):
-    import ompl.geometric as og
-
-    path = og.PathGeometric(si)
-    st = si.allocState()
-    for s in S:
-        for i, v in enumerate(s):
-            st[i] = float(v)
-        path.append(st)
-    return path
-
-
-def _motions_ok(si, S: np.ndarray) -> bool:
-    a, b = si.allocState(), si.allocState()
-    for i in range(len(S) - 1):
-        for j in range(S.shape[1]):
-            a[j], b[j] = float(S[i, j]), float(S[i + 1, j])
-        if not si.checkMotion(a, b):
-            return False
-    return True
-
-
 def simplify_states(seg: SegmentSetup, S: np.ndarray, time_budget: float = SIMPLIFY_TIME
                     ) -> tuple[np.ndarray, bool]:
     """OMPL's PathSimplifier on a copy; the input is kept if the result fails a re-check.
@@ -438,14 +408,14 @@ def simplify_states(seg: SegmentSetup, S: np.ndarray, time_budget: float = SIMPL
     import ompl.geometric as og
 
     si = seg.setup.getSpaceInformation()
-    path = _path_from(si, S)
+    path = make_path(si, S)
     try:
         og.PathSimplifier(si).simplify(path, float(time_budget))
-        out = _path_states(path, S.shape[1])
+        out = path_values(path, S.shape[1])
     except Exception:  # noqa: BLE001 - keep what the planner returned
         return S, False
     if (len(out) < 2 or np.max(np.abs(out[0] - S[0])) > 1e-9
-            or np.max(np.abs(out[-1] - S[-1])) > 1e-9 or not _motions_ok(si, out)):
+            or np.max(np.abs(out[-1] - S[-1])) > 1e-9 or not motions_valid(si, out)):
         return S, False
     return out, True
 
@@ -506,23 +476,15 @@ def plan_segment(world: TaskWorld, name: str, q_start, q_goal, attached: bool, c
     if known is not None and "max_iterations" in known:
         params["max_iterations"] = world.problem.benchmark.max_iterations
     planner = config.make(si, **params)
-    ss.setPlanner(planner)
+    # The paper's protocol: every planner runs to its first solution (optimizing planners
+    # such as RRT* and AORRTC too), within the time limit, as in the benchmark.
+    if config.planner in OPTIMIZING_PLANNERS:
+        set_path_length_objective(ss, math.inf)
+    runner, _ = first_solution_planner(planner, config.planner)
+    ss.setPlanner(runner)
     import ompl.base as ob
 
-    from asdtrrt_ompl.bench.spec import OPTIMIZING_PLANNERS
-
-    # The paper's protocol: every planner runs to its first solution (optimizing planners
-    # such as RRT* and AORRTC too), within the time limit.  RRT* adds its path to the
-    # problem only when it stops, so it is stopped by a path-length objective whose cost
-    # threshold every solution meets (as the benchmark does); planners that ignore the
-    # threshold (AORRTC) by the exact-solution condition.
-    if config.planner in OPTIMIZING_PLANNERS:
-        obj = ob.PathLengthOptimizationObjective(si)
-        obj.setCostThreshold(ob.Cost(math.inf))
-        ss.setOptimizationObjective(obj)
-    ptc = ob.plannerOrTerminationCondition(
-        ob.timedPlannerTerminationCondition(float(time_limit)),
-        ob.exactSolnPlannerTerminationCondition(ss.getProblemDefinition()))
+    ptc = ob.timedPlannerTerminationCondition(float(time_limit))
     t0 = time.perf_counter()
     status = ss.solve(ptc)
     planning_time = time.perf_counter() - t0
@@ -530,7 +492,7 @@ def plan_segment(world: TaskWorld, name: str, q_start, q_goal, attached: bool, c
         raise SegmentError(name, f"{config.display_name} found no solution within "
                                  f"{time_limit:g} s (status: {status})")
     dim = len(seg.start)
-    S_raw = _path_states(ss.getSolutionPath(), dim)
+    S_raw = path_values(ss.getSolutionPath(), dim)
     S, simplified = simplify_states(seg, S_raw) if simplify else (S_raw, False)
     if attached:
         W = densify_carried(world, name, seg.carry, S)
@@ -698,7 +660,7 @@ def plan_task(world: TaskWorld, config, seed: int, time_limit: float, retime: st
                                 {"waypoints": int(len(W))})
         else:
             res = plan_segment(world, name, q_start, q_goal, attached, config,
-                               derive_seed(seed, index), time_limit)
+                               derive_seed(seed, "task segment", index), time_limit)
         res.info["tcp_length_mm"] = tcp_length(world.robot, res.waypoints) / MM
         segments.append(res)
         q_prev = res.waypoints[-1]
@@ -936,76 +898,5 @@ def plan_command(args) -> int:
     return 0
 
 
-# -- benchmark experiments ---------------------------------------------------------------
-def _experiment(world_of: Callable[[], TaskWorld], name: str, a: str, b: str, attached: bool,
-                description: str):
-    from asdtrrt_ompl.bench.experiment import Experiment
-
-    def make_setup():
-        world = world_of()
-        return make_segment_setup(world, name, world.q(a), world.q(b), attached).setup
-
-    env_seg: list = []
-
-    def planner_params(planner: str) -> dict:
-        world = world_of()
-        seg = None
-        if attached:
-            if not env_seg:
-                env_seg.append(make_segment_setup(world, name, world.q(a), world.q(b), True))
-            seg = env_seg[0]
-        return planner_params_for(world, planner, seg, attached)
-
-    def path_metrics(setup, path) -> dict:
-        world = world_of()
-        seg = setup._asdtrrt_segment
-        S = _path_states(path, len(seg.start))
-        if attached:
-            W = densify_carried(world, name, seg.carry, S, certify=False)
-        else:
-            W = S
-        robot = world.robot
-        dense = _dense_polyline(W, world.checker(attached))
-        mass = world.problem.pipe.mass if attached else 0.0
-        traj = retime_toppra(W, robot.velocity_limits(mass), robot.acceleration_limits(mass))
-        return {"ee path length mm REAL": tcp_length(robot, dense) / MM,
-                "trajectory duration REAL": traj.duration}
-
-    return Experiment(name=f"roadway-{name}", make_setup=make_setup,
-                      planner_params=planner_params, path_metrics=path_metrics,
-                      description=description)
-
-
-def _dense_polyline(W: np.ndarray, checker: CollisionChecker, step: float = 0.005) -> np.ndarray:
-    """The joint polyline resampled so that no point moves more than ``step`` per chord."""
-    out = [W[0]]
-    for a, b in zip(W[:-1], W[1:], strict=True):
-        n = max(1, math.ceil(checker.reach_bound(b - a) / step))
-        out.extend(a + (b - a) * t for t in np.linspace(0, 1, n + 1)[1:])
-    return np.array(out)
-
-
-def roadway_experiments(problem: Problem) -> list:
-    """The benchmark's roadway experiments (issue 3).
-
-    * ``roadway-transport``: a2 → d with the pipe attached, in the reduced carrying space
-      (the flip to face the wall happens on the way; f is not visited);
-    * ``roadway-approach``: home → a1, free arm, 6-D joint space.
-
-    ``path_metrics`` gives every planner's solution its TCP path length (mapped to joints,
-    dense FK) and its TOPP-RA duration (derated limits for the transport; without the
-    collision re-check/repair of the task, which only lengthens corners slightly).
-    """
-    def world_of() -> TaskWorld:
-        return build_world(problem)
-
-    return [
-        _experiment(world_of, "transport", "a2", "d", True,
-                    "pipe attached, a2 -> d in the reduced space (theta1, theta2, d3, phi)"),
-        _experiment(world_of, "approach", "home", "a1", False,
-                    "free arm, home -> a1 in the 6-D joint space"),
-    ]
-
-
 __all__ = ["SegmentError", "TaskResult", "TaskWorld", "build_world", "lever_arm",
-           "plan_command", "plan_task", "roadway_experiments", "run_task", "task_segments"]
+           "plan_command", "plan_task", "run_task", "task_segments"]

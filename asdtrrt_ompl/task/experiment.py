@@ -1,8 +1,9 @@
 """What a benchmark experiment is: one planning query every planner is run on.
 
-Problem modules (``asdtrrt_ompl.problem.plane2d`` for the paper's 2-D map, ``asdtrrt_ompl.task.plan``
-for the roadway arm) turn a problem file into :class:`Experiment` objects; the benchmark
-runner (``benchmark/run.py``) knows nothing else about them.
+The task modules (:mod:`asdtrrt_ompl.task.plane2d` for the paper's 2-D map,
+:mod:`asdtrrt_ompl.task.experiments` for the roadway arm) turn a problem into
+:class:`Experiment` objects; the benchmark (:mod:`asdtrrt_ompl.bench`) knows nothing else
+about a problem.
 """
 
 from __future__ import annotations

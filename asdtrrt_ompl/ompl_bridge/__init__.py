@@ -1,0 +1,1 @@
+"""Glue between the package and OMPL: state/path conversion, validity and motion adapters, spaces."""

@@ -1,0 +1,56 @@
+"""Every seed of the package: OMPL's global seed, planners' own seeds, derived seeds.
+
+* :func:`seed_global_rng` fixes OMPL's process-wide seed (stock planners draw from it).
+  ``ompl.util.RNG.setSeed`` only takes effect before the process makes its first RNG; a
+  later call logs "Random number generation already started" and changes nothing, so only
+  the first call here reaches OMPL, whoever makes it (the benchmark or the task).
+* :func:`draw_global_seed` draws a seed from OMPL's global RNG: the default seed of a
+  Python planner built without one.
+* :func:`derive_seed` turns any parts (campaign seed, experiment, planner, run index,
+  segment, ...) into a seed that is the same in every process and on every machine, so a
+  run can be repeated on its own whatever the sharding.
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+import ompl.util as ou
+
+#: Seeds lie in 1 .. SEED_HIGH (OMPL's RNG takes positive 31-bit seeds).
+SEED_HIGH = 2**31 - 1
+
+_GLOBAL_SEEDED: list[int] = []
+
+
+def derive_seed(*parts: object) -> int:
+    """A seed in 1 … 2**31-2 from any parts (SHA-256 of their text: stable everywhere)."""
+    digest = hashlib.sha256("\x1f".join(map(str, parts)).encode()).digest()
+    return int.from_bytes(digest[:8], "little") % (SEED_HIGH - 1) + 1
+
+
+def draw_global_seed() -> int:
+    """A seed drawn from OMPL's global RNG.
+
+    A fresh ``ou.RNG()`` takes its seed from OMPL's global seed generator, which
+    :func:`seed_global_rng` fixes when called at process start.
+    """
+    return int(ou.RNG().uniformInt(1, SEED_HIGH))
+
+
+def seed_global_rng(seed: int) -> int:
+    """Fix OMPL's global seed once per process; return the seed in use."""
+    if not _GLOBAL_SEEDED:
+        ou.RNG.setSeed(int(seed))
+        _GLOBAL_SEEDED.append(int(seed))
+    return int(ou.RNG.getSeed())
+
+
+def check_seed(value) -> int:
+    """``value`` as a planner seed; ValueError unless it is an integer in 1..SEED_HIGH."""
+    if isinstance(value, bool) or int(value) != value:
+        raise ValueError(f"seed must be a whole number, got {value!r}")
+    value = int(value)
+    if not 0 < value <= SEED_HIGH:
+        raise ValueError(f"seed must be in 1..{SEED_HIGH}, got {value}")
+    return value

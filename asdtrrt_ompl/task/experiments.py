@@ -1,0 +1,99 @@
+"""The roadway benchmark's experiments: the transport and the approach queries.
+
+* ``roadway-transport``: a2 → d with the pipe attached, in the reduced carrying space
+  (the flip to face the wall happens on the way; f is not visited);
+* ``roadway-approach``: home → a1, free arm, 6-D joint space.
+
+Every planner's solution gets the same path metrics: its TCP path length (mapped to joints,
+dense FK) and its TOPP-RA duration (derated limits for the transport; without the collision
+re-check/repair of the task, which only lengthens corners slightly).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.ompl_bridge.convert import path_values
+from asdtrrt_ompl.problem.roadway import MM, Problem
+from asdtrrt_ompl.task.experiment import Experiment
+from asdtrrt_ompl.task.plan import (
+    TaskWorld,
+    build_world,
+    densify_carried,
+    make_segment_setup,
+    planner_params_for,
+    tcp_length,
+)
+from asdtrrt_ompl.trajectory.retime import retime_toppra
+
+
+def _experiment(world_of: Callable[[], TaskWorld], name: str, a: str, b: str, attached: bool,
+                description: str):
+    def make_setup():
+        world = world_of()
+        return make_segment_setup(world, name, world.q(a), world.q(b), attached).setup
+
+    env_seg: list = []
+
+    def planner_params(planner: str) -> dict:
+        world = world_of()
+        seg = None
+        if attached:
+            if not env_seg:
+                env_seg.append(make_segment_setup(world, name, world.q(a), world.q(b), True))
+            seg = env_seg[0]
+        return planner_params_for(world, planner, seg, attached)
+
+    def path_metrics(setup, path) -> dict:
+        world = world_of()
+        seg = setup._asdtrrt_segment
+        S = path_values(path, len(seg.start))
+        if attached:
+            W = densify_carried(world, name, seg.carry, S, certify=False)
+        else:
+            W = S
+        robot = world.robot
+        dense = _dense_polyline(W, world.checker(attached))
+        mass = world.problem.pipe.mass if attached else 0.0
+        traj = retime_toppra(W, robot.velocity_limits(mass), robot.acceleration_limits(mass))
+        return {"ee path length mm REAL": tcp_length(robot, dense) / MM,
+                "trajectory duration REAL": traj.duration}
+
+    return Experiment(name=f"roadway-{name}", make_setup=make_setup,
+                      planner_params=planner_params, path_metrics=path_metrics,
+                      description=description)
+
+
+def _dense_polyline(W: np.ndarray, checker: CollisionChecker, step: float = 0.005) -> np.ndarray:
+    """The joint polyline resampled so that no point moves more than ``step`` per chord."""
+    out = [W[0]]
+    for a, b in zip(W[:-1], W[1:], strict=True):
+        n = max(1, math.ceil(checker.reach_bound(b - a) / step))
+        out.extend(a + (b - a) * t for t in np.linspace(0, 1, n + 1)[1:])
+    return np.array(out)
+
+
+def roadway_experiments(problem: Problem) -> list:
+    """The benchmark's roadway experiments.
+
+    * ``roadway-transport``: a2 → d with the pipe attached, in the reduced carrying space
+      (the flip to face the wall happens on the way; f is not visited);
+    * ``roadway-approach``: home → a1, free arm, 6-D joint space.
+
+    ``path_metrics`` gives every planner's solution its TCP path length (mapped to joints,
+    dense FK) and its TOPP-RA duration (derated limits for the transport; without the
+    collision re-check/repair of the task, which only lengthens corners slightly).
+    """
+    def world_of() -> TaskWorld:
+        return build_world(problem)
+
+    return [
+        _experiment(world_of, "transport", "a2", "d", True,
+                    "pipe attached, a2 -> d in the reduced space (theta1, theta2, d3, phi)"),
+        _experiment(world_of, "approach", "home", "a1", False,
+                    "free arm, home -> a1 in the 6-D joint space"),
+    ]
