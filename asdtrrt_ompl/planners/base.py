@@ -2,7 +2,7 @@
 
 OMPL's Benchmark runs Python planners through the ``ompl.base.Planner`` interface, but its
 Python bindings cannot take a Python planner's PlannerData, declared parameters or progress
-properties (see ``NOTES-ompl.md``).  :class:`PythonPlanner` gives every planner here the same
+properties (see ``docs/ompl-2.0.1-notes.md``).  :class:`PythonPlanner` gives every planner here the same
 behaviour instead:
 
 * its own ``ompl.util.RNG`` seeded from a ``seed`` parameter (default: a draw from OMPL's
@@ -22,6 +22,44 @@ import ompl.base as ob
 import ompl.util as ou
 
 from asdtrrt_ompl.planners.seeding import check_seed, draw_global_seed
+
+
+def crash_status(planner: ob.Planner, exc: BaseException) -> ob.PlannerStatus:
+    """Record ``exc`` on ``planner`` (``last_error``, logged) and return a CRASH status.
+
+    An exception escaping a Python ``solve`` aborts OMPL's whole Benchmark, so every Python
+    solve ends here instead (:meth:`PythonPlanner.solve`, :func:`guard_solve`).
+    """
+    message = f"{type(exc).__name__}: {exc}"
+    try:
+        planner.last_error = message
+    except AttributeError:  # a planner class with __slots__: the log line still says it
+        pass
+    ou.OMPL_ERROR(f"{planner.getName()}: crashed: {message}")
+    ou.OMPL_DEBUG(traceback.format_exc())
+    return ob.PlannerStatus(ob.PlannerStatus.CRASH)
+
+
+def guard_solve(planner: ob.Planner) -> bool:
+    """Make a Python planner's exceptions a CRASH status (:func:`crash_status`).
+
+    For planners that do not derive from :class:`PythonPlanner` (plugins, planners written
+    in a test): the instance attribute shadows the class's ``solve``, and nanobind's
+    trampoline looks the method up on the instance, so C++ calls the guarded one.  C++
+    planners have no Python ``solve`` to guard.  Returns True if a guard was installed.
+    """
+    if isinstance(planner, PythonPlanner) or (type(planner).__module__ or "").startswith("ompl."):
+        return False
+    inner = planner.solve
+
+    def solve(ptc):
+        try:
+            return inner(ptc)
+        except Exception as exc:  # noqa: BLE001 - must not escape into OMPL's Benchmark
+            return crash_status(planner, exc)
+
+    planner.solve = solve
+    return True
 
 
 class PythonPlanner(ob.Planner):
@@ -69,11 +107,8 @@ class PythonPlanner(ob.Planner):
         try:
             return self._solve(ptc)
         except Exception as exc:  # noqa: BLE001 - must never escape into OMPL's Benchmark
-            self.last_error = f"{type(exc).__name__}: {exc}"
-            ou.OMPL_ERROR(f"{self.getName()}: crashed: {self.last_error}")
-            ou.OMPL_DEBUG(traceback.format_exc())
             self.counters["crashed"] = 1.0
-            return ob.PlannerStatus(ob.PlannerStatus.CRASH)
+            return crash_status(self, exc)
 
     def clear(self):
         super().clear()
