@@ -16,13 +16,8 @@ import time
 
 import numpy as np
 
-from asdtrrt_ompl.trajectory.retime import (
-    derated_limits,
-    limit_ratios,
-    polyline_distance,
-    retime_quintic,
-    retime_toppra,
-)
+from asdtrrt_ompl.trajectory import derated_limits, limit_ratios, retime_quintic, retime_toppra
+from asdtrrt_ompl.trajectory.trajectory import polyline_distance
 
 DEG = np.pi / 180.0
 V_MAX = np.array([20 * DEG, 20 * DEG, 0.25, 20 * DEG, 20 * DEG, 20 * DEG])

@@ -19,7 +19,7 @@ def pytest_sessionfinish(session, exitstatus):
 
 def pytest_unconfigure(config):
     # nanobind prints "leaked instances" reports for OMPL objects at interpreter exit
-    # (noise, see NOTES-ompl.md); leave right after pytest's own summary so that the
+    # (noise, see docs/ompl-2.0.1-notes.md); leave right after pytest's own summary so that the
     # summary stays the last thing a reader (or CI) sees.  The exit status is pytest's.
     if _EXIT_STATUS:
         sys.stdout.flush()

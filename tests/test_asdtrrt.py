@@ -296,7 +296,7 @@ def test_keyword_parameters_are_attributes_and_checked():
     si = ss.getSpaceInformation()
     p = ASDTRRT(si, seed=1, alpha=0.5, phi_att=0.3, goal_bias=0.1, name="X")
     assert (p.alpha, p.phi_att, p.goal_bias, p.getName()) == (0.5, 0.3, 0.1, "X")
-    assert p.resolved_parameters()["step_size"] == pytest.approx(0.05 * np.sqrt(2))
+    assert p.parameter_values()["step_size"] == pytest.approx(0.05 * np.sqrt(2))
     assert ASDTRRT(si).alpha == 0.8
     for bad in ({"shrink": 1.0}, {"goal_bias": 2.0}, {"d_obs": 0.0}, {"step_size": -1.0}):
         with pytest.raises(ValueError):

@@ -78,13 +78,13 @@ def test_solves_box_problem_in_simple_setup(dim):
     assert ss.haveExactSolutionPath()
     assert_valid_solution(ss, start_v, goal_v)
     c = planner.counters
-    assert c["iterations"] > 0 and c["collision_checks"] > 0
-    assert c["start_tree_size"] >= 1 and c["goal_tree_size"] >= 1
+    assert c["iterations"] > 0 and c["collision checks"] > 0
+    assert c["start tree size"] >= 1 and c["goal tree size"] >= 1
     # Every added node passed the expansion control as frontier or non-frontier.
-    added = c["start_tree_size"] + c["goal_tree_size"] - 2
-    assert c["frontier_nodes"] + c["nonfrontier_nodes"] == added
+    added = c["start tree size"] + c["goal tree size"] - 2
+    assert c["frontier nodes"] + c["nonfrontier nodes"] == added
     # No objective: mechanical work over a constant cost, so no transition ever fails.
-    assert c["transition_test_failures"] == 0
+    assert c["transition test failures"] == 0
 
 
 @pytest.mark.parametrize("dim", [2, 3, 6])
@@ -184,7 +184,7 @@ def test_uses_the_space_information_motion_validator():
     ss.setPlanner(planner)
     assert ss.solve(10.0) == EXACT
     assert Counting.calls > 0
-    assert Counting.calls <= planner.counters["collision_checks"]
+    assert Counting.calls <= planner.counters["collision checks"]
 
 
 def test_rejects_a_non_real_vector_space():
@@ -205,7 +205,7 @@ def test_parameter_defaults_equal_ompl():
     si.setup()
     planner = BiTRRT(si)
     assert planner.getName() == "BiTRRT"
-    assert planner.params_dict() == ompl_defaults
+    assert planner.parameter_values() == ompl_defaults
     planner.setup()
     extent = si.getMaximumExtent()  # 2.0 for the unit 4-cube
     assert planner.range == pytest.approx(0.035 * extent)
@@ -308,5 +308,5 @@ def test_a_flat_objective_makes_it_cost_blind():
             assert ss.solve(10.0) == EXACT
             out.append(ss.getSolutionPath().cost(hill_cost).value())
             if flat:
-                assert planner.counters["transition_test_failures"] == 0
+                assert planner.counters["transition test failures"] == 0
     assert np.median(guided) < 0.7 * np.median(blind), (guided, blind)

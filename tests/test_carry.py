@@ -14,9 +14,9 @@ from asdtrrt_ompl.collision.carry import (
     phi_of,
     pipe_tilt_batch,
 )
+from asdtrrt_ompl.collision.world import build_world
 from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
 from asdtrrt_ompl.problem.roadway import load_problem
-from asdtrrt_ompl.task.plan import build_world
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -5,17 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.trajectory.retime import (
-    RetimingError,
+from asdtrrt_ompl.errors import RetimingError
+from asdtrrt_ompl.trajectory import (
     Trajectory,
     concatenate,
     derated_limits,
     limit_ratios,
-    polyline_distance,
-    quintic_segment_duration,
     retime_quintic,
     retime_toppra,
 )
+from asdtrrt_ompl.trajectory.quintic import quintic_segment_duration
+from asdtrrt_ompl.trajectory.trajectory import polyline_distance
 
 DEG = np.pi / 180.0
 # Paper §4.2: revolute 20 °/s and 20 °/s², prismatic joint 3 250 mm/s and 250 mm/s².

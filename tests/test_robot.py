@@ -11,7 +11,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from asdtrrt_ompl.model.robot import Robot, dh_transform, pipe_level_rotation, pose_matrix
+from asdtrrt_ompl.model.kinematics import dh_transform, pipe_level_rotation, pose_matrix
+from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -10,16 +10,9 @@ import numpy as np
 import pytest
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.model.scene import (
-    GRASP_PIPE,
-    Scene,
-    SceneObject,
-    export_scene,
-    generate_point_cloud,
-    load_exported_scene,
-    load_points,
-    sensor_position,
-)
+from asdtrrt_ompl.model.pointcloud import generate_point_cloud, load_points, sensor_position
+from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
+from asdtrrt_ompl.model.scene_io import export_scene, load_exported_scene
 from asdtrrt_ompl.problem.roadway import PointCloudSpec, load_problem
 
 ROADWAY = Path(__file__).resolve().parents[1] / "problems" / "roadway.yaml"

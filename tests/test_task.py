@@ -16,11 +16,12 @@ import pytest
 from asdtrrt_ompl.cli.main import main
 from asdtrrt_ompl.collision.carry import pipe_tilt_batch
 from asdtrrt_ompl.collision.checker import CollisionChecker
-from asdtrrt_ompl.outputs.trajectory_io import csv_columns, read_trajectory_csv
+from asdtrrt_ompl.collision.world import build_world
+from asdtrrt_ompl.outputs.trajectory_csv import csv_columns, read_trajectory_csv
 from asdtrrt_ompl.problem.roadway import load_problem
 from asdtrrt_ompl.task.experiments import roadway_experiments
-from asdtrrt_ompl.task.plan import build_world, find_planner_config, run_task
-from asdtrrt_ompl.trajectory.retime import limit_ratios
+from asdtrrt_ompl.task.plan import find_planner_config, run_task
+from asdtrrt_ompl.trajectory import limit_ratios
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "roadway.yaml"

@@ -5,14 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.outputs.trajectory_io import (
+from asdtrrt_ompl.outputs.plots import plot_ee_path_3d, plot_joint_curves
+from asdtrrt_ompl.outputs.trajectory_csv import (
     csv_columns,
-    plot_ee_path_3d,
-    plot_joint_curves,
     read_trajectory_csv,
     write_trajectory_csv,
 )
-from asdtrrt_ompl.trajectory.retime import retime_quintic
+from asdtrrt_ompl.trajectory import retime_quintic
 
 DEG = np.pi / 180.0
 V_MAX = np.array([20 * DEG, 20 * DEG, 0.25, 20 * DEG, 20 * DEG, 20 * DEG])

@@ -9,12 +9,8 @@ import numpy as np
 import pytest
 
 from asdtrrt_ompl.model.robot import Robot
-from asdtrrt_ompl.model.workspace import (
-    pipe_axis_segment,
-    plot_workspace,
-    sample_workspace,
-    write_workspace_csv,
-)
+from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
+from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
 from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -21,61 +21,37 @@ The flange (frame 6's origin) is ``d6`` beyond the wrist centre along z6 and the
 centre = the pipe centre when grasped) ``tcp_offset`` beyond the flange along z6.  The TCP
 frame has the orientation of frame 6: x = pipe axis, z = approach.
 
-Closed-form inverse kinematics (paper §2.5, eqs 1-6), derived from Table 1
------------------------------------------------------------------------
-With ``(x, y, z)`` the wrist centre in frame 0, ``p_wc = p_tcp - (d6 + tcp_offset) a``:
-
-* eq (1): theta1 = atan2(y, x), or theta1 + pi with a negative horizontal reach.
-* eqs (2)-(3): with u = reach - a1 and w = z - d1 the wrist-centre equations are
-  u = a2 c2 + d3 s2 and w = a2 s2 - d3 c2, i.e. the vector (a2, -d3) rotated by theta2 is
-  (u, w).  Hence d3 = +-sqrt(u^2 + w^2 - a2^2) and theta2 = atan2(w, u) + atan2(d3, a2).
-  Eliminating d3 gives u c2 + w s2 = a2, which is eq (2) with A = u, B = w, C = a2; the
-  two signs of eq (2) are the two signs of d3 here.  d3 is computed as u s2 - w c2, which
-  equals eq (3), d3 = (K - a1 - a2 c2)/s2 with K the horizontal reach, wherever s2 != 0 but
-  does not divide by s2 (eq (3) is singular with the big arm vertical).
-* eqs (4)-(6): R_3^6 = Rz(theta4) RotX(-90) Rz(theta5) RotX(-90) Rz(theta6)
-  = Rz(theta4) Ry(theta5) Rz(-theta6) RotX(180), so (theta4, theta5, -theta6) are the ZYZ
-  Euler angles of R_3^6 RotX(180)^T; two branches, +-theta5, and a one-parameter family
-  (only theta4 - theta6 is fixed) at the wrist singularity sin theta5 = 0.  Note that with
-  Table 1 as written theta5 = 0 folds the gripper back along the boom (z6 = -z3) and
-  theta5 = 180 deg is the straight wrist (z6 = z3).
-
-Where the printed equations differ from Table 1 (all checked against FK in
-``tests/test_robot.py``):
-
-1. Eq (1) prints theta1 = atan2(p_x, p_y); with the table as written joint 1 at zero points
-   the arm along x0, so theta1 = atan2(p_y, p_x), and ``p`` must be the wrist centre, not
-   the flange or TCP (they are offset along the approach direction).  The second branch
-   theta1 + pi (arm reaching back over the slewing axis) is not in the paper.
-2. Eq (2) does not name A, B, C; from the table they are A = u, B = w, C = a2 (above), and
-   its "-" sign yields d3 < 0 (outside any telescopic stroke).  Eq (3) divides by s2.
-3. Eqs (4)-(6) agree with the table up to quadrant: the paper writes arctan, the table needs
-   theta4 = atan2(-(a_x s1 - a_y c1)/s5, -(a_z s2 + a_x c1 c2 + a_y c2 s1)/s5) and
-   theta6 = atan2((o_x c1 s2 - o_z c2 + o_y s1 s2)/s5, (-n_x c1 s2 + n_z c2 - n_y s1 s2)/s5),
-   with n, o, a the columns of R_0^6.  Eq (5), cos theta5 = a_z c2 - a_x c1 s2 - a_y s1 s2,
-   matches exactly; it is evaluated here as an atan2 (accurate near theta5 = 0, where arccos
-   loses half the digits).
-4. The paper's equations take all DH offsets theta_i as zero; the implementation below
-   handles non-zero offsets of the table.
+The closed-form inverse kinematics (eqs 1-6, and where the paper's printed equations differ
+from Table 1) is in :mod:`asdtrrt_ompl.model.ik`; the kinematic helpers shared with it
+(rotations, the DH transform, poses) are in :mod:`asdtrrt_ompl.model.kinematics`.
 
 Units are SI throughout (m, rad, s, kg).
 """
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import coal
 import numpy as np
 import pinocchio as pin
 
+from asdtrrt_ompl.model.ik import LIMIT_TOL, ArmIK, check_structure, within_limits
+from asdtrrt_ompl.model.kinematics import (
+    HALF_PI,
+    dh_chain_batch,
+    dh_transform,
+    joint_vector,
+    pose_matrix,
+    rot_x,
+    rot_y,
+    skew,
+    to_matrix,
+    to_se3,
+)
 from asdtrrt_ompl.problem.roadway import KeyPose, PipeSpec, RobotSpec
-
-TWO_PI = 2.0 * math.pi
-HALF_PI = 0.5 * math.pi
 
 #: Gap between the deck (frame 0's xy plane) and the bottom of the column [m], so that the
 #: column never touches the deck it stands on.
@@ -84,112 +60,9 @@ COLUMN_BASE_CLEARANCE = 0.01
 #: Names of the collision bodies, proximal to distal.
 GEOMETRY_NAMES = ("column", "outer_boom", "inner_boom", "wrist", "gripper", "pipe")
 
-#: Tolerance [rad or m] by which a closed-form solution may exceed a joint limit before it is
-#: rejected (it is then clipped onto the limit); rounding of a solution exactly on a limit.
-LIMIT_TOL = 1e-9
-
-#: |sin theta5| below which the wrist is treated as singular (theta4 and theta6 coupled).
-WRIST_SINGULAR_TOL = 1e-10
-
 #: Effort limit written into the model and URDF.  The paper gives no actuator torques; the
 #: arm's dynamics are not modelled, so this is only a number URDF requires.
 EFFORT_NOT_MODELLED = 1e6
-
-
-# -- small rotation helpers ---------------------------------------------------------------
-def rot_x(a: float) -> np.ndarray:
-    """Rotation matrix about x by ``a`` [rad]."""
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def rot_y(a: float) -> np.ndarray:
-    """Rotation matrix about y by ``a`` [rad]."""
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def rot_z(a: float) -> np.ndarray:
-    """Rotation matrix about z by ``a`` [rad]."""
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def dh_transform(alpha: float, a: float, theta: float, d: float) -> np.ndarray:
-    """Modified-DH transform RotX(alpha) TransX(a) RotZ(theta) TransZ(d) as a 4x4 matrix."""
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    ct, st = math.cos(theta), math.sin(theta)
-    return np.array([[ct, -st, 0.0, a],
-                     [st * ca, ct * ca, -sa, -sa * d],
-                     [st * sa, ct * sa, ca, ca * d],
-                     [0.0, 0.0, 0.0, 1.0]])
-
-
-def pose_matrix(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
-    """4x4 pose from a position [m] and roll-pitch-yaw [rad], fixed axes x-y-z.
-
-    The rotation is ``Rz(yaw) Ry(pitch) Rx(roll)`` (``pin.rpy.rpyToMatrix``), the convention of
-    every ``rpy`` in the problem file.
-    """
-    T = np.eye(4)
-    T[:3, :3] = pin.rpy.rpyToMatrix(*(float(v) for v in rpy))
-    T[:3, 3] = np.asarray(xyz, dtype=float)
-    return T
-
-
-def pipe_level_rotation(phi: float, carry_axis: Sequence[float] = (1.0, 0.0, 0.0)) -> np.ndarray:
-    """TCP orientation that holds the pipe level and along ``carry_axis``, rolled by ``phi``.
-
-    The TCP frame's x (the pipe axis) is the horizontal ``carry_axis``; its z (the approach)
-    is the world z rotated about that axis by ``phi``: ``phi = pi`` is gripper down,
-    ``phi = -pi/2`` is gripper facing +y when carrying along +x.  This equals the problem
-    file's ``rpy = [phi, 0, yaw]`` with yaw = atan2(axis_y, axis_x), i.e.
-    ``Rz(yaw) Rx(phi)``.
-
-    Parameters
-    ----------
-    phi : float
-        Roll about the pipe axis [rad].
-    carry_axis : sequence of 3 floats
-        Horizontal direction of the pipe axis (normalised here).
-
-    Returns
-    -------
-    numpy.ndarray
-        3x3 rotation matrix, world from TCP.
-    """
-    axis = np.asarray(carry_axis, dtype=float)
-    if abs(axis[2]) > 1e-12 or np.linalg.norm(axis[:2]) == 0.0:
-        raise ValueError(f"carry_axis must be a non-zero horizontal vector, got {axis}")
-    yaw = math.atan2(axis[1], axis[0])
-    return rot_z(yaw) @ rot_x(phi)
-
-
-def _se3(T: np.ndarray) -> pin.SE3:
-    return pin.SE3(np.asarray(T[:3, :3]), np.asarray(T[:3, 3]))
-
-
-def _mat(M: pin.SE3) -> np.ndarray:
-    return np.asarray(M.homogeneous).copy()
-
-
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-# -- internal frozen data ------------------------------------------------------------------
-@dataclass(frozen=True)
-class _ArmConstants:
-    """The numbers of Table 1 the closed-form IK uses (SI), after checking the structure."""
-
-    d1: float
-    a1: float
-    a2: float
-    d3_offset: float
-    d6: float
-    alpha1: float
-    alpha2: float
-    theta_offset: tuple[float, float, float, float, float, float]
 
 
 @dataclass(frozen=True)
@@ -199,46 +72,6 @@ class _Body:
     name: str
     joint: int
     placement: pin.SE3
-
-
-# What the closed form relies on, per row of Table 1: (joint type, alpha_{i-1} [deg],
-# a_{i-1} must be zero, d_i must be zero).  a1, a2, d1, the d3 offset, d6 and all theta
-# offsets are free.
-_STRUCTURE = (
-    ("revolute", 0.0, True, False),
-    ("revolute", 90.0, False, True),
-    ("prismatic", 90.0, False, False),
-    ("revolute", 0.0, True, True),
-    ("revolute", -90.0, True, True),
-    ("revolute", -90.0, True, False),
-)
-
-
-def _check_structure(spec: RobotSpec) -> _ArmConstants:
-    """Check that the DH table has the paper's structure (spherical wrist, R-R-P-R-R-R)."""
-    if len(spec.dh) != 6:
-        raise ValueError(f"robot.dh: expected 6 rows, got {len(spec.dh)}")
-    for i, (row, (kind, alpha_deg, a_zero, d_zero)) in enumerate(
-            zip(spec.dh, _STRUCTURE, strict=True)):
-        where = f"robot.dh[{i}]"
-        if row.joint_type != kind:
-            raise ValueError(f"{where}: the closed-form IK of eqs (1)-(6) needs joint {i + 1} "
-                             f"{kind}, got {row.joint_type}")
-        if abs(row.alpha - math.radians(alpha_deg)) > 1e-12:
-            raise ValueError(f"{where}: the closed-form IK needs alpha = {alpha_deg} deg "
-                             f"(Table 1), got {math.degrees(row.alpha):.6g} deg")
-        if a_zero and row.a != 0.0:
-            raise ValueError(f"{where}: the closed-form IK needs a = 0 (Table 1), got {row.a} m")
-        if d_zero and row.d != 0.0:
-            raise ValueError(f"{where}: the closed-form IK needs d = 0 (Table 1), got {row.d} m")
-    for i, j in enumerate(spec.joints):
-        if j.joint_type != spec.dh[i].joint_type:
-            raise ValueError(f"robot.joints[{i}]: type {j.joint_type} differs from the DH row's "
-                             f"{spec.dh[i].joint_type}")
-    dh = spec.dh
-    return _ArmConstants(d1=dh[0].d, a1=dh[1].a, a2=dh[2].a, d3_offset=dh[2].d, d6=dh[5].d,
-                         alpha1=dh[1].alpha, alpha2=dh[2].alpha,
-                         theta_offset=tuple(r.theta for r in dh))
 
 
 class Robot:
@@ -270,7 +103,7 @@ class Robot:
     def __init__(self, spec: RobotSpec, pipe: PipeSpec | None = None) -> None:
         self.spec = spec
         self.pipe = pipe
-        self._k = _check_structure(spec)
+        self._k = check_structure(spec)
         g = spec.geometry
         if self._k.d1 <= COLUMN_BASE_CLEARANCE:
             raise ValueError(f"robot.dh[0].d: d1 = {self._k.d1} m leaves no room for the "
@@ -283,20 +116,23 @@ class Robot:
         self.lower.flags.writeable = False
         self.upper.flags.writeable = False
         self.mount = pose_matrix(spec.mount_xyz, spec.mount_rpy)
-        self._mount_inv = np.linalg.inv(self.mount)
         self.tcp_offset = g.tcp_offset
         self.model = self._build_model()
         self.data = self.model.createData()
         self.tcp_frame_id = self.model.getFrameId("tcp")
         self._bodies = self._body_table()
         self.collision_model = self._build_collision_model()
+        # Shares this robot's limits, model and scratch data (the IK's FK passes use it).
+        self._ik = ArmIK(k=self._k, lower=self.lower, upper=self.upper, revolute=self._revolute,
+                         mount_inv=np.linalg.inv(self.mount), tcp_offset=self.tcp_offset,
+                         model=self.model, data=self.data, tcp_frame_id=self.tcp_frame_id)
 
     # -- model construction ---------------------------------------------------------------
     def _build_model(self) -> pin.Model:
         spec = self.spec
         model = pin.Model()
         model.name = spec.name
-        base = model.addFrame(pin.Frame("base_link", 0, 0, _se3(self.mount),
+        base = model.addFrame(pin.Frame("base_link", 0, 0, to_se3(self.mount),
                                         pin.FrameType.OP_FRAME))
         parent, prev_frame = 0, base
         for i, (row, js) in enumerate(zip(spec.dh, spec.joints, strict=True)):
@@ -304,7 +140,7 @@ class Robot:
             if i == 0:
                 M = self.mount @ M
             jm = pin.JointModelRZ() if row.joint_type == "revolute" else pin.JointModelPZ()
-            jid = model.addJoint(parent, jm, _se3(M), js.name,
+            jid = model.addJoint(parent, jm, to_se3(M), js.name,
                                  np.array([EFFORT_NOT_MODELLED]), np.array([js.max_velocity]),
                                  np.array([js.lower]), np.array([js.upper]))
             jf = model.addJointFrame(jid, prev_frame)
@@ -380,7 +216,7 @@ class Robot:
 
     def body_placement(self, name: str) -> np.ndarray:
         """4x4 placement of collision body ``name`` in its parent joint's frame."""
-        return _mat(self._bodies[name].placement)
+        return to_matrix(self._bodies[name].placement)
 
     # -- self-collision pairs --------------------------------------------------------------
     def _max_dist_from_wc(self, name: str) -> float:
@@ -460,27 +296,21 @@ class Robot:
         return pairs
 
     # -- kinematics -----------------------------------------------------------------------
-    def _q(self, q: Sequence[float]) -> np.ndarray:
-        q = np.asarray(q, dtype=float)
-        if q.shape != (6,):
-            raise ValueError(f"expected 6 joint values, got shape {q.shape}")
-        return q
-
     def fk(self, q: Sequence[float]) -> np.ndarray:
         """TCP pose in the world (4x4) at joint values ``q`` (rad, m)."""
-        q = self._q(q)
+        q = joint_vector(q)
         pin.forwardKinematics(self.model, self.data, q)
-        return _mat(pin.updateFramePlacement(self.model, self.data, self.tcp_frame_id))
+        return to_matrix(pin.updateFramePlacement(self.model, self.data, self.tcp_frame_id))
 
     def joint_frames(self, q: Sequence[float]) -> np.ndarray:
         """World placements of joints 1..6 (= DH frames {1}..{6}), shape (6, 4, 4)."""
-        q = self._q(q)
+        q = joint_vector(q)
         pin.forwardKinematics(self.model, self.data, q)
-        return np.stack([_mat(self.data.oMi[j]) for j in range(1, 7)])
+        return np.stack([to_matrix(self.data.oMi[j]) for j in range(1, 7)])
 
     def wrist_center(self, q: Sequence[float]) -> np.ndarray:
         """World position of the wrist centre (origin of frames 3-5); depends on q1..q3."""
-        q = self._q(q)
+        q = joint_vector(q)
         pin.forwardKinematics(self.model, self.data, q)
         return np.array(self.data.oMi[3].translation)
 
@@ -489,26 +319,7 @@ class Robot:
 
         Same result as :meth:`fk` (tested); used where thousands of poses are needed.
         """
-        Q = np.atleast_2d(np.asarray(Q, dtype=float))
-        n = Q.shape[0]
-        T = np.broadcast_to(self.mount, (n, 4, 4)).copy()
-        for i, row in enumerate(self.spec.dh):
-            theta = np.full(n, row.theta)
-            d = np.full(n, row.d)
-            if row.joint_type == "revolute":
-                theta = theta + Q[:, i]
-            else:
-                d = d + Q[:, i]
-            ca, sa = math.cos(row.alpha), math.sin(row.alpha)
-            ct, st = np.cos(theta), np.sin(theta)
-            A = np.zeros((n, 4, 4))
-            A[:, 0, 0], A[:, 0, 1], A[:, 0, 3] = ct, -st, row.a
-            A[:, 1, 0], A[:, 1, 1], A[:, 1, 2], A[:, 1, 3] = st * ca, ct * ca, -sa, -sa * d
-            A[:, 2, 0], A[:, 2, 1], A[:, 2, 2], A[:, 2, 3] = st * sa, ct * sa, ca, ca * d
-            A[:, 3, 3] = 1.0
-            T = T @ A
-        T[:, :3, 3] += T[:, :3, 2] * self.tcp_offset
-        return T
+        return dh_chain_batch(self.spec.dh, self.mount, self.tcp_offset, Q)
 
     def key_pose_transform(self, key_pose: KeyPose) -> np.ndarray:
         """World TCP pose (4x4) of a task key pose (TCP pose, or joints through FK)."""
@@ -518,213 +329,43 @@ class Robot:
 
     def in_limits(self, q: Sequence[float], tol: float = LIMIT_TOL) -> bool:
         """True if every joint value is within its limits (with tolerance ``tol``)."""
-        q = self._q(q)
-        return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
+        return within_limits(joint_vector(q), self.lower, self.upper, tol)
 
     def random_configuration(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
         """Uniform joint values within the limits: shape (6,), or (n, 6) if ``n`` is given."""
         size = (6,) if n is None else (n, 6)
         return rng.uniform(self.lower, self.upper, size=size)
 
-    # -- inverse kinematics ---------------------------------------------------------------
-    def _R03(self, q1: float, q2: float) -> np.ndarray:
-        """R_0^3 of Table 1 (theta3 is fixed at its DH offset: joint 3 is prismatic)."""
-        k = self._k
-        th = k.theta_offset
-        return (rot_z(q1 + th[0]) @ rot_x(k.alpha1) @ rot_z(q2 + th[1])
-                @ rot_x(k.alpha2) @ rot_z(th[2]))
-
-    def _position_branches(self, wc0: np.ndarray) -> list[tuple[float, float, float]]:
-        """(q1, q2, q3) placing the wrist centre at ``wc0`` (frame {0}): eqs (1)-(3).
-
-        Up to four branches: front / back (theta1, theta1 + pi) times d3 > 0 / d3 < 0.
-        Limits are not applied here.
-        """
-        k = self._k
-        x, y, z = wc0
-        rho = math.hypot(x, y)
-        w = z - k.d1
-        out = []
-        for sign in (1.0, -1.0):
-            theta1 = math.atan2(sign * y, sign * x)                       # eq (1)
-            u = sign * rho - k.a1
-            r2 = u * u + w * w - k.a2 * k.a2
-            if r2 < -1e-12:
-                continue
-            r = math.sqrt(max(r2, 0.0))
-            for d3_sign in ((1.0, -1.0) if r > 0.0 else (1.0,)):
-                theta2 = math.atan2(w, u) + math.atan2(d3_sign * r, k.a2)   # eq (2)
-                s2, c2 = math.sin(theta2), math.cos(theta2)
-                d3 = u * s2 - w * c2                                        # eq (3), s2-free
-                out.append((theta1 - k.theta_offset[0], theta2 - k.theta_offset[1],
-                            d3 - k.d3_offset))
-        return out
-
-    def _wrist_branches(self, R36: np.ndarray,
-                        q4_ref: float) -> list[tuple[float, float, float]]:
-        """(q4, q5, q6) with R_3^6(q4, q5, q6) = R36: eqs (4)-(6) as a ZYZ decomposition.
-
-        M = R36 RotX(180)^T = Rz(theta4) Ry(theta5) Rz(-theta6).  At the singularity
-        (sin theta5 = 0) only theta4 -+ theta6 is determined; theta4 = ``q4_ref`` is chosen.
-        Limits are not applied here.
-        """
-        th = self._k.theta_offset
-        M = R36 @ rot_x(math.pi)
-        s5 = math.hypot(M[0, 2], M[1, 2])
-        out = []
-        if s5 > WRIST_SINGULAR_TOL:
-            for sg in (1.0, -1.0):
-                theta5 = math.atan2(sg * s5, M[2, 2])                           # eq (5)
-                theta4 = math.atan2(sg * M[1, 2], sg * M[0, 2])                 # eq (4)
-                theta6 = -math.atan2(sg * M[2, 1], -sg * M[2, 0])               # eq (6)
-                out.append((theta4, theta5, theta6))
-        else:
-            theta4 = q4_ref + th[3]
-            if M[2, 2] > 0.0:
-                # M = Rz(theta4 - theta6)
-                phi = math.atan2(M[1, 0], M[0, 0])
-                out.append((theta4, 0.0, theta4 - phi))
-            else:
-                # M = Rz(theta4) Ry(pi) Rz(-theta6) = Rz(theta4 + theta6) Ry(pi)
-                Mp = M @ rot_y(math.pi).T
-                phi = math.atan2(Mp[1, 0], Mp[0, 0])
-                out.append((theta4, math.pi, phi - theta4))
-        return [(a - th[3], b - th[4], c - th[5]) for a, b, c in out]
-
-    def _fit_limits(self, q: Sequence[float], joints: Iterable[int]) -> list[np.ndarray]:
-        """Every representative of ``q`` within limits (revolute joints shifted by 2 pi k)."""
-        choices = []
-        for v, i in zip(q, joints, strict=True):
-            lo, hi = self.lower[i], self.upper[i]
-            if self._revolute[i]:
-                k_lo = math.ceil((lo - LIMIT_TOL - v) / TWO_PI)
-                k_hi = math.floor((hi + LIMIT_TOL - v) / TWO_PI)
-                vals = [min(max(v + TWO_PI * kk, lo), hi) for kk in range(k_lo, k_hi + 1)]
-            else:
-                vals = [min(max(v, lo), hi)] if lo - LIMIT_TOL <= v <= hi + LIMIT_TOL else []
-            if not vals:
-                return []
-            choices.append(vals)
-        return [np.array(c) for c in itertools.product(*choices)]
-
-    @staticmethod
-    def _dedup(sols: list[np.ndarray], tol: float = 1e-9) -> list[np.ndarray]:
-        out: list[np.ndarray] = []
-        for s in sols:
-            if all(np.max(np.abs(s - o)) > tol for o in out):
-                out.append(s)
-        return out
-
+    # -- inverse kinematics (asdtrrt_ompl.model.ik) ---------------------------------------
     def wrist_for_orientation(self, q123: Sequence[float], R_tcp: np.ndarray, *,
                               q4_ref: float = 0.0) -> list[tuple[float, float, float]]:
-        """Wrist joints giving the TCP world orientation ``R_tcp`` with the arm at ``q123``.
+        """Wrist joints (q4, q5, q6) within limits giving the TCP world orientation ``R_tcp``.
 
-        The spherical wrist's part of the closed form (eqs 4-6): R_0^6 = R_mount^T R_tcp,
-        R_3^6 = R_0^3(q1, q2)^T R_0^6, decomposed as in the module docstring.  This is what
-        holds the pipe level while the big arm moves (see :func:`pipe_level_rotation`).
-
-        Parameters
-        ----------
-        q123 : sequence of 3 floats
-            q1 [rad], q2 [rad], q3 [m].
-        R_tcp : (3, 3) array
-            World orientation of the TCP frame.
-        q4_ref : float
-            theta4 chosen at the wrist singularity (sin theta5 = 0).
-
-        Returns
-        -------
-        list of (q4, q5, q6)
-            Every branch within the joint limits (deduplicated); empty if none.
+        The spherical wrist's part of the closed form with the arm at ``q123`` (q1, q2, q3);
+        ``q4_ref`` is theta4 at the wrist singularity.  See
+        :meth:`asdtrrt_ompl.model.ik.ArmIK.wrist_for_orientation`.
         """
-        R06 = self._mount_inv[:3, :3] @ np.asarray(R_tcp, dtype=float)
-        R36 = self._R03(q123[0], q123[1]).T @ R06
-        sols = []
-        for w in self._wrist_branches(R36, q4_ref):
-            sols += self._fit_limits(w, (3, 4, 5))
-        return [tuple(float(v) for v in s) for s in self._dedup(sols)]
+        return self._ik.wrist_for_orientation(q123, R_tcp, q4_ref=q4_ref)
 
     def ik(self, T_world_tcp: np.ndarray, *, q_ref: Sequence[float] | None = None,
            numerical_fallback: bool = True) -> list[np.ndarray]:
-        """Every closed-form IK solution (eqs 1-6, as derived from Table 1) within limits.
+        """Every closed-form IK solution (eqs 1-6) of a world TCP pose within limits.
 
-        Parameters
-        ----------
-        T_world_tcp : (4, 4) array
-            Desired TCP pose in the world.
-        q_ref : sequence of 6 floats, optional
-            Solutions are sorted by distance to it; its q4 fixes theta4 at a singular wrist
-            and it seeds the numerical fallback.
-        numerical_fallback : bool
-            If the closed form yields nothing within limits, try :meth:`ik_numerical` from
-            ``q_ref`` (or mid-range) and return its solution if it converges.
-
-        Returns
-        -------
-        list of numpy.ndarray
-            Joint vectors, deduplicated: the branches front/back (theta1, theta1 + pi) x
-            sign of d3 x wrist flip (+-theta5) that are within limits, each revolute joint
-            shifted by 2 pi k into its limits (every shift that fits is returned).
+        Sorted by distance to ``q_ref`` when given; if the closed form yields nothing and
+        ``numerical_fallback`` is set, the converged :meth:`ik_numerical` solution.  See
+        :meth:`asdtrrt_ompl.model.ik.ArmIK.ik`.
         """
-        T = np.asarray(T_world_tcp, dtype=float)
-        T0 = self._mount_inv @ T
-        R06, p = T0[:3, :3], T0[:3, 3]
-        wc0 = p - (self._k.d6 + self.tcp_offset) * R06[:, 2]
-        ref = None if q_ref is None else self._q(q_ref)
-        q4_ref = 0.0 if ref is None else float(ref[3])
-        sols: list[np.ndarray] = []
-        for q1, q2, q3 in self._position_branches(wc0):
-            arm = self._fit_limits((q1, q2, q3), (0, 1, 2))
-            if not arm:
-                continue
-            R36 = self._R03(q1, q2).T @ R06
-            wrists = []
-            for w in self._wrist_branches(R36, q4_ref):
-                wrists += self._fit_limits(w, (3, 4, 5))
-            sols += [np.concatenate([a, w]) for a in arm for w in wrists]
-        sols = self._dedup(sols)
-        if ref is not None:
-            sols.sort(key=lambda s: float(np.linalg.norm(s - ref)))
-        if not sols and numerical_fallback:
-            q0 = ref if ref is not None else 0.5 * (self.lower + self.upper)
-            q = self.ik_numerical(T, q0)
-            if q is not None:
-                sols = [q]
-        return sols
+        return self._ik.ik(T_world_tcp, q_ref=q_ref, numerical_fallback=numerical_fallback)
 
     def ik_numerical(self, T_world_tcp: np.ndarray, q0: Sequence[float], *,
                      tol: float = 1e-10, max_iter: int = 200,
                      damping: float = 1e-10) -> np.ndarray | None:
-        """Damped-least-squares IK on the Pinocchio model (fallback of :meth:`ik`).
+        """Damped-least-squares IK from ``q0`` (fallback of :meth:`ik`), or None.
 
-        Newton steps on the SE(3) log error of the TCP, ``dq = -J^T (J J^T + damping I)^-1 e``
-        with ``J = Jlog6 . J_tcp`` (local frame).  Revolute joints whose range is a full turn
-        wrap; the others are clipped to their limits after each step.
-
-        Returns
-        -------
-        numpy.ndarray or None
-            Joint values within limits whose TCP pose has ``|log6(error)| < tol``, or None.
+        See :meth:`asdtrrt_ompl.model.ik.ArmIK.ik_numerical`.
         """
-        target = _se3(np.asarray(T_world_tcp, dtype=float))
-        q = np.clip(self._q(q0).copy(), self.lower, self.upper)
-        full_turn = self._revolute & (self.upper - self.lower >= TWO_PI - 1e-12)
-        model, data = self.model, self.data
-        for _ in range(max_iter):
-            pin.forwardKinematics(model, data, q)
-            oMf = pin.updateFramePlacement(model, data, self.tcp_frame_id)
-            err_M = target.actInv(oMf)
-            e = pin.log6(err_M).vector
-            if np.linalg.norm(e) < tol:
-                return q if self.in_limits(q) else None
-            J = pin.Jlog6(err_M) @ pin.computeFrameJacobian(model, data, q, self.tcp_frame_id,
-                                                            pin.LOCAL)
-            dq = -J.T @ np.linalg.solve(J @ J.T + damping * np.eye(6), e)
-            q = q + dq
-            q[full_turn] = self.lower[full_turn] + np.mod(q[full_turn] - self.lower[full_turn],
-                                                          TWO_PI)
-            q = np.clip(q, self.lower, self.upper)
-        return None
+        return self._ik.ik_numerical(T_world_tcp, q0, tol=tol, max_iter=max_iter,
+                                     damping=damping)
 
     # -- limits (eq 22) -------------------------------------------------------------------
     def _derating(self, load_mass: float) -> float:
@@ -772,7 +413,7 @@ class Robot:
         numpy.ndarray
             J with dp/dt = J dq/dt, p the point in world coordinates.
         """
-        q = self._q(q)
+        q = joint_vector(q)
         jid, M = self._resolve_body(body_name)
         pin.computeJointJacobians(self.model, self.data, q)
         return self._point_jac(jid, M, np.asarray(local_point, dtype=float))
@@ -783,7 +424,7 @@ class Robot:
         p = oMi.act(M.act(local_point))
         J = pin.getJointJacobian(self.model, self.data, jid, pin.LOCAL_WORLD_ALIGNED)
         # v_p = v_o + w x (p - o) = J_v - [p - o]x J_w
-        return J[:3] - _skew(p - oMi.translation) @ J[3:]
+        return J[:3] - skew(p - oMi.translation) @ J[3:]
 
     def control_point_list(self, pipe_attached: bool) -> list[tuple[str, np.ndarray]]:
         """(body, local point) pairs spread over the links, gripper and (if attached) pipe.
@@ -810,7 +451,7 @@ class Robot:
     def control_points(self, q: Sequence[float],
                        pipe_attached: bool) -> tuple[np.ndarray, list[tuple[str, np.ndarray]]]:
         """World positions (N x 3) of :meth:`control_point_list` at ``q``, and that list."""
-        q = self._q(q)
+        q = joint_vector(q)
         pts = self.control_point_list(pipe_attached)
         pin.forwardKinematics(self.model, self.data, q)
         world = np.array([self.data.oMi[self._bodies[b].joint].act(
@@ -823,7 +464,7 @@ class Robot:
 
         One Jacobian pass for all points (faster than N calls of :meth:`point_jacobian`).
         """
-        q = self._q(q)
+        q = joint_vector(q)
         pts = self.control_point_list(pipe_attached)
         pin.computeJointJacobians(self.model, self.data, q)
         world, jacs = [], []
@@ -906,9 +547,8 @@ class Robot:
         ``sum_i R_i |q_b,i - q_a,i|`` with :meth:`reach_bounds` (joint differences taken as
         given, not wrapped: the segment is the straight one in joint space).
         """
-        dq = np.abs(self._q(q_b) - self._q(q_a))
+        dq = np.abs(joint_vector(q_b) - joint_vector(q_a))
         return float(self.reach_bounds(pipe_attached, body) @ dq)
 
 
-__all__ = ["GEOMETRY_NAMES", "Robot", "dh_transform", "pipe_level_rotation", "pose_matrix",
-           "rot_x", "rot_y", "rot_z"]
+__all__ = ["COLUMN_BASE_CLEARANCE", "EFFORT_NOT_MODELLED", "GEOMETRY_NAMES", "Robot"]

@@ -32,7 +32,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from asdtrrt_ompl.model.robot import EFFORT_NOT_MODELLED, Robot, dh_transform
+from asdtrrt_ompl.model.kinematics import dh_transform
+from asdtrrt_ompl.model.robot import EFFORT_NOT_MODELLED, Robot
 
 
 def _f(x: float) -> str:

@@ -8,24 +8,20 @@ about it.  Such configurations have measure zero among random joint vectors, so 
 sampled directly: (q1, q2, q3) uniform within limits, phi uniform in [-pi, pi), and the
 spherical wrist solved in closed form (eqs 4-6) for the orientation
 ``pipe_level_rotation(phi)``; samples whose wrist has no solution within limits are
-dropped.  Positions are in metres (world frame).
+dropped.  Positions are in metres (world frame).  The CSV and the Fig 5 picture are
+written by :mod:`asdtrrt_ompl.outputs.workspace_plot`.
 """
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.model.robot import Robot, pipe_level_rotation
-
-FREE_COLOR = "cyan"
-PIPE_COLOR = "red"
-AXIS_COLOR = "green"
+from asdtrrt_ompl.model.kinematics import pipe_level_rotation
+from asdtrrt_ompl.model.robot import Robot
 
 
 @dataclass(frozen=True)
@@ -109,74 +105,4 @@ def pipe_axis_segment(robot: Robot, q: Sequence[float]) -> np.ndarray:
     return np.stack([T[:3, 3] - half, T[:3, 3] + half])
 
 
-def write_workspace_csv(path: str | Path, points_free: np.ndarray | None,
-                        points_pipe: np.ndarray | None) -> Path:
-    """Write the samples as CSV: ``set,x,y,z`` with set = ``free`` or ``pipe``, metres."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["set", "x", "y", "z"])
-        for label, pts in (("free", points_free), ("pipe", points_pipe)):
-            if pts is None:
-                continue
-            for x, y, z in np.asarray(pts, dtype=float).reshape(-1, 3):
-                w.writerow([label, repr(float(x)), repr(float(y)), repr(float(z))])
-    return path
-
-
-def plot_workspace(points_free: np.ndarray | None, points_pipe: np.ndarray | None,
-                   out_png: str | Path, *, pipe_axis: np.ndarray | None = None,
-                   title: str | None = None) -> Path:
-    """Four panels like Fig 5: (a) 3-D, (b) Y-Z, (c) X-Z, (d) X-Y; cyan free, red pipe.
-
-    Parameters
-    ----------
-    points_free, points_pipe : (n, 3) arrays or None
-        TCP positions [m] without and with the pipe constraint.
-    out_png : path
-    pipe_axis : (2, 3) array, optional
-        A pipe's central axis drawn in green (e.g. :func:`pipe_axis_segment`).
-    title : str, optional
-    """
-    from matplotlib.figure import Figure  # no pyplot: no GUI backend, no global state
-
-    out_png = Path(out_png)
-    out_png.parent.mkdir(parents=True, exist_ok=True)
-    fig = Figure(figsize=(12, 10), dpi=100)
-    sets = [(np.asarray(p).reshape(-1, 3), c, lab) for p, c, lab in
-            ((points_free, FREE_COLOR, "without pipe"), (points_pipe, PIPE_COLOR, "with pipe"))
-            if p is not None]
-    ax = fig.add_subplot(2, 2, 1, projection="3d")
-    for p, c, lab in sets:
-        ax.scatter(p[:, 0], p[:, 1], p[:, 2], s=1, c=c, label=lab, depthshade=False)
-    if pipe_axis is not None:
-        ax.plot(*np.asarray(pipe_axis).T, color=AXIS_COLOR, lw=3, label="pipe axis")
-    everything = np.vstack([p for p, _, _ in sets] or [np.zeros((1, 3))])
-    ax.set_box_aspect(np.maximum(np.ptp(everything, axis=0), 1e-3))   # true proportions
-    ax.set_xlabel("X [m]")
-    ax.set_ylabel("Y [m]")
-    ax.set_zlabel("Z [m]")
-    ax.set_title("(a) X-Y-Z")
-    ax.legend(loc="upper left", markerscale=6)
-    for k, (i, j, name) in enumerate(((1, 2, "(b) Y-Z"), (0, 2, "(c) X-Z"), (0, 1, "(d) X-Y"))):
-        a = fig.add_subplot(2, 2, k + 2)
-        for p, c, _ in sets:
-            a.scatter(p[:, i], p[:, j], s=1, c=c)
-        if pipe_axis is not None:
-            seg = np.asarray(pipe_axis)
-            a.plot(seg[:, i], seg[:, j], color=AXIS_COLOR, lw=2)
-        a.set_xlabel("XYZ"[i] + " [m]")
-        a.set_ylabel("XYZ"[j] + " [m]")
-        a.set_aspect("equal", adjustable="datalim")
-        a.grid(True, lw=0.3)
-        a.set_title(name)
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(out_png)
-    return out_png
-
-
-__all__ = ["WorkspaceSamples", "pipe_axis_segment", "plot_workspace", "sample_workspace",
-           "write_workspace_csv"]
+__all__ = ["WorkspaceSamples", "pipe_axis_segment", "sample_workspace"]

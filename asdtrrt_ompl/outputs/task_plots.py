@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES
-from asdtrrt_ompl.outputs.trajectory_io import agg_pyplot, save_png
+from asdtrrt_ompl.outputs.plots import agg_pyplot, save_png
 
 #: Every n-th point of the cloud is drawn.
 CLOUD_STRIDE = 6
@@ -118,7 +118,7 @@ def plot_key_poses(world, poses: Sequence[tuple[str, np.ndarray, bool]], out_png
 
     Parameters
     ----------
-    world : asdtrrt_ompl.task.plan.TaskWorld (needs ``robot`` and ``scene``)
+    world : asdtrrt_ompl.collision.world.World (needs ``robot`` and ``scene``)
     poses : sequence of (name, q, pipe_attached)
     out_png : str or Path
     path : (n, 3) array, optional

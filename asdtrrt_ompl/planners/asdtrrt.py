@@ -59,28 +59,16 @@ Algorithm (one iteration grows one tree; the trees take turns, as in RRTConnect)
    outcome while the trees are apart, and retries there only added short nodes against
    walls (measured on ``problems/plane2d.yaml``: +40 % motion checks, longer paths).
 
-Corner cutting (``simplify``, on by default).  It stops at the first solution, then:
+Corner cutting (``simplify``, on by default).  It stops at the first solution, then cuts
+the corners of the raw path with :func:`asdtrrt_ompl.planners.shortcut.cut_corners` (a far
+visible node per kept node by bisection, then rounds of cuts at the corners; the
+:mod:`~asdtrrt_ompl.planners.shortcut` module says how).  The same post-processing is offered
+to any planner's path as :func:`asdtrrt_ompl.shorten`.
 
-a. **A far visible node**: from each kept node, jump to the path's end if
-   ``si.checkMotion`` accepts it, else to the node a bisection over the later nodes finds
-   visible (O(log n) checks per kept node; a full scan paid up to n long checks, each as
-   costly as its length under a swept validator).
-b. Up to ``shortcut_rounds`` rounds of **cuts at the corners**: a vertex ``v`` between
-   ``p`` and ``n`` is dropped when ``p`` sees ``n``, otherwise replaced by the deepest visible
-   cut ``a = v + t (p - v)``, ``b = v + t (n - v)`` (``t`` bisected
-   :data:`CUT_BISECTIONS` times).  The cut points lie on the path's segments, so the path
-   can tighten around obstacle corners that no tree node sits on (vertex-only shortcutting
-   stops some 10 mm short of the taut path on this map).  Vertices whose removal would gain
-   less than :data:`CUT_MIN_GAIN` ``S0`` are skipped, and rounds stop when one gains
-   nothing.
-c. The pieces a cut leaves of the old segments (``p -> a``, ``b -> n``) lie on checked
-   motions but a discrete validator samples them at other points, so every final segment
-   not checked exactly as it stands is checked once at the end; if one fails, the
-   fully checked result of (a) is returned.
-
-No motion is checked twice in a solve: every check goes through a memory keyed on the end
-points (either direction), seeded for the corner cutting with the raw path's tree edges.
-In the search it catches the goal-biased sample that meets the same blocked node again.
+No motion is checked twice in a solve: every check goes through one
+:class:`~asdtrrt_ompl.planners.shortcut.MotionMemo` keyed on the end points (either
+direction), which the corner cutting shares with the search.  In the search it catches the
+goal-biased sample that meets the same blocked node again.
 
 Ablations (the paper's Fig 7 and Table 2): ``apf=False`` uses ``F = F_rand`` (no
 attraction, no repulsion, no blocked-node marks); ``adaptive_step=False`` uses the fixed
@@ -97,16 +85,25 @@ exception (for instance from the environment) becomes ``CRASH`` (see
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import ompl.base as ob
-import ompl.geometric as og
 import ompl.util as ou
 
+from asdtrrt_ompl.ompl_bridge.convert import make_path, set_state, state_values
 from asdtrrt_ompl.planners.base import PythonPlanner
-from asdtrrt_ompl.planners.environment import Environment, NoEnvironment
+from asdtrrt_ompl.planners.environment import NoEnvironment
 from asdtrrt_ompl.planners.environment import query as env_query
+from asdtrrt_ompl.planners.params import anything, choice, declare, integer, numeric, switch
+from asdtrrt_ompl.planners.shortcut import (
+    LazyMotionMemo,
+    MotionMemo,
+    cut_corners,
+    fine_check,
+    polyline_length,
+    sampling_margin,
+)
+from asdtrrt_ompl.planners.tree import Tree, TreeSnapshot
 
 #: Bin edges of the step-size histogram, in units of ``S0`` (counters "step hist 0" ...).
 STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0 + 1e-9)
@@ -116,84 +113,93 @@ STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0 + 1e-9)
 #: adaptive step (2 S0) at 0.1 of the extent, half of RRTConnect's default range.
 DEFAULT_STEP_FRACTION = 0.05
 
-
-#: Bisection steps of the cut depth ``t`` per vertex in one corner-cutting round.
-CUT_BISECTIONS = 4
-
-#: A vertex is only cut when dropping it would shorten the path by this fraction of S0.
-CUT_MIN_GAIN = 0.025
-
-#: Most motions remembered per solve (then the memory starts afresh; see ``_visible``).
-SEEN_LIMIT = 200_000
+#: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
+#: before the raw path's own edges are certified and cut with full checks only.
+LAZY_REPAIRS = 4
 
 #: Choices of ``attract_to``: the target of eq (7)'s attraction for a tree's extension.
 ATTRACT_TO = ("nearest", "root")
 
+#: AS-DTRRT's parameters (the paper's symbols in the docs), declared once.
+PARAMS = declare(
+    switch("apf", True, "Artificial potential field guidance, eq (9) (False: F = F_rand)."),
+    switch("adaptive_step", True, "Adaptive step of eqs (10)-(12) and the shrink-retry of "
+           "§3.1.2 (False: fixed S0, blocked steps dropped)."),
+    numeric("step_size", 0.0, "S0 of eq (10), state units; 0 = DEFAULT_STEP_FRACTION x the "
+            "space's maximum extent."),
+    numeric("alpha", 0.8, "Distance sensitivity of eq (12), 1/(state unit); the paper's 0.8 "
+            "is per mm."),
+    numeric("phi_att", 0.5, "Magnitude of F_att relative to the unit F_rand (eq 7's "
+            "coefficient; not given in the paper: 0.5 makes the target direction a bias, "
+            "not a rule)."),
+    numeric("phi_rep", 0.25, "Dimensionless repulsive coefficient of eq (8) (see "
+            "environment.repulsive_magnitude): |F_rep| is 4 phi_rep at d0/2; capped by "
+            "rep_limit."),
+    numeric("d0", 0.0, "Distance threshold of eq (8), state units; 0 = S0/2 (repulsion acts "
+            "only in the last half step before an obstacle; d0 = S0 pushed the trees out of "
+            "the 10-20 mm gaps of problems/plane2d.yaml, measured)."),
+    numeric("d_obs", 10.0, "D_obs of eq (11), obstacle points (not given in the paper).",
+            low_open=True),
+    numeric("radius", 0.0, "Neighbourhood radius in which N_obs (eq 11) is counted, state "
+            "units; 0 = 2 S0 (the largest step)."),
+    numeric("shrink", 0.5, "Factor applied to a blocked step before retrying (§3.1.2).",
+            low_open=True, high=1.0, high_open=True),
+    numeric("shrink_floor", 0.5, "Smallest retried step as a fraction of S0 (a blocked step "
+            "of S0 to 2 S0 is retried once or twice; 0.2 added many short nodes against "
+            "walls, measured).", low_open=True, high=1.0),
+    numeric("goal_bias", 0.05, "Probability that x_rand is one of the other tree's roots.",
+            high=1.0),
+    switch("simplify", True, "Cut corners after the first solution (planners.shortcut)."),
+    anything("environment", "Source of F_rep and N_obs (an environment.Environment); "
+             "None: NoEnvironment (F_rep = 0, N_obs = 0)."),
+    integer("max_iterations", 0, "Stop with TIMEOUT after this many extensions (0: "
+            "unlimited); the paper's protocol uses 5000."),
+    choice("attract_to", "nearest", ATTRACT_TO, "Target of the attraction (eq 7) and of rho "
+           "(eq 12): the other tree's node nearest x_near (§3.1.1's rapid connection of the "
+           "dual trees) or the other tree's nearest root (the goal for the start tree)."),
+    numeric("rep_limit", 1.0, "Cap on |F_rep| as a multiple of |F_rand + F_att| (inf: eq (8) "
+            "uncapped, which doubled nodes and motion checks on problems/plane2d.yaml).",
+            allow_inf=True),
+    integer("shortcut_rounds", 3, "Rounds of corner cuts after the far-visible-node pass "
+            "(each costs about one more check of the path's length)."),
+    switch("lazy", True, "Lazy certification: where the motion validator offers a cheap "
+           "pre-check (ours do), the search and the corner cutting use it, and only the "
+           "returned path's motions get the full check (si.checkMotion); failures are "
+           "remembered and repaired, so the returned path is always fully checked."),
+)
 
-@dataclass(frozen=True)
-class TreeSnapshot:
-    """One search tree after a run: ``states[i]`` has parent ``parents[i]`` (-1 for roots)."""
 
-    states: np.ndarray
-    parents: np.ndarray
-
-    def __len__(self) -> int:
-        return len(self.parents)
-
-    def edges(self) -> np.ndarray:
-        """Array (E, 2, D) of parent→child segments, for drawing."""
-        child = np.nonzero(self.parents >= 0)[0]
-        return np.stack([self.states[self.parents[child]], self.states[child]], axis=1)
-
-
-class _Tree:
-    """Growable numpy storage of one tree (states, parents), nearest neighbour by brute force.
+class _GuidedTree(Tree):
+    """A tree whose nodes remember whether their APF-guided extension was blocked.
 
     ``guided[i]`` is False once an APF-guided extension from node ``i`` was blocked: later
     extensions from that node use ``F_rand`` alone (see the module docstring, step 3).
     """
 
     def __init__(self, dim: int, capacity: int = 256):
-        self.states = np.empty((capacity, dim))
-        self.parents = np.empty(capacity, dtype=np.int64)
+        super().__init__(dim, capacity)
         self.guided = np.ones(capacity, dtype=bool)
-        self.n = 0
-        self.roots: list[int] = []
 
-    def add(self, x: np.ndarray, parent: int) -> int:
-        if self.n == len(self.parents):
-            self.states = np.concatenate([self.states, np.empty_like(self.states)])
-            self.parents = np.concatenate([self.parents, np.empty_like(self.parents)])
-            self.guided = np.concatenate([self.guided, np.ones_like(self.guided)])
-        self.states[self.n] = x
-        self.parents[self.n] = parent
-        if parent < 0:
-            self.roots.append(self.n)
-        self.n += 1
-        return self.n - 1
+    def _grow(self) -> None:
+        super()._grow()
+        self.guided = np.concatenate([self.guided, np.ones_like(self.guided)])
 
-    def nearest(self, x: np.ndarray) -> int:
-        if self.n == 1:
-            return 0
-        diff = self.states[: self.n] - x
-        return int(np.argmin(np.einsum("ij,ij->i", diff, diff)))
 
-    def nearest_root(self, x: np.ndarray) -> np.ndarray:
-        if len(self.roots) == 1:
-            return self.states[self.roots[0]]
-        roots = self.states[self.roots]
-        return roots[int(np.argmin(np.linalg.norm(roots - x, axis=1)))]
+class _FineVisible(MotionMemo):
+    """Visibility for shortcuts under a sampling validator: the planner's own check (known
+    answers, e.g. the tree edges, kept) and the validator's finer check of new motions
+    (:func:`~asdtrrt_ompl.planners.shortcut.fine_check`)."""
 
-    def branch(self, i: int) -> list[int]:
-        """Node indices from node ``i`` up to its root."""
-        out = []
-        while i >= 0:
-            out.append(i)
-            i = int(self.parents[i])
-        return out
+    def __init__(self, visible: MotionMemo, fine):
+        super().__init__(lambda a, b: visible(a, b) and fine(a, b))
+        self._inner = visible
 
-    def snapshot(self) -> TreeSnapshot:
-        return TreeSnapshot(self.states[: self.n].copy(), self.parents[: self.n].copy())
+    def known(self, a, b):
+        mine = super().known(a, b)
+        return mine if mine is not None else self._inner.known(a, b)
+
+    def remember(self, a, b, valid=True):
+        self._inner.remember(a, b, valid)
 
 
 class ASDTRRT(PythonPlanner):
@@ -205,64 +211,12 @@ class ASDTRRT(PythonPlanner):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        Over a ``RealVectorStateSpace`` (bounds read from the space).
+        Over a bounded ``RealVectorStateSpace`` (bounds read from the space).
     seed : int, optional
         Seed of the planner's own ``ompl.util.RNG``; default drawn from OMPL's global RNG.
-    apf : bool
-        Artificial potential field guidance, eq (9) (False: ``F = F_rand``).
-    adaptive_step : bool
-        Adaptive step of eqs (10)-(12) and the shrink-retry of §3.1.2 (False: fixed ``S0``,
-        blocked steps dropped).
-    step_size : float
-        ``S0`` of eq (10), state units.  0 → :data:`DEFAULT_STEP_FRACTION` × the space's
-        maximum extent.
-    alpha : float
-        Distance sensitivity of eq (12), 1/(state unit).  Paper: 0.8 (per mm).
-    phi_att : float
-        Magnitude of ``F_att`` relative to the unit ``F_rand`` (eq 7's coefficient, see the
-        module docstring).  Not given in the paper; 0.5 makes the target direction a bias,
-        not a rule.
-    phi_rep : float
-        Dimensionless repulsive coefficient of eq (8) (see
-        :func:`~asdtrrt_ompl.planners.environment.repulsive_magnitude`): ``|F_rep|`` is
-        ``4 phi_rep`` at ``d0/2``.  Not given in the paper; 0.25 equals ``|F_rand|`` there.
-        The force is capped by ``rep_limit``.
-    d0 : float
-        Distance threshold of eq (8), state units.  0 → ``S0 / 2``: repulsion acts only in
-        the last half step before an obstacle.  (On ``problems/plane2d.yaml``, d0 = S0 pushed
-        the trees out of the 10-20 mm gaps and doubled the nodes and time; measured.)
-    d_obs : float
-        ``D_obs`` of eq (11), obstacle points.  Not given in the paper; 10.
-    radius : float
-        Neighbourhood radius in which ``N_obs`` (eq 11) is counted, state units.  0 → ``2 S0``
-        (the largest step), so the density seen is that of the region the step may cross.
-    shrink : float
-        Factor in (0, 1) applied to a blocked step before retrying (§3.1.2); 0.5.
-    shrink_floor : float
-        Smallest retried step, as a fraction of ``S0``; 0.5 (so a blocked step of ``S0`` to
-        ``2 S0`` is retried once or twice; 0.2 added many short nodes against walls and
-        ~3 % more motion checks on ``problems/plane2d.yaml``, measured).
-    goal_bias : float
-        Probability that ``x_rand`` is one of the other tree's roots; 0.05.
-    simplify : bool
-        Cut corners after the first solution (module docstring, "Corner cutting").
-    environment : Environment, optional
-        Source of ``F_rep`` and ``N_obs``; default :class:`NoEnvironment`.
-    max_iterations : int
-        Stop with TIMEOUT after this many extensions (0: unlimited).  Paper: 5000.
     name : str
         The planner's name in OMPL ("ASDTRRT").
-    attract_to : {"nearest", "root"}
-        Target of the attraction (eq 7) and of ``rho`` (eq 12) for an extension: the other
-        tree's node nearest ``x_near`` (default, §3.1.1's "rapid connection of the dual
-        trees") or the other tree's nearest root (the goal for the start tree).
-    rep_limit : float
-        Cap on ``|F_rep|`` as a multiple of ``|F_rand + F_att|``; 1.0 (``math.inf``: eq (8)
-        uncapped, which doubled nodes and motion checks on ``problems/plane2d.yaml``).
-    shortcut_rounds : int
-        Rounds of corner cuts after the farthest-visible pass (0: only cut corners between
-        mutually visible path nodes); 3.  Each round costs about one more check of the
-        path's length.
+    {parameters}
 
     Attributes
     ----------
@@ -284,89 +238,19 @@ class ASDTRRT(PythonPlanner):
         The solution before and after corner cutting, shape (K, D).
     """
 
-    def __init__(
-        self,
-        si: ob.SpaceInformation,
-        *,
-        seed: int | None = None,
-        apf: bool = True,
-        adaptive_step: bool = True,
-        step_size: float = 0.0,
-        alpha: float = 0.8,
-        phi_att: float = 0.5,
-        phi_rep: float = 0.25,
-        d0: float = 0.0,
-        d_obs: float = 10.0,
-        radius: float = 0.0,
-        shrink: float = 0.5,
-        shrink_floor: float = 0.5,
-        goal_bias: float = 0.05,
-        simplify: bool = True,
-        environment: Environment | None = None,
-        max_iterations: int = 0,
-        name: str = "ASDTRRT",
-        attract_to: str = "nearest",
-        rep_limit: float = 1.0,
-        shortcut_rounds: int = 3,
-    ):
-        super().__init__(si, name, seed)
-        self.apf = bool(apf)
-        self.adaptive_step = bool(adaptive_step)
-        self.step_size = float(step_size)
-        self.alpha = float(alpha)
-        self.phi_att = float(phi_att)
-        self.phi_rep = float(phi_rep)
-        self.d0 = float(d0)
-        self.d_obs = float(d_obs)
-        self.radius = float(radius)
-        self.shrink = float(shrink)
-        self.shrink_floor = float(shrink_floor)
-        self.goal_bias = float(goal_bias)
-        self.simplify = bool(simplify)
-        self.environment = environment
-        self.max_iterations = int(max_iterations)
-        self.attract_to = str(attract_to)
-        self.rep_limit = float(rep_limit)
-        self.shortcut_rounds = int(shortcut_rounds)
-        self._check_params()
+    PARAMS = PARAMS
+    DEFAULT_NAME = "ASDTRRT"
+
+    def __init__(self, si: ob.SpaceInformation, *, seed: int | None = None,
+                 name: str | None = None, **params):
+        super().__init__(si, seed=seed, name=name, **params)
         self._reset_results()
 
     # -- parameters -----------------------------------------------------------------------
-    def _check_params(self) -> None:
-        for key in ("step_size", "d0", "radius"):
-            if getattr(self, key) < 0:
-                raise ValueError(f"{key} must be >= 0 (0 = default), got {getattr(self, key)}")
-        for key in ("alpha", "phi_att", "phi_rep", "rep_limit"):
-            if getattr(self, key) < 0:
-                raise ValueError(f"{key} must be >= 0, got {getattr(self, key)}")
-        if not self.d_obs > 0:
-            raise ValueError(f"d_obs must be positive, got {self.d_obs}")
-        if not 0 < self.shrink < 1:
-            raise ValueError(f"shrink must be in (0, 1), got {self.shrink}")
-        if not 0 < self.shrink_floor <= 1:
-            raise ValueError(f"shrink_floor must be in (0, 1], got {self.shrink_floor}")
-        if not 0 <= self.goal_bias <= 1:
-            raise ValueError(f"goal_bias must be in [0, 1], got {self.goal_bias}")
-        if self.max_iterations < 0:
-            raise ValueError(f"max_iterations must be >= 0, got {self.max_iterations}")
-        if self.attract_to not in ATTRACT_TO:
-            raise ValueError(f"attract_to must be one of {ATTRACT_TO}, got {self.attract_to!r}")
-        if self.shortcut_rounds < 0:
-            raise ValueError(f"shortcut_rounds must be >= 0, got {self.shortcut_rounds}")
-
-    def resolved_parameters(self) -> dict[str, float]:
-        """The numbers the next solve uses, with the 0 = default choices resolved."""
-        space = self._real_vector_space()
-        s0 = self.step_size or DEFAULT_STEP_FRACTION * space.getMaximumExtent()
+    def _resolved_parameters(self) -> dict[str, float]:
+        """S0, d0 and the N_obs radius with their 0 = default choices resolved."""
+        s0 = self.step_size or DEFAULT_STEP_FRACTION * self._space.getMaximumExtent()
         return {"step_size": s0, "d0": self.d0 or 0.5 * s0, "radius": self.radius or 2.0 * s0}
-
-    def _real_vector_space(self) -> ob.RealVectorStateSpace:
-        space = self._si.getStateSpace()
-        if not isinstance(space, ob.RealVectorStateSpace):
-            raise TypeError(
-                f"{self.getName()} needs a RealVectorStateSpace, got {type(space).__name__}"
-            )
-        return space
 
     # -- hooks of PythonPlanner -----------------------------------------------------------
     def _reset_results(self) -> None:
@@ -380,25 +264,22 @@ class ASDTRRT(PythonPlanner):
         self._reset_results()
 
     # -- geometry helpers -----------------------------------------------------------------
-    @staticmethod
-    def _set(state, x: np.ndarray) -> None:
-        for i, v in enumerate(x.tolist()):
-            state[i] = v
-
     def _motion_ok(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """``si.checkMotion(a, b)``: the installed validator checks ``b`` and the motion."""
-        self._set(self._sa, a)
-        self._set(self._sb, b)
-        self._n_motion += 1
+        """``si.checkMotion(a, b)``: the installed validator checks ``b`` and the motion.
+
+        A validator of this package answers the same question on coordinate arrays
+        (``check_values``), which saves the round trip through OMPL states.
+        """
+        if self._direct is not None:
+            return bool(self._direct(a, b))
+        set_state(self._sa, a)
+        set_state(self._sb, b)
         return bool(self._si.checkMotion(self._sa, self._sb))
 
     def _state_ok(self, x: np.ndarray) -> bool:
-        self._set(self._sa, x)
+        set_state(self._sa, x)
         self._n_valid += 1
         return bool(self._si.isValid(self._sa))
-
-    def _to_array(self, state) -> np.ndarray:
-        return np.array([state[i] for i in range(self._dim)], dtype=float)
 
     def _environment(self, x: np.ndarray, repulsion: bool) -> tuple[np.ndarray | None, float]:
         """``(F_rep, N_obs)`` at ``x`` from one environment query (what the settings need)."""
@@ -439,7 +320,7 @@ class ASDTRRT(PythonPlanner):
             self._n_retry += 1
 
     # -- the search -----------------------------------------------------------------------
-    def _extend(self, tree: _Tree, other: _Tree) -> int | None:
+    def _extend(self, tree: _GuidedTree, other: _GuidedTree) -> int | None:
         """One guided extension of ``tree`` (steps 1-5 of the module docstring)."""
         rng = self.rng
         if self.goal_bias > 0 and rng.uniform01() < self.goal_bias:
@@ -480,7 +361,7 @@ class ASDTRRT(PythonPlanner):
         self.step_sizes.append(moved[1])
         return tree.add(moved[0], i_near)
 
-    def _connect(self, tree: _Tree, x_target: np.ndarray, ptc) -> int | None:
+    def _connect(self, tree: _GuidedTree, x_target: np.ndarray, ptc) -> int | None:
         """Greedy connect of ``tree`` toward ``x_target``; index of the node reaching it."""
         i = tree.nearest(x_target)
         while True:
@@ -507,13 +388,12 @@ class ASDTRRT(PythonPlanner):
 
     def _solve(self, ptc) -> ob.PlannerStatus:
         self._reset_results()
-        self._check_params()
-        space = self._real_vector_space()
+        space = self._space
         self._dim = space.getDimension()
         bounds = space.getBounds()
         self._low = np.array(bounds.low, dtype=float)
         self._high = np.array(bounds.high, dtype=float)
-        resolved = self.resolved_parameters()
+        resolved = self._resolved_parameters()
         self._s0, self._d0, self._radius = (
             resolved["step_size"],
             resolved["d0"],
@@ -521,9 +401,18 @@ class ASDTRRT(PythonPlanner):
         )
         self._env = self.environment if self.environment is not None else NoEnvironment()
         self._sa, self._sb = self._si.allocState(), self._si.allocState()
-        self._n_valid = self._n_motion = self._n_retry = self._n_blocked = self._n_env = 0
-        self._n_motion_search = self._n_unguided = 0
-        self._seen: dict[bytes, bool] = {}
+        self._n_valid = self._n_retry = self._n_blocked = self._n_env = 0
+        self._n_unguided = self._n_repairs = 0
+        self._search_calls: int | None = None
+        self._certified = MotionMemo(self._motion_ok)
+        validator = self._si.getMotionValidator()
+        self._direct = getattr(validator, "check_values", None)
+        precheck = getattr(validator, "precheck", None) if self.lazy else None
+        self._lazy = callable(precheck)
+        self._visible = (LazyMotionMemo(precheck, self._certified) if self._lazy
+                         else self._certified)
+        self._margin = sampling_margin(self._si)
+        self._fine = fine_check(self._si)
 
         pdef = self.getProblemDefinition()
         goal = pdef.getGoal()
@@ -532,9 +421,10 @@ class ASDTRRT(PythonPlanner):
             return ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
 
         pis = self.getPlannerInputStates()
-        start_tree, goal_tree = _Tree(self._dim), _Tree(self._dim)
+        pis.restart()  # a second solve without clear() starts from the same states
+        start_tree, goal_tree = _GuidedTree(self._dim), _GuidedTree(self._dim)
         while (s := pis.nextStart()) is not None:
-            x = self._to_array(s)
+            x = state_values(s, self._dim)
             if self._state_ok(x):
                 start_tree.add(x, -1)
         if start_tree.n == 0:
@@ -543,7 +433,7 @@ class ASDTRRT(PythonPlanner):
 
         status = ob.PlannerStatus.TIMEOUT
         iterations, n_goals = 0, 0
-        solution: tuple[list[int], list[int], _Tree] | None = None
+        path: np.ndarray | None = None
         trees = (start_tree, goal_tree)
         try:
             while not ptc():
@@ -552,7 +442,7 @@ class ASDTRRT(PythonPlanner):
                 if goal_tree.n == 0 or (pis.haveMoreGoalStates() and n_goals < goal_tree.n // 2):
                     g = pis.nextGoal(ptc) if goal_tree.n == 0 else pis.nextGoal()
                     if g is not None:
-                        x = self._to_array(g)
+                        x = state_values(g, self._dim)
                         n_goals += 1
                         if self._state_ok(x):
                             goal_tree.add(x, -1)
@@ -571,154 +461,104 @@ class ASDTRRT(PythonPlanner):
                 if i_new is None:
                     continue
                 j = self._connect(other, tree.states[i_new], ptc)
-                if j is not None:
-                    solution = (tree.branch(i_new), other.branch(j), tree)
+                if j is None:
+                    continue
+                if self._search_calls is None:
+                    self._search_calls = self._visible.calls
+                pts, owners = self._raw_path(tree, tree.branch(i_new), other, other.branch(j),
+                                             start_tree)
+                path = self._finish(pts, owners, ptc)
+                if path is not None:
                     break
         finally:
-            self._n_motion_search = self._n_motion
             self._record(iterations, n_goals, start_tree, goal_tree)
-            self.counters["search motion checks"] = float(self._n_motion_search)
-            self.counters["shortcut motion checks"] = 0.0
 
-        if solution is None:
+        if path is None:
             return ob.PlannerStatus(status)
-        branch_a, branch_b, tree_a = solution
-        tree_b = goal_tree if tree_a is start_tree else start_tree
-        # branch_a runs x_new → root of tree_a, branch_b the meeting node → root of tree_b;
-        # the meeting node and x_new are the same point, so it is kept once.
-        pts = np.concatenate([tree_a.states[branch_a[::-1]], tree_b.states[branch_b[1:]]])
-        if tree_a is goal_tree:
-            pts = pts[::-1]
-        self.raw_path = pts
-        self.path = self._shorten(pts, ptc) if self.simplify else pts
-        path = og.PathGeometric(self._si)
-        state = self._si.allocState()
-        for x in self.path:
-            self._set(state, x)
-            path.append(state)
-        pdef.addSolutionPath(path, False, 0.0, self.getName())
+        self.path = path
+        pdef.addSolutionPath(make_path(self._si, self.path), False, 0.0, self.getName())
+        search = self._search_calls if self._search_calls is not None else self._visible.calls
+        full = self._certified.calls if self._lazy else 0
         self.counters.update(
             {
                 "path states raw": float(len(self.raw_path)),
                 "path states": float(len(self.path)),
-                "path length raw": _length(self.raw_path),
-                "path length": _length(self.path),
+                "path length raw": polyline_length(self.raw_path),
+                "path length": polyline_length(self.path),
                 "validity checks": float(self._n_valid),
-                "motion checks": float(self._n_motion),
-                "collision checks": float(self._n_valid + self._n_motion),
-                "shortcut motion checks": float(self._n_motion - self._n_motion_search),
+                "motion checks": float(self._visible.calls + full),
+                "collision checks": float(self._n_valid + self._visible.calls + full),
+                "search motion checks": float(search),
+                "shortcut motion checks": float(self._visible.calls - search),
+                "certified motions": float(self._certified.calls),
+                "lazy repairs": float(self._n_repairs),
+                "pruned nodes": float(start_tree.pruned + goal_tree.pruned),
             }
         )
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
 
-    # -- corner cutting -------------------------------------------------------------------
-    def _shorten(self, pts: np.ndarray, ptc) -> np.ndarray:
-        """Cut corners of the raw path (module docstring, "Corner cutting").
+    # -- the solution ---------------------------------------------------------------------
+    def _raw_path(self, tree_a: _GuidedTree, branch_a: list[int], tree_b: _GuidedTree,
+                  branch_b: list[int], start_tree: _GuidedTree):
+        """The joined branches, start to goal, and who owns each of its edges.
 
-        Every segment of the returned path has passed ``si.checkMotion`` exactly as it
-        stands; when ``ptc`` fires midway the best fully checked path so far is returned.
+        ``branch_a`` runs x_new → root of ``tree_a``, ``branch_b`` the meeting node → root of
+        ``tree_b``; the meeting node and x_new are the same point, so it is kept once.
+        ``owners[k]`` is (tree, child node) of the tree edge between points k and k+1.
         """
-        # The raw path's edges were checked when the trees grew them.
-        for a, b in zip(pts[:-1], pts[1:], strict=True):
-            self._seen[a.tobytes() + b.tobytes()] = True
-        pts = self._farthest_visible(pts, ptc)
-        checked = pts
-        for _ in range(self.shortcut_rounds):
-            if len(pts) < 3 or ptc():
-                break
-            before = _length(pts)
-            pts = self._cut_round(pts, ptc)
-            if _length(pts) >= before - 1e-9 * max(before, 1.0):
-                break
-        if pts is checked:
-            return pts
-        # The pieces that a cut leaves of a segment (a0 -> a, b -> b0) lie on checked
-        # motions but were not checked themselves: a discrete validator samples them at
-        # other points.  Check them now, so the path is valid under the validator as it is.
-        for a, b in zip(pts[:-1], pts[1:], strict=True):
-            if ptc() or not self._visible(a, b):
-                return checked
-        return pts
+        pts = np.concatenate([tree_a.states[branch_a[::-1]], tree_b.states[branch_b[1:]]])
+        owners = [(tree_a, c) for c in branch_a[::-1][1:]]
+        owners += [(tree_b, c) for c in branch_b[:-1]]
+        if tree_a is not start_tree:
+            pts, owners = pts[::-1], owners[::-1]
+        self.raw_path = pts
+        return pts, owners
 
-    def _visible(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """``si.checkMotion(a, b)``, remembered (also for ``b -> a``) in ``self._seen``.
+    def _finish(self, pts: np.ndarray, owners: list, ptc) -> np.ndarray | None:
+        """The path to return: corner-cut, every motion passed ``si.checkMotion``.
 
-        Every motion of a solve goes through here, so none is checked twice: the search
-        repeats motions exactly when a goal-biased sample meets the same blocked node again
-        (the same direction and step, and the same shrink-retries), and the corner cutting
-        asks again for motions the search or an earlier round decided.
+        Eager (``lazy`` off, or a validator without a pre-check) every motion the search
+        and the cutting used was fully checked.  Lazy, they were pre-checked only: the cut
+        path's motions are certified now; one that fails is remembered as blocked and the
+        raw path is cut again (at most :data:`LAZY_REPAIRS` times), then the raw path's
+        own edges are certified and cut with full checks only.  A raw edge that fails means
+        the tree was wrong there: its subtree is pruned and None is returned, so the search
+        goes on.
         """
-        ab = a.tobytes() + b.tobytes()
-        seen = self._seen.get(ab)
-        if seen is None:
-            seen = self._seen.get(b.tobytes() + a.tobytes())
-        if seen is None:
-            if len(self._seen) >= SEEN_LIMIT:
-                self._seen.clear()
-            seen = self._seen[ab] = self._motion_ok(a, b)
-        return seen
-
-    def _farthest_visible(self, pts: np.ndarray, ptc) -> np.ndarray:
-        """From each kept node, jump to a far later node it sees: the path's end first, else
-        a bisection over the later nodes between the next one (seen: a tree edge) and the
-        first one found blocked.
-
-        That costs O(log n) motion checks per kept node instead of up to n.  It matters where
-        a motion check costs in proportion to its length whether or not it is blocked (a
-        swept certificate of a mapped curve, as in the arm's pipe-level space: there the
-        downward scan from the end took 60 % of the solve).  Visibility along a path is not
-        monotone, so the jump is to a far visible node, not always the farthest; the corner
-        cuts that follow tighten the rest.
-        """
-        keep = [0]
-        i, last = 0, len(pts) - 1
-        while i < last:
-            lo, hi = i + 1, last
+        cut = self._cut
+        if not self._lazy:
+            return cut(pts, self._visible, ptc) if self.simplify else pts
+        if self.simplify:
+            for _ in range(LAZY_REPAIRS):
+                candidate = cut(pts, self._visible, ptc)
+                if self._certify_all(candidate, ptc):
+                    return candidate
+                self._n_repairs += 1
+                if ptc():
+                    return None
+        for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
             if ptc():
-                hi = lo  # keep the rest of the path: the tree's own, checked edges
-            elif self._visible(pts[i], pts[hi]):
-                lo = hi
-            while hi - lo > 1 and not ptc():
-                mid = (lo + hi) // 2
-                if self._visible(pts[i], pts[mid]):
-                    lo = mid
-                else:
-                    hi = mid
-            keep.append(lo)
-            i = lo
-        return pts[keep]
+                return None
+            if not self._visible.certify(a, b):
+                tree, child = owners[k]
+                tree.prune(child)
+                self._n_repairs += 1
+                return None
+        return cut(pts, self._certified, ptc) if self.simplify else pts
 
-    def _cut_round(self, pts: np.ndarray, ptc) -> np.ndarray:
-        """One pass over the interior vertices: drop a vertex whose neighbours see each
-        other, else replace it by the deepest visible cut ``a -> b`` with
-        ``a = v + t (prev - v)``, ``b = v + t (next - v)``, ``t`` bisected
-        :data:`CUT_BISECTIONS` times in (0, 1)."""
-        out = [p for p in pts]
-        min_gain = CUT_MIN_GAIN * self._s0
-        j = 1
-        while j < len(out) - 1 and not ptc():
-            a0, v, b0 = out[j - 1], out[j], out[j + 1]
-            if _dist(a0, v) + _dist(v, b0) - _dist(a0, b0) < min_gain:
-                j += 1  # nearly straight: even dropping the vertex would gain too little
-                continue
-            if self._visible(a0, b0):
-                del out[j]
-                continue
-            lo, hi = 0.0, 1.0
-            for _ in range(CUT_BISECTIONS):
-                t = 0.5 * (lo + hi)
-                if self._visible(v + t * (a0 - v), v + t * (b0 - v)):
-                    lo = t
-                else:
-                    hi = t
-            if lo > 0.0:
-                out[j : j + 1] = [v + lo * (a0 - v), v + lo * (b0 - v)]
-                j += 2
-            else:
-                j += 1
-        return np.array(out)
+    def _cut(self, pts: np.ndarray, visible: MotionMemo, ptc) -> np.ndarray:
+        if self._fine is not None:
+            visible = _FineVisible(visible, self._fine)
+        return cut_corners(pts, visible, self._s0, ptc, self.shortcut_rounds,
+                           margin=self._margin)
 
-    def _record(self, iterations: int, n_goals: int, start: _Tree, goal: _Tree) -> None:
+    def _certify_all(self, pts: np.ndarray, ptc) -> bool:
+        for a, b in zip(pts[:-1], pts[1:], strict=True):
+            if ptc() or not self._visible.certify(a, b):
+                return False
+        return True
+
+    def _record(self, iterations: int, n_goals: int, start: _GuidedTree, goal: _GuidedTree) -> None:
         """Fill :attr:`counters` and the tree snapshots (called on every exit of the search)."""
         self.start_tree, self.goal_tree = start.snapshot(), goal.snapshot()
         steps = np.asarray(self.step_sizes, dtype=float)
@@ -730,8 +570,8 @@ class ASDTRRT(PythonPlanner):
                 "goal tree size": float(goal.n),
                 "nodes": float(start.n + goal.n),
                 "validity checks": float(self._n_valid),
-                "motion checks": float(self._n_motion),
-                "collision checks": float(self._n_valid + self._n_motion),
+                "motion checks": float(self._visible.calls),
+                "collision checks": float(self._n_valid + self._visible.calls),
                 "shrink retries": float(self._n_retry),
                 "blocked extensions": float(self._n_blocked),
                 "steps": float(len(steps)),
@@ -747,11 +587,3 @@ class ASDTRRT(PythonPlanner):
         self.counters.update({f"step hist {i}": float(c) for i, c in enumerate(hist)})
         self.counters.setdefault("iteration limit", 0.0)
 
-
-def _length(pts: np.ndarray) -> float:
-    return float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
-
-
-def _dist(a: np.ndarray, b: np.ndarray) -> float:
-    d = a - b
-    return math.sqrt(float(d @ d))

@@ -2,8 +2,8 @@
 
 OMPL's Benchmark runs Python planners through the ``ompl.base.Planner`` interface, but its
 Python bindings cannot take a Python planner's PlannerData, declared parameters or progress
-properties (see ``docs/ompl-2.0.1-notes.md``).  :class:`PythonPlanner` gives every planner here the same
-behaviour instead:
+properties (see ``docs/ompl-2.0.1-notes.md``).  :class:`PythonPlanner` gives every planner
+here the same behaviour instead:
 
 * its own ``ompl.util.RNG`` seeded from a ``seed`` parameter (default: a draw from OMPL's
   global RNG), so an explicit seed repeats a run exactly in any process;
@@ -15,12 +15,15 @@ behaviour instead:
 
 from __future__ import annotations
 
+import inspect
 import traceback
+from typing import ClassVar
 
 import numpy as np
 import ompl.base as ob
 import ompl.util as ou
 
+from asdtrrt_ompl.planners.params import ParamTable, declare
 from asdtrrt_ompl.planners.seeding import check_seed, draw_global_seed
 
 
@@ -65,25 +68,85 @@ def guard_solve(planner: ob.Planner) -> bool:
 class PythonPlanner(ob.Planner):
     """Base class of the suite's Python planners.
 
-    Subclasses implement :meth:`_solve` (and usually :meth:`_clear`, :meth:`_setup`); they
-    draw every random number from :attr:`rng` and count their work in :attr:`counters`.
+    Subclasses declare their parameters once in ``PARAMS`` (a
+    :class:`~asdtrrt_ompl.planners.params.ParamTable`), name themselves in ``DEFAULT_NAME``,
+    and implement :meth:`_solve` (and usually :meth:`_clear`, :meth:`_setup`); they draw
+    every random number from :attr:`rng` and count their work in :attr:`counters`.
+
+    As OMPL's own planners do, a planner here
+
+    * refuses at construction a state space it cannot plan in, and a bad parameter value
+      (NaN, out of range, unknown name), with one line naming the parameter;
+    * sets itself up on the first ``solve`` if the caller did not call ``setup``;
+    * accepts ``solve(seconds)`` as well as ``solve(ptc)``;
+    * can solve again without ``clear`` (the search restarts from the problem's start and
+      goal states).
 
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        The space the planner works in.
-    name : str
-        The planner's name as OMPL and the benchmark database show it.
+        The space the planner works in (a bounded ``RealVectorStateSpace``).
     seed : int, optional
         Seed of the planner's own RNG.  Default: drawn from OMPL's global RNG.
+    name : str, optional
+        The planner's name as OMPL and the benchmark database show it
+        (default ``DEFAULT_NAME``).
+    **params
+        Values of the parameters in ``PARAMS``; each is also an attribute of that name.
+        Change attributes between solves, not during one; they are checked again at solve.
     """
 
-    def __init__(self, si: ob.SpaceInformation, name: str, seed: int | None = None):
+    PARAMS: ClassVar[ParamTable] = declare()
+    DEFAULT_NAME: ClassVar[str] = "PythonPlanner"
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        # One table: the constructor's signature and the docstring's parameter list come
+        # from PARAMS, so help(), inspect.signature and the registry all see the same names.
+        lead = [inspect.Parameter("si", inspect.Parameter.POSITIONAL_ONLY)]
+        extra = [inspect.Parameter("seed", inspect.Parameter.KEYWORD_ONLY, default=None),
+                 inspect.Parameter("name", inspect.Parameter.KEYWORD_ONLY,
+                                   default=cls.DEFAULT_NAME)]
+        cls.__signature__ = cls.PARAMS.signature(lead + extra)
+        if cls.__doc__ and "{parameters}" in cls.__doc__:
+            text = cls.PARAMS.numpydoc().replace("\n", "\n    ")
+            cls.__doc__ = cls.__doc__.replace("{parameters}", text)
+
+    def __init__(self, si: ob.SpaceInformation, *, seed: int | None = None,
+                 name: str | None = None, **params):
+        name = self.DEFAULT_NAME if name is None else str(name)
+        space = si.getStateSpace()
+        if not isinstance(space, ob.RealVectorStateSpace):
+            raise TypeError(f"{name} plans in a RealVectorStateSpace, got "
+                            f"{type(space).__name__}")
+        values = {**self.PARAMS.defaults(), **self.PARAMS.check(name, params)}
         super().__init__(si, name)
         self._si = si
+        self._space = space
+        self._is_setup = False
         self.counters: dict[str, float] = {}
         self.last_error: str | None = None
-        self.seed = draw_global_seed() if seed is None else int(seed)
+        for key, value in values.items():
+            setattr(self, key, value)
+        self.seed = draw_global_seed() if seed is None else seed
+
+    # -- parameters -----------------------------------------------------------------------
+    def check_parameters(self) -> None:
+        """Check the current attribute values against ``PARAMS`` (ValueError, one line)."""
+        values = self.PARAMS.check(self.getName(), {k: getattr(self, k)
+                                                    for k in self.PARAMS.names()})
+        for key, value in values.items():
+            setattr(self, key, value)
+
+    def parameter_values(self) -> dict[str, object]:
+        """Every parameter's value, with "0 = derive from the space" defaults resolved."""
+        out = {k: getattr(self, k) for k in self.PARAMS.names()}
+        out.update(self._resolved_parameters())
+        return out
+
+    def _resolved_parameters(self) -> dict[str, object]:
+        """Values derived from the space for parameters left at their automatic default."""
+        return {}
 
     # -- seeding --------------------------------------------------------------------------
     @property
@@ -103,8 +166,16 @@ class PythonPlanner(ob.Planner):
 
     # -- the ompl.base.Planner interface ------------------------------------------------
     def solve(self, ptc):  # noqa: D401 - OMPL's signature
-        """Run :meth:`_solve`; any exception becomes a CRASH status, logged."""
+        """Run :meth:`_solve`; any exception becomes a CRASH status, logged.
+
+        ``ptc`` is a termination condition or a time limit in seconds.
+        """
         try:
+            if isinstance(ptc, int | float) and not isinstance(ptc, bool):
+                ptc = ob.timedPlannerTerminationCondition(float(ptc))
+            if not self._is_setup:
+                self.setup()
+            self.check_parameters()
             return self._solve(ptc)
         except Exception as exc:  # noqa: BLE001 - must never escape into OMPL's Benchmark
             self.counters["crashed"] = 1.0
@@ -118,7 +189,9 @@ class PythonPlanner(ob.Planner):
 
     def setup(self):
         super().setup()
+        self.check_parameters()
         self._setup()
+        self._is_setup = True
 
     # -- for subclasses -------------------------------------------------------------------
     def _solve(self, ptc) -> ob.PlannerStatus:

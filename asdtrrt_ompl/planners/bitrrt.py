@@ -1,6 +1,6 @@
 """BiTRRT: the bidirectional transition-based RRT as a Python ``ompl.base.Planner``.
 
-The ompl 2.0.1 wheel does not bind OMPL's own ``BiTRRT`` (see ``NOTES-ompl.md``), so this
+The ompl 2.0.1 wheel does not bind OMPL's own ``BiTRRT`` (see ``docs/ompl-2.0.1-notes.md``), so this
 module provides one with OMPL's parameter names, meanings and defaults.  The registry
 (:mod:`asdtrrt_ompl.planners.registry`) hands out ``ompl.geometric.BiTRRT`` instead as soon
 as a wheel binds it.
@@ -62,7 +62,10 @@ import ompl.base as ob
 import ompl.geometric as og
 import ompl.util as ou
 
+from asdtrrt_ompl.ompl_bridge.convert import set_state, state_values
 from asdtrrt_ompl.planners.base import PythonPlanner
+from asdtrrt_ompl.planners.params import declare, numeric
+from asdtrrt_ompl.planners.tree import Tree
 
 # OMPL's SelfConfig sets a range of 0.2 x the space's maximum extent and BiTRRT scales it by
 # magic::COST_MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION (0.175): 0.035 x extent in all.
@@ -78,16 +81,24 @@ COST_SPREAD_FRACTION = 0.1
 # among flat paths the shorter one still costs less.
 MECHANICAL_WORK_PATH_LENGTH_WEIGHT = 1e-5
 
-#: OMPL's BiTRRT parameters and their defaults (0 for range and frontier_threshold means
-#: "derive from the space at setup", as in OMPL).
-PARAM_DEFAULTS: dict[str, float] = {
-    "range": 0.0,
-    "temp_change_factor": 0.1,
-    "init_temperature": 100.0,
-    "frontier_threshold": 0.0,
-    "frontier_node_ratio": 0.1,
-    "cost_threshold": math.inf,
-}
+#: OMPL's BiTRRT parameters, names, meanings and defaults (0 for range and
+#: frontier_threshold means "derive from the space at setup", as in OMPL).
+PARAMS = declare(
+    numeric("range", 0.0, "Longest step added to a tree; 0 = 0.035 x the space's maximum "
+            "extent."),
+    numeric("temp_change_factor", 0.1, "After a refused transition the temperature is "
+            "multiplied by exp(factor)."),
+    numeric("init_temperature", 100.0, "Temperature at the start of a search (high: explore "
+            "freely at first).", low_open=True),
+    numeric("frontier_threshold", 0.0, "A step longer than this makes a frontier node; 0 = "
+            "0.01 x the space's maximum extent."),
+    numeric("frontier_node_ratio", 0.1, "Largest tolerated ratio of non-frontier to frontier "
+            "nodes (0.1: one in ten)."),
+    numeric("cost_threshold", math.inf, "Motions whose cost is not better than this are never "
+            "added.", low=None, allow_inf=True),
+)
+#: The defaults by name (OMPL's values).
+PARAM_DEFAULTS = PARAMS.defaults()
 
 
 class MechanicalWorkObjective(ob.OptimizationObjective):
@@ -145,51 +156,18 @@ class _Grow(enum.Enum):
     REACHED = 2  # a node was added at the target
 
 
-class _Tree:
-    """One search tree: coordinates (for nearest-neighbour search), states, parents, roots.
-
-    Coordinates live in a growing numpy array because a vectorised linear scan is the
-    fastest nearest-neighbour search available from Python at these tree sizes.
-    """
+class _StateTree(Tree):
+    """A :class:`~asdtrrt_ompl.planners.tree.Tree` that also owns each node's OMPL state (the
+    objective's costs are computed on states)."""
 
     def __init__(self, dim: int, is_start: bool):
+        super().__init__(dim)
         self.is_start = is_start
-        self._coords = np.empty((256, dim))
-        self.states: list = []
-        self.parents: list[int] = []
-        self.roots: list[int] = []
+        self.ompl_states: list = []
 
-    def __len__(self) -> int:
-        return len(self.states)
-
-    def coords(self, i: int) -> np.ndarray:
-        return self._coords[i]
-
-    def add(self, state, values: np.ndarray, parent: int) -> int:
-        i = len(self.states)
-        if i == len(self._coords):
-            self._coords = np.concatenate([self._coords, np.empty_like(self._coords)])
-        self._coords[i] = values
-        self.states.append(state)
-        self.parents.append(parent)
-        self.roots.append(i if parent < 0 else self.roots[parent])
-        return i
-
-    def nearest(self, values: np.ndarray) -> int:
-        diff = self._coords[: len(self.states)] - values
-        return int(np.argmin(np.einsum("ij,ij->i", diff, diff)))
-
-    def branch(self, i: int) -> list[int]:
-        """Indices from node ``i`` up to its root."""
-        out = []
-        while i >= 0:
-            out.append(i)
-            i = self.parents[i]
-        return out
-
-
-def _values(state, dim: int) -> np.ndarray:
-    return np.fromiter((state[k] for k in range(dim)), dtype=float, count=dim)
+    def add_state(self, state, values: np.ndarray, parent: int) -> int:
+        self.ompl_states.append(state)
+        return self.add(values, parent)
 
 
 class BiTRRT(PythonPlanner):
@@ -202,78 +180,35 @@ class BiTRRT(PythonPlanner):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        Over a ``RealVectorStateSpace`` (any dimension, bounded).  Validity goes through
+        Over a bounded ``RealVectorStateSpace`` (any dimension).  Validity goes through
         ``si.isValid`` and ``si.checkMotion``, so a custom motion validator is honoured.
-    range : float
-        Longest step added to a tree; 0 means 0.035 x the space's maximum extent.
-    temp_change_factor : float
-        After a refused transition the temperature is multiplied by ``exp(factor)``.
-    init_temperature : float
-        Temperature at the start of a search (high: explore freely at first).
-    frontier_threshold : float
-        A step longer than this makes a frontier node; 0 means 0.01 x maximum extent.
-    frontier_node_ratio : float
-        Largest tolerated ratio of non-frontier to frontier nodes (0.1: one in ten).
-    cost_threshold : float
-        Motions whose cost is not better than this are never added (default: +inf).
     seed : int, optional
         Seed of the planner's own RNG; default drawn from OMPL's global RNG.
     name : str
-        The planner's name as OMPL and the benchmark database show it.
+        The planner's name as OMPL and the benchmark database show it ("BiTRRT").
+    {parameters}
 
     Attributes
     ----------
     counters : dict
-        After a run: ``iterations``, ``start_tree_size``, ``goal_tree_size``,
-        ``collision_checks`` (``isValid`` and ``checkMotion`` calls), ``transition_tests``,
-        ``transition_test_failures``, ``temperature`` (final), ``frontier_nodes``,
-        ``nonfrontier_nodes``, ``connect_attempts``.  They accumulate until :meth:`clear`.
+        After a run: ``iterations``, ``start tree size``, ``goal tree size``, ``nodes``,
+        ``collision checks`` (``isValid`` and ``checkMotion`` calls), ``transition tests``,
+        ``transition test failures``, ``temperature`` (final), ``frontier nodes``,
+        ``nonfrontier nodes``, ``connect attempts``.  They accumulate until :meth:`clear`.
     """
 
-    def __init__(self, si: ob.SpaceInformation, *, range: float = 0.0,  # noqa: A002 - OMPL's name
-                 temp_change_factor: float = 0.1, init_temperature: float = 100.0,
-                 frontier_threshold: float = 0.0, frontier_node_ratio: float = 0.1,
-                 cost_threshold: float = math.inf, seed: int | None = None,
-                 name: str = "BiTRRT"):
-        space = si.getStateSpace()
-        if not isinstance(space, ob.RealVectorStateSpace):
-            raise TypeError(f"{name} works on a RealVectorStateSpace, got "
-                            f"{type(space).__name__}")
-        super().__init__(si, name, seed)
-        self.range = float(range)
-        self.temp_change_factor = float(temp_change_factor)
-        self.init_temperature = float(init_temperature)
-        self.frontier_threshold = float(frontier_threshold)
-        self.frontier_node_ratio = float(frontier_node_ratio)
-        self.cost_threshold = float(cost_threshold)
-        self._check_params()
-        self._space = space
-        self._dim = space.getDimension()
+    PARAMS = PARAMS
+    DEFAULT_NAME = "BiTRRT"
+
+    def __init__(self, si: ob.SpaceInformation, *, seed: int | None = None,
+                 name: str | None = None, **params):
+        super().__init__(si, seed=seed, name=name, **params)
+        self._dim = self._space.getDimension()
         self.connection_range = 0.0  # set in setup, from the space's resolution
         self._reset_search()
 
-    # -- parameters -----------------------------------------------------------------------
-    def params_dict(self) -> dict[str, float]:
-        """The six OMPL parameters and their current values (resolved after setup)."""
-        return {key: getattr(self, key) for key in PARAM_DEFAULTS}
-
-    def _check_params(self) -> None:
-        checks = {
-            "range": self.range >= 0.0,
-            "temp_change_factor": self.temp_change_factor >= 0.0,
-            "init_temperature": self.init_temperature > 0.0,
-            "frontier_threshold": self.frontier_threshold >= 0.0,
-            "frontier_node_ratio": self.frontier_node_ratio >= 0.0,
-            "cost_threshold": not math.isnan(self.cost_threshold),
-        }
-        for key, ok in checks.items():
-            value = getattr(self, key)
-            if not ok or (key != "cost_threshold" and not math.isfinite(value)):
-                raise ValueError(f"{self.getName()}: parameter {key} = {value!r} is out of range")
-
     # -- PythonPlanner hooks --------------------------------------------------------------
     def _setup(self) -> None:
-        self._check_params()
         extent = self._si.getMaximumExtent()
         eps = np.finfo(float).eps
         if self.range < eps:
@@ -291,8 +226,8 @@ class BiTRRT(PythonPlanner):
         self._reset_search()
 
     def _reset_search(self) -> None:
-        self._start = _Tree(self._dim, is_start=True)
-        self._goal = _Tree(self._dim, is_start=False)
+        self._start = _StateTree(self._dim, is_start=True)
+        self._goal = _StateTree(self._dim, is_start=False)
         self._start_costs: list[float] = []
         self.temperature = self.init_temperature
         # Both counts start at 1, as in OMPL, so the ratio is defined from the first node.
@@ -309,21 +244,20 @@ class BiTRRT(PythonPlanner):
     def _publish_counters(self) -> None:
         self.counters.update({
             "iterations": float(self._iterations),
-            "start_tree_size": float(len(self._start)),
-            "goal_tree_size": float(len(self._goal)),
-            "collision_checks": float(self._checks),
-            "transition_tests": float(self._tests),
-            "transition_test_failures": float(self._test_failures),
+            "start tree size": float(len(self._start)),
+            "goal tree size": float(len(self._goal)),
+            "nodes": float(len(self._start) + len(self._goal)),
+            "collision checks": float(self._checks),
+            "transition tests": float(self._tests),
+            "transition test failures": float(self._test_failures),
             "temperature": float(self.temperature),
-            "frontier_nodes": float(self._frontier - 1),
-            "nonfrontier_nodes": float(self._nonfrontier - 1),
-            "connect_attempts": float(self._connects),
+            "frontier nodes": float(self._frontier - 1),
+            "nonfrontier nodes": float(self._nonfrontier - 1),
+            "connect attempts": float(self._connects),
         })
 
     # -- the search -----------------------------------------------------------------------
     def _solve(self, ptc) -> ob.PlannerStatus:
-        if self.connection_range <= 0.0:  # solve() without setup(): configure now
-            self.setup()
         try:
             return self._search(ptc)
         finally:
@@ -373,13 +307,13 @@ class BiTRRT(PythonPlanner):
                        f"{len(self._goal)} goal states")
         return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
 
-    def _add_root(self, tree: _Tree, state) -> None:
+    def _add_root(self, tree: _StateTree, state) -> None:
         own = self._si.allocState()
         self._si.copyState(own, state)
         first = len(self._start) == 0 and len(self._goal) == 0
-        self._add_node(tree, own, _values(own, self._dim), -1, reset_costs=first)
+        self._add_node(tree, own, state_values(own, self._dim), -1, reset_costs=first)
 
-    def _add_node(self, tree: _Tree, state, values: np.ndarray, parent: int,
+    def _add_node(self, tree: _StateTree, state, values: np.ndarray, parent: int,
                   reset_costs: bool = False) -> int:
         cost = self._opt.stateCost(state)
         if reset_costs or self._best_cost is None:
@@ -389,11 +323,11 @@ class BiTRRT(PythonPlanner):
                 self._best_cost = cost
             if self._opt.isCostBetterThan(self._worst_cost, cost):
                 self._worst_cost = cost
-        return tree.add(state, values, parent)
+        return tree.add_state(state, values, parent)
 
-    def _extend(self, tree: _Tree, near: int, target: np.ndarray) -> tuple[_Grow, int]:
+    def _extend(self, tree: _StateTree, near: int, target: np.ndarray) -> tuple[_Grow, int]:
         """Grow ``tree`` from node ``near`` toward ``target`` by at most ``range``."""
-        origin = tree.coords(near)
+        origin = tree.states[near]
         step = target - origin
         dist = float(np.sqrt(step @ step))
         reached = dist <= self.range
@@ -402,9 +336,8 @@ class BiTRRT(PythonPlanner):
             dist = self.range
         # Candidates go into one scratch state; only an accepted one gets its own copy.
         candidate = self._scratch
-        for k in range(self._dim):
-            candidate[k] = float(values[k])
-        near_state = tree.states[near]
+        set_state(candidate, values)
+        near_state = tree.ompl_states[near]
         if not self._motion_valid(tree, near_state, candidate):
             return _Grow.FAILED, -1
         if not self._transition_test(self._opt.motionCost(near_state, candidate)):
@@ -416,7 +349,7 @@ class BiTRRT(PythonPlanner):
         new = self._add_node(tree, kept, values, near)
         return (_Grow.REACHED if reached else _Grow.ADVANCED), new
 
-    def _motion_valid(self, tree: _Tree, near_state, candidate) -> bool:
+    def _motion_valid(self, tree: _StateTree, near_state, candidate) -> bool:
         # checkMotion assumes its first state is valid; the goal tree's motions run toward
         # the goal (candidate -> tree node), so the candidate must be checked on its own.
         if tree.is_start:
@@ -454,11 +387,11 @@ class BiTRRT(PythonPlanner):
         self._nonfrontier += 1
         return True
 
-    def _connect(self, tree: _Tree, other: _Tree, node: int, ptc):
+    def _connect(self, tree: _StateTree, other: _StateTree, node: int, ptc):
         """Grow ``tree`` toward ``other``'s node ``node``; return the joint, or None."""
-        target = other.coords(node)
+        target = other.states[node]
         near = tree.nearest(target)
-        gap = target - tree.coords(near)
+        gap = target - tree.states[near]
         if float(np.sqrt(gap @ gap)) > self.connection_range:
             return None
         self._connects += 1
@@ -471,8 +404,8 @@ class BiTRRT(PythonPlanner):
         start_tree, start_node, goal_node = ((tree, new, node) if tree.is_start
                                              else (other, node, new))
         goal_tree = other if tree.is_start else tree
-        start_root = start_tree.states[start_tree.roots[start_node]]
-        goal_root = goal_tree.states[goal_tree.roots[goal_node]]
+        start_root = start_tree.ompl_states[start_tree.root_of(start_node)]
+        goal_root = goal_tree.ompl_states[goal_tree.root_of(goal_node)]
         if not self.getProblemDefinition().getGoal().isStartGoalPairValid(start_root,
                                                                           goal_root):
             return None
@@ -483,10 +416,10 @@ class BiTRRT(PythonPlanner):
         goal_half = self._goal.branch(goal_node)
         path = og.PathGeometric(self._si)
         for i in start_half:
-            path.append(self._start.states[i])
+            path.append(self._start.ompl_states[i])
         # The join added a node exactly at the other tree's node: skip the duplicate.
-        if np.array_equal(self._start.coords(start_half[-1]), self._goal.coords(goal_half[0])):
+        if np.array_equal(self._start.states[start_half[-1]], self._goal.states[goal_half[0]]):
             goal_half = goal_half[1:]
         for i in goal_half:
-            path.append(self._goal.states[i])
+            path.append(self._goal.ompl_states[i])
         pdef.addSolutionPath(path, False, 0.0, self.getName())

@@ -8,7 +8,11 @@ of planner files is passed as ``--planner-dir``.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import hashlib
+import importlib
+import importlib.util
+import sys
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -17,7 +21,14 @@ from typing import Any
 import ompl.base as ob
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.planners.registry import DISPLAY_NAME, make_planner, planner_names, planner_params
+from asdtrrt_ompl.planners.first_solution import OPTIMIZING_PLANNERS
+from asdtrrt_ompl.planners.registry import (
+    DISPLAY_NAME,
+    make_planner,
+    planner_names,
+    planner_params,
+    planner_table,
+)
 from asdtrrt_ompl.problem.fields import read_yaml
 
 
@@ -26,9 +37,36 @@ def default_planner_dir() -> Path:
     return Path(str(resources.files("asdtrrt_ompl") / "data" / "planners"))
 
 
+def load_reference(ref: str) -> Callable:
+    """Import ``"package.module:name"`` or ``"/path/to/file.py:name"``.
+
+    A file is imported once per process under a name derived from its path, so spawned
+    and Dask workers that receive the same reference get the same object.
+    """
+    module_name, sep, attr = ref.rpartition(":")
+    if not sep or not module_name or not attr:
+        raise ValueError(f"bad import reference {ref!r} (expected 'module:name')")
+    if module_name.endswith(".py"):
+        path = Path(module_name).resolve()
+        key = "_bench_ref_" + hashlib.sha1(str(path).encode()).hexdigest()[:12]
+        module = sys.modules.get(key)
+        if module is None:
+            spec = importlib.util.spec_from_file_location(key, path)
+            if spec is None or spec.loader is None:
+                raise ValueError(f"cannot import {path}")
+            module = importlib.util.module_from_spec(spec)
+            sys.modules[key] = module
+            spec.loader.exec_module(module)
+    else:
+        module = importlib.import_module(module_name)
+    return getattr(module, attr)
+
+
 @dataclass(frozen=True)
 class PlannerConfig:
-    """One planner setup from ``planners/*.yaml``.
+    """One planner setup from ``planners/*.yaml`` (or made in code, e.g. by a test).
+
+    Frozen and picklable: the benchmark sends it to worker processes and Dask workers.
 
     Attributes
     ----------
@@ -40,20 +78,35 @@ class PlannerConfig:
         OMPL-named parameters, sorted by name.
     source : str
         The file it came from.
+    factory : str, optional
+        ``"module:callable"`` or ``"/path/file.py:callable"`` (:func:`load_reference`),
+        called as ``factory(si, **params)`` instead of :func:`make_planner`, for planners
+        outside the registry (e.g. defined in a test).
     """
 
     display_name: str
     planner: str
     params: tuple[tuple[str, Any], ...] = ()
     source: str = ""
+    factory: str | None = None
 
     @property
     def kwargs(self) -> dict[str, Any]:
         """The parameters as a fresh dict."""
         return dict(self.params)
 
+    @property
+    def optimizing(self) -> bool:
+        """A registry planner that optimises the path (its protocol sets the objective)."""
+        return self.factory is None and self.planner in OPTIMIZING_PLANNERS
+
     def make(self, si: ob.SpaceInformation, **overrides: Any) -> ob.Planner:
         """Make the planner; ``overrides`` (e.g. a problem's ``range``) win over the file."""
+        if self.factory is not None:
+            planner = load_reference(self.factory)(si, **{**self.kwargs, **overrides})
+            if planner.getName() != self.display_name:
+                planner.setName(self.display_name)
+            return planner
         return make_planner(self.planner, si, **{**self.kwargs, **overrides,
                                                   DISPLAY_NAME: self.display_name})
 
@@ -94,6 +147,12 @@ def load_planner_config(path: str | Path) -> PlannerConfig:
         if accepted is not None and key not in accepted:
             raise block.error(key, f"unknown parameter of {planner} (known: "
                               + (", ".join(sorted(accepted)) or "none") + ")")
+        table = planner_table(planner)
+        if table is not None and key in table:
+            try:
+                value = table[key].coerce(value)
+            except ValueError as exc:
+                raise block.error(key, str(exc)) from None
         params.append((key, value))
     fields.reject_unknown()
     return PlannerConfig(display_name=display, planner=planner, params=tuple(sorted(params)),

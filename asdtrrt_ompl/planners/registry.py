@@ -40,6 +40,7 @@ from asdtrrt_ompl.errors import (
     PlannerUnavailableError,
     UnknownPlannerError,
 )
+from asdtrrt_ompl.planners.params import ParamTable
 
 ENTRY_POINT_GROUP = "asdtrrt_ompl.planners"
 DISPLAY_NAME = "display_name"
@@ -148,7 +149,14 @@ def _resolve(name: str) -> tuple[str, Callable[..., ob.Planner]]:
 
 
 def _keyword_params(factory: Callable) -> frozenset[str] | None:
-    """Keyword names a Python factory accepts, or None when it takes ``**kwargs``."""
+    """Keyword names a Python factory accepts, or None when it takes ``**kwargs``.
+
+    The suite's planners declare their parameters in a ``PARAMS`` table
+    (:mod:`~asdtrrt_ompl.planners.params`): that table is the answer, plus ``seed``.
+    """
+    table = getattr(factory, "PARAMS", None)
+    if isinstance(table, ParamTable):
+        return frozenset(table.names()) | {"seed"}
     try:
         sig = inspect.signature(factory)
     except (TypeError, ValueError):
@@ -156,10 +164,21 @@ def _keyword_params(factory: Callable) -> frozenset[str] | None:
     params = list(sig.parameters.values())
     if any(p.kind is p.VAR_KEYWORD for p in params):
         return None
-    # The first positional parameter is the SpaceInformation; "name" is set via display_name.
-    names = [p.name for p in params
+    # The first parameter is the SpaceInformation; "name" is set via display_name.
+    names = [p.name for p in params[1:]
              if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
-    return frozenset(names[1:]) - {"name"}
+    return frozenset(names) - {"name"}
+
+
+def planner_table(name: str) -> ParamTable | None:
+    """The declared parameter table of planner ``name`` (None for stock planners, plugins
+    without one, or a planner whose code cannot be loaded)."""
+    try:
+        kind, factory = _resolve(name)
+    except PlannerUnavailableError:
+        return None
+    table = getattr(factory, "PARAMS", None) if kind != "stock" else None
+    return table if isinstance(table, ParamTable) else None
 
 
 def planner_params(name: str) -> frozenset[str] | None:

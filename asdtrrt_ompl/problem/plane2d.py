@@ -176,6 +176,43 @@ class Plane2DGeometry:
         self._high = np.array([r.high for r in problem.rectangles], dtype=float).reshape(-1, 2)
         self._box_centre = (self._low + self._high) / 2
         self._box_half = (self._high - self._low) / 2
+        # Rows for the vectorised test: one column per obstacle.
+        self._cx, self._cy = self._centres[:, 0], self._centres[:, 1]
+        self._r2 = self._radii**2
+        self._lx, self._ly = self._low[:, 0], self._low[:, 1]
+        self._hx, self._hy = self._high[:, 0], self._high[:, 1]
+
+    def segment_free(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Whether the whole straight segment a -> b misses every obstacle (exactly).
+
+        Discs: the segment's nearest point to the centre lies beyond the radius.  Boxes: the
+        slab test (Liang-Barsky) finds no parameter interval inside the closed box.
+        Boundaries count as obstacle, as in :meth:`is_free`.
+        """
+        a = np.asarray(a, dtype=float)
+        d = np.asarray(b, dtype=float) - a
+        dd = float(d @ d)
+        if len(self._radii):
+            ca = self._centres - a
+            t = np.clip(ca @ d / dd, 0.0, 1.0) if dd > 0.0 else np.zeros(len(ca))
+            near = ca - t[:, None] * d
+            if np.any(np.einsum("ij,ij->i", near, near) <= self._r2):
+                return False
+        if len(self._low):
+            lo_t = np.zeros(len(self._low))
+            hi_t = np.ones(len(self._low))
+            for k in range(2):
+                if d[k] == 0.0:
+                    outside = (a[k] < self._low[:, k]) | (a[k] > self._high[:, k])
+                    hi_t = np.where(outside, -1.0, hi_t)
+                    continue
+                t1 = (self._low[:, k] - a[k]) / d[k]
+                t2 = (self._high[:, k] - a[k]) / d[k]
+                lo_t = np.maximum(lo_t, np.minimum(t1, t2))
+                hi_t = np.minimum(hi_t, np.maximum(t1, t2))
+            if np.any(lo_t <= hi_t):
+                return False
+        return True
 
     def signed_distance(self, p: np.ndarray) -> float:
         best = math.inf
@@ -188,6 +225,20 @@ class Plane2DGeometry:
             inside = np.minimum(np.max(q, axis=1), 0.0)
             best = min(best, float(np.min(outside + inside)))
         return best
+
+    def free_mask(self, P: np.ndarray) -> np.ndarray:
+        """Whether each row of ``P`` (N, 2) is free (boundaries count as obstacle), at once."""
+        P = np.asarray(P, dtype=float).reshape(-1, 2)
+        x, y = P[:, 0:1], P[:, 1:2]
+        hit = np.zeros(len(P), dtype=bool)
+        if len(self._radii):
+            dx = x - self._cx
+            dy = y - self._cy
+            hit |= ((dx * dx + dy * dy) <= self._r2).any(axis=1)
+        if len(self._low):
+            hit |= ((x >= self._lx) & (x <= self._hx) & (y >= self._ly)
+                    & (y <= self._hy)).any(axis=1)
+        return ~hit
 
     def is_free(self, p: np.ndarray) -> bool:
         if len(self._radii):

@@ -17,25 +17,32 @@ from collections.abc import Callable
 import numpy as np
 
 from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.collision.world import World, build_world
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.problem.roadway import MM, Problem
 from asdtrrt_ompl.task.experiment import Experiment
-from asdtrrt_ompl.task.plan import (
-    TaskWorld,
-    build_world,
+from asdtrrt_ompl.task.planned import (
+    SegmentSetup,
     densify_carried,
     make_segment_setup,
     planner_params_for,
-    tcp_length,
 )
-from asdtrrt_ompl.trajectory.retime import retime_toppra
+from asdtrrt_ompl.task.segments import tcp_length
+from asdtrrt_ompl.trajectory import retime_toppra
 
 
-def _experiment(world_of: Callable[[], TaskWorld], name: str, a: str, b: str, attached: bool,
+def _experiment(world_of: Callable[[], World], name: str, a: str, b: str, attached: bool,
                 description: str):
+    # The SegmentSetup behind every SimpleSetup handed out, keyed by the setup's id: the
+    # benchmark passes that same object back to path_metrics.  The SegmentSetup holds its
+    # setup, so an id is never reused while its entry exists.
+    made: dict[int, SegmentSetup] = {}
+
     def make_setup():
         world = world_of()
-        return make_segment_setup(world, name, world.q(a), world.q(b), attached).setup
+        seg = make_segment_setup(world, name, world.q(a), world.q(b), attached)
+        made[id(seg.setup)] = seg
+        return seg.setup
 
     env_seg: list = []
 
@@ -50,7 +57,9 @@ def _experiment(world_of: Callable[[], TaskWorld], name: str, a: str, b: str, at
 
     def path_metrics(setup, path) -> dict:
         world = world_of()
-        seg = setup._asdtrrt_segment
+        seg = made.get(id(setup))
+        if seg is None:
+            raise ValueError(f"roadway-{name}: path_metrics needs a setup made by make_setup")
         S = path_values(path, len(seg.start))
         if attached:
             W = densify_carried(world, name, seg.carry, S, certify=False)
@@ -88,8 +97,9 @@ def roadway_experiments(problem: Problem) -> list:
     dense FK) and its TOPP-RA duration (derated limits for the transport; without the
     collision re-check/repair of the task, which only lengthens corners slightly).
     """
-    def world_of() -> TaskWorld:
-        return build_world(problem)
+    def world_of() -> World:
+        # A key pose without a configuration fails here, as a SegmentError naming it.
+        return build_world(problem).require_key_poses()
 
     return [
         _experiment(world_of, "transport", "a2", "d", True,

@@ -1,0 +1,35 @@
+"""The ``workspace`` command: the paper's Monte Carlo workspace (Fig 5) as a picture and CSV."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+def workspace_command(args) -> int:
+    """Sample the reachable TCP positions, free and pipe-level, and write them."""
+    import numpy as np
+
+    from asdtrrt_ompl.collision.world import build_robot
+    from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
+    from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
+    from asdtrrt_ompl.problem.roadway import load_problem
+
+    problem = load_problem(args.problem)
+    robot = build_robot(problem)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(args.seed)
+    free = sample_workspace(robot, args.samples, rng, pipe_constraint=False)
+    level = sample_workspace(robot, args.samples, rng, pipe_constraint=True)
+    write_workspace_csv(out / "workspace.csv", free.points, level.points)
+    # The green line of Fig 5: the pipe's axis at one pipe-level sample.
+    axis = pipe_axis_segment(robot, level.joints[0]) if len(level.joints) else None
+    plot_workspace(free.points, level.points, out / "workspace.png", pipe_axis=axis,
+                   title=f"{problem.name}: Monte Carlo workspace, {args.samples} samples each "
+                         f"(seed {args.seed})")
+    print(f"wrote {out / 'workspace.png'} and {out / 'workspace.csv'} "
+          f"({len(free.points)} free, {len(level.points)} pipe-level samples)")
+    return 0
+
+
+__all__ = ["workspace_command"]

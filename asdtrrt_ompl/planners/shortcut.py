@@ -1,0 +1,343 @@
+"""Corner cutting: shorten a valid path by straight shortcuts that the motion validator accepts.
+
+AS-DTRRT cuts the corners of its first solution (this is not in the paper: it is what turns
+the raw dual-tree path into a short one), and :func:`shorten` offers the same
+post-processing for any planner's path, so that every planner of a comparison can get it.
+
+The cutting, on a polyline ``p_0 … p_n`` whose segments are all valid motions:
+
+a. **A far visible node**: from each kept node, jump to the path's end if the motion there
+   is valid, else to the node a bisection over the later nodes finds visible (O(log n)
+   checks per kept node; a full scan pays up to n long checks, each as costly as its length
+   under a swept validator).
+b. Up to ``rounds`` rounds of **cuts at the corners**: a vertex ``v`` between ``p`` and ``n``
+   is dropped when ``p`` sees ``n``, otherwise replaced by the deepest visible cut
+   ``a = v + t (p - v)``, ``b = v + t (n - v)`` (``t`` bisected :data:`CUT_BISECTIONS` times).
+   The cut points lie on the path's segments, so the path can tighten around obstacle
+   corners that no node sits on.  Vertices whose removal would gain less than
+   :data:`CUT_MIN_GAIN` × ``step`` are skipped, and rounds stop when one gains nothing.
+   With a validator that samples motions (OMPL's discrete one), the deepest accepted cut is
+   the one that slips between samples past a corner, so cuts are backed off by one sample
+   spacing (:func:`sampling_margin`); a validator that certifies whole motions needs none.
+c. The pieces a cut leaves of the old segments (``p -> a``, ``b -> n``) lie on checked
+   motions but a discrete validator samples them at other points, so every final segment
+   not checked exactly as it stands is checked once at the end; if one fails, the fully
+   checked result of (a) is returned.
+
+Every motion goes through a :class:`MotionMemo`, so none is checked twice.  Every segment
+of the result has passed the motion check exactly as it stands.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+import ompl.base as ob
+import ompl.geometric as og
+
+from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values, set_state
+
+#: Bisection steps of the cut depth ``t`` per vertex in one corner-cutting round.
+CUT_BISECTIONS = 4
+
+#: A vertex is only cut when dropping it would shorten the path by this fraction of the step.
+CUT_MIN_GAIN = 0.025
+
+#: Most motions a memo remembers (then it starts afresh).
+SEEN_LIMIT = 200_000
+
+#: Step of :func:`shorten` when none is given: this fraction of the space's maximum extent
+#: (the default S0 of AS-DTRRT).
+DEFAULT_STEP_FRACTION = 0.05
+
+
+class MotionMemo:
+    """A motion check remembered in both directions, keyed on the exact end points.
+
+    Parameters
+    ----------
+    check : callable
+        ``check(a, b) -> bool`` for two 1-D arrays (for example ``si.checkMotion``).
+    limit : int
+        Most motions kept (then the memory starts afresh).
+
+    Attributes
+    ----------
+    calls : int
+        How many times ``check`` was really called.
+    """
+
+    def __init__(self, check: Callable[[np.ndarray, np.ndarray], bool], limit: int = SEEN_LIMIT):
+        self._check = check
+        self._limit = int(limit)
+        self._seen: dict[bytes, bool] = {}
+        self.calls = 0
+
+    def remember(self, a: np.ndarray, b: np.ndarray, valid: bool = True) -> None:
+        """Record the answer for ``a -> b`` without checking (e.g. a tree edge)."""
+        self._seen[a.tobytes() + b.tobytes()] = bool(valid)
+
+    def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
+        ab = a.tobytes() + b.tobytes()
+        seen = self._seen.get(ab)
+        if seen is None:
+            seen = self._seen.get(b.tobytes() + a.tobytes())
+        if seen is None:
+            if len(self._seen) >= self._limit:
+                self._seen.clear()
+            self.calls += 1
+            seen = self._seen[ab] = bool(self._check(a, b))
+        return seen
+
+    def known(self, a: np.ndarray, b: np.ndarray) -> bool | None:
+        """The remembered answer for ``a -> b`` (either direction), or None."""
+        seen = self._seen.get(a.tobytes() + b.tobytes())
+        return self._seen.get(b.tobytes() + a.tobytes()) if seen is None else seen
+
+
+class LazyMotionMemo(MotionMemo):
+    """Visibility for a lazy planner: a cheap pre-check, backed by the full check.
+
+    Calling it answers with the full check's result where that is known and otherwise with
+    the pre-check (False: certainly invalid; True: probably valid).  :meth:`certify` runs
+    the full check (remembered); a motion that fails it is remembered as blocked, so the
+    search and the corner cutting never propose it again.
+
+    Parameters
+    ----------
+    precheck : callable
+        ``precheck(a, b) -> bool``, a necessary condition of the full check.
+    full : MotionMemo
+        The full check (``si.checkMotion``), remembered.
+    """
+
+    def __init__(self, precheck: Callable[[np.ndarray, np.ndarray], bool], full: MotionMemo,
+                 limit: int = SEEN_LIMIT):
+        super().__init__(precheck, limit)
+        self.full = full
+
+    def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
+        known = self.full.known(a, b)
+        return known if known is not None else super().__call__(a, b)
+
+    def certify(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """The full check of ``a -> b``; a failure is also remembered here."""
+        ok = self.full(a, b)
+        if not ok:
+            self.remember(a, b, False)
+        return ok
+
+
+def polyline_length(pts: np.ndarray) -> float:
+    """Euclidean length of a polyline (K, D)."""
+    return float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()) if len(pts) > 1 else 0.0
+
+
+def _dist(a: np.ndarray, b: np.ndarray) -> float:
+    d = a - b
+    return math.sqrt(float(d @ d))
+
+
+def cut_corners(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callable[[], bool],
+                rounds: int = 3, margin: float = 0.0) -> np.ndarray:
+    """The corner-cut polyline of ``pts`` (module docstring, steps a-c).
+
+    ``pts``' own segments must be valid under ``visible`` (they are remembered as such).
+    ``margin`` (state units) backs every corner cut off by that distance from the deepest
+    cut ``visible`` accepts (see :func:`cut_round`).  When ``stop()`` turns true midway the
+    best fully checked polyline so far is returned.
+    """
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        if visible.known(a, b) is None:
+            visible.remember(a, b)
+    pts = farthest_visible(pts, visible, stop)
+    checked = pts
+    for _ in range(rounds):
+        if len(pts) < 3 or stop():
+            break
+        before = polyline_length(pts)
+        pts = cut_round(pts, visible, step, stop, margin)
+        if polyline_length(pts) >= before - 1e-9 * max(before, 1.0):
+            break
+    if pts is checked:
+        return pts
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        if stop() or not visible(a, b):
+            return checked
+    return pts
+
+
+def farthest_visible(pts: np.ndarray, visible: MotionMemo, stop: Callable[[], bool]
+                     ) -> np.ndarray:
+    """From each kept node, jump to a far later node it sees (module docstring, step a).
+
+    Visibility along a path is not monotone, so the jump is to a far visible node, not
+    always the farthest; the corner cuts that follow tighten the rest.
+    """
+    keep = [0]
+    i, last = 0, len(pts) - 1
+    while i < last:
+        lo, hi = i + 1, last
+        if stop():
+            hi = lo  # keep the rest of the path: its own, checked segments
+        elif visible(pts[i], pts[hi]):
+            lo = hi
+        while hi - lo > 1 and not stop():
+            mid = (lo + hi) // 2
+            if visible(pts[i], pts[mid]):
+                lo = mid
+            else:
+                hi = mid
+        keep.append(lo)
+        i = lo
+    return pts[keep]
+
+
+def cut_round(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callable[[], bool],
+              margin: float = 0.0) -> np.ndarray:
+    """One pass over the interior vertices (module docstring, step b).
+
+    With a sampling validator the deepest accepted cut is the one that slips between the
+    samples past an obstacle's corner: the bisection drives the cut exactly there.  So with
+    ``margin > 0`` the accepted depth is backed off until the cut lies ``margin`` nearer
+    the vertex (its chord moves by ``margin`` toward ``v``), and that cut is checked again.
+    """
+    out = list(pts)
+    min_gain = CUT_MIN_GAIN * step
+    j = 1
+    while j < len(out) - 1 and not stop():
+        a0, v, b0 = out[j - 1], out[j], out[j + 1]
+        if _dist(a0, v) + _dist(v, b0) - _dist(a0, b0) < min_gain:
+            j += 1  # nearly straight: even dropping the vertex would gain too little
+            continue
+        if visible(a0, b0):
+            del out[j]
+            continue
+        lo, hi = 0.0, 1.0
+        for _ in range(CUT_BISECTIONS):
+            t = 0.5 * (lo + hi)
+            if visible(v + t * (a0 - v), v + t * (b0 - v)):
+                lo = t
+            else:
+                hi = t
+        if lo > 0.0 and margin > 0.0:
+            lo = _backed_off(a0, v, b0, lo, margin)
+            if lo > 0.0 and not visible(v + lo * (a0 - v), v + lo * (b0 - v)):
+                lo = 0.0
+        if lo > 0.0:
+            out[j : j + 1] = [v + lo * (a0 - v), v + lo * (b0 - v)]
+            j += 2
+        else:
+            j += 1
+    return np.array(out)
+
+
+def _backed_off(a0: np.ndarray, v: np.ndarray, b0: np.ndarray, t: float, margin: float) -> float:
+    """The cut depth whose chord lies ``margin`` nearer ``v`` than the chord at depth ``t``.
+
+    The chord from ``v + t (a0 - v)`` to ``v + t (b0 - v)`` is parallel to ``a0 -> b0`` at
+    ``t h`` from ``v``, ``h`` the distance from ``v`` to that line.
+    """
+    u, w = a0 - v, b0 - v
+    base = w - u
+    nb = float(base @ base)
+    if nb <= 0.0:
+        return 0.0
+    h = math.sqrt(max(float(u @ u) - float(u @ base) ** 2 / nb, 0.0))
+    return max(0.0, t - margin / h) if h > 0.0 else 0.0
+
+
+def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
+            time_budget: float | None = None, step: float | None = None,
+            rounds: int = 3) -> og.PathGeometric:
+    """Corner-cut ``path`` (a valid path in a real-vector space) with ``si.checkMotion``.
+
+    Parameters
+    ----------
+    si : ompl.base.SpaceInformation
+        Whose motion validator judges every shortcut (the swept certificate on the arm).
+    path : ompl.geometric.PathGeometric
+        A valid path; it is not modified.
+    ptc : ompl.base.PlannerTerminationCondition or callable, optional
+        Stops the cutting early when it returns true (the best fully checked path so far is
+        returned).
+    time_budget : float, optional
+        Seconds the cutting may take (measured with ``time.perf_counter``; a check in
+        progress finishes, so the overrun is at most one motion check).
+    step : float, optional
+        Length scale of the cuts (vertices gaining less than 2.5 % of it are kept); default
+        5 % of the space's maximum extent.
+    rounds : int
+        Rounds of corner cuts after the far-visible-node pass.
+
+    Returns
+    -------
+    ompl.geometric.PathGeometric
+        A new path, no longer than ``path``, every segment accepted by ``si.checkMotion``.
+    """
+    dim = si.getStateDimension()
+    pts = path_values(path, dim)
+    if len(pts) < 3:
+        return make_path(si, pts)
+    deadline = None if time_budget is None else time.perf_counter() + float(time_budget)
+
+    def stop() -> bool:
+        if deadline is not None and time.perf_counter() >= deadline:
+            return True
+        return bool(ptc()) if ptc is not None else False
+
+    sa, sb = si.allocState(), si.allocState()
+    fine = fine_check(si)
+
+    def check(a: np.ndarray, b: np.ndarray) -> bool:
+        set_state(sa, a)
+        set_state(sb, b)
+        return bool(si.checkMotion(sa, sb)) and (fine is None or fine(a, b))
+
+    scale = step if step is not None else DEFAULT_STEP_FRACTION * si.getMaximumExtent()
+    return make_path(si, cut_corners(pts, MotionMemo(check), scale, stop, rounds,
+                                     margin=sampling_margin(si)))
+
+
+def fine_check(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray], bool] | None:
+    """An extra check for the motions a shortcut creates, or None when none is needed.
+
+    A validator that judges whole motions (``exact = True``) needs none.  A sampling one is
+    asked for its ``check_fine(a, b)`` if it has one (the 2-D map's: the exact segment
+    test); otherwise (OMPL's discrete validator) the motion's states are tested with
+    ``si.isValid`` at a quarter of the longest valid segment.
+    """
+    validator = si.getMotionValidator()
+    if getattr(validator, "exact", False):
+        return None
+    own = getattr(validator, "check_fine", None)
+    if callable(own):
+        return own
+    spacing = si.getStateSpace().getLongestValidSegmentLength() / 4.0
+    state = si.allocState()
+
+    def check(a: np.ndarray, b: np.ndarray) -> bool:
+        d = b - a
+        n = max(1, math.ceil(math.sqrt(float(d @ d)) / spacing))
+        for k in range(1, n):
+            set_state(state, a + d * (k / n))
+            if not si.isValid(state):
+                return False
+        return True
+
+    return check
+
+
+def sampling_margin(si: ob.SpaceInformation) -> float:
+    """How far corner cuts back off from the deepest accepted cut, in state units.
+
+    A validator that judges whole motions (``exact = True``, the swept certificate) leaves
+    nothing to exploit: 0.  Otherwise (OMPL's discrete validator, or a Python one that
+    samples) one longest valid segment, the distance between its samples.
+    """
+    if getattr(si.getMotionValidator(), "exact", False):
+        return 0.0
+    return float(si.getStateSpace().getLongestValidSegmentLength())
