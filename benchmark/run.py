@@ -19,18 +19,14 @@ run; a second signal stops at once (finished runs are still in the logs).
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import shlex
 import sys
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
+from asdtrrt_ompl.errors import UsageError
 
-
-class UsageError(Exception):
-    """A bad command line; printed as one line."""
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def _positive_int(text: str) -> int:
@@ -70,7 +66,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--planners", help="comma-separated display names (default: every file in "
                    "--planner-dir)")
     p.add_argument("--planner-dir", default=None,
-                   help="directory of planner YAML files (default: the package's, also at planners/)")
+                   help="directory of planner YAML files (default: the package's, also at "
+                   "planners/)")
     p.add_argument("--runs", type=_positive_int, help="runs per planner and experiment")
     p.add_argument("--time", type=_positive_float, help="time limit per run [s]")
     p.add_argument("--seed", type=_seed, default=0, help="campaign seed (default 0)")
@@ -92,27 +89,6 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-def _load_plot_module():
-    spec = importlib.util.spec_from_file_location("benchmark_plot", HERE / "plot.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def _select(configs, wanted: str | None):
-    if not wanted:
-        return configs
-    names = [n.strip() for n in wanted.split(",") if n.strip()]
-    by_name = {c.display_name: c for c in configs}
-    unknown = [n for n in names if n not in by_name]
-    if unknown:
-        raise UsageError(f"unknown planner(s) {', '.join(unknown)}; configured planners: "
-                         + ", ".join(sorted(by_name)))
-    if len(set(names)) != len(names):
-        raise UsageError(f"--planners lists a planner twice: {wanted}")
-    return [by_name[n] for n in names]
-
-
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = parser().parse_args(argv)
@@ -124,8 +100,6 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(args, argv) -> int:
-    from asdtrrt_ompl.errors import ProblemError
-
     problem = Path(args.problem)
     if not problem.is_file():
         raise UsageError(f"{problem}: file not found")
@@ -133,13 +107,14 @@ def _run(args, argv) -> int:
         raise UsageError(f"--scheduler {args.scheduler!r}: expected an address like "
                          "tcp://host:8786")
     from asdtrrt_ompl.bench.experiments import load_experiments, problem_kind
-    from asdtrrt_ompl.errors import PlannerError
+    from asdtrrt_ompl.bench.spec import select_planners
+    from asdtrrt_ompl.errors import PlannerError, ProblemError
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
     try:
         protocol, experiments = load_experiments(problem)
-        configs = _select(load_planner_configs(args.planner_dir or default_planner_dir()),
-                          args.planners)
+        configs = select_planners(load_planner_configs(args.planner_dir or default_planner_dir()),
+                                  args.planners)
     except (ProblemError, PlannerError) as exc:
         raise UsageError(str(exc).splitlines()[0]) from None
     if args.quick:
@@ -154,116 +129,56 @@ def _run(args, argv) -> int:
 
     from asdtrrt_ompl.bench.campaign import Campaign, StopSignal, quiet_ompl, run_campaign
     from asdtrrt_ompl.bench.database import build_database, read_runs
-    from asdtrrt_ompl.bench.spec import ExperimentSource, PlannerSpec
-    from asdtrrt_ompl.bench.summary import (
-        ASDTRRT,
-        check_targets,
-        planner_summary,
-        successful,
-        summary_markdown,
-    )
+    from asdtrrt_ompl.bench.equal_time import run_equal_time
+    from asdtrrt_ompl.bench.plots import make_plots
+    from asdtrrt_ompl.bench.report import CampaignInfo, summary_document, whole_task_markdown
+    from asdtrrt_ompl.bench.spec import ExperimentSource
+    from asdtrrt_ompl.bench.summary import planner_summary
 
     if not args.verbose:
         quiet_ompl()
-    specs = tuple(PlannerSpec.from_config(c) for c in configs)
     base = Campaign(
         source=ExperimentSource(argument=str(problem.resolve())),
-        experiments=tuple(e.name for e in experiments), planners=specs, runs=runs,
+        experiments=tuple(e.name for e in experiments), planners=tuple(configs), runs=runs,
         time_limit=time_limit, max_iterations=protocol.max_iterations, seed=args.seed,
         out_dir=str(out), jobs=args.jobs, scheduler=args.scheduler, simplify=args.simplify)
     show = not args.quiet
     with StopSignal() as stop:
         if args.equal_time:
-            result = _equal_time(base, specs, stop, show, ASDTRRT, successful, read_runs)
+            result = run_equal_time(base, stop, show,
+                                    warn=lambda m: print(f"run.py: {m}", file=sys.stderr))
         else:
             result = run_campaign(base, show_progress=show, stop=stop)
         stopped = stop.flag.is_set()
-        logs = result.log_files
         if result.database is None:
             print("run.py: no run finished; nothing written", file=sys.stderr)
             return 1
-        db = build_database(out / "benchmark.db", logs)
+        db = build_database(out / "benchmark.db", result.log_files)
         runs_df = read_runs(db)
         summary = planner_summary(runs_df)
         summary.to_csv(out / "summary.csv", index=False)
         task_md = ""
         if (problem_kind(problem) == "roadway" and not args.no_task and not args.equal_time
                 and not stopped):
-            task_md = _whole_task(problem, configs, runs, args.seed, time_limit, out, stop)
-    md = [f"# Benchmark: {problem.name}", "", f"Command: `{command}`", "",
-          f"Protocol: {'equal time' if args.equal_time else 'first solution'}; {runs} runs, "
-          f"{time_limit:g} s per run, initial step {protocol.initial_step:g}, "
-          f"max iterations {protocol.max_iterations}, seed {args.seed}, jobs {args.jobs}"
-          + (f", scheduler {args.scheduler}" if args.scheduler else "")
-          + (" — STOPPED EARLY: only finished runs are counted" if stopped else ""), "",
-          "Statistics over successful (exact) runs; successes over all runs.", "",
-          summary_markdown(summary), "", "## Targets (issue 3, never tuned)", "", "```",
-          *check_targets(runs_df, equal_time=args.equal_time), "```"]
-    if result.failures:
-        md += ["", "## Failures", ""] + [f"- {f}" for f in result.failures]
-    if task_md:
-        md += ["", "## Whole task (paper Table 3 layout)", "", task_md]
-    (out / "summary.md").write_text("\n".join(md) + "\n")
+            task_md = whole_task_markdown(problem, configs, runs, args.seed, time_limit, out,
+                                          should_stop=stop.flag.is_set,
+                                          report=lambda line: print(line, file=sys.stderr))
+    info = CampaignInfo(problem_name=problem.name, command=command, equal_time=args.equal_time,
+                        runs=runs, time_limit=time_limit, initial_step=protocol.initial_step,
+                        max_iterations=protocol.max_iterations, seed=args.seed, jobs=args.jobs,
+                        scheduler=args.scheduler, stopped=stopped)
+    (out / "summary.md").write_text(summary_document(info, summary, runs_df, result.failures,
+                                                     task_md))
     if not args.no_plots:
-        _load_plot_module().make_plots(db, out / "plots")
+        make_plots(db, out / "plots")
     print(f"wrote {out}/ (benchmark.db: {len(runs_df)} runs)", file=sys.stderr)
     return 130 if stopped else 0
-
-
-def _equal_time(base, specs, stop, show, asdtrrt, successful, read_runs):
-    """Phase 1: AS-DTRRT to its first solution; phase 2: peers, optimizing ones for
-    AS-DTRRT's median time per experiment (full time, no cost threshold)."""
-    from dataclasses import replace
-
-    from asdtrrt_ompl.bench.campaign import CampaignResult, run_campaign
-
-    ours = tuple(s for s in specs if s.display_name == asdtrrt)
-    if not ours:
-        raise UsageError(f"--equal-time needs the planner {asdtrrt} in --planners")
-    peers = tuple(s for s in specs if s.display_name != asdtrrt)
-    first = run_campaign(replace(base, planners=ours, log_prefix="asdtrrt-"),
-                         show_progress=show, stop=stop)
-    if first.database is None or stop.flag.is_set() or not peers:
-        return first
-    df = read_runs(first.database)
-    df = df[successful(df)]
-    limits = []
-    for experiment in base.experiments:
-        times = df.loc[df["experiment"] == experiment, "time"]
-        if times.empty:
-            print(f"run.py: {asdtrrt} never succeeded on {experiment}: peers keep "
-                  f"{base.time_limit:g} s", file=sys.stderr)
-            continue
-        median = float(times.median())
-        limits += [(experiment, s.display_name, median) for s in peers if s.optimizing]
-    second = run_campaign(replace(base, planners=peers, first_solution=False,
-                                  time_limits=tuple(limits), log_prefix="peers-"),
-                          show_progress=show, stop=stop)
-    return CampaignResult(second.database, first.log_files + second.log_files,
-                          first.results + second.results, stop.flag.is_set(),
-                          first.failures + second.failures)
-
-
-def _whole_task(problem, configs, runs, seed, time_limit, out, stop) -> str:
-    from asdtrrt_ompl.bench.summary import task_table
-    from asdtrrt_ompl.bench.whole_task import run_whole_task
-
-    try:
-        table = run_whole_task(str(problem), configs, runs, seed, time_limit,
-                               should_stop=stop.flag.is_set,
-                               report=lambda line: print(line, file=sys.stderr))
-    except ModuleNotFoundError as exc:
-        if exc.name != "asdtrrt_ompl.task.plan":
-            raise
-        return "(not run: asdtrrt_ompl.task.plan does not exist yet)"
-    table.to_csv(out / "task_runs.csv", index=False)
-    return task_table(table) if len(table) else "(no whole-task trial finished)"
 
 
 if __name__ == "__main__":
     status = main()
     # nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
-    # NOTES-ompl.md); every file is written and closed by now, so leave without it.
+    # docs/ompl-2.0.1-notes.md); every file is written and closed by now, so leave without it.
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(status)

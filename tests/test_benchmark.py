@@ -1,13 +1,14 @@
 """The benchmark machinery end to end, on a 2-D boxes problem defined here.
 
 The problem and two Python planners live in this file; workers (spawned processes, a Dask
-LocalCluster) import it by path through ``ExperimentSource`` / ``PlannerSpec.factory``.
+LocalCluster) import it by path through ``ExperimentSource`` / ``PlannerConfig.factory``.
 """
 
 from __future__ import annotations
 
-import importlib.util
+import dataclasses
 import math
+import pickle
 import signal
 import sqlite3
 import subprocess
@@ -25,8 +26,13 @@ import pytest
 
 from asdtrrt_ompl.bench.campaign import Campaign, StopSignal, run_campaign
 from asdtrrt_ompl.bench.database import build_database, read_runs
-from asdtrrt_ompl.bench.spec import ExperimentSource, PlannerSpec, Protocol
+from asdtrrt_ompl.bench.equal_time import run_equal_time
+from asdtrrt_ompl.bench.plots import make_plots
+from asdtrrt_ompl.bench.runner import replay_run
+from asdtrrt_ompl.bench.spec import ExperimentSource, Protocol
 from asdtrrt_ompl.bench.summary import check_targets, planner_summary, task_table
+from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.task.experiment import Experiment
 
@@ -147,12 +153,12 @@ class RaisingPlanner(ob.Planner):
         super().setup()
 
 
-def _spec(name: str) -> PlannerSpec:
+def _spec(name: str) -> PlannerConfig:
     if name == "ViaPoint":
-        return PlannerSpec("ViaPoint", "ViaPoint", factory=f"{HERE}:ViaPointPlanner")
+        return PlannerConfig("ViaPoint", "ViaPoint", factory=f"{HERE}:ViaPointPlanner")
     if name == "Raising":
-        return PlannerSpec("Raising", "Raising", factory=f"{HERE}:RaisingPlanner")
-    return PlannerSpec(name, name)
+        return PlannerConfig("Raising", "Raising", factory=f"{HERE}:RaisingPlanner")
+    return PlannerConfig(name, name)
 
 
 def _campaign(out: Path, planners=("RRTConnect", "RRT", "ViaPoint"), runs=3, **kw) -> Campaign:
@@ -233,6 +239,54 @@ def test_raising_planner_is_a_crash_and_the_benchmark_goes_on(tmp_path):
     assert broken["crash_message"].dropna().str.contains("validity checker broke").all()
 
 
+def test_planner_config_carries_a_factory():
+    config = _spec("ViaPoint")
+    assert pickle.loads(pickle.dumps(config)) == config  # shards travel to workers
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        config.display_name = "other"
+    planner = dataclasses.replace(config, display_name="Via2").make(
+        _boxes_setup().getSpaceInformation(), seed=5)
+    assert type(planner).__name__ == "ViaPointPlanner"
+    assert planner.getName() == "Via2" and planner.seed == 5
+    assert not config.optimizing
+    assert PlannerConfig("RRTstar", "RRTstar").optimizing
+    assert not PlannerConfig("RRTConnect", "RRTConnect").optimizing
+
+
+def test_replay_run_repeats_a_recorded_run(tmp_path):
+    result = run_campaign(_campaign(tmp_path, planners=("ViaPoint",)), show_progress=False)
+    runs = _runs(result.database)
+    _, (experiment,) = boxes_experiments()
+    for run in range(3):
+        planner, ss, status = replay_run(experiment, _spec("ViaPoint"), 11, run, 1.0, 2000)
+        recorded = runs[runs["run"] == run].iloc[0]
+        assert status == ob.PlannerStatus.EXACT_SOLUTION
+        assert planner.seed == recorded["seed"]
+        assert ss.getSolutionPath().length() == pytest.approx(recorded["solution_length"],
+                                                              rel=1e-5)
+
+
+def test_equal_time_gives_optimizing_peers_the_median(tmp_path):
+    base = _campaign(tmp_path, planners=("ViaPoint", "RRTstar", "RRTConnect"), runs=2)
+    result = run_equal_time(base, StopSignal(), show_progress=False, reference="ViaPoint")
+    assert not result.failures and len(result.log_files) == 2
+    db = build_database(tmp_path / "both.db", result.log_files)
+    runs = read_runs(db)
+    assert runs.groupby("planner").size().to_dict() == {"ViaPoint": 2, "RRTstar": 2,
+                                                        "RRTConnect": 2}
+    median = float(runs.loc[runs["planner"] == "ViaPoint", "time"].median())
+    with sqlite3.connect(db) as conn:
+        settings = {name: dict(line.split(" = ", 1) for line in text.split("\n;")
+                               if " = " in line)
+                    for name, text in conn.execute("SELECT name, settings FROM plannerConfigs")}
+    assert float(settings["geometric_RRTstar"]["time limit"]) == pytest.approx(median, rel=1e-5)
+    assert settings["geometric_RRTstar"]["protocol"] == "equal time"
+    assert float(settings["geometric_RRTConnect"]["time limit"]) == 1.0
+    assert settings["geometric_ViaPoint"]["protocol"] == "first solution"
+    with pytest.raises(UsageError, match="needs the planner ASDTRRT"):
+        run_equal_time(base, StopSignal(), show_progress=False)
+
+
 def test_stop_request_keeps_finished_runs(tmp_path):
     stop = StopSignal()
     seen = []
@@ -305,14 +359,6 @@ def test_dask_local_cluster(tmp_path):
     assert sorted(runs["shard"].unique()) == [0, 1]
 
 
-def _load_plot():
-    spec = importlib.util.spec_from_file_location("plot_under_test",
-                                                  ROOT / "benchmark" / "plot.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_plot_py_on_a_plain_ompl_database(tmp_path):
     # A log from a plain ot.Benchmark (no machinery of ours), turned into a DB by OMPL.
     ss = _boxes_setup()
@@ -324,9 +370,12 @@ def test_plot_py_on_a_plain_ompl_database(tmp_path):
     log, db = tmp_path / "plain.log", tmp_path / "plain.db"
     bench.saveResultsToFile(str(log))
     ot.readBenchmarkLog(str(db), [str(log)], False)
-    plot = _load_plot()
-    assert plot.main([str(db), "--out", str(tmp_path / "plots")]) == 0
+    done = subprocess.run([sys.executable, str(ROOT / "benchmark" / "plot.py"), str(db),
+                           "--out", str(tmp_path / "plots")], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
     names = {p.name for p in (tmp_path / "plots").glob("*.png")}
+    assert {Path(line).name for line in done.stdout.split()} == names
     assert {"plain_time.png", "plain_length.png", "plain_success.png"} <= names
     assert any(n.startswith("plain_progress_best_cost") for n in names)  # RRT*'s progress
     assert "plain_ee_path.png" not in names  # no such column: skipped
@@ -349,7 +398,7 @@ def test_plot_py_on_a_hand_made_moveit_style_database(tmp_path):
             conn.execute("INSERT INTO runs VALUES (?, 1, ?, ?, ?, ?)",
                          (i + 1, 1 + i % 2, float(rng.uniform(0.1, 1)),
                           float(rng.uniform(1, 2)), int(i % 5 != 0)))
-    files = _load_plot().make_plots(db, tmp_path / "plots")
+    files = make_plots(db, tmp_path / "plots")
     assert {f.name for f in files} == {"pick_time.png", "pick_length.png", "pick_success.png"}
     assert all(f.stat().st_size > 1000 for f in files)
 
@@ -410,8 +459,6 @@ def test_run_py_quick_plane2d(tmp_path):
     assert "## Targets" in (out / "summary.md").read_text()
 
 
-@pytest.mark.skipif(importlib.util.find_spec("asdtrrt_ompl.task.plan") is None,
-                    reason="asdtrrt_ompl.task.plan (roadway experiments) is not written yet")
 def test_run_py_quick_roadway(tmp_path):
     out = tmp_path / "roadway"
     done = _run_py(str(ROOT / "problems" / "roadway.yaml"), "--quick", "--out", str(out),

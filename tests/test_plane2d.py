@@ -1,8 +1,12 @@
 """problems/plane2d.yaml: loads, is a real maze (straight line blocked), AS-DTRRT solves it;
-bad files give one-line errors naming file and field."""
+bad files give one-line errors naming file and field; ``benchmark/plane2d.py`` writes Table 2's
+report through the benchmark machinery."""
 
 from __future__ import annotations
 
+import sqlite3
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +22,8 @@ from asdtrrt_ompl.problem.plane2d import load_plane2d, obstacle_cloud
 from asdtrrt_ompl.task.plane2d import asdtrrt_params, make_environment
 
 ou.setLogLevel(ou.LOG_WARN)
-PLANE2D = Path(__file__).resolve().parents[1] / "problems" / "plane2d.yaml"
+ROOT = Path(__file__).resolve().parents[1]
+PLANE2D = ROOT / "problems" / "plane2d.yaml"
 
 
 def test_loads_paper_protocol():
@@ -140,3 +145,42 @@ def test_bad_yaml_and_missing_file(tmp_path):
         load_plane2d(path)
     with pytest.raises(ProblemError, match="file not found"):
         load_plane2d(tmp_path / "nope.yaml")
+
+
+def _plane2d_py(*args):
+    return subprocess.run([sys.executable, str(ROOT / "benchmark" / "plane2d.py"), *args],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+
+
+def test_plane2d_py_report(tmp_path):
+    out = tmp_path / "report"
+    done = _plane2d_py("--runs", "2", "--time", "2", "--seed", "3", "--out", str(out),
+                       "--planners", "ASDTRRT,ASDTRRT-fixedStep,RRTstar,RRTConnect")
+    assert done.returncode == 0, done.stderr[-3000:]
+    for name in ("table.md", "table.csv", "targets.md", "trees.png", "plane2d.db",
+                 "command.txt", "logs/plane2d.s0.log", "logs/rrtstar-same-time-plane2d.s0.log"):
+        assert (out / name).exists(), name
+    assert not (out / "benchmark.db").exists()
+    table = (out / "table.md").read_text()
+    for planner in ("ASDTRRT", "ASDTRRT-fixedStep", "RRTstar", "RRTConnect", "RRTstar-sameTime"):
+        assert f"| {planner} |" in table
+    assert "ASDTRRT-noAPF" not in table
+    targets = (out / "targets.md").read_text()
+    assert targets.count("| PASS |") + targets.count("| MISS |") == 6
+    assert "issue" not in targets.lower()
+    # trees.png repeats each AS-DTRRT variant's run 0 with its recorded seed: no mismatch.
+    assert "repeated with path" not in done.stderr
+    with sqlite3.connect(out / "plane2d.db") as conn:
+        rows = conn.execute("SELECT p.name, COUNT(*) FROM runs r JOIN plannerConfigs p "
+                            "ON r.plannerid = p.id GROUP BY p.name").fetchall()
+    assert dict(rows) == {f"geometric_{n}": 2 for n in (
+        "ASDTRRT", "ASDTRRT-fixedStep", "RRTstar", "RRTConnect", "RRTstar-sameTime")}
+
+
+def test_plane2d_py_bad_input_is_one_line(tmp_path):
+    bad = _plane2d_py("--planners", "ASDTRRT,Nope", "--out", str(tmp_path))
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+    assert "unknown planner(s) Nope" in bad.stderr
+    roadway = _plane2d_py("--problem", str(ROOT / "problems" / "roadway.yaml"),
+                          "--out", str(tmp_path))
+    assert roadway.returncode == 2 and "not a 2-D map" in roadway.stderr

@@ -31,7 +31,8 @@ from pathlib import Path
 from asdtrrt_ompl.bench.database import build_database
 from asdtrrt_ompl.bench.progress import Progress
 from asdtrrt_ompl.bench.runner import RunEvent, ShardResult, run_shard
-from asdtrrt_ompl.bench.spec import ExperimentSource, PlannerSpec, ShardTask
+from asdtrrt_ompl.bench.spec import ExperimentSource, ShardTask
+from asdtrrt_ompl.planners.configs import PlannerConfig
 
 
 @dataclass(frozen=True)
@@ -43,7 +44,7 @@ class Campaign:
     source : ExperimentSource
     experiments : tuple of str
         Experiment names (as the source names them).
-    planners : tuple of PlannerSpec
+    planners : tuple of PlannerConfig
     runs, time_limit, max_iterations, seed : protocol and seed
     out_dir : str
         ``logs/`` and ``benchmark.db`` go here.
@@ -61,7 +62,7 @@ class Campaign:
 
     source: ExperimentSource
     experiments: tuple[str, ...]
-    planners: tuple[PlannerSpec, ...]
+    planners: tuple[PlannerConfig, ...]
     runs: int
     time_limit: float
     max_iterations: int
@@ -328,5 +329,5 @@ def _drain_dask(events, progress):
             progress.update(RunEvent(**item))
 
 
-__all__ = ["Campaign", "CampaignResult", "ExperimentSource", "PlannerSpec", "StopSignal",
-           "plan_shards", "run_campaign"]
+__all__ = ["Campaign", "CampaignResult", "ExperimentSource", "StopSignal", "plan_shards",
+           "run_campaign"]

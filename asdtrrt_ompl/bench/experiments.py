@@ -1,9 +1,10 @@
 """Problem file → (benchmark protocol, experiments), for ``benchmark/run.py``.
 
 The kind of problem is read from the file's top-level keys: a roadway problem has ``robot``
-(experiments from :func:`asdtrrt_ompl.task.experiments.roadway_experiments`), a 2-D map has ``bounds``
-(one experiment from :mod:`asdtrrt_ompl.problem.plane2d`).  Problem modules are imported only for the
-kind asked for, so a 2-D benchmark does not pay for Pinocchio and coal.
+(experiments from :func:`asdtrrt_ompl.task.experiments.roadway_experiments`), a 2-D map has
+``bounds`` (one experiment from :func:`asdtrrt_ompl.task.plane2d.plane2d_experiment`).  Problem
+modules are imported only for the kind asked for, so a 2-D benchmark does not pay for
+Pinocchio and coal.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from asdtrrt_ompl.task.experiment import Experiment
 #: ``--quick`` preset of a 2-D map, whose file has no quick section: a few short runs.
 PLANE2D_QUICK_RUNS = 3
 PLANE2D_QUICK_TIME_LIMIT = 5.0
+
 
 def problem_kind(path: str | Path) -> str:
     """``"roadway"`` or ``"plane2d"``, from the file's top-level keys."""
@@ -46,15 +48,9 @@ def load_experiments(problem_path: str | Path) -> tuple[Protocol, list[Experimen
 
 def _roadway(path) -> tuple[Protocol, list[Experiment]]:
     from asdtrrt_ompl.problem.roadway import load_problem
+    from asdtrrt_ompl.task.experiments import roadway_experiments
 
     problem = load_problem(path)
-    try:
-        from asdtrrt_ompl.task.experiments import roadway_experiments
-    except ModuleNotFoundError as exc:
-        if exc.name != "asdtrrt_ompl.task.plan":
-            raise
-        raise ProblemError(f"{path}: the roadway experiments need asdtrrt_ompl.task.plan, which "
-                           "is not written yet") from None
     b = problem.benchmark
     protocol = Protocol(runs=b.runs, time_limit=b.time_limit, initial_step=b.initial_step,
                         max_iterations=b.max_iterations, quick_runs=b.quick_runs,

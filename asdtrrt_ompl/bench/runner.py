@@ -7,14 +7,17 @@ Why one run at a time (a ``Request`` with ``runCount=1`` per planner and run):
 * an exception escaping ``Benchmark.benchmark()`` (a Python validity checker raising inside a
   stock planner, say) costs only that run, which is recorded as a crash;
 * each run of our planners gets its own seed, derived from (campaign seed, experiment,
-  planner, run), so a run is repeatable on its own, whatever the sharding.
+  planner, run), so a run is repeatable on its own, whatever the sharding
+  (:func:`replay_run` repeats one in-process, to read what the database cannot hold).
 
 What OMPL cannot record for Python planners is added to the recorded experiment data before
-the log is written (the only place additions survive, see NOTES-ompl.md): the planner's
-``counters``, the per-run seed, and the experiment's path metrics (``ee path length mm REAL``,
-``trajectory duration REAL``) computed from the run's solution path, which a post-run event
-copies into Python while the planner still holds it.  ``pe.common`` says which implementation
-ran (C++ or Python BiTRRT) and how the first-solution stop was made.
+the log is written (the only place additions survive, see ``docs/ompl-2.0.1-notes.md``):
+the planner's ``counters``, the per-run seed, and the experiment's path metrics
+(``ee path length mm REAL``, ``trajectory duration REAL``) computed from the run's solution
+path, which a post-run event copies into Python while the planner still holds it.
+``pe.common`` says which implementation ran (C++ or Python BiTRRT) and how the
+first-solution stop was made.  A Python planner's exception is a CRASH status
+(:func:`~asdtrrt_ompl.planners.base.guard_solve`).
 """
 
 from __future__ import annotations
@@ -31,13 +34,12 @@ import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 
-from asdtrrt_ompl.bench.spec import (
-    PlannerSpec,
-    ShardTask,
-    load_reference,
-)
+from asdtrrt_ompl.bench.spec import ShardTask
 from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
+from asdtrrt_ompl.planners.base import guard_solve
+from asdtrrt_ompl.planners.configs import PlannerConfig, load_reference
 from asdtrrt_ompl.planners.first_solution import first_solution_planner, set_path_length_objective
+from asdtrrt_ompl.planners.registry import implementation_of, planner_params
 from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
 
 #: Index of "Crash" in OMPL's ``status`` enum as the log writes it.
@@ -111,59 +113,23 @@ def _accepts(factory: Callable, name: str) -> bool:
     return name in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
 
 
-def make_planner_for(spec: PlannerSpec, si: ob.SpaceInformation, extra: dict) -> ob.Planner:
-    """Make the planner of ``spec``; ``extra`` (problem-implied and protocol params such as
-    ``max_iterations``, ``seed``) is passed only where the planner takes it."""
-    if spec.factory is not None:
-        factory = load_reference(spec.factory)
+def make_planner_for(config: PlannerConfig, si: ob.SpaceInformation, extra: dict
+                     ) -> ob.Planner:
+    """Make the planner of ``config``; ``extra`` (problem-implied and protocol params such
+    as ``max_iterations``, ``seed``) is passed only where the planner takes it."""
+    if config.factory is not None:
+        factory = load_reference(config.factory)
         accepted = {k: v for k, v in extra.items() if _accepts(factory, k)}
-        planner = factory(si, **{**dict(spec.params), **accepted})
-        if planner.getName() != spec.display_name:
-            planner.setName(spec.display_name)
-        return planner
-    from asdtrrt_ompl.planners.registry import make_planner, planner_params
-
-    known = planner_params(spec.planner)
-    accepted = {k: v for k, v in extra.items() if known is None or k in known}
-    return make_planner(spec.planner, si, **{**dict(spec.params), **accepted},
-                        display_name=spec.display_name)
-
-
-def implementation(planner: ob.Planner) -> str:
-    try:
-        from asdtrrt_ompl.planners.registry import implementation_of
-    except ImportError:  # the registry is optional for factory-made planners
-        module = type(planner).__module__ or ""
-        return "ompl (C++)" if module.startswith("ompl.") else f"{module} (Python)"
-    return implementation_of(planner)
-
-
-def guard_python_solve(planner: ob.Planner) -> bool:
-    """Make a Python planner's exceptions a CRASH status instead of an aborted benchmark.
-
-    The instance attribute shadows the class's ``solve``; nanobind's trampoline looks the
-    method up on the instance, so C++ calls the guarded one.  Returns True if guarded.
-    """
-    if (type(planner).__module__ or "").startswith("ompl."):
-        return False  # C++ planner: no Python solve to guard (escapes are caught per run)
-    inner = planner.solve
-
-    def solve(ptc):
-        try:
-            return inner(ptc)
-        except Exception as exc:  # noqa: BLE001 - must not escape into OMPL's Benchmark
-            planner.last_error = f"{type(exc).__name__}: {exc}"
-            ou.OMPL_ERROR(f"{planner.getName()}: crashed: {planner.last_error}")
-            return ob.PlannerStatus(ob.PlannerStatus.CRASH)
-
-    planner.solve = solve
-    return True
+    else:
+        known = planner_params(config.planner)
+        accepted = {k: v for k, v in extra.items() if known is None or k in known}
+    return config.make(si, **accepted)
 
 
 # -- the shard ----------------------------------------------------------------------------
 @dataclass
 class _Entry:
-    spec: PlannerSpec
+    config: PlannerConfig
     planner: ob.Planner
     inner: ob.Planner
     setup: og.SimpleSetup
@@ -173,8 +139,8 @@ class _Entry:
     captured: list = field(default_factory=list)
 
 
-def _objective_mode(spec: PlannerSpec, first_solution: bool) -> str:
-    if not spec.optimizing:
+def _objective_mode(config: PlannerConfig, first_solution: bool) -> str:
+    if not config.optimizing:
         return "problem"
     return "first-solution" if first_solution else "full-time"
 
@@ -195,6 +161,39 @@ def _configure_objective(ss: og.SimpleSetup, mode: str) -> None:
         ss.setOptimizationObjective(obj)
 
 
+def _objective_setup(experiment, mode: str) -> og.SimpleSetup:
+    ss = experiment.make_setup()
+    _configure_objective(ss, mode)
+    return ss
+
+
+def _planner_pair(config: PlannerConfig, experiment, ss: og.SimpleSetup, mode: str,
+                  max_iterations: int) -> tuple[ob.Planner, ob.Planner, str]:
+    """``(inner, planner to run, how it stops)``: ``inner`` is the configured planner, the
+    one to run may wrap it to stop at the first solution."""
+    extra = {**experiment.planner_params(config.planner), "max_iterations": max_iterations}
+    inner = make_planner_for(config, ss.getSpaceInformation(), extra)
+    guard_solve(inner)
+    planner, stop_how = inner, "n/a"
+    if mode == "first-solution":
+        planner, stop_how = first_solution_planner(inner, config.planner)
+    return inner, planner, stop_how
+
+
+def run_seed(campaign_seed: int, experiment: str, display_name: str, run: int) -> int:
+    """The seed of one run of a seeded planner: the same in every process and sharding."""
+    return derive_seed(campaign_seed, experiment, display_name, run)
+
+
+def experiment_named(task: ShardTask):
+    """Rebuild ``task``'s experiment from its source (workers cannot receive closures)."""
+    _, experiments = load_reference(task.source.loader)(task.source.argument)
+    by_name = {e.name: e for e in experiments}
+    if task.experiment not in by_name:
+        raise ValueError(f"experiment {task.experiment!r} not in {sorted(by_name)}")
+    return by_name[task.experiment]
+
+
 def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,
               report: Callable[[RunEvent], None] | None = None) -> ShardResult:
     """Run ``task``'s runs of every planner; write and return the OMPL log.
@@ -208,33 +207,24 @@ def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,
         Called with a :class:`RunEvent` after every run.
     """
     global_seed = seed_global_rng(derive_seed(task.seed, "global", task.experiment, task.shard))
-    _, experiments = load_reference(task.source.loader)(task.source.argument)
-    by_name = {e.name: e for e in experiments}
-    if task.experiment not in by_name:
-        raise ValueError(f"experiment {task.experiment!r} not in {sorted(by_name)}")
-    experiment = by_name[task.experiment]
+    experiment = experiment_named(task)
 
     setups: dict[str, og.SimpleSetup] = {}
     entries: list[_Entry] = []
-    for spec in task.planners:
-        mode = _objective_mode(spec, task.first_solution)
+    for config in task.planners:
+        mode = _objective_mode(config, task.first_solution)
         if mode not in setups:
-            setups[mode] = experiment.make_setup()
-            _configure_objective(setups[mode], mode)
+            setups[mode] = _objective_setup(experiment, mode)
         ss = setups[mode]
-        si = ss.getSpaceInformation()
-        extra = {**experiment.planner_params(spec.planner), "max_iterations": task.max_iterations}
-        inner = make_planner_for(spec, si, extra)
-        guard_python_solve(inner)
-        planner, stop_how = inner, "n/a"
-        if mode == "first-solution":
-            planner, stop_how = first_solution_planner(inner, spec.planner)
+        inner, planner, stop_how = _planner_pair(config, experiment, ss, mode,
+                                                 task.max_iterations)
         bench = ot.Benchmark(ss, experiment.name)
         bench.addPlanner(planner)
         record = PlannerRecord(name="")
-        entry = _Entry(spec, planner, inner, ss, bench, record, task.limit_for(spec.display_name))
-        record.common = {"implementation": implementation(inner),
-                         "planner": spec.planner,
+        entry = _Entry(config, planner, inner, ss, bench, record,
+                       task.limit_for(config.display_name))
+        record.common = {"implementation": implementation_of(inner),
+                         "planner": config.planner,
                          "first solution stop": stop_how,
                          "protocol": "first solution" if task.first_solution else "equal time"}
         bench.setPostRunEvent(_capture(entry))
@@ -252,7 +242,7 @@ def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,
             if header is None:
                 header = _header(entry.bench)
             if report is not None:
-                report(RunEvent(experiment.name, entry.spec.display_name, run, event_status,
+                report(RunEvent(experiment.name, entry.config.display_name, run, event_status,
                                 event_time, task.shard))
             if task.log_path:
                 _write_log(task.log_path, entries, setups, experiment.name, header, task,
@@ -271,6 +261,32 @@ def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,
             os.remove(path)
     return ShardResult(experiment.name, task.shard, [e.record for e in entries], text, stopped,
                        global_seed)
+
+
+def replay_run(experiment, config: PlannerConfig, campaign_seed: int, run: int,
+               time_limit: float, max_iterations: int, first_solution: bool = True
+               ) -> tuple[ob.Planner, og.SimpleSetup, ob.PlannerStatus]:
+    """Run one run of a campaign again, in this process and outside OMPL's Benchmark.
+
+    The planner is made, configured and seeded as :func:`run_shard` makes it, so a seeded
+    planner (ours) repeats its run exactly when the run ended on its own (a solution, the
+    iteration cap) rather than at the time limit; stock planners draw from OMPL's global
+    RNG and do not repeat.  The caller can then read what the database cannot hold, such as
+    AS-DTRRT's trees.
+
+    Returns
+    -------
+    (planner, setup, status)
+        ``planner`` is the configured planner (not a first-solution wrapper).
+    """
+    mode = _objective_mode(config, first_solution)
+    ss = _objective_setup(experiment, mode)
+    inner, planner, _ = _planner_pair(config, experiment, ss, mode, max_iterations)
+    if hasattr(inner, "seed"):
+        inner.seed = run_seed(campaign_seed, experiment.name, config.display_name, run)
+    ss.setPlanner(planner)
+    status = ss.solve(time_limit)
+    return inner, ss, status
 
 
 def _capture(entry: _Entry):
@@ -305,7 +321,7 @@ def _one_run(entry: _Entry, task: ShardTask, experiment, run: int) -> tuple[int,
     planner = entry.inner
     seed = None
     if hasattr(planner, "seed"):
-        seed = derive_seed(task.seed, experiment.name, entry.spec.display_name, run)
+        seed = run_seed(task.seed, experiment.name, entry.config.display_name, run)
         planner.seed = seed
     if hasattr(planner, "counters"):
         planner.counters = {}
@@ -331,7 +347,7 @@ def _one_run(entry: _Entry, task: ShardTask, experiment, run: int) -> tuple[int,
                         for s in pe.runsProgressData[0]] if len(pe.runsProgressData) else []
     except Exception as exc:  # noqa: BLE001 - one run's failure must not end the campaign
         elapsed = time.perf_counter() - t0
-        ou.OMPL_ERROR(f"{entry.spec.display_name}: run {run} raised {type(exc).__name__}: {exc}")
+        ou.OMPL_ERROR(f"{entry.config.display_name}: run {run} raised {type(exc).__name__}: {exc}")
         if not entry.record.name:
             entry.record.name = "geometric_" + entry.planner.getName()
         props = {"status ENUM": str(STATUS_CRASH), "solved BOOLEAN": "0",

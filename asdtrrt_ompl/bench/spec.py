@@ -1,23 +1,20 @@
-"""What a benchmark campaign is made of: protocol, planners, shards, seeds.
+"""What a benchmark campaign is made of: protocol, planners, where the experiments come from,
+shards.
 
 Everything here is a frozen, picklable dataclass, because shards travel to worker processes
-(``multiprocessing`` spawn) and to Dask workers.  Experiments themselves hold closures and
+(``multiprocessing`` spawn) and to Dask workers; planners travel as
+:class:`~asdtrrt_ompl.planners.configs.PlannerConfig`.  Experiments themselves hold closures and
 cannot travel, so a shard names *where* to rebuild them (:class:`ExperimentSource`) and every
 worker rebuilds them from the problem file.
 """
 
 from __future__ import annotations
 
-import hashlib
-import importlib
-import importlib.util
-import sys
-from collections.abc import Callable
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from pathlib import Path
-from typing import Any
 
-from asdtrrt_ompl.planners.first_solution import OPTIMIZING_PLANNERS
+from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.planners.configs import PlannerConfig
 
 
 @dataclass(frozen=True)
@@ -51,43 +48,11 @@ class Protocol:
 
 
 @dataclass(frozen=True)
-class PlannerSpec:
-    """One planner of a campaign.
-
-    Attributes
-    ----------
-    display_name : str
-        Its name in the database (ablations get their own).
-    planner : str
-        The name ``make_planner`` resolves (``ASDTRRT``, ``RRTConnect``, …).
-    params : tuple of (str, value)
-        Parameters by OMPL name.
-    factory : str, optional
-        ``"module:callable"`` or ``"/path/file.py:callable"`` called as
-        ``factory(si, **params)`` instead of ``make_planner`` (planners outside the registry,
-        e.g. defined in a test).
-    """
-
-    display_name: str
-    planner: str
-    params: tuple[tuple[str, Any], ...] = ()
-    factory: str | None = None
-
-    @property
-    def optimizing(self) -> bool:
-        return self.factory is None and self.planner in OPTIMIZING_PLANNERS
-
-    @classmethod
-    def from_config(cls, config) -> PlannerSpec:
-        """From a ``registry.PlannerConfig``."""
-        return cls(config.display_name, config.planner, tuple(config.params))
-
-
-@dataclass(frozen=True)
 class ExperimentSource:
     """Where a worker rebuilds the experiments: ``loader(argument) -> (protocol, [Experiment])``.
 
-    ``loader`` is an import reference like :attr:`PlannerSpec.factory`.
+    ``loader`` is an import reference like :attr:`PlannerConfig.factory`
+    (:func:`~asdtrrt_ompl.planners.configs.load_reference`).
     """
 
     loader: str = "asdtrrt_ompl.bench.experiments:load_experiments"
@@ -103,13 +68,13 @@ class ShardTask:
     source : ExperimentSource
     experiment : str
         Experiment name.
-    planners : tuple of PlannerSpec
+    planners : tuple of PlannerConfig
     first_run, runs : int
         Global run indices of this shard (seeds are derived from them, so results do not
         depend on how runs are spread over processes, except for stock planners, which draw
         from OMPL's per-process global RNG).
-    time_limit : float or dict
-        Limit per run [s]; a mapping display name → limit (``--equal-time``) overrides it.
+    time_limit : float
+        Limit per run [s].
     max_iterations : int
     seed : int
         The campaign seed.
@@ -121,11 +86,13 @@ class ShardTask:
         Stop optimizing planners at their first solution (the paper's protocol).
     simplify : bool
         Let OMPL's Benchmark simplify solutions (``simplified …`` columns).
+    time_limits : tuple of (display name, limit)
+        Per-planner limits overriding ``time_limit`` (the equal-time phase).
     """
 
     source: ExperimentSource
     experiment: str
-    planners: tuple[PlannerSpec, ...]
+    planners: tuple[PlannerConfig, ...]
     first_run: int
     runs: int
     time_limit: float
@@ -138,25 +105,31 @@ class ShardTask:
     time_limits: tuple[tuple[str, float], ...] = field(default=())
 
     def limit_for(self, display_name: str) -> float:
+        """The time limit of the planner named ``display_name``."""
         return dict(self.time_limits).get(display_name, self.time_limit)
 
 
-def load_reference(ref: str) -> Callable:
-    """Import ``"package.module:name"`` or ``"/path/to/file.py:name"``."""
-    module_name, sep, attr = ref.rpartition(":")
-    if not sep or not module_name or not attr:
-        raise ValueError(f"bad import reference {ref!r} (expected 'module:name')")
-    if module_name.endswith(".py"):
-        path = Path(module_name).resolve()
-        key = "_bench_ref_" + hashlib.sha1(str(path).encode()).hexdigest()[:12]
-        module = sys.modules.get(key)
-        if module is None:
-            spec = importlib.util.spec_from_file_location(key, path)
-            if spec is None or spec.loader is None:
-                raise ValueError(f"cannot import {path}")
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[key] = module
-            spec.loader.exec_module(module)
-    else:
-        module = importlib.import_module(module_name)
-    return getattr(module, attr)
+def select_planners(configs: Sequence[PlannerConfig], wanted: str | Sequence[str] | None
+                    ) -> list[PlannerConfig]:
+    """The configs named by ``wanted`` (``--planners``: comma-separated display names), in
+    its order; every config when ``wanted`` is empty.
+
+    Raises
+    ------
+    UsageError
+        For an unknown name (listing the configured ones) or a name given twice.
+    """
+    if not wanted:
+        return list(configs)
+    names = ([n.strip() for n in wanted.split(",")] if isinstance(wanted, str)
+             else [str(n).strip() for n in wanted])
+    names = [n for n in names if n]
+    by_name = {c.display_name: c for c in configs}
+    unknown = [n for n in names if n not in by_name]
+    if unknown:
+        raise UsageError(f"unknown planner(s) {', '.join(unknown)}; configured planners: "
+                         + ", ".join(sorted(by_name)))
+    if len(set(names)) != len(names):
+        listed = wanted if isinstance(wanted, str) else ",".join(wanted)
+        raise UsageError(f"--planners lists a planner twice: {listed}")
+    return [by_name[n] for n in names]

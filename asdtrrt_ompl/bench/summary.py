@@ -4,8 +4,8 @@
   and median, path length, end-effector path (mm) and trajectory duration μ ± σ;
 * :func:`task_table` — the whole task in the paper's Table 3 layout with AS-DTRRT's change
   against each peer in percent;
-* :func:`check_targets` — issue 3's "Must show" ratios on the transport experiment, one
-  PASS / MISS line each.  The targets are fixed here and never tuned.
+* :func:`check_targets` — the targets (fixed in advance, never tuned): AS-DTRRT's ratios
+  against its peers on the transport experiment, one PASS / MISS line each.
 
 Statistics of time and path are over the successful runs (exact solutions), as the paper
 reports them; successes are counted over all runs.
@@ -102,7 +102,7 @@ class Target:
     note: str = ""
 
 
-#: Issue 3's targets for the first-solution protocol (the paper's −20.22 % and −21.17 %).
+#: Targets of the first-solution protocol (the paper's −20.22 % and −21.17 %).
 FIRST_SOLUTION_TARGETS = (
     Target("time", "RRTConnect", 1.0),
     Target("time", "RRTstar", 0.8, note="paper: -20.22 %"),
@@ -133,7 +133,7 @@ def check_targets(runs: pd.DataFrame, equal_time: bool = False) -> list[str]:
     lines = []
     if not transport:
         lines.append("(no transport experiment: the targets below are informative only; "
-                     "issue 3 sets them for the roadway transport)")
+                     "they are set for the roadway transport)")
     for experiment in transport or names:
         sub = runs[runs["experiment"] == experiment]
         lines.append(f"{experiment}:")

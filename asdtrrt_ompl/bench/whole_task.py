@@ -1,4 +1,4 @@
-"""The whole roadway task per planner (paper Table 3), through ``asdtrrt_ompl.task.plan.run_task``.
+"""The whole roadway task per planner (paper Table 3), through ``task.plan.run_task``.
 
 Every segment is planned and retimed by ``run_task``; each planner gets the same seeds
 (derived from the campaign seed and the trial index, not the planner), so the trials differ
@@ -21,10 +21,8 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
     """One row per planner and trial: planner, trial, seed, success, operation_time [s],
     ee_path_mm, planning_time [s].
 
-    Raises
-    ------
-    ModuleNotFoundError
-        While ``asdtrrt_ompl.task.plan`` does not exist.
+    ``configs`` are :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is
+    polled before every trial, ``report`` gets one line per finished trial.
     """
     from asdtrrt_ompl.problem.roadway import load_problem
     from asdtrrt_ompl.task.plan import run_task

@@ -1,0 +1,285 @@
+"""The paper's Table 2 report on the 2-D map, from a campaign's database (``benchmark/plane2d.py``).
+
+* :func:`table_rows`, :func:`write_tables` — ``table.md`` / ``table.csv``: Table 2's columns
+  (mean time, mean path, successes) plus medians, standard deviations and nodes;
+* :func:`check_targets`, :func:`write_targets` — ``targets.md``: the targets (fixed in
+  advance, never tuned) as ratios, PASS, MISS or N/A;
+* :func:`first_run_trees`, :func:`draw_trees` — ``trees.png``: both trees and the path of
+  each AS-DTRRT variant's first run, as the paper's Fig 7/8.  The database cannot hold a
+  tree, so the run is repeated in-process with the seed the campaign derived for it
+  (:func:`~asdtrrt_ompl.bench.runner.replay_run`).
+
+Statistics are over the successful runs (exact and correct solutions); successes are counted
+over all runs.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from asdtrrt_ompl.bench.runner import replay_run, run_seed
+from asdtrrt_ompl.bench.summary import successful
+from asdtrrt_ompl.planners.configs import PlannerConfig
+
+#: AS-DTRRT and its two ablations (display names of the packaged planner files).
+OURS = ("ASDTRRT", "ASDTRRT-noAPF", "ASDTRRT-fixedStep")
+#: Table 2's planners: ours, RRT* stopped at its first solution, RRTConnect.
+TABLE2_PLANNERS = (*OURS, "RRTstar", "RRTConnect")
+#: RRT* optimising for AS-DTRRT's median time (the equal-time phase).
+SAME_TIME = "RRTstar-sameTime"
+
+PAPER_TABLE2 = ("Paper's Table 2 (MATLAB, its own map): RRT* 17.661 s / 120.344 mm / 45; "
+                "D-RRT 4.263 / 127.852 / 50; Bi-RRT* 1.172 / 118.326 / 50; "
+                "A-RRT 10.364 / 110.314 / 48; AS-DTRRT 0.696 / 114.436 / 50.")
+
+
+# -- the table ----------------------------------------------------------------------------
+def _stat(fn, a: np.ndarray) -> float:
+    return float(fn(a)) if len(a) else math.nan
+
+
+def table_rows(runs: pd.DataFrame, order: list[str]) -> list[dict]:
+    """One row per planner of ``order`` that has runs in ``runs`` (``read_runs`` of the DB).
+
+    Nodes are our planners' ``nodes`` counter (both trees), else OMPL's ``graph states``.
+    """
+    ok_all = successful(runs)
+    if "correct_solution" in runs:
+        ok_all &= pd.to_numeric(runs["correct_solution"], errors="coerce") == 1
+    rows = []
+    for name in order:
+        group = runs[runs["planner"] == name]
+        if group.empty:
+            continue
+        ok = group[ok_all.loc[group.index]]
+        t = pd.to_numeric(ok["time"], errors="coerce").to_numpy(float)
+        length = pd.to_numeric(ok["solution_length"], errors="coerce").to_numpy(float)
+        nodes = pd.Series(np.nan, index=ok.index)
+        if "nodes" in ok:
+            nodes = pd.to_numeric(ok["nodes"], errors="coerce")
+        if "graph_states" in ok:
+            nodes = nodes.fillna(pd.to_numeric(ok["graph_states"], errors="coerce"))
+        nodes = nodes.dropna().to_numpy(float)
+        rows.append({
+            "planner": name,
+            "mean time s": _stat(np.mean, t),
+            "mean path mm": _stat(np.mean, length),
+            "successes": len(ok),
+            "runs": len(group),
+            "median time s": _stat(np.median, t),
+            "median path mm": _stat(np.median, length),
+            "std time s": _stat(np.std, t),
+            "std path mm": _stat(np.std, length),
+            "median nodes": _stat(np.median, nodes),
+        })
+    return rows
+
+
+def write_tables(out: Path, rows: list[dict], command: str, note: str) -> None:
+    """``table.csv`` (the command as a comment line first) and ``table.md``."""
+    with open(out / "table.csv", "w", newline="") as f:
+        f.write(f"# command: {command}\n")
+        w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["planner"])
+        w.writeheader()
+        w.writerows(rows)
+    lines = [f"Command: `{command}`", "", note, "",
+             "| Search algorithm | Average time /s | Average path /mm | Successful trials | "
+             "Median time /s | Median path /mm | Median nodes |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['planner']} | {r['mean time s']:.4f} | {r['mean path mm']:.3f} | "
+                     f"{r['successes']}/{r['runs']} | {r['median time s']:.4f} | "
+                     f"{r['median path mm']:.3f} | {r['median nodes']:.0f} |")
+    lines += ["", PAPER_TABLE2]
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+
+
+# -- the targets --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Check:
+    """One target: what it says, what was measured, and PASS (True) / MISS (False) / N/A."""
+
+    target: str
+    measured: str
+    passed: bool | None
+
+
+def _ratio(a: float, b: float) -> float:
+    return a / b if b else math.inf
+
+
+def check_targets(rows: list[dict]) -> list[Check]:
+    """AS-DTRRT against RRTConnect, RRT* given the same time and the fixed-step ablation
+    (medians over successful runs); N/A where a planner was not run."""
+    r = {row["planner"]: row for row in rows}
+    a, c, fixed, same = (r.get(n) for n in ("ASDTRRT", "RRTConnect", "ASDTRRT-fixedStep",
+                                            SAME_TIME))
+
+    def na(target: str, *needed: tuple[str, dict | None]) -> Check | None:
+        missing = [name for name, row in needed if row is None]
+        return Check(target, f"{', '.join(missing)} not run", None) if missing else None
+
+    checks = []
+    t = "AS-DTRRT succeeds in every run"
+    checks.append(na(t, ("ASDTRRT", a)) or Check(t, f"{a['successes']}/{a['runs']}",
+                                                 a["successes"] == a["runs"]))
+    t = "median time <= RRTConnect's"
+    checks.append(na(t, ("ASDTRRT", a), ("RRTConnect", c)) or Check(
+        t, f"{a['median time s']:.4f} s / {c['median time s']:.4f} s = "
+        f"{_ratio(a['median time s'], c['median time s']):.2f}",
+        a["median time s"] <= c["median time s"]))
+    t = "median path <= 0.8 x RRTConnect's"
+    checks.append(na(t, ("ASDTRRT", a), ("RRTConnect", c)) or Check(
+        t, f"{a['median path mm']:.2f} / {c['median path mm']:.2f} = "
+        f"{_ratio(a['median path mm'], c['median path mm']):.3f}",
+        a["median path mm"] <= 0.8 * c["median path mm"]))
+    t = "median path <= RRT* given the same time"
+    checks.append(na(t, ("ASDTRRT", a), (SAME_TIME, same)) or Check(
+        t, f"{a['median path mm']:.2f} / {same['median path mm']:.2f} = "
+        f"{_ratio(a['median path mm'], same['median path mm']):.3f} "
+        f"(RRT* solved {same['successes']}/{same['runs']} in {a['median time s']:.4f} s)",
+        a["median path mm"] <= same["median path mm"]))
+    t = "adaptive step: fewer nodes than fixed step"
+    checks.append(na(t, ("ASDTRRT", a), ("ASDTRRT-fixedStep", fixed)) or Check(
+        t, f"{a['median nodes']:.0f} / {fixed['median nodes']:.0f} = "
+        f"{_ratio(a['median nodes'], fixed['median nodes']):.2f}",
+        a["median nodes"] < fixed["median nodes"]))
+    t = "adaptive step: less time than fixed step"
+    checks.append(na(t, ("ASDTRRT", a), ("ASDTRRT-fixedStep", fixed)) or Check(
+        t, f"{a['median time s']:.4f} s / {fixed['median time s']:.4f} s = "
+        f"{_ratio(a['median time s'], fixed['median time s']):.2f}",
+        a["median time s"] < fixed["median time s"]))
+    return checks
+
+
+def _verdict(check: Check) -> str:
+    return "N/A" if check.passed is None else ("PASS" if check.passed else "MISS")
+
+
+def write_targets(out: Path, checks: list[Check], command: str) -> list[str]:
+    """``targets.md``; returns one ``PASS/MISS/N/A  target: measured`` line per check."""
+    lines = [f"Command: `{command}`", "",
+             "Targets (fixed in advance, never tuned) as ratios from this one run "
+             "(medians over successful runs; RRTConnect's path is its raw path, as the "
+             "planners returned them).", "",
+             "| Target | Measured | Result |", "|---|---|---|"]
+    lines += [f"| {c.target} | {c.measured} | {_verdict(c)} |" for c in checks]
+    (out / "targets.md").write_text("\n".join(lines) + "\n")
+    return [f"{_verdict(c)}  {c.target}: {c.measured}" for c in checks]
+
+
+# -- the trees ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RunTrees:
+    """One repeated run: its seed, trees (edge arrays) and their node count, the path and
+    the path before corner cutting, and the path's length."""
+
+    run: int
+    seed: int | None
+    trees: tuple[np.ndarray, ...]
+    nodes: int
+    path: np.ndarray | None
+    raw: np.ndarray | None
+    length: float
+
+
+def first_run_trees(experiment, configs: list[PlannerConfig], campaign_seed: int,
+                    time_limit: float, max_iterations: int, runs: pd.DataFrame | None = None,
+                    run: int = 0) -> dict[str, RunTrees]:
+    """Repeat run ``run`` of every AS-DTRRT variant in ``configs`` and keep its trees.
+
+    With ``runs`` (the database's), a repeated path length that differs from the recorded
+    one is reported on stderr: the run was cut by the time limit and is not repeatable.
+    """
+    out = {}
+    for config in configs:
+        if config.planner != "ASDTRRT":
+            continue
+        planner, _, _ = replay_run(experiment, config, campaign_seed, run, time_limit,
+                                   max_iterations)
+        snapshots = [t for t in (planner.start_tree, planner.goal_tree) if t is not None]
+        trees = tuple(t.edges() for t in snapshots)
+        nodes = sum(len(t) for t in snapshots)
+        path = planner.path
+        length = (float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+                  if path is not None and len(path) > 1 else math.nan)
+        seed = (run_seed(campaign_seed, experiment.name, config.display_name, run)
+                if hasattr(planner, "seed") else None)
+        out[config.display_name] = RunTrees(run, seed, trees, nodes, path, planner.raw_path,
+                                           length)
+        if runs is not None:
+            _compare(runs, config.display_name, run, length)
+    return out
+
+
+def _compare(runs: pd.DataFrame, name: str, run: int, length: float) -> None:
+    rec = runs[(runs["planner"] == name) & (runs["run"] == run)]
+    if rec.empty or "solution_length" not in rec:
+        return
+    recorded = float(pd.to_numeric(rec["solution_length"], errors="coerce").iloc[0])
+    same = (math.isnan(recorded) and math.isnan(length)) or math.isclose(
+        recorded, length, rel_tol=1e-5)  # the log keeps 6 significant digits
+    if not same:
+        print(f"trees.png: {name} run {run} repeated with path {length:.4f}, recorded "
+              f"{recorded:.4f} (cut by the time limit?)", file=sys.stderr)
+
+
+def draw_trees(out: Path, problem, captures: dict[str, RunTrees], rows: list[dict],
+               command: str) -> Path:
+    """``trees.png``: the map, both trees (start blue, goal green) and the path of each run
+    in ``captures`` (red; dashed before corner cutting)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Circle as CirclePatch
+    from matplotlib.patches import Rectangle as RectPatch
+
+    names = [r["planner"] for r in rows if r["planner"] in captures]
+    names += [n for n in captures if n not in names]
+    cols = min(3, max(1, len(names)))
+    nrows = max(1, math.ceil(len(names) / cols))
+    fig, axes = plt.subplots(nrows, cols, figsize=(5 * cols, 5 * nrows), squeeze=False)
+    by_name = {r["planner"]: r for r in rows}
+    for ax, name in zip(np.ravel(axes), names, strict=False):
+        for r in problem.rectangles:
+            ax.add_patch(RectPatch(r.low, r.high[0] - r.low[0], r.high[1] - r.low[1],
+                                   color="0.3"))
+        for c in problem.discs:
+            ax.add_patch(CirclePatch(c.centre, c.radius, color="0.3"))
+        cap = captures[name]
+        for k, edges in enumerate(cap.trees):
+            colour = ("tab:blue", "tab:green")[k % 2]
+            for e in edges:
+                ax.plot(e[:, 0], e[:, 1], color=colour, lw=0.6)
+        if cap.raw is not None:
+            ax.plot(cap.raw[:, 0], cap.raw[:, 1], "--", color="tab:red", lw=1)
+        if cap.path is not None:
+            ax.plot(cap.path[:, 0], cap.path[:, 1], "-o", color="tab:red", lw=2, ms=3)
+        ax.plot(*problem.start, "ks", ms=7)
+        ax.plot(*problem.goal, "k*", ms=11)
+        ax.set(xlim=(problem.low[0], problem.high[0]), ylim=(problem.low[1], problem.high[1]),
+               aspect="equal", xlabel="x / mm", ylabel="y / mm")
+        title = (f"{name}: run {cap.run} (seed {cap.seed}), {cap.nodes} nodes, "
+                 f"{cap.length:.1f} mm")
+        if name in by_name:
+            row = by_name[name]
+            title += (f"\nmedian of all runs {row['median time s']:.3f} s, "
+                      f"{row['median path mm']:.1f} mm")
+        ax.set_title(title, fontsize=9)
+    for ax in np.ravel(axes)[len(names):]:
+        ax.axis("off")
+    fig.suptitle("plane2d: start tree blue, goal tree green, path red "
+                 f"(dashed: before corner cutting)\n{command}", fontsize=8)
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.35 / (5 * nrows)))  # room for the suptitle
+    path = out / "trees.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
