@@ -98,7 +98,7 @@ from asdtrrt_ompl.planners.params import anything, choice, declare, integer, num
 from asdtrrt_ompl.planners.shortcut import (
     LazyMotionMemo,
     MotionMemo,
-    cut_corners,
+    certified_cut,
     fine_check,
     polyline_length,
     sampling_margin,
@@ -112,10 +112,6 @@ STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0 + 1e-9)
 #: 10 mm on a ~100 mm map is about 0.07 of the map's diagonal; 0.05 keeps the largest
 #: adaptive step (2 S0) at 0.1 of the extent, half of RRTConnect's default range.
 DEFAULT_STEP_FRACTION = 0.05
-
-#: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
-#: before the raw path's own edges are certified and cut with full checks only.
-LAZY_REPAIRS = 4
 
 #: Choices of ``attract_to``: the target of eq (7)'s attraction for a tree's extension.
 ATTRACT_TO = ("nearest", "root")
@@ -183,23 +179,6 @@ class _GuidedTree(Tree):
     def _grow(self) -> None:
         super()._grow()
         self.guided = np.concatenate([self.guided, np.ones_like(self.guided)])
-
-
-class _FineVisible(MotionMemo):
-    """Visibility for shortcuts under a sampling validator: the planner's own check (known
-    answers, e.g. the tree edges, kept) and the validator's finer check of new motions
-    (:func:`~asdtrrt_ompl.planners.shortcut.fine_check`)."""
-
-    def __init__(self, visible: MotionMemo, fine):
-        super().__init__(lambda a, b: visible(a, b) and fine(a, b))
-        self._inner = visible
-
-    def known(self, a, b):
-        mine = super().known(a, b)
-        return mine if mine is not None else self._inner.known(a, b)
-
-    def remember(self, a, b, valid=True):
-        self._inner.remember(a, b, valid)
 
 
 class ASDTRRT(PythonPlanner):
@@ -515,48 +494,19 @@ class ASDTRRT(PythonPlanner):
         return pts, owners
 
     def _finish(self, pts: np.ndarray, owners: list, ptc) -> np.ndarray | None:
-        """The path to return: corner-cut, every motion passed ``si.checkMotion``.
+        """The path to return, corner-cut, every motion fully checked (``si.checkMotion``).
 
-        Eager (``lazy`` off, or a validator without a pre-check) every motion the search
-        and the cutting used was fully checked.  Lazy, they were pre-checked only: the cut
-        path's motions are certified now; one that fails is remembered as blocked and the
-        raw path is cut again (at most :data:`LAZY_REPAIRS` times), then the raw path's
-        own edges are certified and cut with full checks only.  A raw edge that fails means
-        the tree was wrong there: its subtree is pruned and None is returned, so the search
-        goes on.
+        See :func:`~asdtrrt_ompl.planners.shortcut.certified_cut`.  A raw edge that fails
+        its full check (lazy mode) means the tree was wrong there: that edge's subtree is
+        pruned and None is returned, so the search goes on.
         """
-        cut = self._cut
-        if not self._lazy:
-            return cut(pts, self._visible, ptc) if self.simplify else pts
-        if self.simplify:
-            for _ in range(LAZY_REPAIRS):
-                candidate = cut(pts, self._visible, ptc)
-                if self._certify_all(candidate, ptc):
-                    return candidate
-                self._n_repairs += 1
-                if ptc():
-                    return None
-        for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
-            if ptc():
-                return None
-            if not self._visible.certify(a, b):
-                tree, child = owners[k]
-                tree.prune(child)
-                self._n_repairs += 1
-                return None
-        return cut(pts, self._certified, ptc) if self.simplify else pts
-
-    def _cut(self, pts: np.ndarray, visible: MotionMemo, ptc) -> np.ndarray:
-        if self._fine is not None:
-            visible = _FineVisible(visible, self._fine)
-        return cut_corners(pts, visible, self._s0, ptc, self.shortcut_rounds,
-                           margin=self._margin)
-
-    def _certify_all(self, pts: np.ndarray, ptc) -> bool:
-        for a, b in zip(pts[:-1], pts[1:], strict=True):
-            if ptc() or not self._visible.certify(a, b):
-                return False
-        return True
+        result = certified_cut(pts, self._visible, self._s0, ptc, rounds=self.shortcut_rounds,
+                               margin=self._margin, fine=self._fine, simplify=self.simplify)
+        self._n_repairs += result.repairs
+        if result.failed_edge is not None:
+            tree, child = owners[result.failed_edge]
+            tree.prune(child)
+        return result.path
 
     def _record(self, iterations: int, n_goals: int, start: _GuidedTree, goal: _GuidedTree) -> None:
         """Fill :attr:`counters` and the tree snapshots (called on every exit of the search)."""

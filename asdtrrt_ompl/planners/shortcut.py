@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 import ompl.base as ob
@@ -129,6 +130,81 @@ class LazyMotionMemo(MotionMemo):
         if not ok:
             self.remember(a, b, False)
         return ok
+
+
+class FineMemo(MotionMemo):
+    """Visibility of shortcuts under a sampling validator: the base check (shared with the
+    search) and the validator's finer check of the new motion (:func:`fine_check`)."""
+
+    def __init__(self, base: MotionMemo, fine: Callable[[np.ndarray, np.ndarray], bool]):
+        super().__init__(lambda a, b: base(a, b) and fine(a, b))
+
+
+#: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
+#: before the raw path's own edges are certified and cut with full checks only.
+LAZY_REPAIRS = 4
+
+
+@dataclass(frozen=True)
+class CutResult:
+    """Outcome of :func:`certified_cut`.
+
+    Attributes
+    ----------
+    path : numpy.ndarray or None
+        The polyline, every motion fully checked; None when a raw edge failed.
+    failed_edge : int or None
+        Index ``k`` of the raw edge ``pts[k] -> pts[k+1]`` that failed its full check.
+    repairs : int
+        Re-cuts made after failed certifications (and 1 for a failed raw edge).
+    """
+
+    path: np.ndarray | None
+    failed_edge: int | None = None
+    repairs: int = 0
+
+
+def certified_cut(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callable[[], bool],
+                  *, rounds: int = 3, margin: float = 0.0, fine=None, simplify: bool = True,
+                  raw_certified: bool = False) -> CutResult:
+    """Corner-cut ``pts`` and return a polyline whose every motion passed the full check.
+
+    Eager (``visible`` a plain :class:`MotionMemo`: every answer is a full check) this is
+    :func:`cut_corners`.  Lazy (``visible`` a :class:`LazyMotionMemo`): the cut path's
+    motions were only pre-checked, so they are certified now; one that fails is remembered
+    as blocked and the raw path is cut again (at most :data:`LAZY_REPAIRS` times); then
+    the raw path's own edges are certified (unless ``raw_certified``) and it is cut with
+    full checks only.  A raw edge that fails ends it: ``failed_edge`` says which, so a
+    planner can prune its tree there and search on.  ``stop()`` turning true before the
+    path is certified gives ``path=None``.
+    """
+    def cutter(memo: MotionMemo) -> np.ndarray:
+        if not simplify:
+            return pts
+        memo = FineMemo(memo, fine) if fine is not None else memo
+        return cut_corners(pts, memo, step, stop, rounds, margin=margin)
+
+    if not isinstance(visible, LazyMotionMemo):
+        return CutResult(cutter(visible))
+    repairs = 0
+    if simplify:
+        for _ in range(LAZY_REPAIRS):
+            candidate = cutter(visible)
+            if all(not stop() and visible.certify(a, b)
+                   for a, b in zip(candidate[:-1], candidate[1:], strict=True)):
+                return CutResult(candidate, repairs=repairs)
+            repairs += 1
+            if stop():
+                return CutResult(None, repairs=repairs)
+    full = visible.full
+    for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
+        if raw_certified:
+            full.remember(a, b)
+        elif stop():
+            return CutResult(None, repairs=repairs)
+        elif not visible.certify(a, b):
+            return CutResult(None, failed_edge=k, repairs=repairs + 1)
+    return CutResult(cutter(full), repairs=repairs)
 
 
 def polyline_length(pts: np.ndarray) -> float:
@@ -252,15 +328,17 @@ def _backed_off(a0: np.ndarray, v: np.ndarray, b0: np.ndarray, t: float, margin:
 
 def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
             time_budget: float | None = None, step: float | None = None,
-            rounds: int = 3) -> og.PathGeometric:
+            rounds: int = 3, lazy: bool = True) -> og.PathGeometric:
     """Corner-cut ``path`` (a valid path in a real-vector space) with ``si.checkMotion``.
+
+    The same cutting as AS-DTRRT's, for any planner's path.
 
     Parameters
     ----------
     si : ompl.base.SpaceInformation
         Whose motion validator judges every shortcut (the swept certificate on the arm).
     path : ompl.geometric.PathGeometric
-        A valid path; it is not modified.
+        A valid path (its motions pass ``si.checkMotion``); it is not modified.
     ptc : ompl.base.PlannerTerminationCondition or callable, optional
         Stops the cutting early when it returns true (the best fully checked path so far is
         returned).
@@ -272,11 +350,15 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
         5 % of the space's maximum extent.
     rounds : int
         Rounds of corner cuts after the far-visible-node pass.
+    lazy : bool
+        Where the validator offers a cheap ``precheck`` (this package's do), decide
+        shortcuts with it and fully check only the result (:func:`certified_cut`).
 
     Returns
     -------
     ompl.geometric.PathGeometric
-        A new path, no longer than ``path``, every segment accepted by ``si.checkMotion``.
+        A new path, no longer than ``path``, every motion accepted by ``si.checkMotion``
+        (``path`` itself, copied, when the budget ends before a shorter one is checked).
     """
     dim = si.getStateDimension()
     pts = path_values(path, dim)
@@ -289,17 +371,24 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
             return True
         return bool(ptc()) if ptc is not None else False
 
+    validator = si.getMotionValidator()
+    direct = getattr(validator, "check_values", None)
     sa, sb = si.allocState(), si.allocState()
-    fine = fine_check(si)
 
     def check(a: np.ndarray, b: np.ndarray) -> bool:
+        if direct is not None:
+            return bool(direct(a, b))
         set_state(sa, a)
         set_state(sb, b)
-        return bool(si.checkMotion(sa, sb)) and (fine is None or fine(a, b))
+        return bool(si.checkMotion(sa, sb))
 
+    full = MotionMemo(check)
+    precheck = getattr(validator, "precheck", None) if lazy else None
+    visible = LazyMotionMemo(precheck, full) if callable(precheck) else full
     scale = step if step is not None else DEFAULT_STEP_FRACTION * si.getMaximumExtent()
-    return make_path(si, cut_corners(pts, MotionMemo(check), scale, stop, rounds,
-                                     margin=sampling_margin(si)))
+    result = certified_cut(pts, visible, scale, stop, rounds=rounds,
+                           margin=sampling_margin(si), fine=fine_check(si), raw_certified=True)
+    return make_path(si, result.path if result.path is not None else pts)
 
 
 def fine_check(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray], bool] | None:

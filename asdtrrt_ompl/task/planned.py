@@ -2,9 +2,9 @@
 
 Planned carried segments (a2→f, f→d): an ``og.SimpleSetup`` over the reduced space
 s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.collision.carry` (pipe level on every state and
-motion, eqs 15-18 made exact), solved by the chosen planner, simplified with
-``og.PathSimplifier`` (the same validity/motion checks; the planner's path is kept if the
-simplified one fails a re-check), mapped to joints and densified by bisection in s until
+motion, eqs 15-18 made exact), solved by the chosen planner, corner-cut by
+:func:`asdtrrt_ompl.planners.shortcut.shorten` (the same post-processing for every planner,
+fully checked by the segment's swept validator), mapped to joints and densified by bisection in s until
 every joint chord keeps the pipe within :data:`~asdtrrt_ompl.task.straight.DENSIFY_TILT` of
 level and within :data:`DENSIFY_DEVIATION` of the certified curve; every chord is certified
 again.  (A free planned segment, the benchmark's approach, uses the 6-D joint space.)
@@ -37,7 +37,7 @@ import numpy as np
 from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch, pipe_tilt_batch
 from asdtrrt_ompl.collision.world import World
 from asdtrrt_ompl.errors import SegmentError
-from asdtrrt_ompl.ompl_bridge.convert import make_path, motions_valid, new_state, path_values
+from asdtrrt_ompl.ompl_bridge.convert import make_path, new_state, path_values
 from asdtrrt_ompl.planners.first_solution import (
     OPTIMIZING_PLANNERS,
     first_solution_planner,
@@ -49,7 +49,6 @@ from asdtrrt_ompl.task.straight import DENSIFY_TILT, bisect_curve, certify_chord
 #: Deviation [m, in the reach metric] of a joint chord's midpoint from the mapped curve.
 DENSIFY_DEVIATION = 0.01
 #: Time budget [s] of OMPL's path simplifier per planned segment.
-SIMPLIFY_TIME = 2.0
 #: BiTRRT's frontier threshold per unit of range: OMPL's defaults are 0.01 and 0.035 × the
 #: space's maximum extent.  A range below the frontier threshold makes every extension a
 #: "non-frontier" one, which frontier_node_ratio then throttles: with range = S0 and the
@@ -143,25 +142,20 @@ def make_environment(world: World, attached: bool, seg: SegmentSetup | None):
     return ArmEnvironment(world.robot, world.scene, False, length_scale=world.lever_arm)
 
 
-def simplify_states(seg: SegmentSetup, S: np.ndarray, time_budget: float = SIMPLIFY_TIME
+def simplify_states(seg: SegmentSetup, S: np.ndarray, time_budget: float | None = None
                     ) -> tuple[np.ndarray, bool]:
-    """OMPL's PathSimplifier on a copy; the input is kept if the result fails a re-check.
+    """The planner's path corner-cut by :func:`asdtrrt_ompl.planners.shortcut.shorten`.
 
-    Returns (states, simplified?).
+    The same post-processing for every planner's path, fully checked by the segment's
+    motion validator (the swept certificate) and deterministic: OMPL's PathSimplifier
+    draws from the process-wide RNG, so two runs with the same seeds in one process
+    would simplify differently.  Returns (states, simplified?).
     """
-    import ompl.geometric as og
+    from asdtrrt_ompl.planners.shortcut import shorten
 
     si = seg.setup.getSpaceInformation()
-    path = make_path(si, S)
-    try:
-        og.PathSimplifier(si).simplify(path, float(time_budget))
-        out = path_values(path, S.shape[1])
-    except Exception:  # noqa: BLE001 - keep what the planner returned
-        return S, False
-    if (len(out) < 2 or np.max(np.abs(out[0] - S[0])) > 1e-9
-            or np.max(np.abs(out[-1] - S[-1])) > 1e-9 or not motions_valid(si, out)):
-        return S, False
-    return out, True
+    out = path_values(shorten(si, make_path(si, S), time_budget=time_budget), S.shape[1])
+    return out, len(out) < len(S) or not np.array_equal(out, S)
 
 
 def densify_carried(world: World, name: str, carry: CarrySpace, S: np.ndarray,
@@ -262,5 +256,5 @@ def _state_length(S: np.ndarray) -> float:
 
 
 __all__ = ["BITRRT_FRONTIER_PER_RANGE", "DENSIFY_DEVIATION", "PAPER_ALPHA_PER_MM",
-           "SIMPLIFY_TIME", "SegmentSetup", "densify_carried", "make_environment",
+           "SegmentSetup", "densify_carried", "make_environment",
            "make_segment_setup", "plan_segment", "planner_params_for", "simplify_states"]

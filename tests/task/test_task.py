@@ -16,25 +16,23 @@ import pytest
 from asdtrrt_ompl.cli.main import main
 from asdtrrt_ompl.collision.carry import pipe_tilt_batch
 from asdtrrt_ompl.collision.checker import CollisionChecker
-from asdtrrt_ompl.collision.world import build_world
 from asdtrrt_ompl.outputs.trajectory_csv import csv_columns, read_trajectory_csv
-from asdtrrt_ompl.problem.roadway import load_problem
 from asdtrrt_ompl.task.experiments import roadway_experiments
 from asdtrrt_ompl.task.plan import find_planner_config, run_task
 from asdtrrt_ompl.trajectory import limit_ratios
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PROBLEM = ROOT / "problems" / "roadway.yaml"
 
 
 @pytest.fixture(scope="module")
-def problem():
-    return load_problem(PROBLEM)
+def problem(roadway_problem):
+    return roadway_problem
 
 
 @pytest.fixture(scope="module")
-def world(problem):
-    return build_world(problem)
+def world(roadway_world):
+    return roadway_world
 
 
 @pytest.fixture(scope="module")

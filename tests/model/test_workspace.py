@@ -8,19 +8,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
 from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
-from asdtrrt_ompl.problem.roadway import load_problem
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PROBLEM = ROOT / "problems" / "roadway.yaml"
 
 
 @pytest.fixture(scope="module")
-def robot():
-    p = load_problem(PROBLEM)
-    return Robot(p.robot, p.pipe)
+def robot(roadway_robot):
+    return roadway_robot
 
 
 def test_free_sampling(robot):

@@ -36,7 +36,7 @@ from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.task.experiment import Experiment
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 HERE = str(Path(__file__).resolve())
 OMPL_STATUS_CRASH = 7
 OMPL_STATUS_EXACT = 6

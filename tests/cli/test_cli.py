@@ -19,7 +19,7 @@ from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.model.scene import Scene
 from asdtrrt_ompl.problem.roadway import load_problem
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ROADWAY = ROOT / "problems" / "roadway.yaml"
 
 

@@ -13,20 +13,19 @@ import pytest
 
 from asdtrrt_ompl.model.kinematics import dh_transform, pipe_level_rotation, pose_matrix
 from asdtrrt_ompl.model.robot import Robot
-from asdtrrt_ompl.problem.roadway import load_problem
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PROBLEM = ROOT / "problems" / "roadway.yaml"
 
 
 @pytest.fixture(scope="module")
-def problem():
-    return load_problem(PROBLEM)
+def problem(roadway_problem):
+    return roadway_problem
 
 
 @pytest.fixture(scope="module")
-def robot(problem):
-    return Robot(problem.robot, problem.pipe)
+def robot(roadway_robot):
+    return roadway_robot
 
 
 def _wrap(a):

@@ -22,7 +22,7 @@ from asdtrrt_ompl.problem.plane2d import load_plane2d, obstacle_cloud
 from asdtrrt_ompl.task.plane2d import asdtrrt_params, make_environment
 
 ou.setLogLevel(ou.LOG_WARN)
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PLANE2D = ROOT / "problems" / "plane2d.yaml"
 
 

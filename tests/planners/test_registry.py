@@ -24,7 +24,7 @@ from asdtrrt_ompl.planners.registry import implementation_of, make_planner, plan
 
 ou.setLogLevel(ou.LOG_WARN)
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 HAVE_ASDTRRT = importlib.util.find_spec("asdtrrt_ompl.planners.asdtrrt") is not None
 BENCHMARK_NAMES = ["ASDTRRT", "BiTRRT", "RRTstar", "RRTConnect", "AORRTC", "RRT"]
 

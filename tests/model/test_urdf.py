@@ -10,18 +10,15 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.model.urdf import export_urdf
-from asdtrrt_ompl.problem.roadway import load_problem
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PROBLEM = ROOT / "problems" / "roadway.yaml"
 
 
 @pytest.fixture(scope="module")
-def robot():
-    p = load_problem(PROBLEM)
-    return Robot(p.robot, p.pipe)
+def robot(roadway_robot):
+    return roadway_robot
 
 
 @pytest.fixture(scope="module")

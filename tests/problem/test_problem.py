@@ -11,7 +11,7 @@ import yaml
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.roadway import load_problem
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ROADWAY = ROOT / "problems" / "roadway.yaml"
 
 

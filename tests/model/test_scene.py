@@ -13,19 +13,19 @@ from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.model.pointcloud import generate_point_cloud, load_points, sensor_position
 from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
 from asdtrrt_ompl.model.scene_io import export_scene, load_exported_scene
-from asdtrrt_ompl.problem.roadway import PointCloudSpec, load_problem
+from asdtrrt_ompl.problem.roadway import PointCloudSpec
 
-ROADWAY = Path(__file__).resolve().parents[1] / "problems" / "roadway.yaml"
-
-
-@pytest.fixture(scope="module")
-def problem():
-    return load_problem(ROADWAY)
+ROADWAY = Path(__file__).resolve().parents[2] / "problems" / "roadway.yaml"
 
 
 @pytest.fixture(scope="module")
-def scene(problem):
-    return Scene.from_spec(problem.scene, problem.pipe)
+def problem(roadway_problem):
+    return roadway_problem
+
+
+@pytest.fixture(scope="module")
+def scene(roadway_scene):
+    return roadway_scene
 
 
 def test_shell_lies_just_outside_the_free_volume(problem, scene):
