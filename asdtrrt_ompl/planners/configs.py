@@ -29,6 +29,7 @@ from asdtrrt_ompl.planners.registry import (
     planner_params,
     planner_table,
 )
+from asdtrrt_ompl.planners.pipeline import POSTPROCESSORS, PostProcessed
 from asdtrrt_ompl.problem.fields import read_yaml
 
 
@@ -82,6 +83,13 @@ class PlannerConfig:
         ``"module:callable"`` or ``"/path/file.py:callable"`` (:func:`load_reference`),
         called as ``factory(si, **params)`` instead of :func:`make_planner`, for planners
         outside the registry (e.g. defined in a test).
+    postprocess : str, optional
+        A post-processor run on the planner's solution inside its solve
+        (:class:`~asdtrrt_ompl.planners.pipeline.PostProcessed`: ``"simplify"`` = OMPL's
+        PathSimplifier, ``"cut"`` = :func:`~asdtrrt_ompl.planners.shortcut.shorten`), so
+        the pipeline is timed and recorded as one planner.
+    post_budget : float
+        Seconds given to the post-processor.
     """
 
     display_name: str
@@ -89,6 +97,8 @@ class PlannerConfig:
     params: tuple[tuple[str, Any], ...] = ()
     source: str = ""
     factory: str | None = None
+    postprocess: str | None = None
+    post_budget: float = 1.0
 
     @property
     def kwargs(self) -> dict[str, Any]:
@@ -101,21 +111,29 @@ class PlannerConfig:
         return self.factory is None and self.planner in OPTIMIZING_PLANNERS
 
     def make(self, si: ob.SpaceInformation, **overrides: Any) -> ob.Planner:
-        """Make the planner; ``overrides`` (e.g. a problem's ``range``) win over the file."""
+        """Make the planner; ``overrides`` (e.g. a problem's ``range``) win over the file.
+
+        With :attr:`postprocess` the result is a
+        :class:`~asdtrrt_ompl.planners.pipeline.PostProcessed` around the planner (its
+        ``inner``), named :attr:`display_name`.
+        """
         if self.factory is not None:
             planner = load_reference(self.factory)(si, **{**self.kwargs, **overrides})
-            if planner.getName() != self.display_name:
-                planner.setName(self.display_name)
-            return planner
-        return make_planner(self.planner, si, **{**self.kwargs, **overrides,
-                                                  DISPLAY_NAME: self.display_name})
-
-
-_CONFIG_KEYS = ("planner", "name", "params")
+        else:
+            planner = make_planner(self.planner, si, **{**self.kwargs, **overrides})
+        if self.postprocess is not None:
+            return PostProcessed(planner, self.postprocess, self.post_budget,
+                                 name=self.display_name)
+        if planner.getName() != self.display_name:
+            planner.setName(self.display_name)
+        return planner
 
 
 def load_planner_config(path: str | Path) -> PlannerConfig:
-    """Read and check one planner file (schema: ``planner``, optional ``name``, ``params``).
+    """Read and check one planner file.
+
+    Schema: ``planner`` (a registry name), optional ``name`` (the display name),
+    ``params`` (OMPL-named parameters) and ``postprocess: {method: simplify|cut, budget: s}``.
 
     Raises
     ------
@@ -154,9 +172,15 @@ def load_planner_config(path: str | Path) -> PlannerConfig:
             except ValueError as exc:
                 raise block.error(key, str(exc)) from None
         params.append((key, value))
+    method, budget = None, 1.0
+    if fields.has("postprocess"):
+        post = fields.sub("postprocess")
+        method = post.string("method", choices=sorted(POSTPROCESSORS))
+        budget = post.number("budget", 1.0, minimum=1e-6)
+        post.reject_unknown()
     fields.reject_unknown()
     return PlannerConfig(display_name=display, planner=planner, params=tuple(sorted(params)),
-                         source=str(path))
+                         source=str(path), postprocess=method, post_budget=float(budget))
 
 
 def load_planner_configs(directory_or_files: str | Path | Iterable[str | Path]
