@@ -38,11 +38,20 @@ Algorithm (one iteration grows one tree; the trees take turns, as in RRTConnect)
    ``radius``) and ``rho = 1 - exp(-alpha |x - x_goal|)`` (eq 12), ``x_goal`` being the
    attraction target of step 3.  **The paper's prose and eq (12) disagree**: the text says
    ``rho -> 1`` as the node approaches the goal, but eq (12) gives ``rho -> 0`` there (and
-   ``rho -> 1`` far away).  This implementation follows eq (12) as printed, so the step is
-   ``S0`` beside the target and up to ``2 S0`` far from it in open space; ``S`` always lies
-   in ``[S0, 2 S0]`` before any shrink.  ``alpha`` has units of 1/(state unit): the paper's
-   0.8 is per mm.  The step is never longer than ``|x_rand - x_near|``, so a sample is
-   reached, not jumped.  Repulsion and ``N_obs`` come from one environment query per node.
+   ``rho -> 1`` far away).  Both are available (``rho_form``): ``"printed"`` (default)
+   follows eq (12), so the step is ``S0`` beside the target and up to ``2 S0`` far from it
+   in open space; ``"prose"`` uses ``rho = exp(-alpha |x - x_goal|)``, so the step grows
+   near the target.  ``S`` always lies in ``[S0, 2 S0]`` before any shrink.
+
+   ``alpha`` has units of 1/(state unit).  The paper's 0.8 is per mm, which on its own
+   maps makes ``rho`` saturate within a few millimetres (``rho > 0.99`` beyond 6 mm), and
+   on the arm (0.8/mm converted to radians of the boom) within 0.002 rad: the adaptive
+   step then does nothing measurable.  So ``alpha = 0`` (the default) scales it to the
+   query: ``alpha = ln(10) / D``, ``D`` the distance between the first start and goal
+   states, so ``rho`` (printed) runs from 0.1 at ``0.046 D`` to 0.9 at ``D``.  Giving
+   ``alpha`` explicitly (e.g. the paper's literal 0.8 on a map in mm) uses that value.
+   The step is never longer than ``|x_rand - x_near|``, so a sample is reached, not
+   jumped.  Repulsion and ``N_obs`` come from one environment query per node.
 5. ``x_new = x_near + S F/|F|`` (clipped to the bounds) is kept only if
    ``si.checkMotion(x_near, x_new)`` accepts it (the validator installed in ``si``: discrete
    for point problems, swept-volume for the arm; it checks the end state itself, so the
@@ -70,11 +79,12 @@ No motion is checked twice in a solve: every check goes through one
 direction), which the corner cutting shares with the search.  In the search it catches the
 goal-biased sample that meets the same blocked node again.
 
-Ablations (the paper's Fig 7 and Table 2): ``apf=False`` uses ``F = F_rand`` (no
-attraction, no repulsion, no blocked-node marks); ``adaptive_step=False`` uses the fixed
-step ``S0`` everywhere (extension and connect) and drops a blocked step at once (no
-shrink-retry).  Both off is a plain dual-tree RRT with greedy connect.  All variants share
-the corner cutting.
+Ablations (the paper's Fig 7 and Table 2), one switch each: ``apf=False`` uses
+``F = F_rand`` (no attraction, no repulsion, no blocked-node marks); ``adaptive_step=False``
+uses the fixed step ``S0`` everywhere (extension and connect; eqs 10-12 off);
+``shrink_retry=False`` drops a blocked step at once (§3.1.2 off).  All three off is the
+paper's D-RRT, a plain dual-tree RRT with greedy connect (the benchmark's ``DTRRT``).  All
+variants share the corner cutting; ``simplify=False`` returns the raw path.
 
 Status: ``EXACT_SOLUTION`` with the path added to the problem definition, or ``TIMEOUT`` when
 ``ptc`` fires or ``max_iterations`` is reached — never an approximate or fake path.  Any
@@ -113,18 +123,26 @@ STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0 + 1e-9)
 #: adaptive step (2 S0) at 0.1 of the extent, half of RRTConnect's default range.
 DEFAULT_STEP_FRACTION = 0.05
 
+#: Choices of ``rho_form``: eq (12) as printed, or as the paper's prose describes it.
+RHO_FORMS = ("printed", "prose")
+
 #: Choices of ``attract_to``: the target of eq (7)'s attraction for a tree's extension.
 ATTRACT_TO = ("nearest", "root")
 
 #: AS-DTRRT's parameters (the paper's symbols in the docs), declared once.
 PARAMS = declare(
     switch("apf", True, "Artificial potential field guidance, eq (9) (False: F = F_rand)."),
-    switch("adaptive_step", True, "Adaptive step of eqs (10)-(12) and the shrink-retry of "
-           "§3.1.2 (False: fixed S0, blocked steps dropped)."),
+    switch("adaptive_step", True, "Adaptive step of eqs (10)-(12) (False: the fixed step S0)."),
+    switch("shrink_retry", True, "Shrink a blocked extension step and retry it (§3.1.2; "
+           "False: a blocked step is dropped)."),
     numeric("step_size", 0.0, "S0 of eq (10), state units; 0 = DEFAULT_STEP_FRACTION x the "
             "space's maximum extent."),
-    numeric("alpha", 0.8, "Distance sensitivity of eq (12), 1/(state unit); the paper's 0.8 "
+    numeric("alpha", 0.0, "Distance sensitivity of eq (12), 1/(state unit); 0 = ln(10) / the "
+            "start-goal distance (rho spans 0.1-0.9 over the query); the paper's literal 0.8 "
             "is per mm."),
+    choice("rho_form", "printed", RHO_FORMS, "Eq (12) as printed, rho = 1 - exp(-alpha d) "
+           "(the step grows away from the target), or as the paper's prose describes it, "
+           "rho = exp(-alpha d) (the step grows near the target)."),
     numeric("phi_att", 0.5, "Magnitude of F_att relative to the unit F_rand (eq 7's "
             "coefficient; not given in the paper: 0.5 makes the target direction a bias, "
             "not a rule)."),
@@ -229,7 +247,11 @@ class ASDTRRT(PythonPlanner):
     def _resolved_parameters(self) -> dict[str, float]:
         """S0, d0 and the N_obs radius with their 0 = default choices resolved."""
         s0 = self.step_size or DEFAULT_STEP_FRACTION * self._space.getMaximumExtent()
-        return {"step_size": s0, "d0": self.d0 or 0.5 * s0, "radius": self.radius or 2.0 * s0}
+        out = {"step_size": s0, "d0": self.d0 or 0.5 * s0, "radius": self.radius or 2.0 * s0}
+        alpha = getattr(self, "_alpha", None)  # resolved by a solve (from its query)
+        if alpha is not None:
+            out["alpha"] = alpha
+        return out
 
     # -- hooks of PythonPlanner -----------------------------------------------------------
     def _reset_results(self) -> None:
@@ -273,12 +295,19 @@ class ASDTRRT(PythonPlanner):
             return np.asarray(self._env.repulsion(x, self.phi_rep, self._d0), dtype=float), 0.0
         return None, float(self._env.obstacle_count(x, self._radius))
 
+    def _auto_alpha(self, start: np.ndarray, goal: np.ndarray) -> float:
+        """``alpha = ln(10) / D`` for the start-goal distance ``D`` (module docstring, 4)."""
+        d = float(np.linalg.norm(goal - start))
+        return math.log(10.0) / d if d > 0.0 else 1.0 / self._s0
+
     def _step_length(self, n_obs: float, dist_target: float) -> float:
         """``S(x)`` of eq (10) with ``delta`` from eq (11) and ``rho`` from eq (12)."""
         if not self.adaptive_step:
             return self._s0
         delta = math.exp(-n_obs / self.d_obs)  # eq (11)
-        rho = 1.0 - math.exp(-self.alpha * dist_target)  # eq (12)
+        rho = math.exp(-self._alpha * dist_target)
+        if self.rho_form == "printed":
+            rho = 1.0 - rho  # eq (12) as printed
         return self._s0 * (1.0 + delta * rho)  # eq (10)
 
     def _try_step(self, x_from: np.ndarray, direction: np.ndarray, step: float, retry: bool):
@@ -331,7 +360,7 @@ class ASDTRRT(PythonPlanner):
         norm = math.sqrt(float(f @ f))
         direction = f / norm if norm > 1e-12 else to_rand / dist_rand  # eq (9)
         step = min(self._step_length(n_obs, dist_target), dist_rand)
-        moved = self._try_step(x_near, direction, step, retry=self.adaptive_step)
+        moved = self._try_step(x_near, direction, step, retry=self.shrink_retry)
         if moved is None:
             if guided:
                 tree.guided[i_near] = False
@@ -373,6 +402,7 @@ class ASDTRRT(PythonPlanner):
         self._low = np.array(bounds.low, dtype=float)
         self._high = np.array(bounds.high, dtype=float)
         resolved = self._resolved_parameters()
+        self._alpha = self.alpha if self.alpha > 0 else None
         self._s0, self._d0, self._radius = (
             resolved["step_size"],
             resolved["d0"],
@@ -425,6 +455,8 @@ class ASDTRRT(PythonPlanner):
                         n_goals += 1
                         if self._state_ok(x):
                             goal_tree.add(x, -1)
+                            if self._alpha is None:
+                                self._alpha = self._auto_alpha(start_tree.states[0], x)
                     if goal_tree.n == 0:
                         if not pis.haveMoreGoalStates() and n_goals > 0:
                             ou.OMPL_ERROR(f"{self.getName()}: no valid goal state")
@@ -532,6 +564,7 @@ class ASDTRRT(PythonPlanner):
                 "environment queries": float(self._n_env),
                 "unguided nodes": float(self._n_unguided),
                 "S0": float(self._s0),
+                "alpha": float(self._alpha or 0.0),
             }
         )
         self.counters.update({f"step hist {i}": float(c) for i, c in enumerate(hist)})

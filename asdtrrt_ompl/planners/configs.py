@@ -22,6 +22,7 @@ import ompl.base as ob
 
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.planners.first_solution import OPTIMIZING_PLANNERS
+from asdtrrt_ompl.planners.pipeline import POSTPROCESSORS, PostProcessed
 from asdtrrt_ompl.planners.registry import (
     DISPLAY_NAME,
     make_planner,
@@ -29,7 +30,6 @@ from asdtrrt_ompl.planners.registry import (
     planner_params,
     planner_table,
 )
-from asdtrrt_ompl.planners.pipeline import POSTPROCESSORS, PostProcessed
 from asdtrrt_ompl.problem.fields import read_yaml
 
 

@@ -185,7 +185,7 @@ def planner_params(name: str) -> frozenset[str] | None:
     """Parameter names planner ``name`` accepts (besides ``display_name``).
 
     Returns None when they cannot be known without running the code (a plugin taking
-    ``**kwargs``, or our ASDTRRT while its module does not exist yet).
+    ``**kwargs``, or a planner whose code cannot be loaded).
     """
     try:
         kind, factory = _resolve(name)

@@ -4,8 +4,8 @@ Planned carried segments (a2→f, f→d): an ``og.SimpleSetup`` over the reduced
 s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.collision.carry` (pipe level on every state and
 motion, eqs 15-18 made exact), solved by the chosen planner, corner-cut by
 :func:`asdtrrt_ompl.planners.shortcut.shorten` (the same post-processing for every planner,
-fully checked by the segment's swept validator), mapped to joints and densified by bisection in s until
-every joint chord keeps the pipe within :data:`~asdtrrt_ompl.task.straight.DENSIFY_TILT` of
+fully checked by the segment's swept validator), mapped to joints and densified by bisection
+in s until every joint chord keeps the pipe within :data:`~asdtrrt_ompl.task.straight.DENSIFY_TILT` of
 level and within :data:`DENSIFY_DEVIATION` of the certified curve; every chord is certified
 again.  (A free planned segment, the benchmark's approach, uses the 6-D joint space.)
 
@@ -16,9 +16,11 @@ about S0 · L for the revolute arm joints, L the lever arm from joint 2's axis t
 mid-stroke (:func:`~asdtrrt_ompl.collision.world.lever_arm`: √(a2² + d3_mid²) + d6 +
 tcp_offset ≈ 3.7 m here), so every planner that takes a step gets S0 = 0.1 m / L
 (≈ 0.027 rad; for the prismatic d3 this is 27 mm, conservative): ASDTRRT's ``step_size`` and
-the ``range`` of RRTConnect, RRT*, BiTRRT, AORRTC.  AS-DTRRT's α of eq (12) (the paper's 0.8
-per mm) is converted the same way, α = 0.8 mm⁻¹ × 1000 × L per state unit, so ρ ≈ 1 except
-within a millimetre of the goal — as in the paper's units.  AS-DTRRT gets an
+the ``range`` of RRTConnect, RRT*, BiTRRT, AORRTC.  AS-DTRRT's α of eq (12) keeps its
+default, scaled to the query (see :class:`~asdtrrt_ompl.planners.asdtrrt.ASDTRRT`); the
+paper's literal 0.8 per mm converts the same way as the step, α = 0.8 mm⁻¹ × 1000 × L per
+state unit (:func:`paper_alpha`), which makes ρ ≈ 1 except within a millimetre of the
+target, as in the paper's units.  AS-DTRRT gets an
 :class:`~asdtrrt_ompl.planners.arm_environment.ArmEnvironment` (Jᵀ F repulsion at control
 points on links and pipe, N_obs of eq 11).
 
@@ -57,6 +59,11 @@ DENSIFY_DEVIATION = 0.01
 BITRRT_FRONTIER_PER_RANGE = 0.01 / 0.035
 #: The paper's α of eq (12) [1/mm].
 PAPER_ALPHA_PER_MM = 0.8
+
+
+def paper_alpha(world: World) -> float:
+    """The paper's α = 0.8 per mm of TCP travel, in the planning space's units (module doc)."""
+    return PAPER_ALPHA_PER_MM * 1000.0 * world.lever_arm
 
 
 @dataclass(eq=False)
@@ -124,7 +131,6 @@ def planner_params_for(world: World, planner: str, seg: SegmentSetup | None,
     wanted: dict = {"range": step, "step_size": step,
                     "frontier_threshold": step * BITRRT_FRONTIER_PER_RANGE}
     if planner == "ASDTRRT":
-        wanted["alpha"] = PAPER_ALPHA_PER_MM * 1000.0 * world.lever_arm
         wanted["environment"] = make_environment(world, attached, seg)
     if seed is not None:
         wanted["seed"] = int(seed)
@@ -255,6 +261,6 @@ def _state_length(S: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(S, axis=0), axis=1))) if len(S) > 1 else 0.0
 
 
-__all__ = ["BITRRT_FRONTIER_PER_RANGE", "DENSIFY_DEVIATION", "PAPER_ALPHA_PER_MM",
+__all__ = ["BITRRT_FRONTIER_PER_RANGE", "DENSIFY_DEVIATION", "PAPER_ALPHA_PER_MM", "paper_alpha",
            "SegmentSetup", "densify_carried", "make_environment",
            "make_segment_setup", "plan_segment", "planner_params_for", "simplify_states"]

@@ -234,17 +234,53 @@ def test_environment_exception_is_crash_and_benchmark_carries_on():
     assert [r.to_dict()["status ENUM"] for r in good_pe.runs] == [EXACT, EXACT]
 
 
-def test_ablation_apf_off_fixed_step_still_solves_and_is_plain():
+def test_ablation_all_off_is_a_plain_dual_tree_rrt():
     ss, env = point_problem(2)
-    planner = ASDTRRT(
-        ss.getSpaceInformation(), seed=9, apf=False, adaptive_step=False, environment=env
-    )
+    planner = ASDTRRT(ss.getSpaceInformation(), seed=9, apf=False, adaptive_step=False,
+                      shrink_retry=False, environment=env)
     ss.setPlanner(planner)
     assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
     assert_valid_path(ss, planner)
     c = planner.counters
     assert c["environment queries"] == 0 and c["shrink retries"] == 0
     assert max(planner.step_sizes) <= c["S0"] + 1e-9
+
+
+def test_fixed_step_and_shrink_retry_are_separate_switches():
+    """adaptive_step=False fixes the step (eqs 10-12 off) but keeps §3.1.2's retry."""
+    ss, env = point_problem(2)
+    fixed = ASDTRRT(ss.getSpaceInformation(), seed=9, adaptive_step=False, environment=env)
+    ss.setPlanner(fixed)
+    assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+    assert fixed.counters["shrink retries"] > 0
+    assert max(fixed.step_sizes) <= fixed.counters["S0"] + 1e-9
+    ss2, env2 = point_problem(2)
+    no_retry = ASDTRRT(ss2.getSpaceInformation(), seed=9, shrink_retry=False, environment=env2)
+    ss2.setPlanner(no_retry)
+    assert ss2.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+    assert no_retry.counters["shrink retries"] == 0
+    assert max(no_retry.step_sizes) > no_retry.counters["S0"]  # the adaptive step still acts
+
+
+def test_rho_forms_and_the_query_scaled_alpha():
+    """alpha = 0 resolves to ln(10)/D from the query; the two forms of eq (12) differ."""
+    import math
+
+    lengths = {}
+    for form in ("printed", "prose"):
+        ss, env = point_problem(2)
+        p = ASDTRRT(ss.getSpaceInformation(), seed=4, rho_form=form, environment=env)
+        ss.setPlanner(p)
+        assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+        assert_valid_path(ss, p)
+        start = np.array([ss.getSolutionPath().getState(0)[i] for i in range(2)])
+        goal = p.raw_path[-1]
+        assert p.counters["alpha"] == pytest.approx(math.log(10) / np.linalg.norm(goal - start))
+        assert p.parameter_values()["alpha"] == pytest.approx(p.counters["alpha"])
+        lengths[form] = p.counters["step mean"]
+    assert lengths["printed"] != lengths["prose"]
+    with pytest.raises(ValueError, match="rho_form"):
+        ASDTRRT(point_problem(2)[0].getSpaceInformation(), rho_form="both")
 
 
 def test_adaptive_step_uses_eq10_range_and_shrinks():
@@ -297,8 +333,10 @@ def test_keyword_parameters_are_attributes_and_checked():
     p = ASDTRRT(si, seed=1, alpha=0.5, phi_att=0.3, goal_bias=0.1, name="X")
     assert (p.alpha, p.phi_att, p.goal_bias, p.getName()) == (0.5, 0.3, 0.1, "X")
     assert p.parameter_values()["step_size"] == pytest.approx(0.05 * np.sqrt(2))
-    assert ASDTRRT(si).alpha == 0.8
-    for bad in ({"shrink": 1.0}, {"goal_bias": 2.0}, {"d_obs": 0.0}, {"step_size": -1.0}):
+    assert ASDTRRT(si).alpha == 0.0  # 0: scaled to the query at solve
+    for bad in ({"shrink": 1.0}, {"goal_bias": 2.0}, {"d_obs": 0.0}, {"step_size": -1.0},
+                {"step_size": float("nan")}, {"alpha": float("nan")}, {"alpha": float("inf")},
+                {"max_iterations": 1.5}, {"apf": "yes"}, {"attract_to": "goal"}):
         with pytest.raises(ValueError):
             ASDTRRT(si, **bad)
 

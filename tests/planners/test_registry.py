@@ -19,13 +19,16 @@ from asdtrrt_ompl.errors import (
 )
 from asdtrrt_ompl.planners import registry
 from asdtrrt_ompl.planners.bitrrt import BiTRRT
-from asdtrrt_ompl.planners.configs import PlannerConfig, load_planner_configs
+from asdtrrt_ompl.planners.configs import (
+    PlannerConfig,
+    default_planner_dir,
+    load_planner_configs,
+)
 from asdtrrt_ompl.planners.registry import implementation_of, make_planner, planner_names
 
 ou.setLogLevel(ou.LOG_WARN)
 
 REPO = Path(__file__).resolve().parents[2]
-HAVE_ASDTRRT = importlib.util.find_spec("asdtrrt_ompl.planners.asdtrrt") is not None
 BENCHMARK_NAMES = ["ASDTRRT", "BiTRRT", "RRTstar", "RRTConnect", "AORRTC", "RRT"]
 
 
@@ -62,8 +65,6 @@ def one_line(exc: BaseException) -> str:
 # -- names ----------------------------------------------------------------------------------
 @pytest.mark.parametrize("name", BENCHMARK_NAMES)
 def test_every_benchmark_name_resolves(name, si):
-    if name == "ASDTRRT" and not HAVE_ASDTRRT:
-        pytest.skip("asdtrrt_ompl/planners/asdtrrt.py does not exist yet")
     assert name in planner_names()
     planner = settle(make_planner(name, si), si)
     assert isinstance(planner, ob.Planner)
@@ -183,15 +184,21 @@ def test_a_plugin_cannot_shadow_a_builtin_and_a_broken_one_fails_clearly(si, mon
 # -- planner files --------------------------------------------------------------------------
 def test_the_repository_planner_files_load(si):
     configs = load_planner_configs(REPO / "planners")
+    assert [c.display_name for c in configs] == \
+        [c.display_name for c in load_planner_configs(default_planner_dir())]
     by_name = {c.display_name: c for c in configs}
-    assert set(by_name) == {"ASDTRRT", "ASDTRRT-noAPF", "ASDTRRT-fixedStep", "RRTstar",
-                            "RRTConnect", "BiTRRT", "AORRTC"}
+    assert set(by_name) == {"ASDTRRT", "ASDTRRT-noAPF", "ASDTRRT-fixedStep", "ASDTRRT-noRetry",
+                            "ASDTRRT-raw", "ASDTRRT-eager", "DTRRT", "RRTstar", "RRTConnect",
+                            "RRTConnect+simplify", "RRTConnect+cut", "BiTRRT",
+                            "BiTRRT+simplify", "AORRTC"}
     assert by_name["ASDTRRT-noAPF"].kwargs == {"apf": False}
     assert by_name["ASDTRRT-fixedStep"].kwargs == {"adaptive_step": False}
+    assert by_name["DTRRT"].kwargs == {"apf": False, "adaptive_step": False,
+                                       "shrink_retry": False}
+    assert by_name["RRTConnect+simplify"].postprocess == "simplify"
+    assert by_name["RRTConnect+cut"].postprocess == "cut"
     for config in configs:
         assert isinstance(config, PlannerConfig)
-        if config.planner == "ASDTRRT" and not HAVE_ASDTRRT:
-            continue
         assert settle(config.make(si), si).getName() == config.display_name
 
 
