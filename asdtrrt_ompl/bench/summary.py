@@ -2,10 +2,15 @@
 
 * :func:`planner_summary` — per experiment and planner: successes out of runs, time μ ± σ
   and median, path length, end-effector path (mm) and trajectory duration μ ± σ;
+* :func:`summary_markdown` — those rows as two tables per experiment that are never mixed:
+  **raw paths** (what a planner's search returns: stock planners, ``ASDTRRT-raw``) and
+  **pipelines** (search plus post-processing, all inside the timed solve: AS-DTRRT with its
+  corner cutting, ``RRTConnect+simplify``, ``RRTConnect+cut``, ``BiTRRT+simplify``, ...);
+  :func:`is_pipeline` says which is which;
 * :func:`task_table` — the whole task in the paper's Table 3 layout with AS-DTRRT's change
   against each peer in percent;
 * :func:`check_targets` — the targets (fixed in advance, never tuned): AS-DTRRT's ratios
-  against its peers on the transport experiment, one PASS / MISS line each.
+  against its peers, one PASS / MISS / N/A line each, every one reported.
 
 Statistics of time and path are over the successful runs (exact solutions), as the paper
 reports them; successes are counted over all runs.
@@ -69,50 +74,117 @@ def markdown_table(header: list[str], rows: Iterable[list[str]]) -> str:
     return "\n".join(lines)
 
 
+#: Planners of this suite whose path is their search's raw path (no post-processing).
+RAW_VARIANTS = frozenset({"ASDTRRT-raw"})
+
+
+def is_pipeline(planner: str) -> bool:
+    """Whether a planner's recorded path and time include post-processing.
+
+    Pipelines are named ``<planner>+<post-processor>``; AS-DTRRT and its ablations cut
+    corners inside their solve (all but ``ASDTRRT-raw``).  Stock planners return their raw
+    path (the benchmark does not let OMPL simplify).
+    """
+    if "+" in planner:
+        return True
+    if planner in RAW_VARIANTS:
+        return False
+    return planner == ASDTRRT or planner.startswith(ASDTRRT + "-") or planner == "DTRRT"
+
+
 def summary_markdown(summary: pd.DataFrame) -> str:
-    """The per-planner summary as Markdown tables, one per experiment."""
+    """The per-planner summary as Markdown, per experiment a raw-path and a pipeline table."""
     parts = []
     for experiment, group in summary.groupby("experiment", sort=True):
-        header = ["planner", "successes", "time s (μ ± σ)", "time s (median)"]
-        labels = [(lbl, d) for col, lbl, d in ((c, lbl, 1 if "mm" in lbl else 3)
-                                                for c, lbl in _METRICS[1:])
-                  if f"{lbl} mean" in group]
-        header += [f"{lbl} (μ ± σ)" for lbl, _ in labels]
-        rows = []
-        for _, r in group.iterrows():
-            row = [r["planner"], f"{r['successes']}/{r['runs']}",
-                   _pm(r.get("time s mean", math.nan), r.get("time s std", math.nan), 3),
-                   _pm(r.get("time s median", math.nan), math.nan, 3)]
-            row += [_pm(r.get(f"{lbl} mean", math.nan), r.get(f"{lbl} std", math.nan), d)
-                    for lbl, d in labels]
-            rows.append(row)
-        parts.append(f"### {experiment}\n\n" + markdown_table(header, rows))
+        pipe = group["planner"].map(is_pipeline)
+        for title, part in (("raw paths (the search's own path)", group[~pipe]),
+                            ("pipelines (search + post-processing, timed together)",
+                             group[pipe])):
+            if len(part):
+                parts.append(f"### {experiment}: {title}\n\n" + _summary_table(part))
     return "\n\n".join(parts)
+
+
+def _summary_table(group: pd.DataFrame) -> str:
+    header = ["planner", "successes", "time s (μ ± σ)", "time s (median)"]
+    labels = [(lbl, 1 if "mm" in lbl else 3) for _, lbl in _METRICS[1:]
+              if f"{lbl} mean" in group and group[f"{lbl} mean"].notna().any()]
+    header += [f"{lbl} (μ ± σ)" for lbl, _ in labels]
+    rows = []
+    for _, r in group.iterrows():
+        row = [r["planner"], f"{r['successes']}/{r['runs']}",
+               _pm(r.get("time s mean", math.nan), r.get("time s std", math.nan), 3),
+               _pm(r.get("time s median", math.nan), math.nan, 3)]
+        row += [_pm(r.get(f"{lbl} mean", math.nan), r.get(f"{lbl} std", math.nan), d)
+                for lbl, d in labels]
+        rows.append(row)
+    return markdown_table(header, rows)
 
 
 # -- targets ------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Target:
-    """``ASDTRRT's median <metric>`` compared with ``factor ×`` a peer's median."""
+    """``mine``'s median ``metric`` compared with ``factor x`` a peer's median.
+
+    Attributes
+    ----------
+    metric : str
+        ``"time"`` (the run's solve time, post-processing included) or
+        ``"ee_path_length_mm"``.
+    peer : str
+        The peer planner's name.
+    factor : float
+        The bound is ``factor x`` the peer's median.
+    strict : bool
+        ``<`` instead of ``<=``.
+    mine : str
+        Our planner of the comparison (``ASDTRRT``, or ``ASDTRRT-raw`` against raw peers).
+    note : str
+        Where the target comes from (e.g. the paper's number).
+    """
 
     metric: str
     peer: str
     factor: float
     strict: bool = False
+    mine: str = ASDTRRT
     note: str = ""
 
 
-#: Targets of the first-solution protocol (the paper's −20.22 % and −21.17 %).
-FIRST_SOLUTION_TARGETS = (
-    Target("time", "RRTConnect", 1.0),
-    Target("time", "RRTstar", 0.8, note="paper: -20.22 %"),
-    Target("ee_path_length_mm", "RRTConnect", 0.85),
-    Target("ee_path_length_mm", "RRTstar", 0.79, note="paper: -21.17 %"),
-    Target("time", "BiTRRT", 1.0, strict=True),
-    Target("ee_path_length_mm", "BiTRRT", 1.0, strict=True),
+#: Targets of the first-solution protocol on the roadway transport query.  Paths are
+#: compared like with like (AS-DTRRT's cut path with pipelines, its raw path with raw
+#: peers); times always include everything the user waits for (AS-DTRRT's corner cutting,
+#: a pipeline's post-processing), so AS-DTRRT's time against a raw peer's is the time to
+#: a better path.
+TRANSPORT_TARGETS = (
+    Target("time", "RRTConnect", 0.6, note="pipeline vs raw search"),
+    Target("time", "RRTConnect+simplify", 0.25),
+    Target("ee_path_length_mm", "RRTConnect+simplify", 0.8),
+    Target("time", "RRTConnect+cut", 1.0),
+    Target("ee_path_length_mm", "RRTConnect+cut", 1.02),
+    Target("time", "RRTstar", 0.8, note="paper: -20.22 %; RRT* to its first solution"),
+    Target("ee_path_length_mm", "RRTstar", 0.79, mine="ASDTRRT-raw",
+           note="paper: -21.17 %; raw paths"),
+    Target("time", "BiTRRT+simplify", 1.0, strict=True),
+    Target("ee_path_length_mm", "BiTRRT+simplify", 1.0, strict=True),
+    Target("ee_path_length_mm", "BiTRRT", 1.0, strict=True, mine="ASDTRRT-raw",
+           note="raw paths"),
 )
-#: Under ``--equal-time``: AS-DTRRT's path no longer than RRT*'s.
+#: The free-arm approach query and the 2-D map: time only.
+APPROACH_TARGETS = (Target("time", "RRTConnect", 1.0, note="pipeline vs raw search"),)
+PLANE2D_TARGETS = APPROACH_TARGETS
+#: Under ``--equal-time``: AS-DTRRT's path no longer than RRT*'s (RRT* optimising for
+#: AS-DTRRT's median time).
 EQUAL_TIME_TARGETS = (Target("ee_path_length_mm", "RRTstar", 1.0),)
+
+
+def targets_for(experiment: str, equal_time: bool = False) -> tuple[Target, ...]:
+    """The targets of an experiment, by its name."""
+    if equal_time:
+        return EQUAL_TIME_TARGETS
+    if "transport" in experiment:
+        return TRANSPORT_TARGETS
+    return APPROACH_TARGETS if "approach" in experiment else PLANE2D_TARGETS
 
 
 def _median(runs: pd.DataFrame, planner: str, metric: str) -> float:
@@ -124,17 +196,13 @@ def _median(runs: pd.DataFrame, planner: str, metric: str) -> float:
 
 
 def check_targets(runs: pd.DataFrame, equal_time: bool = False) -> list[str]:
-    """PASS / MISS / N/A lines for the transport experiment (every experiment if none is).
+    """PASS / MISS / N/A lines for every experiment and each of its targets.
 
-    The lines say what was measured; a MISS is reported, never hidden or tuned away.
+    The lines say what was measured; a MISS is reported, never hidden or tuned away, and a
+    target whose planners were not run says N/A.
     """
-    names = sorted(runs["experiment"].unique())
-    transport = [n for n in names if "transport" in n]
     lines = []
-    if not transport:
-        lines.append("(no transport experiment: the targets below are informative only; "
-                     "they are set for the roadway transport)")
-    for experiment in transport or names:
+    for experiment in sorted(runs["experiment"].unique()):
         sub = runs[runs["experiment"] == experiment]
         lines.append(f"{experiment}:")
         mine = sub[sub["planner"] == ASDTRRT]
@@ -145,23 +213,26 @@ def check_targets(runs: pd.DataFrame, equal_time: bool = False) -> list[str]:
             ok = int(successful(mine).sum())
             verdict = "PASS" if ok == len(mine) else "MISS"
             lines.append(f"  {verdict}  {ASDTRRT} succeeds in every run: {ok}/{len(mine)}")
-        for t in EQUAL_TIME_TARGETS if equal_time else FIRST_SOLUTION_TARGETS:
-            lines.append("  " + _target_line(sub, t))
+        for target in targets_for(experiment, equal_time):
+            lines.append("  " + _target_line(sub, target))
     return lines
 
 
 def _target_line(runs: pd.DataFrame, t: Target) -> str:
-    what = "median planning time" if t.metric == "time" else "median ee path"
+    what = "median time" if t.metric == "time" else "median ee path"
     rel = "<" if t.strict else "<="
     bound = f"{t.factor:g} x {t.peer}" if t.factor != 1.0 else t.peer
-    text = f"{ASDTRRT} {what} {rel} {bound}"
+    text = f"{t.mine} {what} {rel} {bound}"
     if t.note:
         text += f" ({t.note})"
-    if t.peer not in set(runs["planner"]):
-        return f"N/A   {text}: {t.peer} was not run"
-    mine, peer = _median(runs, ASDTRRT, t.metric), _median(runs, t.peer, t.metric)
+    planners = set(runs["planner"])
+    missing = [n for n in (t.mine, t.peer) if n not in planners]
+    if missing:
+        return f"N/A   {text}: {' and '.join(missing)} not run"
+    mine, peer = _median(runs, t.mine, t.metric), _median(runs, t.peer, t.metric)
     if mine != mine or peer != peer:
-        return f"N/A   {text}: no successful run to compare ({ASDTRRT} {mine:g}, {t.peer} {peer:g})"
+        return (f"N/A   {text}: no successful run to compare ({t.mine} {mine:g}, "
+                f"{t.peer} {peer:g})")
     limit = t.factor * peer
     passed = mine < limit if t.strict else mine <= limit
     ratio = mine / peer if peer else math.inf
