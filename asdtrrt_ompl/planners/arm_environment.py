@@ -22,7 +22,8 @@ s = (θ1, θ2, d3, φ) (``carry.py``), and obstacles act on the bodies, so:
 
 Units.  AS-DTRRT passes d0 and the neighbourhood radius in state units; they are turned into
 workspace lengths with the same length scale L [m per state unit] the task uses to turn the
-protocol's 100 mm step into a configuration-space step (``task.lever_arm``), so the planner's
+protocol's 100 mm step into a configuration-space step
+(:func:`asdtrrt_ompl.collision.world.lever_arm`), so the planner's
 defaults d0 = S0/2 and radius = 2 S0 become 50 mm and 200 mm of workspace.
 """
 
@@ -97,10 +98,6 @@ def obstacle_points(scene, pipe_attached: bool, spacing: float = SURFACE_SPACING
     return np.concatenate(parts)
 
 
-def _skew(v: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
 class ArmEnvironment:
     """Repulsion (eq 8) and obstacle density (eq 11) for AS-DTRRT on the arm.
 
@@ -138,6 +135,17 @@ class ArmEnvironment:
         self._model = robot.model
         self._data = robot.model.createData()
         self._controls = self._control_points(control_spacing)
+        # The control points grouped by joint, as constant points in the joint's frame, so
+        # one matrix product per joint places them all (and one cross product per joint
+        # gives their Jacobians).
+        joints = sorted({jid for jid, _, _, _ in self._controls})
+        self._groups = []
+        for jid in joints:
+            rows = [i for i, c in enumerate(self._controls) if c[0] == jid]
+            local = np.array([np.asarray(self._controls[i][1].act(self._controls[i][2]))
+                              for i in rows])
+            self._groups.append((jid, np.array(rows), local))
+        self._radii = np.array([c[3] for c in self._controls])
         self.calls = 0
 
     def _control_points(self, spacing: float):
@@ -168,21 +176,31 @@ class ArmEnvironment:
         return x if self.state_to_q is None else self.state_to_q(x)
 
     def _points(self, q: np.ndarray, jacobians: bool):
+        """Control points (N, 3), their radii and (optionally) linear Jacobians (N, 3, nq).
+
+        A point p fixed to joint j moves with ``v + ω × (p − o_j)`` for the joint's
+        world-aligned twist Jacobian ``[v; ω]``, so its linear Jacobian is
+        ``J_v − [p − o_j]_× J_ω``, evaluated for all of a joint's points at once.
+        """
         model, data = self._model, self._data
         if jacobians:
             pin.computeJointJacobians(model, data, q)
         else:
             pin.forwardKinematics(model, data, q)
-        P, R, J = [], [], []
-        for jid, M, local, r in self._controls:
+        n = len(self._controls)
+        P = np.empty((n, 3))
+        J = np.empty((n, 3, model.nv)) if jacobians else None
+        for jid, rows, local in self._groups:
             oMi = data.oMi[jid]
-            p = oMi.act(M.act(local))
-            P.append(p)
-            R.append(r)
+            R, o = np.asarray(oMi.rotation), np.asarray(oMi.translation)
+            pts = local @ R.T + o
+            P[rows] = pts
             if jacobians:
                 Jj = pin.getJointJacobian(model, data, jid, pin.LOCAL_WORLD_ALIGNED)
-                J.append(Jj[:3] - _skew(p - oMi.translation) @ Jj[3:])
-        return np.array(P), np.array(R), (np.array(J) if jacobians else None)
+                r = pts - o
+                # [r]_x @ Jw for every point: cross products of r with the columns of Jw.
+                J[rows] = Jj[None, :3, :] - np.cross(r[:, :, None], Jj[None, 3:, :], axis=1)
+        return P, self._radii, J
 
     def control_points(self, q) -> np.ndarray:
         """World positions (N, 3) of the control points at joint values ``q``."""
@@ -212,11 +230,9 @@ class ArmEnvironment:
 
     def _count(self, P, R, radius: float) -> float:
         rw = radius * self.length_scale
-        hits = self._tree.query_ball_point(P, rw + R)
-        found: set[int] = set()
-        for h in hits:
-            found.update(h)
-        return float(len(found))
+        hits = self._tree.query_ball_point(P, rw + R, return_sorted=False)
+        found = [h for h in hits if h]
+        return float(len(np.unique(np.concatenate(found)))) if found else 0.0
 
     # -- the Environment protocol ---------------------------------------------------------
     def repulsion(self, x: np.ndarray, phi_rep: float, d0: float) -> np.ndarray:
