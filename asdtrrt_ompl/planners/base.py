@@ -202,3 +202,26 @@ class PythonPlanner(ob.Planner):
 
     def _setup(self) -> None:
         """Read space information once before the first solve."""
+
+
+class WrappingPlanner(ob.Planner):
+    """A planner that runs another one (:attr:`inner`) inside its own ``solve``.
+
+    It forwards the problem definition, ``setup`` and ``clear`` to the inner planner.  It
+    cannot forward ``getPlannerData`` (a Python override aborts the process, see
+    ``docs/ompl-2.0.1-notes.md``), so callers that want the graph size read it from
+    :attr:`inner` after a run.
+    """
+
+    def __init__(self, inner: ob.Planner, name: str | None = None):
+        super().__init__(inner.getSpaceInformation(), name or inner.getName())
+        self.inner = inner
+
+    def setup(self):
+        super().setup()
+        self.inner.setProblemDefinition(self.getProblemDefinition())
+        self.inner.setup()
+
+    def clear(self):
+        super().clear()
+        self.inner.clear()

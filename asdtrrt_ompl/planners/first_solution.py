@@ -16,6 +16,8 @@ import math
 import ompl.base as ob
 import ompl.geometric as og
 
+from asdtrrt_ompl.planners.base import WrappingPlanner
+
 #: Stock planners that optimise the path: under the first-solution protocol their objective's
 #: cost threshold is set to +inf; under ``--equal-time`` they get AS-DTRRT's median time.
 OPTIMIZING_PLANNERS = frozenset({
@@ -46,26 +48,11 @@ def set_path_length_objective(ss: og.SimpleSetup, threshold: float) -> None:
     ss.setOptimizationObjective(obj)
 
 
-class FirstSolution(ob.Planner):
+class FirstSolution(WrappingPlanner):
     """Runs a planner until its first exact solution (or the caller's limit).
 
-    ``solve`` ORs the caller's condition with an exact-solution condition.  The wrapper
-    cannot forward ``getPlannerData`` (a Python override aborts the process), so callers
-    that want the graph size read it from :attr:`inner` after the run.
+    ``solve`` ORs the caller's condition with an exact-solution condition.
     """
-
-    def __init__(self, inner: ob.Planner):
-        super().__init__(inner.getSpaceInformation(), inner.getName())
-        self.inner = inner
-
-    def setup(self):
-        super().setup()
-        self.inner.setProblemDefinition(self.getProblemDefinition())
-        self.inner.setup()
-
-    def clear(self):
-        super().clear()
-        self.inner.clear()
 
     def solve(self, ptc):
         pdef = self.getProblemDefinition()

@@ -33,7 +33,7 @@ import ompl.base as ob
 import ompl.geometric as og
 
 from asdtrrt_ompl.ompl_bridge.convert import path_values
-from asdtrrt_ompl.planners.base import crash_status
+from asdtrrt_ompl.planners.base import WrappingPlanner, crash_status
 from asdtrrt_ompl.planners.shortcut import shorten
 
 
@@ -53,7 +53,7 @@ def _cut(si: ob.SpaceInformation, path: og.PathGeometric, budget: float, ptc
 POSTPROCESSORS: dict[str, Callable] = {"simplify": _simplify, "cut": _cut}
 
 
-class PostProcessed(ob.Planner):
+class PostProcessed(WrappingPlanner):
     """Run ``inner``, then post-process its exact solution, inside one ``solve``.
 
     Parameters
@@ -83,23 +83,15 @@ class PostProcessed(ob.Planner):
                              f"got {method!r}")
         if not budget > 0:
             raise ValueError(f"post-processing budget must be positive, got {budget!r}")
-        super().__init__(inner.getSpaceInformation(),
-                         name or f"{inner.getName()}+{method}")
-        self.inner = inner
+        super().__init__(inner, name or f"{inner.getName()}+{method}")
         self.method = method
         self.budget = float(budget)
         self.post_time = 0.0
         self.counters: dict[str, float] = {}
         self.last_error: str | None = None
 
-    def setup(self):
-        super().setup()
-        self.inner.setProblemDefinition(self.getProblemDefinition())
-        self.inner.setup()
-
     def clear(self):
         super().clear()
-        self.inner.clear()
         self.counters = {}
 
     def solve(self, ptc):
