@@ -63,6 +63,7 @@ class Plane2DMotionValidator(ob.MotionValidator):
         self._si_ref = si
         self._geometry = geometry
         self._longest = si.getStateSpace().getLongestValidSegmentLength()
+        self._fractions: dict[int, np.ndarray] = {}
         self._a = np.empty(2)
         self._b = np.empty(2)
 
@@ -70,10 +71,12 @@ class Plane2DMotionValidator(ob.MotionValidator):
         """The states OMPL's discrete validator tests on ``a -> b``: ``b``, then ``i / n``."""
         d = b - a
         n = max(1, math.ceil(math.sqrt(float(d @ d)) / self._longest))
+        fractions = self._fractions.get(n)
+        if fractions is None:  # i / n for i = 1 .. n-1, as a column (computed once per n)
+            fractions = self._fractions[n] = (np.arange(1, n, dtype=float) / float(n))[:, None]
         out = np.empty((n, len(a)))
         out[0] = b
-        if n > 1:
-            out[1:] = a + d * (np.arange(1, n, dtype=float) / float(n))[:, None]
+        out[1:] = a + d * fractions
         return out
 
     def check_points(self, a: np.ndarray, b: np.ndarray) -> bool:
@@ -81,7 +84,8 @@ class Plane2DMotionValidator(ob.MotionValidator):
         return bool(self._geometry.free_mask(self.motion_points(a, b)).all())
 
     def check_fine(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """The whole segment tested against the obstacles exactly (no samples).
+        """The whole segment tested against the obstacles exactly (no samples); it implies
+        :meth:`checkMotion` (every sample lies on the segment).
 
         For motions a shortcutting planner creates (see
         :func:`asdtrrt_ompl.planners.shortcut.fine_check`): they must not slip between the

@@ -133,11 +133,16 @@ class LazyMotionMemo(MotionMemo):
 
 
 class FineMemo(MotionMemo):
-    """Visibility of shortcuts under a sampling validator: the base check (shared with the
-    search) and the validator's finer check of the new motion (:func:`fine_check`)."""
+    """Visibility of shortcuts under a sampling validator: the validator's stricter check of
+    every new motion (:func:`fine_check`; it implies the ordinary one), and what the base
+    memo (shared with the search) already knows of the planner's own motions."""
 
     def __init__(self, base: MotionMemo, fine: Callable[[np.ndarray, np.ndarray], bool]):
-        super().__init__(lambda a, b: base(a, b) and fine(a, b))
+        def check(a: np.ndarray, b: np.ndarray) -> bool:
+            known = base.known(a, b)
+            return fine(a, b) if known is None else (known and fine(a, b))
+
+        super().__init__(check)
 
 
 #: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
@@ -397,7 +402,8 @@ def fine_check(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray], bo
     A validator that judges whole motions (``exact = True``) needs none.  A sampling one is
     asked for its ``check_fine(a, b)`` if it has one (the 2-D map's: the exact segment
     test); otherwise (OMPL's discrete validator) the motion's states are tested with
-    ``si.isValid`` at a quarter of the longest valid segment.
+    ``si.isValid`` four times as densely as the validator samples (which includes its own
+    samples and the end state).  Either way the fine check implies ``checkMotion``.
     """
     validator = si.getMotionValidator()
     if getattr(validator, "exact", False):
@@ -405,13 +411,13 @@ def fine_check(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray], bo
     own = getattr(validator, "check_fine", None)
     if callable(own):
         return own
-    spacing = si.getStateSpace().getLongestValidSegmentLength() / 4.0
+    longest = si.getStateSpace().getLongestValidSegmentLength()
     state = si.allocState()
 
     def check(a: np.ndarray, b: np.ndarray) -> bool:
         d = b - a
-        n = max(1, math.ceil(math.sqrt(float(d @ d)) / spacing))
-        for k in range(1, n):
+        n = 4 * max(1, math.ceil(math.sqrt(float(d @ d)) / longest))
+        for k in range(1, n + 1):
             set_state(state, a + d * (k / n))
             if not si.isValid(state):
                 return False

@@ -9,6 +9,14 @@ experiment and AS-DTRRT's environment :mod:`asdtrrt_ompl.task.plane2d`.
 Units: the state space is in **mm** (not SI), as the paper's map is: its ``alpha = 0.8``
 (eq 12) is per mm and its 10 mm initial step is a tenth of the map, and path lengths are
 compared with Table 2 in mm.  Times are in s.
+
+Besides types and signs, the loader refuses maps that cannot work: coordinates beyond
+:data:`MAX_COORDINATE`, a ``collision_resolution`` coarser than the thinnest obstacle (a
+motion could step over it) or finer than :data:`MAX_SAMPLES_ACROSS` samples across the
+map, an ``initial_step`` below the map's extent over :data:`MAX_STEPS_ACROSS`, a
+``cloud_spacing`` that would make more than :data:`MAX_CLOUD_POINTS` outline points, and a
+start or goal outside the bounds or inside an obstacle.  A map without obstacles is valid:
+its point cloud is empty.
 """
 
 from __future__ import annotations
@@ -19,8 +27,20 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.problem.fields import Fields, check_vector, read_yaml
+from asdtrrt_ompl.problem.fields import Fields, check_vector, read_yaml, require_kind, show
+
+#: Largest coordinate magnitude [mm] of the map (1000 km; squares stay far from overflow).
+MAX_COORDINATE = 1e9
+#: Most collision samples on a straight motion across the whole map (diagonal / resolution).
+MAX_SAMPLES_ACROSS = 100_000
+#: Most initial steps across the whole map (diagonal / initial_step).
+MAX_STEPS_ACROSS = 1_000_000
+#: Most points of the obstacle-outline cloud (:func:`obstacle_cloud`).
+MAX_CLOUD_POINTS = 1_000_000
+#: Largest benchmark run count, time limit [s] and iteration cap.
+MAX_RUNS = 100_000
+MAX_TIME_LIMIT = 1e6
+MAX_ITERATIONS = 10**9
 
 
 @dataclass(frozen=True)
@@ -87,51 +107,68 @@ def load_plane2d(path: str | Path) -> Plane2DProblem:
         One line: ``file: field.path: what is wrong``.
     """
     top, _ = read_yaml(path)
+    require_kind(top, "plane2d", "benchmark/plane2d.py takes only 2-D maps")
     name = top.string("name")
     bounds = top.sub("bounds")
-    low = bounds.vector("low", 2)
-    high = bounds.vector("high", 2)
+    low = bounds.vector("low", 2, bound=MAX_COORDINATE)
+    high = bounds.vector("high", 2, bound=MAX_COORDINATE)
     bounds.reject_unknown()
     if not all(h > lo for lo, h in zip(low, high, strict=True)):
         raise bounds.error("high", f"must exceed low {list(low)} in every coordinate")
+    extent = math.hypot(high[0] - low[0], high[1] - low[1])
     start = _inside(top, "start", low, high)
     goal = _inside(top, "goal", low, high)
-    resolution = top.number("collision_resolution", positive=True)
-    spacing = top.number("cloud_spacing", positive=True)
+    resolution = top.number("collision_resolution", positive=True, maximum=extent)
+    if extent / resolution > MAX_SAMPLES_ACROSS:
+        raise top.error("collision_resolution",
+                        f"{resolution:g} mm is too fine for a map {extent:g} mm across "
+                        f"(at most {MAX_SAMPLES_ACROSS} samples across: use at least "
+                        f"{extent / MAX_SAMPLES_ACROSS:.3g} mm)")
+    spacing = top.number("cloud_spacing", positive=True, maximum=MAX_COORDINATE)
 
-    obstacles = top.sub("obstacles")
+    obstacles = top.sub("obstacles", {})
     rectangles = []
     for item in obstacles.items("rectangles", []):
-        r_low, r_high = item.vector("low", 2), item.vector("high", 2)
+        r_low = item.vector("low", 2, bound=MAX_COORDINATE)
+        r_high = item.vector("high", 2, bound=MAX_COORDINATE)
         item.reject_unknown()
         if not all(h > lo for lo, h in zip(r_low, r_high, strict=True)):
             raise item.error("high", f"must exceed low {list(r_low)} in every coordinate")
         rectangles.append(Rectangle(r_low, r_high))
     circles = []
     for item in obstacles.items("circles", []):
-        circles.append(Circle(item.vector("centre", 2), item.number("radius", positive=True)))
+        circles.append(Circle(item.vector("centre", 2, bound=MAX_COORDINATE),
+                              item.number("radius", positive=True, maximum=MAX_COORDINATE)))
         item.reject_unknown()
     points: tuple[tuple[float, float], ...] = ()
     point_radius = 0.0
     if obstacles.has("points"):
         pts = obstacles.sub("points")
-        point_radius = pts.number("radius", positive=True)
+        point_radius = pts.number("radius", positive=True, maximum=MAX_COORDINATE)
         xy = pts.raw("xy")
         if not isinstance(xy, list):
-            raise pts.error("xy", f"expected a list of [x, y], got {type(xy).__name__}")
+            raise pts.error("xy", f"expected a list of [x, y], got {show(xy)}")
         points = tuple(
-            check_vector(p, pts.file, f"{pts.where('xy')}[{i}]", 2) for i, p in enumerate(xy)
+            check_vector(p, pts.file, f"{pts.where('xy')}[{i}]", 2, bound=MAX_COORDINATE)
+            for i, p in enumerate(xy)
         )
         pts.reject_unknown()
     obstacles.reject_unknown()
+    _thin_obstacles(top, resolution, rectangles, circles, points, point_radius)
 
     bench = top.sub("benchmark")
     settings = BenchmarkSettings(
-        runs=bench.number("runs", integer=True, minimum=1),
-        time_limit=bench.number("time_limit", positive=True),
-        initial_step=bench.number("initial_step", positive=True),
-        max_iterations=bench.number("max_iterations", integer=True, minimum=0),
+        runs=bench.number("runs", integer=True, minimum=1, maximum=MAX_RUNS),
+        time_limit=bench.number("time_limit", positive=True, maximum=MAX_TIME_LIMIT),
+        initial_step=bench.number("initial_step", positive=True, maximum=MAX_COORDINATE),
+        max_iterations=bench.number("max_iterations", integer=True, minimum=0,
+                                    maximum=MAX_ITERATIONS),
     )
+    if extent / settings.initial_step > MAX_STEPS_ACROSS:
+        raise bench.error("initial_step", f"{settings.initial_step:g} mm is too small for a "
+                                          f"map {extent:g} mm across (at most "
+                                          f"{MAX_STEPS_ACROSS} steps across: use at least "
+                                          f"{extent / MAX_STEPS_ACROSS:.3g} mm)")
     bench.reject_unknown()
     top.reject_unknown()
 
@@ -150,15 +187,42 @@ def load_plane2d(path: str | Path) -> Plane2DProblem:
         point_radius=point_radius,
         benchmark=settings,
     )
+    count = cloud_size(problem)
+    if count > MAX_CLOUD_POINTS:
+        raise top.error("cloud_spacing", f"{spacing:g} mm would sample the obstacle outlines "
+                                         f"with {count} points (at most {MAX_CLOUD_POINTS}: "
+                                         "use a coarser spacing)")
     checker = Plane2DGeometry(problem)
     for key, xy in (("start", start), ("goal", goal)):
-        if checker.signed_distance(np.asarray(xy)) <= 0:
+        if not checker.is_free(np.asarray(xy)):
             raise top.error(key, f"{list(xy)} lies inside an obstacle")
     return problem
 
 
+def _thin_obstacles(top: Fields, resolution: float, rectangles, circles, points,
+                    point_radius: float) -> None:
+    """Refuse a collision resolution coarser than the thinnest obstacle.
+
+    Motions are checked at samples at most ``collision_resolution`` apart, so a motion
+    straight through an obstacle thinner than that can have no sample inside it.
+    """
+    sizes = [(min(r.high[0] - r.low[0], r.high[1] - r.low[1]), f"obstacles.rectangles[{i}]")
+             for i, r in enumerate(rectangles)]
+    sizes += [(2 * c.radius, f"obstacles.circles[{i}]") for i, c in enumerate(circles)]
+    if points:
+        sizes.append((2 * point_radius, "obstacles.points (each a disc of points.radius)"))
+    if not sizes:
+        return
+    thickness, which = min(sizes, key=lambda s: s[0])
+    if resolution > thickness:
+        raise top.error("collision_resolution",
+                        f"{resolution:g} mm is coarser than the thinnest obstacle, {which} "
+                        f"({thickness:g} mm across): a motion could pass through it between "
+                        f"two samples (use at most {thickness:g} mm)")
+
+
 def _inside(fields: Fields, key: str, low, high) -> tuple[float, float]:
-    xy = fields.vector(key, 2)
+    xy = fields.vector(key, 2, bound=MAX_COORDINATE)
     if not all(lo <= v <= h for v, lo, h in zip(xy, low, high, strict=True)):
         raise fields.error(key, f"{list(xy)} is outside the bounds {list(low)}..{list(high)}")
     return xy
@@ -251,8 +315,22 @@ class Plane2DGeometry:
         return True
 
 
+def cloud_size(problem: Plane2DProblem) -> int:
+    """How many points :func:`obstacle_cloud` makes (computed without making them)."""
+    h = problem.cloud_spacing
+    n = sum(max(6, math.ceil(2 * math.pi * c.radius / h)) for c in problem.discs)
+    for r in problem.rectangles:
+        nx = max(1, math.ceil((r.high[0] - r.low[0]) / h))
+        ny = max(1, math.ceil((r.high[1] - r.low[1]) / h))
+        n += 2 * (nx + 1) + 2 * (ny - 1)
+    return n
+
+
 def obstacle_cloud(problem: Plane2DProblem) -> np.ndarray:
-    """Obstacle outlines sampled every ``cloud_spacing`` mm: the APF's point cloud (N, 2)."""
+    """Obstacle outlines sampled every ``cloud_spacing`` mm: the APF's point cloud (N, 2).
+
+    A map without obstacles has an empty cloud, shape (0, 2).
+    """
     h = problem.cloud_spacing
     chunks = []
     for c in problem.discs:
@@ -274,5 +352,5 @@ def obstacle_cloud(problem: Plane2DProblem) -> np.ndarray:
             np.column_stack([np.full_like(ys, x1), ys])[1:-1],
         ]
     if not chunks:
-        raise ProblemError(f"{problem.file}: obstacles: the map has no obstacles to guide by")
+        return np.empty((0, 2))
     return np.concatenate(chunks)
