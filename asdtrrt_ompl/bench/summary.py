@@ -82,12 +82,12 @@ def is_pipeline(planner: str) -> bool:
     """Whether a planner's recorded path and time include post-processing.
 
     Pipelines are named ``<planner>+<post-processor>``; AS-DTRRT and its ablations cut
-    corners inside their solve (all but ``ASDTRRT-raw``).  Stock planners return their raw
-    path (the benchmark does not let OMPL simplify).
+    corners inside their solve (all but ``ASDTRRT-raw`` and any name ending in ``-raw``).
+    Stock planners return their raw path (the benchmark does not let OMPL simplify).
     """
     if "+" in planner:
         return True
-    if planner in RAW_VARIANTS:
+    if planner in RAW_VARIANTS or planner.endswith("-raw"):
         return False
     return planner == ASDTRRT or planner.startswith(ASDTRRT + "-") or planner == "DTRRT"
 

@@ -116,7 +116,8 @@ from asdtrrt_ompl.planners.shortcut import (
 from asdtrrt_ompl.planners.tree import Tree, TreeSnapshot
 
 #: Bin edges of the step-size histogram, in units of ``S0`` (counters "step hist 0" ...).
-STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0 + 1e-9)
+#: S0 itself lies inside a bin ([0.95, 1.05)), so a fixed step is not split by rounding.
+STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 0.95, 1.05, 1.25, 1.5, 1.75, 2.0 + 1e-9)
 
 #: S0 when ``step_size`` is 0: this fraction of the space's maximum extent.  The paper's
 #: 10 mm on a ~100 mm map is about 0.07 of the map's diagonal; 0.05 keeps the largest
@@ -221,7 +222,7 @@ class ASDTRRT(PythonPlanner):
         After a run: ``iterations``, ``start tree size``, ``goal tree size``, ``nodes``,
         ``validity checks``, ``motion checks``, ``collision checks`` (their sum),
         ``shrink retries``, ``blocked extensions``, ``steps``, ``step mean``, ``step min``,
-        ``step max``, ``step hist 0`` … ``step hist 7`` (bins :data:`STEP_HIST_EDGES` × S0),
+        ``step max``, ``step hist 0`` … ``step hist 8`` (bins :data:`STEP_HIST_EDGES` × S0),
         ``goal states``, ``environment queries``, ``path states raw``, ``path states``,
         ``path length raw``, ``path length``, ``iteration limit``, ``search motion
         checks`` and ``shortcut motion checks`` (the motion checks before and after the

@@ -12,6 +12,7 @@ import ompl.util as ou
 import pytest
 
 from asdtrrt_ompl import ASDTRRT
+from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
 from asdtrrt_ompl.planners.environment import (
     ClearanceEnvironment,
     NoEnvironment,
@@ -120,7 +121,8 @@ def test_solves_point_problems_with_point_cloud(dim):
     assert c["start tree size"] == len(planner.start_tree) >= 1
     assert c["goal tree size"] == len(planner.goal_tree) >= 1
     assert c["collision checks"] == c["validity checks"] + c["motion checks"] > 0
-    assert sum(c[f"step hist {i}"] for i in range(8)) == c["steps"] == len(planner.step_sizes)
+    n_bins = len(STEP_HIST_EDGES) - 1
+    assert sum(c[f"step hist {i}"] for i in range(n_bins)) == c["steps"] == len(planner.step_sizes)
     # eq (10): every step lies in (0, 2 S0]
     assert 0 < min(planner.step_sizes) and max(planner.step_sizes) <= 2 * c["S0"] + 1e-9
     edges = planner.start_tree.edges()

@@ -1,0 +1,167 @@
+#!/usr/bin/env python
+"""Does AS-DTRRT's adaptive step act? The paper's Fig 7 claim tested, and its Fig 9 chart.
+
+    python benchmark/adaptive_step.py [--problem problems/plane2d.yaml] [--experiment NAME]
+                                      [--runs N] [--time T] [--seed S] [--jobs J]
+                                      [--fig-run R] --out DIR [--force]
+    python benchmark/adaptive_step.py --trend DB [--experiment NAME] [--planners A,B,...]
+                                      --out DIR [--force]
+
+The study (:mod:`asdtrrt_ompl.bench.adaptive_study`): AS-DTRRT with APF guidance and the
+shrink-retry on, under five step settings — fixed S0; eq (12) as printed and in the prose's
+form, each with the query-scaled alpha and with the paper's literal alpha (0.8 per mm,
+converted to the state units) — each with the raw path and with the corner cutting
+(``+cut``), as one benchmark campaign with paired seeds, under the problem's protocol
+(the 2-D map: Table 2's 50 runs, 20 s, S0 = 10 mm; a roadway problem: its
+``roadway-transport`` experiment, 10 runs).  Writes into --out: ``table.md`` /
+``table.csv``, ``steps.png`` (step histograms per variant), ``findings.md`` (generated from
+the numbers), ``fig7_trees.png`` (2-D map only: one run of fixed vs adaptive step, both
+trees, raw and cut path), ``benchmark.db`` and ``logs/``, ``command.txt``.
+
+``--trend DB`` draws the paper's Fig 9 analogue (time, path and successes across the
+planners, raw-path planners and pipelines apart) of every experiment of any benchmark
+database, or of ``--experiment``, to ``DIR/trend_<experiment>.png``.
+
+--out must be new or empty; ``--force`` replaces this tool's own earlier outputs there
+(never another file).  Ctrl-C or SIGTERM stops after the runs in progress; the tables are
+then made from the finished runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import shlex
+import sys
+from pathlib import Path
+
+from asdtrrt_ompl.errors import AsdtrrtError, UsageError
+
+ROOT = Path(__file__).resolve().parents[1]
+PROG = "benchmark/adaptive_step.py"
+
+
+def parse_args(argv=None):
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
+    ap.add_argument("--problem", default=str(ROOT / "problems" / "plane2d.yaml"))
+    ap.add_argument("--experiment", default=None,
+                    help="experiment to study (default: the 2-D map's one; roadway-transport)"
+                    "; with --trend: the experiment to draw (default: every one)")
+    ap.add_argument("--runs", type=int, default=None, help="default: the problem's")
+    ap.add_argument("--time", type=float, default=None, help="s per run; default: problem's")
+    ap.add_argument("--seed", type=int, default=1, help="campaign seed (default 1)")
+    ap.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    ap.add_argument("--fig-run", type=int, default=0, help="run drawn in fig7_trees.png")
+    ap.add_argument("--out", required=True, help="output directory (new or empty)")
+    ap.add_argument("--force", action="store_true",
+                    help="replace this tool's own earlier outputs in --out")
+    ap.add_argument("--trend", metavar="DB", default=None,
+                    help="draw the Fig 9 trend chart of this benchmark database instead")
+    ap.add_argument("--planners", default=None,
+                    help="with --trend: comma-separated planners, in this order")
+    return ap.parse_args(argv)
+
+
+def _check(args) -> None:
+    if args.runs is not None and args.runs < 1:
+        raise UsageError(f"--runs must be at least 1, got {args.runs}")
+    if args.time is not None and not (0 < args.time < math.inf):
+        raise UsageError(f"--time must be a positive finite number, got {args.time}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {args.seed}")
+    if args.jobs < 1:
+        raise UsageError(f"--jobs must be at least 1, got {args.jobs}")
+    if args.fig_run < 0:
+        raise UsageError(f"--fig-run must be >= 0, got {args.fig_run}")
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    args = parse_args(argv)
+    command = f"python {PROG} " + shlex.join(argv)
+    try:
+        _check(args)
+        if args.trend is not None:
+            return _trend(args, command)
+        return _study(args, command)
+    except UsageError as exc:
+        print(f"adaptive_step.py: error: {exc}", file=sys.stderr)
+        return 2
+    except AsdtrrtError as exc:
+        print(f"adaptive_step.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2
+
+
+def _outputs(args, layout):
+    from asdtrrt_ompl.outputs.safe_dir import OutputDir
+
+    return OutputDir(args.out, PROG, layout, mode="force" if args.force else "new",
+                     hint="give a new or empty directory, or --force to replace this "
+                     "tool's own outputs there")
+
+
+def _study(args, command: str) -> int:
+    from asdtrrt_ompl.bench.adaptive_run import LAYOUT, StudyRequest, resolve, run_study
+    from asdtrrt_ompl.bench.campaign import StopSignal, quiet_ompl
+
+    problem = Path(args.problem)
+    if not problem.is_file():
+        raise UsageError(f"--problem {problem}: file not found")
+    req = StudyRequest(problem=problem, experiment=args.experiment, runs=args.runs,
+                       time_limit=args.time, seed=args.seed, jobs=args.jobs,
+                       fig_run=args.fig_run, command=command)
+    plan = resolve(req)
+    outputs = _outputs(args, LAYOUT).check()
+    quiet_ompl()
+    outputs.open({"command": command})
+    with StopSignal() as stop:
+        status = run_study(req, plan, outputs, stop)
+    outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+    return status
+
+
+def _trend(args, command: str) -> int:
+    from asdtrrt_ompl.bench.trend_plot import experiments_in, trend_chart
+    from asdtrrt_ompl.outputs.safe_dir import Layout
+
+    db = Path(args.trend)
+    if not db.is_file():
+        raise UsageError(f"--trend {db}: file not found")
+    try:
+        names = experiments_in(db)
+    except Exception as exc:  # noqa: BLE001 - any unreadable database is one line
+        raise UsageError(f"--trend {db}: not a benchmark database ({type(exc).__name__}: "
+                         f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
+    if args.experiment is not None:
+        if args.experiment not in names:
+            raise UsageError(f"--experiment {args.experiment}: not in {db} (it holds: "
+                             f"{', '.join(names) or 'none'})")
+        names = [args.experiment]
+    planners = [p.strip() for p in args.planners.split(",") if p.strip()] \
+        if args.planners else None
+    files = {n: f"trend_{re.sub(r'[^A-Za-z0-9_.-]+', '_', n)}.png" for n in names}
+    outputs = _outputs(args, Layout(files=("command.txt", *files.values()))).check()
+    outputs.open({"command": command})
+    outputs.write_text("command.txt", command + "\n")
+    for name, file in files.items():
+        try:
+            path = trend_chart(db, name, outputs.claim(file), planners,
+                               title=f"{name}: time, path and successes across the planners "
+                               f"(mean ± std over successful runs; open circle: median)\n"
+                               f"{command}")
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        print(f"wrote {path}", file=sys.stderr)
+    outputs.set_status("complete")
+    return 0
+
+
+if __name__ == "__main__":
+    status = main()
+    # nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
+    # docs/ompl-2.0.1-notes.md); every file is written and closed by now, so leave without it.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
