@@ -23,6 +23,7 @@ from asdtrrt_ompl.bench.adaptive_study import (
 from asdtrrt_ompl.bench.runner import replay_run, run_seed
 from asdtrrt_ompl.bench.summary import is_pipeline
 from asdtrrt_ompl.bench.trend_plot import trend_rows
+from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "benchmark" / "adaptive_step.py"
@@ -161,7 +162,8 @@ def test_script_writes_every_output_from_one_campaign(study_dir):
         assert (study_dir / name).stat().st_size > 0, name
     table = pd.read_csv(study_dir / "table.csv", comment="#")
     assert len(table) == 2 * len(STEP_SETTINGS) and set(table["runs"]) == {3}
-    assert list(table.columns[-8:]) == [f"step hist {i}" for i in range(8)]
+    n_bins = len(STEP_HIST_EDGES) - 1
+    assert list(table.columns[-n_bins:]) == [f"step hist {i}" for i in range(n_bins)]
     findings = (study_dir / "findings.md").read_text()
     assert findings.count("paired runs identical") == len(STEP_SETTINGS) - 1
     assert (study_dir / "command.txt").read_text().startswith(
