@@ -1,4 +1,10 @@
-"""The ``check`` command: validate a problem file, summarise it, check every key pose."""
+"""The ``check`` command: validate a problem file (roadway or 2-D map) and summarise it.
+
+A roadway problem is summarised (robot, pipe, scene) and every key pose is solved and
+checked; a 2-D map's bounds, obstacles, start and goal are shown with the clearance of start
+and goal.  The kind is told by the file's top-level keys
+(:func:`asdtrrt_ompl.bench.experiments.problem_kind`, the rule ``benchmark/run.py`` uses).
+"""
 
 from __future__ import annotations
 
@@ -6,17 +12,58 @@ import sys
 
 
 def check_command(args) -> int:
-    """Validate the file, summarise robot, scene and task, check every key pose.
+    """Validate the file and summarise it; exit 0 when it can be planned on.
 
-    Exit 0 when every key pose is reachable and collision-free, else 1 with one line on
-    stderr naming the first failing pose.
+    Roadway: exit 0 when every key pose is reachable and collision-free, else 1 with one
+    line on stderr naming the first failing pose.  2-D map: exit 0 (the loader already
+    refuses a start or goal outside the bounds or inside an obstacle).
     """
+    from asdtrrt_ompl.bench.experiments import problem_kind
+
+    if problem_kind(args.problem) == "plane2d":
+        return _check_plane2d(args.problem)
+    return _check_roadway(args.problem)
+
+
+def _check_plane2d(path) -> int:
+    import numpy as np
+
+    from asdtrrt_ompl.problem.plane2d import Plane2DGeometry, cloud_size, load_plane2d
+
+    problem = load_plane2d(path)
+    geometry = Plane2DGeometry(problem)
+    print(f"problem  {problem.name}  ({problem.file}): 2-D map, lengths in mm")
+    print(f"bounds   {list(problem.low)} .. {list(problem.high)} "
+          f"({problem.max_extent:g} mm across)")
+    print(f"checks   motions sampled every {problem.collision_resolution:g} mm; APF cloud "
+          f"every {problem.cloud_spacing:g} mm ({cloud_size(problem)} points)")
+    n_points = len(problem.points)
+    print(f"obstacle {len(problem.rectangles)} rectangles, {len(problem.circles)} circles, "
+          f"{n_points} points" + (f" (discs of radius {problem.point_radius:g})"
+                                  if n_points else "")
+          + ("" if problem.rectangles or problem.discs else " (an empty map)"))
+    for key, xy in (("start", problem.start), ("goal", problem.goal)):
+        p = np.asarray(xy, dtype=float)
+        clearance = geometry.signed_distance(p)
+        state = "free" if geometry.is_free(p) else "IN AN OBSTACLE"
+        shown = "no obstacle" if clearance == float("inf") else f"{clearance:.2f} mm"
+        print(f"{key:8s} {list(xy)} {state}, clearance {shown}")
+    straight = geometry.segment_free(np.asarray(problem.start), np.asarray(problem.goal))
+    print(f"straight start -> goal is {'free' if straight else 'blocked'}")
+    b = problem.benchmark
+    print(f"bench    {b.runs} runs of at most {b.time_limit:g} s, initial step "
+          f"{b.initial_step:g} mm, at most {b.max_iterations} iterations")
+    print("check passed: the map is valid and start and goal are free")
+    return 0
+
+
+def _check_roadway(path) -> int:
     import numpy as np
 
     from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.problem.roadway import load_problem, to_display_units
 
-    problem = load_problem(args.problem)
+    problem = load_problem(path)
     world = build_world(problem)
     scene = world.scene
     rs = problem.robot

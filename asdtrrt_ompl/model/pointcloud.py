@@ -2,23 +2,33 @@
 
 :func:`generate_point_cloud` scans the roadway surfaces and the rock bulge from a sensor on
 the vehicle (reproducible from a seed); :func:`load_points` reads an N×3 ``.npy``, ``.csv``
-or ``.ply`` file.  Point files are millimetres (the problem file's unit) and are returned in
-metres, the unit of everything else (world frame of :mod:`asdtrrt_ompl.model.scene`).
+or ``.ply`` file (NumPy's ``loadtxt`` for CSV, ``plyfile`` for every PLY encoding).  Point
+files are millimetres (the problem file's unit) and are returned in metres, the unit of
+everything else (world frame of :mod:`asdtrrt_ompl.model.scene`).
+
+Bad input is one :class:`~asdtrrt_ompl.errors.ProblemError` line: a point file that is
+missing, too large, pickled, of the wrong shape or not finite; a scanner that is not inside
+the roadway or sees almost nothing of it (sizes not in mm, a bulge around the vehicle).
 """
 
 from __future__ import annotations
 
 import math
+import re
+import warnings
 from pathlib import Path
 
 import numpy as np
+import plyfile
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.problem.roadway import MM, PointCloudSpec, SceneSpec
+from asdtrrt_ompl.problem.roadway import PointCloudSpec, SceneSpec
 
-# Height of the scanner above the vehicle deck [m]: a LiDAR on a short mast at the middle of
-# the deck (it has no collision body: a real mast would be a scene obstacle of its own).
-SENSOR_HEIGHT = 0.8
+# SENSOR_HEIGHT: height of the scanner above the vehicle deck [m], a LiDAR on a short mast
+# at the middle of the deck (it has no collision body: a real mast would be a scene obstacle
+# of its own).  Defined with the file's rules, whose loader checks it is in the roadway.
+from asdtrrt_ompl.problem.roadway_rules import SENSOR_HEIGHT
+from asdtrrt_ompl.problem.units import MM
 
 
 # -- the generated point cloud ------------------------------------------------------------
@@ -26,6 +36,25 @@ def sensor_position(spec: SceneSpec) -> np.ndarray:
     """Where the simulated scanner sits: above the middle of the vehicle deck [m]."""
     vx, vy, vz = spec.vehicle_xyz
     return np.array([vx, vy, vz + 0.5 * spec.vehicle_size[2] + SENSOR_HEIGHT])
+
+
+#: The scan is refused when fewer than this share of the first candidates is visible: the
+#: sensor is then boxed in (by the bulge, or by sizes given in the wrong unit), and rejection
+#: sampling would take thousands of batches.
+MIN_VISIBLE_SHARE = 0.02
+
+
+def check_sensor(spec: SceneSpec) -> None:
+    """Raise one line unless the scanner lies inside the roadway's free volume."""
+    where = f"{spec.source}: scene.vehicle" if spec.source else "scene.vehicle"
+    sensor = sensor_position(spec)
+    L, W, H = spec.roadway_length, spec.roadway_width, spec.roadway_height
+    inside = 0.0 < sensor[0] < L and abs(sensor[1]) < 0.5 * W and 0.0 < sensor[2] < H
+    if not inside:
+        raise ProblemError(
+            f"{where}: the point-cloud scanner, {SENSOR_HEIGHT / MM:g} mm above the middle of "
+            f"the deck, is at {np.round(sensor / MM, 1).tolist()} mm, outside the roadway "
+            f"(0..{L / MM:g}, +-{0.5 * W / MM:g}, 0..{H / MM:g} mm): are the sizes in mm?")
 
 
 def generate_point_cloud(spec: SceneSpec, pc: PointCloudSpec) -> np.ndarray:
@@ -53,6 +82,7 @@ def generate_point_cloud(spec: SceneSpec, pc: PointCloudSpec) -> np.ndarray:
     numpy.ndarray
         ``pc.count`` × 3 points [m].
     """
+    check_sensor(spec)
     rng = np.random.Generator(np.random.PCG64(pc.seed))
     L, W, H = spec.roadway_length, spec.roadway_width, spec.roadway_height
     sensor = sensor_position(spec)
@@ -100,15 +130,24 @@ def generate_point_cloud(spec: SceneSpec, pc: PointCloudSpec) -> np.ndarray:
         visible = ~_segment_hits_box(sensor, pts, veh_lo, veh_hi)
         if bulge is not None:
             visible &= ~_segment_hits_sphere(sensor, pts, *bulge)
+        if not kept and visible.mean() < MIN_VISIBLE_SHARE:
+            raise _blind(spec, visible.mean())
         pts, nrm = pts[visible], nrm[visible]
         pts = pts + nrm * rng.normal(0.0, pc.roughness, (len(pts), 1))
         kept.append(pts)
         have += len(pts)
     else:
-        raise ValueError("the point-cloud sensor sees almost none of the roadway surfaces")
+        raise _blind(spec, have / max(need, 1))
     walls = np.concatenate(kept)[:need]
     parts.insert(0, walls)
     return np.concatenate(parts)
+
+
+def _blind(spec: SceneSpec, share: float) -> ProblemError:
+    where = f"{spec.source}: scene.point_cloud" if spec.source else "scene.point_cloud"
+    return ProblemError(f"{where}: the scanner on the vehicle sees only {100 * share:.2g}% of "
+                        "the roadway surfaces (the vehicle or the bulge hides them): no scan "
+                        "can be made")
 
 
 def _bulge_cap(rng, centre, radius, cos_cut, n):
@@ -153,148 +192,151 @@ def _segment_hits_sphere(p0, p1, centre, radius):
 
 
 # -- point files ---------------------------------------------------------------------------
+#: Largest point file read [bytes].
+MAX_POINT_FILE_BYTES = 512 * 1024 * 1024
+#: Most points a point file may hold.
+MAX_FILE_POINTS = 5_000_000
+
+
 def load_points(path: str | Path, scale: float = MM) -> np.ndarray:
     """Read an N×3 point file (.npy, .csv or .ply) in millimetres and return metres.
 
-    ``.csv``: three comma-separated columns x, y, z, optionally one header line; ``.ply``:
-    ASCII or binary_little_endian with float/double ``x y z`` properties on the vertex
-    element (other properties are ignored).
+    ``.npy``: a numeric N×3 array (pickled object arrays are refused); ``.csv``: three
+    comma-separated columns x, y, z, optionally one header line, ``#`` comments (NumPy's
+    ``loadtxt``); ``.ply``: any PLY encoding (ASCII, binary little- or big-endian, read with
+    ``plyfile``) with numeric ``x y z`` properties on the ``vertex`` element (other
+    properties and elements are ignored).
 
     Raises
     ------
     ProblemError
-        One line naming the file: missing, unreadable, wrong shape, empty or not finite.
+        One line naming the file: missing, unreadable, too large, wrong shape, empty or not
+        finite.
     """
     path = Path(path)
     if not path.is_file():
         raise ProblemError(f"{path}: point-cloud file not found")
     suffix = path.suffix.lower()
+    readers = {".npy": _read_npy, ".csv": _read_csv, ".ply": _read_ply}
+    if suffix not in readers:
+        raise ProblemError(f"{path}: unsupported point file type {suffix!r} "
+                           "(use .npy, .csv or .ply)")
+    size = path.stat().st_size
+    if size > MAX_POINT_FILE_BYTES:
+        raise ProblemError(f"{path}: point file too large ({size} bytes; at most "
+                           f"{MAX_POINT_FILE_BYTES})")
+    if size == 0:
+        raise ProblemError(f"{path}: the point file is empty (0 bytes)")
     try:
-        if suffix == ".npy":
-            pts = np.load(path, allow_pickle=False)
-        elif suffix == ".csv":
-            pts = _read_csv(path)
-        elif suffix == ".ply":
-            pts = _read_ply(path)
-        else:
-            raise ProblemError(f"{path}: unsupported point file type {suffix!r} "
-                               "(use .npy, .csv or .ply)")
+        pts = readers[suffix](path)
     except ProblemError:
         raise
     except Exception as exc:                     # any parse failure becomes one line
-        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise ProblemError(f"{path}: cannot read points: {msg}") from None
-    pts = np.asarray(pts)
+        raise ProblemError(f"{path}: cannot read points: {_first_line(exc)}") from None
     if pts.ndim != 2 or pts.shape[1] != 3:
         raise ProblemError(f"{path}: expected an N×3 array of points (x, y, z), got shape "
                            f"{pts.shape}")
     if len(pts) == 0:
         raise ProblemError(f"{path}: the point cloud is empty")
-    if not np.issubdtype(pts.dtype, np.number):
-        raise ProblemError(f"{path}: points must be numbers, got dtype {pts.dtype}")
-    pts = pts.astype(float)
+    if len(pts) > MAX_FILE_POINTS:
+        raise ProblemError(f"{path}: {len(pts)} points (at most {MAX_FILE_POINTS})")
+    if pts.dtype.kind not in "iuf":
+        raise ProblemError(f"{path}: points must be real numbers, got dtype {pts.dtype}")
+    try:
+        pts = np.array(pts, dtype=float)          # reads a memory-mapped .npy now
+    except (OSError, ValueError) as exc:
+        raise ProblemError(f"{path}: cannot read points: {_first_line(exc)}") from None
     bad = ~np.isfinite(pts).all(axis=1)
     if bad.any():
         raise ProblemError(f"{path}: point {int(np.argmax(bad))} is not finite "
-                           f"({bad.sum()} non-finite points: NaN or inf)")
+                           f"({int(bad.sum())} non-finite points: NaN or inf)")
     return pts * scale
 
 
-def _read_csv(path: Path) -> np.ndarray:
-    lines = [ln for ln in path.read_text().splitlines()
-             if ln.strip() and not ln.lstrip().startswith("#")]
-    rows = [ln.split(",") for ln in lines]
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    line = text.splitlines()[0] if text else type(exc).__name__
+    # NumPy appends advice on its own keywords ("; use `usecols` ..."): not the user's.
+    line = line.split("; use `")[0]
+    return line if len(line) <= 160 else line[:157] + "..."
 
-    def numeric(row):
-        try:
-            [float(v) for v in row]
-            return True
-        except ValueError:
-            return False
 
-    if rows and not numeric(rows[0]):
-        rows = rows[1:]                          # a header such as "x,y,z"
-    if not rows:
-        return np.zeros((0, 3))
-    widths = {len(r) for r in rows}
-    if len(widths) != 1:
-        raise ProblemError(f"{path}: rows have different numbers of columns "
-                           f"{sorted(widths)}")
+def _read_npy(path: Path) -> np.ndarray:
+    with path.open("rb") as stream:
+        magic = stream.read(6)
+    if magic != b"\x93NUMPY":
+        # np.load would take anything else for a pickle (and refuse it as one).
+        kind = "an .npz archive" if magic.startswith(b"PK") else \
+            "a pickle" if magic[:1] == b"\x80" else "not NumPy's format"
+        raise ProblemError(f"{path}: not a .npy array file ({kind}): save the points with "
+                           "numpy.save")
+    # Memory-mapped first, so that the header's shape and dtype are checked before any
+    # data is read (a header may claim billions of rows); never unpickles.
     try:
-        return np.array([[float(v) for v in r] for r in rows])
+        return np.load(path, mmap_mode="r", allow_pickle=False)
     except ValueError as exc:
-        raise ProblemError(f"{path}: not a number: {exc}") from None
+        if "Python objects" in str(exc) or "pickle" in str(exc):
+            raise ProblemError(f"{path}: holds pickled Python objects, which are never "
+                               "loaded (save a plain numeric N×3 array)") from None
+        raise
 
 
-_PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2",
-              "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
-              "uint": "u4", "uint32": "u4", "float": "f4", "float32": "f4", "double": "f8",
-              "float64": "f8"}
+def _read_csv(path: Path) -> np.ndarray:
+    # One optional header line (e.g. "x,y,z"): the first line that is neither blank nor a
+    # comment, if every field of it is a name (starts with a letter or a quote).
+    skip = 0
+    with path.open(encoding="utf-8") as stream:
+        for number, line in enumerate(stream):
+            text = line.split("#", 1)[0].strip()
+            if not text:
+                continue
+            names = [v.strip() for v in text.split(",")]
+            if all(v[:1].isalpha() or v[:1] in "\"'" for v in names) and not any(
+                    _is_number(v) for v in names):
+                skip = number + 1
+            break
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)       # "input contained no data"
+            table = np.loadtxt(path, delimiter=",", comments="#", skiprows=skip, ndmin=2,
+                               dtype=float, encoding="utf-8", max_rows=MAX_FILE_POINTS + 1)
+    except ValueError as exc:
+        # NumPy counts rows from 0 after the header, skipping comments and blank lines.
+        message = re.sub(r"at row (\d+)", lambda m: f"in data row {int(m[1]) + 1}",
+                         _first_line(exc))
+        raise ProblemError(f"{path}: cannot read points: {message}") from None
+    return table if table.size else np.empty((0, 3))
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _read_ply(path: Path) -> np.ndarray:
-    data = path.read_bytes()
-    end = data.find(b"end_header")
-    if not data.startswith(b"ply") or end < 0:
-        raise ProblemError(f"{path}: not a PLY file (no 'ply' magic or no end_header)")
-    header = data[:end].decode("ascii", errors="replace").splitlines()
-    body_start = data.index(b"\n", end) + 1
-    fmt = None
-    elements: list[tuple[str, int, list[tuple[str, str | None, str]]]] = []
-    for line in header[1:]:
-        words = line.split()
-        if not words or words[0] in ("comment", "obj_info"):
-            continue
-        if words[0] == "format":
-            fmt = words[1]
-        elif words[0] == "element":
-            elements.append((words[1], int(words[2]), []))
-        elif words[0] == "property":
-            if not elements:
-                raise ProblemError(f"{path}: PLY property before any element")
-            if words[1] == "list":      # (name, count type, item type)
-                elements[-1][2].append((words[4], words[2], words[3]))
-            else:
-                elements[-1][2].append((words[2], None, words[1]))
-    if fmt not in ("ascii", "binary_little_endian"):
-        raise ProblemError(f"{path}: unsupported PLY format {fmt!r} "
-                           "(use ascii or binary_little_endian)")
-    names = [e[0] for e in elements]
+    try:
+        ply = plyfile.PlyData.read(str(path))      # binary bodies are memory-mapped
+    except plyfile.PlyParseError as exc:
+        message = _first_line(exc)
+        what = "truncated" if "end-of-file" in message else "not a valid PLY file"
+        raise ProblemError(f"{path}: {what}: {message}") from None
+    names = [e.name for e in ply.elements]
     if "vertex" not in names:
-        raise ProblemError(f"{path}: PLY has no vertex element")
-    vi = names.index("vertex")
-    _, n, props = elements[vi]
-    pnames = [p[0] for p in props]
-    missing = [c for c in "xyz" if c not in pnames]
+        raise ProblemError(f"{path}: PLY has no vertex element (it has "
+                           f"{', '.join(names) or 'none'})")
+    vertex = ply["vertex"]
+    props = [p.name for p in vertex.properties]
+    missing = [c for c in "xyz" if c not in props]
     if missing:
         raise ProblemError(f"{path}: PLY vertex element lacks propert"
                            f"{'y' if len(missing) == 1 else 'ies'} {' '.join(missing)}")
-    if any(p[1] is not None for p in props):
-        raise ProblemError(f"{path}: PLY vertex element has a list property")
-    for p in props:
-        if p[2] not in _PLY_TYPES:
-            raise ProblemError(f"{path}: unknown PLY property type {p[2]!r}")
-    cols = [pnames.index(c) for c in "xyz"]
-    if fmt == "ascii":
-        lines = data[body_start:].decode("ascii").splitlines()
-        skip = 0
-        for e in elements[:vi]:          # ASCII elements are one line per item
-            skip += e[1]
-        rows = lines[skip:skip + n]
-        if len(rows) < n:
-            raise ProblemError(f"{path}: PLY declares {n} vertices but has {len(rows)}")
-        table = np.array([[float(v) for v in r.split()[:len(props)]] for r in rows])
-        if table.shape != (n, len(props)):
-            raise ProblemError(f"{path}: PLY vertex rows do not have {len(props)} values")
-        return table[:, cols] if n else np.zeros((0, 3))
-    offset = body_start
-    for e in elements[:vi]:
-        if any(p[1] is not None for p in e[2]):
-            raise ProblemError(f"{path}: PLY element {e[0]!r} before the vertices has list "
-                               "properties (not supported in binary files)")
-        offset += e[1] * sum(np.dtype(_PLY_TYPES[p[2]]).itemsize for p in e[2])
-    dtype = np.dtype([(p[0], "<" + _PLY_TYPES[p[2]]) for p in props])
-    if len(data) < offset + n * dtype.itemsize:
-        raise ProblemError(f"{path}: PLY file is truncated ({n} vertices declared)")
-    table = np.frombuffer(data, dtype=dtype, count=n, offset=offset)
-    return np.stack([table[c].astype(float) for c in "xyz"], axis=1)
+    for c in "xyz":
+        if isinstance(vertex.ply_property(c), plyfile.PlyListProperty):
+            raise ProblemError(f"{path}: PLY vertex property {c} is a list, not a number")
+    if vertex.count > MAX_FILE_POINTS:
+        raise ProblemError(f"{path}: {vertex.count} points (at most {MAX_FILE_POINTS})")
+    data = vertex.data
+    return np.stack([np.asarray(data[c], dtype=float) for c in "xyz"], axis=1)

@@ -30,6 +30,8 @@ import pinocchio as pin
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.model.pointcloud import generate_point_cloud, load_points
 from asdtrrt_ompl.problem.roadway import PipeSpec, SceneSpec
+from asdtrrt_ompl.problem.roadway_rules import OCTREE_HALF_SPAN
+from asdtrrt_ompl.problem.units import MM
 
 GRASP_PIPE = "grasp_pipe"
 SHELL_NAMES = ("floor", "roof", "wall_neg_y", "wall_pos_y")
@@ -167,12 +169,13 @@ class Scene:
         ProblemError
             An obstacle uses a reserved name, or the point-cloud file is unusable.
         """
+        source = f"{spec.source}: " if spec.source else ""
         objects = list(_shell(spec))
         objects.append(SceneObject(VEHICLE, "box", spec.vehicle_size, spec.vehicle_xyz))
-        for o in spec.obstacles:
+        for i, o in enumerate(spec.obstacles):
             if o.name in RESERVED_NAMES:
-                raise ProblemError(f"scene.obstacles: the name {o.name!r} is reserved for "
-                                   f"the scene itself ({', '.join(RESERVED_NAMES)})")
+                raise ProblemError(f"{source}scene.obstacles[{i}].name: the name {o.name!r} is "
+                                   f"reserved for the scene itself ({', '.join(RESERVED_NAMES)})")
             objects.append(SceneObject(o.name, o.shape, o.size, o.xyz, o.rpy))
         objects.append(SceneObject(GRASP_PIPE, "cylinder", (pipe.radius, pipe.length),
                                    spec.grasp_pipe_xyz, spec.grasp_pipe_rpy))
@@ -181,9 +184,19 @@ class Scene:
         if spec.point_cloud is not None:
             resolution = spec.point_cloud.resolution
             if spec.point_cloud.file is not None:
-                points = load_points(spec.point_cloud.file)
+                try:
+                    points = load_points(spec.point_cloud.file)
+                except ProblemError as exc:       # name the problem file's field too
+                    raise ProblemError(f"{source}scene.point_cloud.file: {exc}") from None
             else:
                 points = generate_point_cloud(spec, spec.point_cloud)
+            reach = octree_reach(points)
+            if reach >= resolution * OCTREE_HALF_SPAN:
+                raise ProblemError(
+                    f"{source}scene.point_cloud.resolution: {resolution / MM:g} mm is too fine "
+                    f"for the cloud, whose points reach {reach / MM:.6g} mm from the origin "
+                    f"(an OcTree spans {OCTREE_HALF_SPAN} leaves either side and drops points "
+                    f"beyond: use at least {reach / MM / OCTREE_HALF_SPAN:.3g} mm)")
         lo = np.array([0.0, -0.5 * spec.roadway_width, 0.0])
         hi = np.array([spec.roadway_length, 0.5 * spec.roadway_width, spec.roadway_height])
         return cls.build(objects, points, resolution, (lo, hi))
@@ -203,6 +216,11 @@ class Scene:
         if len(points):
             if not resolution > 0:
                 raise ValueError(f"point-cloud resolution must be positive, got {resolution}")
+            if octree_reach(points) >= resolution * OCTREE_HALF_SPAN:
+                raise ProblemError(f"point cloud: points reach {octree_reach(points):.6g} m "
+                                   f"from the origin, beyond what an OcTree of leaf size "
+                                   f"{resolution:g} m holds ({OCTREE_HALF_SPAN} leaves either "
+                                   "side)")
             octree = coal.makeOctree(np.ascontiguousarray(points), float(resolution))
         if bounds is None:
             boxes = [o.aabb() for o in objects]
@@ -211,6 +229,15 @@ class Scene:
             bounds = (lo, hi)
         return cls(objects=objects, points=points, resolution=float(resolution),
                    octree=octree, bounds=(np.asarray(bounds[0]), np.asarray(bounds[1])))
+
+
+def octree_reach(points: np.ndarray) -> float:
+    """Largest coordinate magnitude of the points [m] (0 for none).
+
+    coal's OcTree (octomap, 16 levels) holds points within ``resolution * 2**15`` of the
+    origin on every axis and silently drops the others: a cloud must be checked against it.
+    """
+    return float(np.max(np.abs(points))) if len(points) else 0.0
 
 
 def _shell(spec: SceneSpec):

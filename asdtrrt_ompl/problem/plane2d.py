@@ -14,9 +14,9 @@ Besides types and signs, the loader refuses maps that cannot work: coordinates b
 :data:`MAX_COORDINATE`, a ``collision_resolution`` coarser than the thinnest obstacle (a
 motion could step over it) or finer than :data:`MAX_SAMPLES_ACROSS` samples across the
 map, an ``initial_step`` below the map's extent over :data:`MAX_STEPS_ACROSS`, a
-``cloud_spacing`` that would make more than :data:`MAX_CLOUD_POINTS` outline points, and a
-start or goal outside the bounds or inside an obstacle.  A map without obstacles is valid:
-its point cloud is empty.
+``cloud_spacing`` that would make more than :data:`MAX_CLOUD_POINTS` outline points, more
+than :data:`MAX_OBSTACLES` obstacles, and a start or goal outside the bounds or inside an
+obstacle.  A map without obstacles is valid: its point cloud is empty.
 """
 
 from __future__ import annotations
@@ -37,6 +37,9 @@ MAX_SAMPLES_ACROSS = 100_000
 MAX_STEPS_ACROSS = 1_000_000
 #: Most points of the obstacle-outline cloud (:func:`obstacle_cloud`).
 MAX_CLOUD_POINTS = 1_000_000
+#: Most obstacles (rectangles, circles and points together): every motion check tests
+#: each of them.
+MAX_OBSTACLES = 10_000
 #: Largest benchmark run count, time limit [s] and iteration cap.
 MAX_RUNS = 100_000
 MAX_TIME_LIMIT = 1e6
@@ -154,6 +157,9 @@ def load_plane2d(path: str | Path) -> Plane2DProblem:
         )
         pts.reject_unknown()
     obstacles.reject_unknown()
+    count = len(rectangles) + len(circles) + len(points)
+    if count > MAX_OBSTACLES:
+        raise obstacles.error(None, f"{count} obstacles (at most {MAX_OBSTACLES})")
     _thin_obstacles(top, resolution, rectangles, circles, points, point_radius)
 
     bench = top.sub("benchmark")

@@ -2,25 +2,48 @@
 
 The file is written in the paper's units (mm, degrees); everything returned here is SI
 (m, rad, s, kg).  Each error is one line naming the file, the field and what was wrong.
+
+Besides types and signs, the loader refuses values that cannot work: lengths beyond
+:data:`MAX_LENGTH_MM`, a pipe at least as heavy as the arm's rated payload (eq 22 would
+derate the limits to zero or below), a vehicle that does not fit in the roadway, an
+obstacle, the grasp pipe or the arm's mount centred outside it (in the rock), more than
+:data:`MAX_OBSTACLES` obstacles or :data:`MAX_CLOUD_POINTS` generated points (the time of a
+check grows with both) and an OcTree leaf too small for the roadway
+(an OcTree has 16 levels: it spans ``resolution * 2**15`` either side of the origin and
+silently drops points beyond).  The bounds and the spatial rules are in
+:mod:`asdtrrt_ompl.problem.roadway_rules`.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.problem.fields import Fields, read_yaml
-
-MM = 1e-3
-DEG = math.pi / 180.0
+from asdtrrt_ompl.problem.fields import Fields, read_yaml, require_kind, show
+from asdtrrt_ompl.problem.roadway_rules import (
+    MAX_ANGLE_DEG,
+    MAX_CLOUD_POINTS,
+    MAX_ITERATIONS,
+    MAX_LENGTH_MM,
+    MAX_MASS,
+    MAX_OBSTACLES,
+    MAX_RATE,
+    MAX_RUNS,
+    MAX_TIME_LIMIT,
+    OCTREE_HALF_SPAN,
+    centre_in_roadway,
+    scanner_inside,
+    vehicle_fits,
+)
+from asdtrrt_ompl.problem.units import DEG, MM
 
 JOINT_TYPES = ("revolute", "prismatic")
 OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule")
 _OBSTACLE_SIZE_LEN = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2}
+
 
 
 @dataclass(frozen=True)
@@ -140,6 +163,8 @@ class SceneSpec:
     grasp_pipe_xyz: tuple[float, float, float]
     grasp_pipe_rpy: tuple[float, float, float]
     point_cloud: PointCloudSpec | None
+    #: The problem file, for messages of checks made when the scene is built.
+    source: str = ""
 
 
 @dataclass(frozen=True)
@@ -196,10 +221,19 @@ def load_problem(path: str | Path) -> Problem:
         One line naming the file, the field and what was wrong.
     """
     top, base_dir = read_yaml(path)
+    require_kind(top, "roadway", "plan, workspace and export take only roadway problems, "
+                                  "check and benchmark/run.py both kinds")
     name = top.string("name")
     robot = _robot(top.sub("robot"))
     pipe = _pipe(top.sub("pipe"))
+    if pipe.mass >= robot.payload_capacity:
+        raise top.error("pipe.mass", f"{pipe.mass:g} kg is not below the arm's "
+                                     f"robot.payload_capacity {robot.payload_capacity:g} kg "
+                                     "(eq 22 derates the limits by 1 - mass/capacity)")
     scene = _scene(top.sub("scene"), base_dir)
+    centre_in_roadway(top, "robot.mount.xyz", robot.mount_xyz,
+                       (scene.roadway_length, scene.roadway_width, scene.roadway_height,
+                        scene.wall_thickness), "scene.roadway")
     task = _task(top.sub("task"), len(robot.joints), robot)
     bench = _benchmark(top.sub("benchmark"))
     top.reject_unknown()
@@ -208,12 +242,24 @@ def load_problem(path: str | Path) -> Problem:
 
 
 def _xyz(f: Fields, key: str, default=...) -> tuple[float, float, float]:
-    v = f.vector(key, 3, default)
+    v = f.vector(key, 3, default, bound=MAX_LENGTH_MM)
     return tuple(x * MM for x in v)
 
 
 def _rpy(f: Fields, key: str) -> tuple[float, float, float]:
-    return tuple(x * DEG for x in f.vector(key, 3, [0, 0, 0]))
+    return tuple(x * DEG for x in f.vector(key, 3, [0, 0, 0], bound=MAX_ANGLE_DEG))
+
+
+def _length(f: Fields, key: str, *, positive: bool = True) -> float:
+    """A length of the file [mm] -> m, at most :data:`MAX_LENGTH_MM`."""
+    value = f.number(key, positive=positive, minimum=None if positive else 0,
+                     maximum=MAX_LENGTH_MM)
+    return value * MM
+
+
+def _sizes(f: Fields, key: str, length: int) -> tuple[float, ...]:
+    """Positive sizes [mm] -> m, each at most :data:`MAX_LENGTH_MM`."""
+    return tuple(x * MM for x in f.vector(key, length, positive=True, bound=MAX_LENGTH_MM))
 
 
 def _robot(f: Fields) -> RobotSpec:
@@ -227,8 +273,11 @@ def _robot(f: Fields) -> RobotSpec:
     dh = []
     for r in rows:
         kind = r.string("type", choices=JOINT_TYPES)
-        dh.append(DHRow(alpha=r.number("alpha") * DEG, a=r.number("a") * MM,
-                        d=r.number("d") * MM, theta=r.number("theta") * DEG, joint_type=kind))
+        angle = {"minimum": -MAX_ANGLE_DEG, "maximum": MAX_ANGLE_DEG}
+        length = {"minimum": -MAX_LENGTH_MM, "maximum": MAX_LENGTH_MM}
+        dh.append(DHRow(alpha=r.number("alpha", **angle) * DEG, a=r.number("a", **length) * MM,
+                        d=r.number("d", **length) * MM, theta=r.number("theta", **angle) * DEG,
+                        joint_type=kind))
         r.reject_unknown()
     jrows = f.items("joints")
     if len(jrows) != len(dh):
@@ -236,43 +285,46 @@ def _robot(f: Fields) -> RobotSpec:
     joints = []
     for row, j in zip(dh, jrows, strict=True):
         scale = DEG if row.joint_type == "revolute" else MM
-        lower, upper = j.number("lower") * scale, j.number("upper") * scale
+        span = MAX_ANGLE_DEG if row.joint_type == "revolute" else MAX_LENGTH_MM
+        lower = j.number("lower", minimum=-span, maximum=span) * scale
+        upper = j.number("upper", minimum=-span, maximum=span) * scale
         if lower >= upper:
-            raise j.error("lower", f"lower limit {j.raw('lower')} is not below upper "
-                                   f"limit {j.raw('upper')} (limits reversed?)")
+            raise j.error("lower", f"lower limit {show(j.raw('lower'))} is not below upper "
+                                   f"limit {show(j.raw('upper'))} (limits reversed?)")
         joints.append(JointSpec(name=j.string("name"), joint_type=row.joint_type,
                                 lower=lower, upper=upper,
-                                max_velocity=j.number("max_velocity", positive=True) * scale,
-                                max_acceleration=j.number("max_acceleration",
-                                                          positive=True) * scale))
+                                max_velocity=j.number("max_velocity", positive=True,
+                                                      maximum=MAX_RATE) * scale,
+                                max_acceleration=j.number("max_acceleration", positive=True,
+                                                          maximum=MAX_RATE) * scale))
         j.reject_unknown()
     names = [j.name for j in joints]
     if len(set(names)) != len(names):
-        raise f.error("joints", f"joint names must be unique, got {names}")
+        raise f.error("joints", f"joint names must be unique, got {show(names)}")
     g = f.sub("geometry")
     geometry = ArmGeometry(
-        column_radius=g.number("column_radius", positive=True) * MM,
-        outer_boom_radius=g.number("outer_boom_radius", positive=True) * MM,
-        outer_boom_length=g.number("outer_boom_length", positive=True) * MM,
-        inner_boom_radius=g.number("inner_boom_radius", positive=True) * MM,
-        inner_boom_length=g.number("inner_boom_length", positive=True) * MM,
-        inner_boom_gap=g.number("inner_boom_gap", minimum=0) * MM,
-        wrist_radius=g.number("wrist_radius", positive=True) * MM,
-        gripper_size=tuple(x * MM for x in g.vector("gripper_size", 3, positive=True)),
-        tcp_offset=g.number("tcp_offset", positive=True) * MM,
+        column_radius=_length(g, "column_radius"),
+        outer_boom_radius=_length(g, "outer_boom_radius"),
+        outer_boom_length=_length(g, "outer_boom_length"),
+        inner_boom_radius=_length(g, "inner_boom_radius"),
+        inner_boom_length=_length(g, "inner_boom_length"),
+        inner_boom_gap=_length(g, "inner_boom_gap", positive=False),
+        wrist_radius=_length(g, "wrist_radius"),
+        gripper_size=_sizes(g, "gripper_size", 3),
+        tcp_offset=_length(g, "tcp_offset"),
     )
     g.reject_unknown()
-    capacity = f.number("payload_capacity", positive=True)
+    capacity = f.number("payload_capacity", positive=True, maximum=MAX_MASS)
     f.reject_unknown()
     return RobotSpec(name=name, mount_xyz=mount_xyz, mount_rpy=mount_rpy, dh=tuple(dh),
                      joints=tuple(joints), geometry=geometry, payload_capacity=capacity)
 
 
 def _pipe(f: Fields) -> PipeSpec:
-    pipe = PipeSpec(length=f.number("length", positive=True) * MM,
-                    outer_diameter=f.number("outer_diameter", positive=True) * MM,
-                    wall_thickness=f.number("wall_thickness", positive=True) * MM,
-                    mass=f.number("mass", minimum=0))
+    pipe = PipeSpec(length=_length(f, "length"),
+                    outer_diameter=_length(f, "outer_diameter"),
+                    wall_thickness=_length(f, "wall_thickness"),
+                    mass=f.number("mass", minimum=0, maximum=MAX_MASS))
     if 2 * pipe.wall_thickness >= pipe.outer_diameter:
         raise f.error("wall_thickness", "twice the wall thickness must be below the outer "
                                         "diameter")
@@ -282,8 +334,8 @@ def _pipe(f: Fields) -> PipeSpec:
 
 def _obstacle(f: Fields) -> Obstacle:
     shape = f.string("type", choices=OBSTACLE_TYPES)
-    size = f.vector("size", _OBSTACLE_SIZE_LEN[shape], positive=True)
-    obstacle = Obstacle(name=f.string("name"), shape=shape, size=tuple(s * MM for s in size),
+    size = _sizes(f, "size", _OBSTACLE_SIZE_LEN[shape])
+    obstacle = Obstacle(name=f.string("name"), shape=shape, size=size,
                         xyz=_xyz(f, "xyz"), rpy=_rpy(f, "rpy"))
     f.reject_unknown()
     return obstacle
@@ -291,50 +343,70 @@ def _obstacle(f: Fields) -> Obstacle:
 
 def _scene(f: Fields, base_dir: Path) -> SceneSpec:
     road = f.sub("roadway")
-    length = road.number("length", positive=True) * MM
-    width = road.number("width", positive=True) * MM
-    height = road.number("height", positive=True) * MM
-    wall = road.number("wall_thickness", positive=True) * MM
+    length, width = _length(road, "length"), _length(road, "width")
+    height, wall = _length(road, "height"), _length(road, "wall_thickness")
     road.reject_unknown()
     veh = f.sub("vehicle")
     vehicle_xyz = _xyz(veh, "xyz")
-    vehicle_size = tuple(x * MM for x in veh.vector("size", 3, positive=True))
+    vehicle_size = _sizes(veh, "size", 3)
     veh.reject_unknown()
-    obstacles = tuple(_obstacle(o) for o in f.items("obstacles", []))
-    names = [o.name for o in obstacles]
-    dup = next((n for n in names if names.count(n) > 1), None)
-    if dup is not None:
-        raise f.error("obstacles", f"obstacle name {dup!r} is used twice")
+    vehicle_fits(f, vehicle_xyz, vehicle_size, length, width, height)
+    scan = f.data.get("point_cloud")
+    if isinstance(scan, dict) and scan.get("file") is None:
+        scanner_inside(f, vehicle_xyz, vehicle_size, length, width, height)
+    box = (length, width, height, wall)
+    items = f.items("obstacles", [])
+    if len(items) > MAX_OBSTACLES:
+        raise f.error("obstacles", f"{len(items)} obstacles (at most {MAX_OBSTACLES}; give dense "
+                                   "clutter as scene.point_cloud)")
+    obstacles = tuple(_obstacle(o) for o in items)
+    seen: set[str] = set()
+    for i, o in enumerate(obstacles):
+        if o.name in seen:
+            raise f.error(f"obstacles[{i}].name", f"obstacle name {show(o.name)} is used twice")
+        seen.add(o.name)
+        centre_in_roadway(f, f"obstacles[{i}].xyz", o.xyz, box)
     gp = f.sub("grasp_pipe")
     grasp_xyz, grasp_rpy = _xyz(gp, "xyz"), _rpy(gp, "rpy")
     gp.reject_unknown()
+    centre_in_roadway(f, "grasp_pipe.xyz", grasp_xyz, box)
     cloud = None
     if f.has("point_cloud") and f.raw("point_cloud") is not None:
         pc = f.sub("point_cloud")
-        resolution = pc.number("resolution", positive=True) * MM
+        resolution = _length(pc, "resolution")
+        # Every point of the roadway must fit in the OcTree's span (see the module docstring).
+        reach = max(length, 0.5 * width, height)
+        if reach >= resolution * OCTREE_HALF_SPAN:
+            raise pc.error("resolution", f"{resolution / MM:g} mm is too fine for the roadway: "
+                                         f"an OcTree of 16 levels spans {OCTREE_HALF_SPAN} "
+                                         f"leaves either side of the origin, and the roadway "
+                                         f"reaches {reach / MM:g} mm (use at least "
+                                         f"{reach / MM / OCTREE_HALF_SPAN:.3g} mm)")
         file = pc.file_path("file", base_dir, None)
         if file is not None:
             if file.suffix.lower() not in (".npy", ".csv", ".ply"):
-                raise pc.error("file", f"unsupported point file type {file.suffix!r} "
+                raise pc.error("file", f"unsupported point file type {show(file.suffix)} "
                                        "(use .npy, .csv or .ply)")
             cloud = PointCloudSpec(resolution=resolution, file=file)
         else:
             bulge_xyz, bulge_r = None, 0.0
             if pc.has("bulge"):
                 b = pc.sub("bulge")
-                bulge_xyz, bulge_r = _xyz(b, "xyz"), b.number("radius", positive=True) * MM
+                bulge_xyz, bulge_r = _xyz(b, "xyz"), _length(b, "radius")
                 b.reject_unknown()
             cloud = PointCloudSpec(resolution=resolution,
-                                   count=pc.number("count", minimum=1, integer=True),
+                                   count=pc.number("count", minimum=1, maximum=MAX_CLOUD_POINTS,
+                                                   integer=True),
                                    seed=pc.number("seed", minimum=0, integer=True),
-                                   roughness=pc.number("roughness", 0.0, minimum=0) * MM,
+                                   roughness=pc.number("roughness", 0.0, minimum=0,
+                                                       maximum=MAX_LENGTH_MM) * MM,
                                    bulge_xyz=bulge_xyz, bulge_radius=bulge_r)
         pc.reject_unknown()
     f.reject_unknown()
     return SceneSpec(roadway_length=length, roadway_width=width, roadway_height=height,
                      wall_thickness=wall, vehicle_xyz=vehicle_xyz, vehicle_size=vehicle_size,
                      obstacles=obstacles, grasp_pipe_xyz=grasp_xyz, grasp_pipe_rpy=grasp_rpy,
-                     point_cloud=cloud)
+                     point_cloud=cloud, source=f.file)
 
 
 REQUIRED_KEY_POSES = ("home", "a1", "c1", "d", "e")
@@ -346,7 +418,7 @@ def _task(f: Fields, n_joints: int, robot: RobotSpec) -> TaskSpec:
     for name in list(kp.data):
         p = kp.sub(str(name))
         if p.has("joints"):
-            values = p.vector("joints", n_joints)
+            values = p.vector("joints", n_joints, bound=MAX_LENGTH_MM)
             joints = tuple(v * (DEG if j.joint_type == "revolute" else MM)
                            for v, j in zip(values, robot.joints, strict=True))
             for i, (v, j) in enumerate(zip(joints, robot.joints, strict=True)):
@@ -364,7 +436,7 @@ def _task(f: Fields, n_joints: int, robot: RobotSpec) -> TaskSpec:
     if missing:
         raise kp.error(missing[0], "missing required key pose "
                                    f"(required: {', '.join(REQUIRED_KEY_POSES)}; f is optional)")
-    axis = np.array(f.vector("carry_axis", 3, [1, 0, 0]))
+    axis = np.array(f.vector("carry_axis", 3, [1, 0, 0], bound=MAX_LENGTH_MM))
     if abs(axis[2]) > 1e-9 or np.linalg.norm(axis) == 0:
         raise f.error("carry_axis", "must be a non-zero horizontal direction")
     axis = axis / np.linalg.norm(axis)
@@ -374,12 +446,16 @@ def _task(f: Fields, n_joints: int, robot: RobotSpec) -> TaskSpec:
 
 def _benchmark(f: Fields) -> BenchmarkSpec:
     quick = f.sub("quick", {"runs": 2, "time_limit": 20})
-    spec = BenchmarkSpec(runs=f.number("runs", minimum=1, integer=True),
-                         time_limit=f.number("time_limit", positive=True),
-                         initial_step=f.number("initial_step", positive=True) * MM,
-                         max_iterations=f.number("max_iterations", minimum=0, integer=True),
-                         quick_runs=quick.number("runs", minimum=1, integer=True),
-                         quick_time_limit=quick.number("time_limit", positive=True))
+    spec = BenchmarkSpec(runs=f.number("runs", minimum=1, maximum=MAX_RUNS, integer=True),
+                         time_limit=f.number("time_limit", positive=True,
+                                             maximum=MAX_TIME_LIMIT),
+                         initial_step=_length(f, "initial_step"),
+                         max_iterations=f.number("max_iterations", minimum=0,
+                                                 maximum=MAX_ITERATIONS, integer=True),
+                         quick_runs=quick.number("runs", minimum=1, maximum=MAX_RUNS,
+                                                 integer=True),
+                         quick_time_limit=quick.number("time_limit", positive=True,
+                                                       maximum=MAX_TIME_LIMIT))
     quick.reject_unknown()
     f.reject_unknown()
     return spec

@@ -15,6 +15,10 @@ from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
 from asdtrrt_ompl.model.scene_io import export_scene, load_exported_scene
 from asdtrrt_ompl.problem.roadway import PointCloudSpec
 
+#: Seconds within which a bad input must be refused: a guard against the hangs of
+#: 30-40 s seen before (not a speed test; the work takes a fraction of a second).
+HANG = 10.0
+
 ROADWAY = Path(__file__).resolve().parents[2] / "problems" / "roadway.yaml"
 
 
@@ -271,3 +275,83 @@ def test_scene_object_validation():
         SceneObject("b", "box", (1.0, -1.0, 1.0), (0, 0, 0))
     with pytest.raises(ValueError, match="unknown shape"):
         SceneObject("b", "torus", (1.0,), (0, 0, 0))
+
+
+# -- bad input caught when the scene is built ---------------------------------------------
+def _spec_in_metres(problem):
+    """The roadway and the vehicle written in metres in a file that is read as mm."""
+    s = problem.scene
+    return dataclasses.replace(
+        s, roadway_length=s.roadway_length * 1e-3, roadway_width=s.roadway_width * 1e-3,
+        roadway_height=s.roadway_height * 1e-3, wall_thickness=s.wall_thickness * 1e-3,
+        vehicle_xyz=tuple(v * 1e-3 for v in s.vehicle_xyz),
+        vehicle_size=tuple(v * 1e-3 for v in s.vehicle_size), source="metres.yaml")
+
+
+def test_sizes_in_metres_stop_the_sensor_model_with_one_line(problem):
+    import time
+
+    start = time.monotonic()
+    with pytest.raises(ProblemError) as info:
+        Scene.from_spec(_spec_in_metres(problem), problem.pipe)
+    message = str(info.value)
+    assert time.monotonic() - start < HANG
+    assert message.startswith("metres.yaml: scene.vehicle: the point-cloud scanner")
+    assert "outside the roadway" in message and "are the sizes in mm?" in message
+    assert "\n" not in message
+
+
+def test_a_sensor_boxed_in_by_the_bulge_is_refused_fast(problem):
+    import time
+
+    from asdtrrt_ompl.model.pointcloud import sensor_position
+
+    spec = dataclasses.replace(problem.scene, source="boxed.yaml")
+    around = dataclasses.replace(spec.point_cloud, bulge_xyz=tuple(sensor_position(spec)),
+                                 bulge_radius=1.0)
+    start = time.monotonic()
+    with pytest.raises(ProblemError, match=r"^boxed.yaml: scene.point_cloud: the scanner "
+                                           r"on the vehicle sees only"):
+        generate_point_cloud(spec, around)
+    assert time.monotonic() - start < HANG
+
+
+def test_cloud_points_beyond_the_octree_span_are_refused(problem, tmp_path):
+    far = tmp_path / "far.npy"
+    np.save(far, np.array([[1e12, 0.0, 0.0], [0.0, 0.0, 0.0]]))     # mm
+    spec = dataclasses.replace(problem.scene, source="far.yaml",
+                               point_cloud=PointCloudSpec(resolution=0.05, file=far))
+    with pytest.raises(ProblemError, match=r"^far.yaml: scene.point_cloud.resolution: 50 mm "
+                                           r"is too fine for the cloud"):
+        Scene.from_spec(spec, problem.pipe)
+    with pytest.raises(ProblemError, match="beyond what an OcTree"):
+        Scene.build([], np.array([[1e9, 0.0, 0.0]]), 0.05)
+
+
+def test_the_octree_span_rule_matches_coal():
+    """Points inside ``resolution * 2**15`` are all kept; beyond it coal drops them."""
+    import coal
+
+    from asdtrrt_ompl.problem.roadway_rules import OCTREE_HALF_SPAN
+
+    res = 0.05
+    span = res * OCTREE_HALF_SPAN
+    inside = np.array([[0.99 * span, 0, 0], [-0.99 * span, 0, 0], [0.001, 0.001, 0.001]])
+    assert len(coal.makeOctree(inside, res).toBoxes()) == 3
+    assert len(Scene.build([], inside, res).octree.toBoxes()) == 3
+    outside = inside * np.array([[1.02], [1.02], [1.0]])
+    assert len(coal.makeOctree(outside, res).toBoxes()) == 1   # silently dropped
+    with pytest.raises(ProblemError):
+        Scene.build([], outside, res)
+
+
+def test_a_bad_point_file_names_the_problem_field_too(problem, tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("1,2,3\n4,five,6\n")
+    spec = dataclasses.replace(problem.scene, source="p.yaml",
+                               point_cloud=PointCloudSpec(resolution=0.05, file=bad))
+    with pytest.raises(ProblemError) as info:
+        Scene.from_spec(spec, problem.pipe)
+    message = str(info.value)
+    assert message.startswith(f"p.yaml: scene.point_cloud.file: {bad}: cannot read points")
+    assert "'five'" in message and "data row 2" in message
