@@ -45,9 +45,10 @@ def _imports(path: Path) -> set[str]:
             if name.startswith("asdtrrt_ompl"):
                 out.add(name)
                 # "from asdtrrt_ompl.x import y" may import the module asdtrrt_ompl.x.y
-                out |= {f"{name}.{a.name}" for a in node.names
-                        if (PACKAGE.parent / f"{name}.{a.name}".replace(".", "/")).exists()
-                        or (PACKAGE.parent / (f"{name}.{a.name}".replace(".", "/") + ".py")).exists()}
+                for alias in node.names:
+                    sub = PACKAGE.parent / f"{name}.{alias.name}".replace(".", "/")
+                    if sub.exists() or sub.with_suffix(".py").exists():
+                        out.add(f"{name}.{alias.name}")
     return out
 
 

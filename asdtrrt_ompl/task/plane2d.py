@@ -6,18 +6,22 @@ from __future__ import annotations
 from pathlib import Path
 
 from asdtrrt_ompl.ompl_bridge.plane2d import make_setup
-from asdtrrt_ompl.planners.environment import PointCloudEnvironment
+from asdtrrt_ompl.planners.environment import NoEnvironment, PointCloudEnvironment
 from asdtrrt_ompl.problem.plane2d import Plane2DProblem, obstacle_cloud
 from asdtrrt_ompl.task.experiment import Experiment
 
 
-def make_environment(problem: Plane2DProblem, cell: float | None = None) -> PointCloudEnvironment:
+def make_environment(problem: Plane2DProblem, cell: float | None = None
+                     ) -> PointCloudEnvironment | NoEnvironment:
     """The :class:`PointCloudEnvironment` of the map's obstacle outlines.
 
     ``cell`` (mm) is the bucket width; default twice the initial step, which is the
-    neighbourhood radius AS-DTRRT uses by default.
+    neighbourhood radius AS-DTRRT uses by default.  A map without obstacles has nothing to
+    guide by: :class:`NoEnvironment` (no repulsion, ``N_obs = 0``).
     """
     cloud = obstacle_cloud(problem)
+    if len(cloud) == 0:
+        return NoEnvironment()
     return PointCloudEnvironment(cloud, cell or 2.0 * problem.benchmark.initial_step)
 
 
