@@ -1,25 +1,124 @@
-"""The ``export`` command: the arm as URDF and the collision scene as JSON + point cloud."""
+"""The ``export`` command: the arm, its pipe and the scene as files for ROS / MoveIt.
+
+Written into ``--out`` (created if missing; a file already there is never replaced):
+
+==================================  ======================================================
+``robot.urdf``                      the arm without the pipe, with nominal inertials
+``robot.srdf``                      group ``arm``, key poses as group states, the body
+                                    pairs not to check (:mod:`asdtrrt_ompl.model.moveit`)
+``pipe.urdf``                       the pipe alone (its mass and inertia)
+``joint_limits.yaml``               MoveIt joint limits of the free arm
+``joint_limits_pipe_attached.yaml`` the same derated by eq (22) while the pipe is held
+``scene.json``                      obstacles, point cloud, and which object attaches to
+                                    the gripper at the grasp (with its grasp transform)
+``scene_points.npy``                the point cloud [m], float64 (exact)
+``scene_points.pcd``                the same cloud as ASCII PCD (float32) for PCL / ROS
+==================================  ======================================================
+"""
 
 from __future__ import annotations
 
+import os
+import shutil
+import sys
+import tempfile
 from pathlib import Path
+
+from asdtrrt_ompl.errors import CommandError, UsageError
+
+FILES = ("robot.urdf", "robot.srdf", "pipe.urdf", "joint_limits.yaml",
+         "joint_limits_pipe_attached.yaml", "scene.json", "scene_points.npy",
+         "scene_points.pcd")
+
+
+def publish_new(src: Path, dst: Path) -> None:
+    """Move ``src`` to ``dst`` unless ``dst`` exists (then :class:`CommandError`).
+
+    A hard link is made and ``src`` removed: the link fails on an existing name, so no
+    file is ever replaced, even by a file that appears meanwhile.
+    """
+    try:
+        os.link(src, dst)
+    except FileExistsError:
+        raise CommandError(f"{dst} exists: this command never overwrites a file "
+                           "(choose another output)") from None
+    except OSError:
+        # A file system without hard links: the exclusive create still refuses to replace.
+        with open(src, "rb") as fin:
+            try:
+                with open(dst, "xb") as fout:
+                    shutil.copyfileobj(fin, fout)
+            except FileExistsError:
+                raise CommandError(f"{dst} exists: this command never overwrites a file "
+                                   "(choose another output)") from None
+    src.unlink()
+
+
+def publish_dir(tmp: Path, out: Path) -> list[Path]:
+    """Move every file of ``tmp`` into ``out`` (renaming ``tmp`` if ``out`` is new).
+
+    Raises :class:`CommandError` naming the first file of ``tmp`` that already exists in
+    ``out`` (before moving any).
+    """
+    names = sorted(p.name for p in tmp.iterdir())
+    if not out.exists():
+        try:
+            tmp.rename(out)
+            return [out / n for n in names]
+        except OSError:
+            out.mkdir(parents=True, exist_ok=True)    # created meanwhile: merge below
+    if not out.is_dir():
+        raise CommandError(f"{out} exists and is not a directory")
+    clash = next((out / n for n in names if (out / n).exists()), None)
+    if clash is not None:
+        raise CommandError(f"{clash} exists: this command never overwrites a file "
+                           "(choose a new --out directory)")
+    for n in names:
+        publish_new(tmp / n, out / n)
+    return [out / n for n in names]
 
 
 def export_command(args) -> int:
-    """URDF of the arm and scene.json + scene_points.npy of the collision world."""
-    from asdtrrt_ompl.collision.world import build_robot, build_scene
-    from asdtrrt_ompl.model.scene_io import export_scene
-    from asdtrrt_ompl.model.urdf import export_urdf
+    """Write the files of the module docstring into ``args.out``."""
+    from asdtrrt_ompl.collision.world import build_world
+    from asdtrrt_ompl.model.atomic_file import make_public_dir
+    from asdtrrt_ompl.model.moveit import export_joint_limits, export_srdf
+    from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
+    from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf
     from asdtrrt_ompl.problem.roadway import load_problem
 
     problem = load_problem(args.problem)
-    robot, scene = build_robot(problem), build_scene(problem)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    export_urdf(robot, out / "robot.urdf")
-    export_scene(scene, out)
-    print(f"wrote {out / 'robot.urdf'}, {out / 'scene.json'}, {out / 'scene_points.npy'}")
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out}: not a directory")
+    clash = next((out / n for n in FILES if (out / n).exists()), None)
+    if clash is not None:
+        raise UsageError(f"{clash} exists: export never overwrites a file "
+                         "(choose a new --out directory)")
+    world = build_world(problem)
+    robot, scene = world.robot, world.scene
+    states = {}
+    for kp in world.key.values():
+        if kp.q is None:
+            print(f"export: key pose {kp.name} has no configuration ({kp.reason}); "
+                  "left out of robot.srdf", file=sys.stderr)
+        else:
+            states[kp.name] = kp.q
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = make_public_dir(tempfile.mkdtemp(prefix=f".{out.name}.export-", dir=out.parent))
+    try:
+        export_urdf(robot, tmp / "robot.urdf")
+        export_srdf(robot, tmp / "robot.srdf", states)
+        export_pipe_urdf(robot, tmp / "pipe.urdf")
+        export_joint_limits(robot, tmp / "joint_limits.yaml")
+        export_joint_limits(robot, tmp / "joint_limits_pipe_attached.yaml",
+                            load_mass=problem.pipe.mass)
+        export_scene(scene, tmp, attach=attach_entry(robot))
+        written = publish_dir(tmp, out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    print(f"wrote {out}: " + ", ".join(p.name for p in written))
     return 0
 
 
-__all__ = ["export_command"]
+__all__ = ["FILES", "export_command", "publish_dir", "publish_new"]

@@ -1,4 +1,4 @@
-"""Command line: ``python -m asdtrrt_ompl {check,workspace,export,plan} PROBLEM ...``.
+"""Command line: ``python -m asdtrrt_ompl {check,workspace,export,plan,view} ...``.
 
 Also installed as the console script ``asdtrrt``.  Bad input ends in one line on stderr
 naming the file and the field, with exit status 2; a failed check or plan exits 1.
@@ -9,9 +9,13 @@ from __future__ import annotations
 import argparse
 import sys
 
+from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.bench import add_arguments as add_bench_arguments
+from asdtrrt_ompl.cli.bench import bench_command
 from asdtrrt_ompl.cli.check import check_command
 from asdtrrt_ompl.cli.export import export_command
 from asdtrrt_ompl.cli.plan import plan_command
+from asdtrrt_ompl.cli.view import view_command
 from asdtrrt_ompl.cli.workspace import workspace_command
 from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
 
@@ -20,32 +24,95 @@ from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageE
 #: not do its job) exits 1.
 BAD_INPUT = (ProblemError, PlannerError, UsageError)
 
+#: What ``asdtrrt --help`` says first (the module docstring is for readers of the code).
+DESCRIPTION = (
+    "AS-DTRRT for a pipe-carrying mining arm: check a roadway problem, sample its "
+    "workspace, export it for ROS / MoveIt, plan and retime the pipe-installation task, "
+    "replay a plan in 3-D.")
+EPILOG = (
+    "exit status: 0 success, 1 a failed check or plan, 2 bad input (one line on stderr "
+    "naming the file and the field).  'asdtrrt COMMAND --help' describes each command.")
+PROBLEM_HELP = "roadway problem file (YAML, e.g. problems/roadway.yaml)"
+
+
+def _set_ompl_log_level(verbose: bool) -> None:
+    """OMPL's Info lines (one per solve) only with ``--verbose``; warnings always."""
+    import ompl.util as ou
+
+    ou.setLogLevel(ou.LogLevel.LOG_INFO if verbose else ou.LogLevel.LOG_WARN)
+
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="asdtrrt", description=__doc__.splitlines()[0])
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("check", help="validate a problem and check its key poses")
-    p.add_argument("problem")
+    from asdtrrt_ompl import __version__
+
+    parser = argparse.ArgumentParser(prog="asdtrrt", description=DESCRIPTION, epilog=EPILOG)
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}",
+                        help="print the version and exit")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                                title="commands", help="one of:")
+    p = sub.add_parser("check", help="validate a problem and check its key poses",
+                       description="Validate a problem file, summarise robot, pipe and scene, "
+                                   "and check that every key pose is reachable and "
+                                   "collision-free (exit 1 naming the first that is not).")
+    p.add_argument("problem", help=PROBLEM_HELP)
     p.set_defaults(func=check_command)
-    p = sub.add_parser("workspace", help="Monte Carlo workspace picture (paper Fig 5)")
-    p.add_argument("problem")
-    p.add_argument("--samples", type=int, default=10000)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", required=True)
+    p = sub.add_parser("workspace", help="Monte Carlo workspace picture (paper Fig 5)",
+                       description="Sample reachable TCP positions with and without the pipe "
+                                   "held level; write workspace.png and workspace.csv.")
+    p.add_argument("problem", help=PROBLEM_HELP)
+    p.add_argument("--samples", type=argtypes.samples, default=10000,
+                   help="samples of each set (default: %(default)s)")
+    p.add_argument("--seed", type=argtypes.seed, default=0,
+                   help="random seed of the sampling (default: %(default)s)")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output directory (created; an existing file is never replaced)")
     p.set_defaults(func=workspace_command)
-    p = sub.add_parser("export", help="write robot.urdf, scene.json, scene_points.npy")
-    p.add_argument("problem")
-    p.add_argument("--out", required=True)
+    p = sub.add_parser("export", help="write the arm, pipe and scene for ROS / MoveIt",
+                       description="Write robot.urdf (no pipe), robot.srdf, pipe.urdf, "
+                                   "joint_limits.yaml, joint_limits_pipe_attached.yaml, "
+                                   "scene.json, scene_points.npy and scene_points.pcd.")
+    p.add_argument("problem", help=PROBLEM_HELP)
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output directory (created; an existing file is never replaced)")
     p.set_defaults(func=export_command)
-    p = sub.add_parser("plan", help="plan and retime the pipe-installation task")
-    p.add_argument("problem")
-    p.add_argument("--planner", default="ASDTRRT")
-    p.add_argument("--retime", choices=("toppra", "quintic"), default="toppra")
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--time", type=float, default=None,
+    p = sub.add_parser("plan", help="plan and retime the pipe-installation task",
+                       description="Plan every segment of the task, retime the whole path, "
+                                   "re-check it, and write trajectory.csv, "
+                                   "joint_trajectory.json, summary.json, the pictures and "
+                                   "replay.html.")
+    p.add_argument("problem", help=PROBLEM_HELP)
+    p.add_argument("--planner", default="ASDTRRT",
+                   help="planner: a display name of the shipped planner files (planners/*.yaml) "
+                        "or an OMPL planner name (default: %(default)s)")
+    p.add_argument("--retime", choices=("toppra", "quintic"), default="toppra",
+                   help="time parameterisation (default: %(default)s)")
+    p.add_argument("--seed", type=argtypes.seed, default=1,
+                   help="seed of every random choice (default: %(default)s)")
+    p.add_argument("--time", type=argtypes.seconds, default=None,
                    help="planning time limit per segment [s] (default: the problem's)")
-    p.add_argument("--out", required=True)
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output directory (new or empty)")
+    p.add_argument("--verbose", action="store_true",
+                   help="also print OMPL's Info lines (one per planner run)")
     p.set_defaults(func=plan_command)
+    p = sub.add_parser("view", help="re-create a plan directory's 3-D replay",
+                       description="Write replay.html (offline, self-contained) from a plan "
+                                   "directory's trajectory.csv and summary.json and the "
+                                   "problem file summary.json names.")
+    p.add_argument("directory", metavar="DIR", help="a directory written by 'plan'")
+    p.add_argument("--problem", default=None, metavar="PROBLEM",
+                   help="problem file (default: the one summary.json names)")
+    p.add_argument("--out", default=None, metavar="FILE.html",
+                   help="page to write (default: DIR/replay.html; never replaced)")
+    p.set_defaults(func=view_command)
+    p = sub.add_parser("bench", help="benchmark planners on a problem with OMPL "
+                       "(benchmark/run.py)",
+                       description="Run the problem's benchmark campaign (the paper's "
+                                   "protocol; --quick for its quick preset) through OMPL's "
+                                   "Benchmark, one worker process per run, and write the "
+                                   "database, summaries and plots.")
+    add_bench_arguments(p)
+    p.set_defaults(func=bench_command)
     return parser
 
 
@@ -55,6 +122,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if getattr(args, "samples", 1) is not None and getattr(args, "samples", 1) < 1:
         parser.error("--samples must be at least 1")
+    if args.command == "plan":
+        # bench sets the level of its own worker processes.
+        _set_ompl_log_level(args.verbose)
     try:
         return args.func(args)
     except AsdtrrtError as exc:

@@ -1,15 +1,28 @@
-"""The ``workspace`` command: the paper's Monte Carlo workspace (Fig 5) as a picture and CSV."""
+"""The ``workspace`` command: the paper's Monte Carlo workspace (Fig 5) as a picture and CSV.
+
+``workspace.png`` and ``workspace.csv`` are written into a temporary directory beside
+``--out`` and moved into it at the end; a file of that name already in ``--out`` is never
+replaced (the command stops before sampling, naming it).
+"""
 
 from __future__ import annotations
 
+import shutil
+import tempfile
 from pathlib import Path
+
+from asdtrrt_ompl.errors import UsageError
+
+FILES = ("workspace.png", "workspace.csv")
 
 
 def workspace_command(args) -> int:
     """Sample the reachable TCP positions, free and pipe-level, and write them."""
     import numpy as np
 
+    from asdtrrt_ompl.cli.export import publish_dir
     from asdtrrt_ompl.collision.world import build_robot
+    from asdtrrt_ompl.model.atomic_file import make_public_dir
     from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
     from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
     from asdtrrt_ompl.problem.roadway import load_problem
@@ -17,16 +30,28 @@ def workspace_command(args) -> int:
     problem = load_problem(args.problem)
     robot = build_robot(problem)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out}: not a directory")
+    clash = next((out / n for n in FILES if (out / n).exists()), None)
+    if clash is not None:
+        raise UsageError(f"{clash} exists: workspace never overwrites a file "
+                         "(choose a new --out directory)")
     rng = np.random.default_rng(args.seed)
     free = sample_workspace(robot, args.samples, rng, pipe_constraint=False)
     level = sample_workspace(robot, args.samples, rng, pipe_constraint=True)
-    write_workspace_csv(out / "workspace.csv", free.points, level.points)
-    # The green line of Fig 5: the pipe's axis at one pipe-level sample.
-    axis = pipe_axis_segment(robot, level.joints[0]) if len(level.joints) else None
-    plot_workspace(free.points, level.points, out / "workspace.png", pipe_axis=axis,
-                   title=f"{problem.name}: Monte Carlo workspace, {args.samples} samples each "
-                         f"(seed {args.seed})")
+    parent = out.parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = make_public_dir(tempfile.mkdtemp(prefix=f".{out.name}.workspace-", dir=parent))
+    try:
+        write_workspace_csv(tmp / "workspace.csv", free.points, level.points)
+        # The green line of Fig 5: the pipe's axis at one pipe-level sample.
+        axis = pipe_axis_segment(robot, level.joints[0]) if len(level.joints) else None
+        plot_workspace(free.points, level.points, tmp / "workspace.png", pipe_axis=axis,
+                       title=f"{problem.name}: Monte Carlo workspace, {args.samples} samples "
+                             f"each (seed {args.seed})")
+        publish_dir(tmp, out)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     print(f"wrote {out / 'workspace.png'} and {out / 'workspace.csv'} "
           f"({len(free.points)} free, {len(level.points)} pipe-level samples)")
     return 0

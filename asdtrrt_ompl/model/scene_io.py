@@ -1,33 +1,80 @@
 """Export of the collision world to files, and its reconstruction from them alone.
 
-:func:`export_scene` writes ``scene.json`` (the primitives) and ``scene_points.npy`` (the
-cloud, metres) so that a third party can rebuild the same coal world;
-:func:`load_exported_scene` does that rebuild.
+:func:`export_scene` writes ``scene.json`` (the primitives), ``scene_points.npy`` (the
+cloud, metres, float64: the exact points) and ``scene_points.pcd`` (the same cloud for
+ROS / PCL, float32) so that a third party can rebuild the same coal world;
+:func:`load_exported_scene` does that rebuild.  Given the robot, ``scene.json`` also says
+which object attaches to the gripper at the grasp (:func:`attach_entry`).
 """
 
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
 
 import numpy as np
 
 from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.model.atomic_file import write_atomic
 from asdtrrt_ompl.model.pointcloud import load_points
-from asdtrrt_ompl.model.scene import Scene, SceneObject
+from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
 
 SCENE_JSON = "scene.json"
 SCENE_POINTS = "scene_points.npy"
+SCENE_PCD = "scene_points.pcd"
+PIPE_URDF = "pipe.urdf"
 
 
-def export_scene(scene: Scene, out_dir: str | Path) -> Path:
-    """Write ``scene.json`` and ``scene_points.npy`` (metres) into ``out_dir``.
+def pcd_text(points: np.ndarray) -> str:
+    """The cloud as an ASCII PCD v0.7 file (fields x y z, float32, metres, unorganised)."""
+    pts = np.asarray(points, dtype=np.float32).reshape(-1, 3)
+    n = len(pts)
+    header = ("# .PCD v0.7 - Point Cloud Data file format\n"
+              "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+              f"WIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA ascii\n")
+    # %.9g writes every float32 so that it reads back to the same float32.
+    body = "".join(f"{x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in pts.tolist())
+    return header + body
 
-    ``scene.json`` is ``{"units": "m", "obstacles": [{"name", "type", "size", "xyz",
-    "rpy"}], "point_cloud": {"file": "scene_points.npy", "resolution": R}}`` with box size
-    the full extents, sphere ``[r]``, cylinder / capsule ``[r, length along local z]`` and
-    ``rpy`` in radians about fixed x, y, z.  The pipe waiting in the bin is the obstacle
-    named ``"grasp_pipe"``: remove it once the robot holds the pipe.
+
+def attach_entry(robot, *, attach_at: str = "c1", detach_at: str = "e") -> dict:
+    """The ``attach`` entry of ``scene.json``: the grasp pipe becomes part of the gripper.
+
+    ``pose_in_link`` places the object's own frame (the frame of its ``scene.json``
+    obstacle entry and of ``pipe.urdf``'s link: origin at the centre, z = pipe axis) in
+    ``link``; at the grasp ``link``'s world pose times ``pose_in_link`` is the obstacle's
+    pose.  ``touch_links`` are the bodies the project never checks against the held pipe
+    (MoveIt's ``AttachedCollisionObject.touch_links``).
+    """
+    import pinocchio as pin
+
+    from asdtrrt_ompl.model.moveit import pipe_touch_links
+    from asdtrrt_ompl.model.urdf import pipe_grasp_placement
+
+    T = pipe_grasp_placement(robot)
+    pipe = robot.pipe
+    return {"object": GRASP_PIPE, "link": "gripper",
+            "pose_in_link": {"xyz": [float(v) + 0.0 for v in T[:3, 3]],
+                             "rpy": [float(v) + 0.0
+                                     for v in pin.rpy.matrixToRpy(T[:3, :3])]},
+            "touch_links": pipe_touch_links(robot),
+            "attach_at_key_pose": attach_at, "detach_at_key_pose": detach_at,
+            "urdf": PIPE_URDF, "mass_kg": pipe.mass,
+            "shape": {"type": "cylinder", "size": [pipe.radius, pipe.length]}}
+
+
+def export_scene(scene: Scene, out_dir: str | Path, *, attach: dict | None = None) -> Path:
+    """Write ``scene.json``, ``scene_points.npy`` and ``scene_points.pcd`` into ``out_dir``.
+
+    ``scene.json`` is ``{"units": "m", "frame": "world", "obstacles": [{"name", "type",
+    "size", "xyz", "rpy"}], "point_cloud": {"file": "scene_points.npy", "resolution": R},
+    "point_cloud_pcd": {"file": "scene_points.pcd", ...}}`` with box size the full extents,
+    sphere ``[r]``, cylinder / capsule ``[r, length along local z]`` and ``rpy`` in radians
+    about fixed x, y, z.  The pipe waiting in the bin is the obstacle named
+    ``"grasp_pipe"``: it stops being an obstacle once the robot holds the pipe.  With
+    ``attach`` (:func:`attach_entry`) the file has that entry under ``"attach"`` and the
+    grasp pipe's obstacle entry says ``"attaches_at_grasp": true``.
 
     Returns
     -------
@@ -36,12 +83,26 @@ def export_scene(scene: Scene, out_dir: str | Path) -> Path:
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    doc = {"units": "m", "obstacles": [o.to_json() for o in scene.objects]}
+    obstacles = []
+    for o in scene.objects:
+        entry = o.to_json()
+        if attach is not None and o.name == attach["object"]:
+            entry["attaches_at_grasp"] = True
+        obstacles.append(entry)
+    doc = {"units": "m", "frame": "world", "obstacles": obstacles}
     if len(scene.points):
-        np.save(out / SCENE_POINTS, np.asarray(scene.points, dtype=float))
+        pts = np.asarray(scene.points, dtype=float)
+        buf = io.BytesIO()
+        np.save(buf, pts)
+        write_atomic(out / SCENE_POINTS, buf.getvalue())
+        write_atomic(out / SCENE_PCD, pcd_text(pts))
         doc["point_cloud"] = {"file": SCENE_POINTS, "resolution": scene.resolution}
+        doc["point_cloud_pcd"] = {"file": SCENE_PCD, "fields": "x y z", "type": "float32",
+                                  "frame": "world"}
+    if attach is not None:
+        doc["attach"] = attach
     target = out / SCENE_JSON
-    target.write_text(json.dumps(doc, indent=1) + "\n")
+    write_atomic(target, json.dumps(doc, indent=1) + "\n")
     return target
 
 

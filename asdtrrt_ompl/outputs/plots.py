@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from asdtrrt_ompl.model.atomic_file import make_public_file
 from asdtrrt_ompl.outputs.trajectory_csv import atomic_target
 
 
@@ -32,6 +33,7 @@ def save_png(fig, out_png, dpi: int = 130) -> Path:
     tmp = atomic_target(out, ".png")
     try:
         fig.savefig(tmp, format="png", dpi=dpi)
+        make_public_file(tmp)
         os.replace(tmp, out)
     finally:
         tmp.unlink(missing_ok=True)
@@ -145,15 +147,47 @@ def plot_joint_curves(
         plt.close(fig)
 
 
+def clip_polyline(points: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:
+    """The parts (2-point segments) of a polyline inside the box ``[lo, hi]``.
+
+    Each segment is clipped on its own (Liang-Barsky), so an edge that leaves the box is
+    cut at the box face instead of vanishing.
+    """
+    out = []
+    for p0, p1 in zip(points[:-1], points[1:], strict=True):
+        d = p1 - p0
+        t0, t1 = 0.0, 1.0
+        inside = True
+        for k in range(3):
+            if abs(d[k]) < 1e-15:
+                if p0[k] < lo[k] or p0[k] > hi[k]:
+                    inside = False
+                    break
+                continue
+            ta, tb = (lo[k] - p0[k]) / d[k], (hi[k] - p0[k]) / d[k]
+            t0, t1 = max(t0, min(ta, tb)), min(t1, max(ta, tb))
+            if t0 > t1:
+                inside = False
+                break
+        if inside:
+            out.append(np.array([p0 + t0 * d, p0 + t1 * d]))
+    return out
+
+
 def plot_ee_path_3d(
     ee_xyz,
     key_points: Mapping[str, Sequence[float]],
     out_png,
     *,
     pipe_attached=None,
+    pipe_ends=None,
+    outline: Sequence[np.ndarray] | None = None,
     title: str | None = None,
 ) -> Path:
     """End-effector path in 3-D with labelled key poses, as the paper's Fig 20 (axes in mm).
+
+    The carrying part of the path is drawn first and the free part over it, dashed: the
+    descent to the grasp and the lift after it run along the same line.
 
     Parameters
     ----------
@@ -164,33 +198,64 @@ def plot_ee_path_3d(
     out_png : str or Path
     pipe_attached : array_like of bool, shape (n,), optional
         Draws the carrying part of the path in a second colour.
+    pipe_ends : pair of (n, 3) arrays [m], optional
+        Positions of the pipe's two ends (the paper's Fig 13), drawn where
+        ``pipe_attached`` (or everywhere without it).
+    outline : sequence of (k, 3) arrays [m], optional
+        Scene wireframe (e.g. :func:`asdtrrt_ompl.outputs.task_plots.scene_outline`),
+        drawn faintly and clipped to the plotted box.
     title : str, optional
     """
     plt = agg_pyplot()
     p = np.asarray(ee_xyz, dtype=float) * 1e3
     if p.ndim != 2 or p.shape[1] != 3:
         raise ValueError(f"ee_xyz must have shape (n, 3), got {p.shape}")
-    fig = plt.figure(figsize=(8, 7), constrained_layout=True)
-    ax = fig.add_subplot(projection="3d")
-    if pipe_attached is None:
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], "C0-", lw=1.5, label="end-effector path")
+    att = None if pipe_attached is None else np.asarray(pipe_attached, dtype=bool)
+    if att is not None and att.shape != (len(p),):
+        raise ValueError(f"pipe_attached must have shape ({len(p)},), got {att.shape}")
+    fig = plt.figure(figsize=(9, 7.5), constrained_layout=True)
+    # Draw in the order given (zorder), not by matplotlib's per-artist depth guess, which
+    # put the free path under the carried one.
+    ax = fig.add_subplot(projection="3d", computed_zorder=False)
+    data = [p]
+    ends = []
+    if pipe_ends is not None:
+        for e in pipe_ends:
+            e = np.asarray(e, dtype=float) * 1e3
+            if e.shape != p.shape:
+                raise ValueError(f"pipe_ends must be two arrays of shape {p.shape}")
+            if att is not None:
+                e = np.where(att[:, None], e, np.nan)
+            ends.append(e)
+            data.append(e[np.isfinite(e).all(axis=1)])
+    keys = [np.asarray(x, dtype=float) * 1e3 for x in key_points.values()]
+    everything = np.vstack(data + keys)
+    lo, hi = everything.min(axis=0), everything.max(axis=0)
+    pad = 0.08 * max(float(np.max(hi - lo)), 1.0)
+    lo, hi = lo - pad, hi + pad
+    for line in outline or ():
+        for seg in clip_polyline(np.asarray(line, dtype=float) * 1e3, lo, hi):
+            ax.plot(*seg.T, color="0.55", lw=0.5, alpha=0.8, zorder=1)
+    for e, name, color in zip(ends, ("pipe end A", "pipe end B"), ("C4", "C6"), strict=False):
+        ax.plot(*e.T, color=color, lw=1.2, ls="-", zorder=2, label=name)
+    if att is None:
+        ax.plot(*p.T, "C0-", lw=1.8, zorder=3, label="end-effector path")
     else:
-        att = np.asarray(pipe_attached, dtype=bool)
         free = np.where(att, np.nan, 1.0)[:, None] * p
         held = np.where(att, 1.0, np.nan)[:, None] * p
-        ax.plot(*free.T, "C0-", lw=1.5, label="without pipe")
-        ax.plot(*held.T, "C3-", lw=1.5, label="carrying pipe")
-    for name, xyz in key_points.items():
-        k = np.asarray(xyz, dtype=float) * 1e3
-        ax.scatter(*k, color="k", s=18, depthshade=False)
-        ax.text(*k, f" {name}", fontsize=9)
+        ax.plot(*held.T, "C3-", lw=1.8, zorder=3, label="carrying pipe")
+        ax.plot(*free.T, color="C0", lw=2.4, ls=(0, (4, 3)), zorder=4, label="without pipe")
+    for name, k in zip(key_points, keys, strict=True):
+        ax.scatter(*k, color="k", s=18, depthshade=False, zorder=5)
+        ax.text(*k, f" {name}", fontsize=9, zorder=6)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
     ax.set_zlabel("z [mm]")
     # Equal scale on the three axes so the path's shape is not distorted.
-    keys = [np.asarray(x, dtype=float) * 1e3 for x in key_points.values()]
-    span = np.ptp(np.vstack([p, *keys]) if keys else p, axis=0)
-    ax.set_box_aspect(np.maximum(span, 1e-3 * max(span.max(), 1.0)))
+    ax.set_box_aspect(hi - lo)
     ax.legend(loc="upper left", fontsize=8)
     if title:
         ax.set_title(title)
@@ -200,4 +265,4 @@ def plot_ee_path_3d(
         plt.close(fig)
 
 
-__all__ = ["agg_pyplot", "plot_ee_path_3d", "plot_joint_curves", "save_png"]
+__all__ = ["agg_pyplot", "clip_polyline", "plot_ee_path_3d", "plot_joint_curves", "save_png"]

@@ -2,9 +2,12 @@
 
 A 3-D matplotlib drawing per key pose: the scene primitives as wireframes (boxes: their 12
 edges; cylinders and capsules: end circles and four generators; the roadway shell as its
-outline only), the point cloud thinned, the arm's bodies from the collision model (booms
-and column as thick lines scaled to their radius, the wrist as a ball, the gripper as a
-box) and the pipe when it is held (or lying in the bin before the grasp).  Axes in mm.
+outline only), the point cloud thinned, and the arm's bodies from the collision model drawn
+as the solids they are (cylinders, capsules, the wrist ball, the gripper box, shaded by a
+fixed light) with the pipe held, or lying in the bin before the grasp.  Axes in mm.
+
+:func:`scene_outline` gives the same wireframes as polylines for other pictures (the
+end-effector path, :func:`asdtrrt_ompl.outputs.plots.plot_ee_path_3d`).
 """
 
 from __future__ import annotations
@@ -62,6 +65,15 @@ def _roadway_outline(scene) -> list[np.ndarray]:
     return _box_edges(half, np.eye(3), lo + half)
 
 
+def _draw_solid(ax, geometry, R: np.ndarray, t: np.ndarray, color) -> None:
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    world = [f @ R.T + t for f in _shape_faces(geometry)]
+    ax.add_collection3d(Poly3DCollection([f * 1e3 for f in world],
+                                         facecolors=_shaded(color, world, t),
+                                         edgecolors="none", linewidths=0.0), autolim=False)
+
+
 def _draw_scene(ax, scene, pipe_attached: bool) -> None:
     for seg in _roadway_outline(scene):
         ax.plot(*(seg * 1e3).T, color="0.6", lw=0.6)
@@ -69,9 +81,10 @@ def _draw_scene(ax, scene, pipe_attached: bool) -> None:
         if o.name in SHELL_NAMES:
             continue
         if o.name == GRASP_PIPE:
-            if pipe_attached:
-                continue
-            color, lw = "C1", 1.2
+            if not pipe_attached:
+                _draw_solid(ax, o.geometry, np.asarray(o.placement.rotation),
+                            np.asarray(o.placement.translation), BODY_COLORS["pipe"])
+            continue
         else:
             color, lw = ("0.35" if o.name == "vehicle" else "C0"), 0.6
         for seg in _object_lines(o):
@@ -82,34 +95,125 @@ def _draw_scene(ax, scene, pipe_attached: bool) -> None:
         ax.scatter(p[:, 0], p[:, 1], p[:, 2], s=0.3, c="0.55", alpha=0.35, depthshade=False)
 
 
-def _draw_arm(ax, robot, q: np.ndarray, pipe_attached: bool) -> None:
+#: Direction the solids are lit from (world frame), and the darkest shade of a face.
+LIGHT = np.array([0.35, -0.55, 0.76]) / np.linalg.norm([0.35, -0.55, 0.76])
+AMBIENT = 0.45
+
+#: Body colours (matplotlib colour names), as in the replay.
+BODY_COLORS = {"column": "0.3", "outer_boom": "C2", "inner_boom": "#5bc85b",
+               "wrist": "#1f6f1f", "gripper": "C3", "pipe": "C1"}
+
+
+def scene_outline(scene, *, with_grasp_pipe: bool = True) -> list[np.ndarray]:
+    """Wireframe polylines [m] of the roadway's outline and every obstacle but the shell."""
+    lines = list(_roadway_outline(scene))
+    for o in scene.objects:
+        if o.name in SHELL_NAMES or (o.name == GRASP_PIPE and not with_grasp_pipe):
+            continue
+        lines += _object_lines(o)
+    return lines
+
+
+def _ring(r: float, z: float, n: int) -> np.ndarray:
+    a = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    return np.c_[r * np.cos(a), r * np.sin(a), np.full(n, z)]
+
+
+def _band(lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:
+    """Quads joining two rings of the same size."""
+    n = len(lo)
+    return [np.array([lo[i], lo[(i + 1) % n], hi[(i + 1) % n], hi[i]]) for i in range(n)]
+
+
+def _shape_faces(geometry, n: int = 16) -> list[np.ndarray]:
+    """Planar faces (local frame) approximating a coal primitive."""
+    import coal
+
+    if isinstance(geometry, coal.Box):
+        h = np.asarray(geometry.halfSide)
+        faces = []
+        for axis in range(3):
+            for sign in (-1.0, 1.0):
+                u, v = [k for k in range(3) if k != axis]
+                quad = []
+                for du, dv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                    p = np.zeros(3)
+                    p[axis], p[u], p[v] = sign * h[axis], du * h[u], dv * h[v]
+                    quad.append(p)
+                faces.append(np.array(quad))
+        return faces
+    if isinstance(geometry, coal.Sphere):
+        return _cap_faces(geometry.radius, 0.0, -1.0, n) + _cap_faces(geometry.radius, 0.0,
+                                                                     1.0, n)
+    if isinstance(geometry, coal.Cylinder | coal.Capsule):
+        r, hl = geometry.radius, geometry.halfLength
+        faces = _band(_ring(r, -hl, n), _ring(r, hl, n))
+        if isinstance(geometry, coal.Capsule):
+            return faces + _cap_faces(r, -hl, -1.0, n) + _cap_faces(r, hl, 1.0, n)
+        return faces + [_ring(r, -hl, n), _ring(r, hl, n)]
+    return []
+
+
+def _cap_faces(r: float, z0: float, sign: float, n: int, rings: int = 4) -> list[np.ndarray]:
+    """A hemisphere of radius ``r`` on the plane z = z0, bulging towards ``sign`` z."""
+    faces = []
+    phis = np.linspace(0.0, 0.5 * np.pi, rings + 1)
+    for k in range(rings):
+        lo = _ring(r * np.cos(phis[k]), z0 + sign * r * np.sin(phis[k]), n)
+        hi = _ring(r * np.cos(phis[k + 1]), z0 + sign * r * np.sin(phis[k + 1]), n)
+        faces += _band(lo, hi)
+    return faces
+
+
+def _shaded(color, faces_world: list[np.ndarray], centre: np.ndarray) -> list:
+    """One RGBA per face: the body colour times a Lambert term (normals point outwards)."""
+    from matplotlib.colors import to_rgba
+
+    base = np.array(to_rgba(color))
+    out = []
+    for f in faces_world:
+        normal = np.cross(f[1] - f[0], f[2] - f[0])
+        if np.linalg.norm(normal) < 1e-15 and len(f) > 3:
+            normal = np.cross(f[2] - f[0], f[3] - f[0])
+        norm = np.linalg.norm(normal)
+        normal = normal / norm if norm > 0 else normal
+        if np.dot(normal, f.mean(axis=0) - centre) < 0:
+            normal = -normal
+        k = AMBIENT + (1.0 - AMBIENT) * max(0.0, float(normal @ LIGHT))
+        out.append((*(base[:3] * k), 1.0))
+    return out
+
+
+def arm_faces(robot, q: np.ndarray, pipe_attached: bool) -> tuple[list[np.ndarray], list]:
+    """Faces [m, world] and their shaded colours of the arm's bodies at ``q``.
+
+    The pipe is included when ``pipe_attached``.
+    """
     model, cm = robot.model, robot.collision_model
     data, gdata = model.createData(), cm.createData()
     pin.forwardKinematics(model, data, np.asarray(q, dtype=float))
     pin.updateGeometryPlacements(model, data, cm, gdata)
-    import coal
-
+    faces, colors = [], []
     for i, obj in enumerate(cm.geometryObjects):
+        if obj.name == "pipe" and not pipe_attached:
+            continue
         M = gdata.oMg[i]
         R, t = np.asarray(M.rotation), np.asarray(M.translation)
-        g = obj.geometry
-        if obj.name == "pipe":
-            if not pipe_attached:
-                continue
-            color = "C1"
-        elif obj.name == "gripper":
-            color = "C3"
-        else:
-            color = "C2" if obj.name != "column" else "0.3"
-        if isinstance(g, coal.Box):
-            for seg in _box_edges(np.array(g.halfSide), R, t):
-                ax.plot(*(seg * 1e3).T, color=color, lw=1.5)
-        elif isinstance(g, coal.Sphere):
-            ax.scatter(*(t * 1e3), s=60, color=color, depthshade=False)
-        elif isinstance(g, coal.Cylinder | coal.Capsule):
-            hl = g.halfLength
-            ends = np.array([t - hl * R[:, 2], t + hl * R[:, 2]]) * 1e3
-            ax.plot(*ends.T, color=color, lw=max(2.0, 40 * g.radius), solid_capstyle="round")
+        world = [f @ R.T + t for f in _shape_faces(obj.geometry)]
+        faces += world
+        colors += _shaded(BODY_COLORS.get(obj.name, "0.5"), world, t)
+    return faces, colors
+
+
+def _draw_arm(ax, robot, q: np.ndarray, pipe_attached: bool) -> None:
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    faces, colors = arm_faces(robot, q, pipe_attached)
+    # One collection: matplotlib sorts its faces by depth (the painter's algorithm), so
+    # the bodies hide one another correctly.
+    poly = Poly3DCollection([f * 1e3 for f in faces], facecolors=colors, edgecolors="none",
+                            linewidths=0.0)
+    ax.add_collection3d(poly, autolim=False)
 
 
 def plot_key_poses(world, poses: Sequence[tuple[str, np.ndarray, bool]], out_png, *,
@@ -154,4 +258,4 @@ def plot_key_poses(world, poses: Sequence[tuple[str, np.ndarray, bool]], out_png
         plt.close(fig)
 
 
-__all__ = ["plot_key_poses"]
+__all__ = ["BODY_COLORS", "arm_faces", "plot_key_poses", "scene_outline"]

@@ -21,6 +21,9 @@ from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[2]
 ROADWAY = ROOT / "problems" / "roadway.yaml"
+EXPORT_FILES = ("robot.urdf", "robot.srdf", "pipe.urdf", "joint_limits.yaml",
+                "joint_limits_pipe_attached.yaml", "scene.json", "scene_points.npy",
+                "scene_points.pcd")
 
 
 def test_check_passes_on_the_shipped_problem(capsys):
@@ -96,7 +99,8 @@ def _third_party_world(directory: Path):
 def test_export_rebuilds_the_same_collision_world_with_pinocchio_and_coal_alone(tmp_path):
     out = tmp_path / "export"
     assert main(["export", str(ROADWAY), "--out", str(out)]) == 0
-    for name in ("robot.urdf", "scene.json", "scene_points.npy"):
+    assert sorted(p.name for p in out.iterdir()) == sorted(EXPORT_FILES)
+    for name in EXPORT_FILES:
         assert (out / name).stat().st_size > 0
     model, gmodel = _third_party_world(out)
     assert model.nq == 6
@@ -132,3 +136,75 @@ def test_bad_arguments_exit_2(argv):
     with pytest.raises(SystemExit) as info:
         main(argv)
     assert info.value.code == 2
+
+
+def test_export_and_workspace_never_replace_a_file(tmp_path, capsys):
+    out = tmp_path / "ros"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    assert main(["export", str(ROADWAY), "--out", str(out)]) == 0   # beside a user's file
+    assert (out / "notes.txt").read_text() == "mine"
+    (out / "robot.srdf").write_text("edited by hand")
+    stamp = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
+    capsys.readouterr()
+    assert main(["export", str(ROADWAY), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "exists" in err[0] and "never overwrites" in err[0]
+    assert (out / "robot.srdf").read_text() == "edited by hand"
+    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == stamp
+    ws = tmp_path / "ws"
+    ws.mkdir()
+    (ws / "workspace.png").write_bytes(b"not ours")
+    assert main(["workspace", str(ROADWAY), "--samples", "10", "--out", str(ws)]) == 2
+    assert (ws / "workspace.png").read_bytes() == b"not ours"
+    assert not (ws / "workspace.csv").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ros", "ws"]   # no temp dirs left
+
+
+def test_version(capsys):
+    import tomllib
+
+    import asdtrrt_ompl
+
+    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert asdtrrt_ompl.__version__ == declared
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"asdtrrt {declared}"
+    done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "--version"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and done.stdout.strip() == f"asdtrrt {declared}"
+
+
+def test_every_option_has_help_and_the_description_is_plain_text():
+    import argparse
+
+    from asdtrrt_ompl.cli.main import build_parser
+
+    parser = build_parser()
+    assert "``" not in (parser.description or "") and "``" not in (parser.epilog or "")
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    assert {"check", "workspace", "export", "plan", "view"} <= set(sub.choices)
+    for name, command in sub.choices.items():
+        assert command.description and "``" not in command.description, name
+        for action in command._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            assert action.help and action.help.strip(), f"{name} {action.dest}"
+    for action in parser._actions:
+        assert action.help, action.dest
+
+
+def test_ompl_info_lines_only_when_verbose():
+    import ompl.util as ou
+
+    from asdtrrt_ompl.cli.main import _set_ompl_log_level
+
+    try:
+        _set_ompl_log_level(True)
+        assert ou.getLogLevel() == ou.LogLevel.LOG_INFO
+        _set_ompl_log_level(False)
+        assert ou.getLogLevel() == ou.LogLevel.LOG_WARN
+    finally:
+        ou.setLogLevel(ou.LogLevel.LOG_WARN)

@@ -1,0 +1,116 @@
+"""The ``view`` command: re-create a plan directory's 3-D replay (``replay.html``).
+
+Reads the directory's ``trajectory.csv`` and ``summary.json`` and the problem file that
+``summary.json`` names (``problem_path``; ``--problem`` overrides it, e.g. for a directory
+copied from another machine), and writes the page of
+:mod:`asdtrrt_ompl.outputs.replay`: to ``DIR/replay.html`` when that file does not exist,
+else to ``--out``.  An existing file is never replaced.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from asdtrrt_ompl.errors import UsageError
+
+#: Largest TCP difference [m] between trajectory.csv's ee columns and the problem's
+#: kinematics at its joint values: beyond it the trajectory is not this problem's.
+EE_TOLERANCE = 1e-3
+
+
+def _summary(directory: Path) -> dict:
+    path = directory / "summary.json"
+    if not path.is_file():
+        raise UsageError(f"{path}: not found (view needs a directory written by plan)")
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise UsageError(f"{path}: not valid JSON: {exc}") from None
+    if not isinstance(doc, dict):
+        raise UsageError(f"{path}: expected a JSON object")
+    return doc
+
+
+def _problem_path(args, directory: Path, summary: dict) -> Path:
+    if getattr(args, "problem", None):
+        return Path(args.problem)
+    named = summary.get("problem_path")
+    if isinstance(named, str) and Path(named).is_file():
+        return Path(named)
+    name = summary.get("problem_path") or summary.get("problem")
+    if not isinstance(name, str) or not name:
+        raise UsageError(f"{directory / 'summary.json'}: problem_path: missing; pass "
+                         "--problem PATH")
+    # A directory made elsewhere: the same file name beside it, here, or in problems/.
+    for candidate in (directory / Path(name).name, Path(name), Path("problems") / Path(name).name):
+        if candidate.is_file():
+            return candidate
+    raise UsageError(f"{directory / 'summary.json'}: problem_path: {name} not found; pass "
+                     "--problem PATH")
+
+
+def view_command(args) -> int:
+    """Write the replay page of the plan directory ``args.directory``."""
+    from asdtrrt_ompl.cli.export import publish_new
+    from asdtrrt_ompl.collision.world import build_robot, build_scene
+    from asdtrrt_ompl.outputs.plan_outputs import (
+        replay_inputs,
+        replay_key_points,
+        replay_title,
+    )
+    from asdtrrt_ompl.outputs.replay import write_replay
+    from asdtrrt_ompl.outputs.trajectory_csv import read_trajectory_csv
+    from asdtrrt_ompl.problem.roadway import load_problem
+
+    directory = Path(args.directory)
+    if not directory.is_dir():
+        raise UsageError(f"{directory}: not a directory")
+    out = Path(args.out) if getattr(args, "out", None) else directory / "replay.html"
+    if out.exists() or out.is_symlink():
+        raise UsageError(f"{out} exists: view never overwrites a file (pass --out NEW.html)")
+    if out.suffix.lower() not in (".html", ".htm"):
+        raise UsageError(f"--out {out}: the replay is a web page; name it *.html")
+    summary = _summary(directory)
+    problem = load_problem(_problem_path(args, directory, summary))
+    robot, scene = build_robot(problem), build_scene(problem)
+
+    csv_path = directory / "trajectory.csv"
+    if not csv_path.is_file():
+        raise UsageError(f"{csv_path}: not found (view needs a directory written by plan)")
+    try:
+        table = read_trajectory_csv(csv_path)
+    except (OSError, ValueError) as exc:
+        text = str(exc)
+        raise UsageError(text if text.startswith(str(csv_path)) else f"{csv_path}: {text}"
+                         ) from None
+    if table.q.shape[1] != len(robot.joint_names) or len(table.times) == 0:
+        raise UsageError(f"{csv_path}: {table.q.shape[1]} joint columns and "
+                         f"{len(table.times)} rows; problem {problem.name} has "
+                         f"{len(robot.joint_names)} joints")
+    gap = float(np.max(np.linalg.norm(robot.fk_batch(table.q)[:, :3, 3] - table.ee_xyz,
+                                      axis=1)))
+    if gap > EE_TOLERANCE:
+        raise UsageError(f"{csv_path}: ee_x/ee_y/ee_z differ from problem {problem.file}'s "
+                         f"kinematics by up to {gap * 1e3:.1f} mm: not a plan of this problem "
+                         "(pass --problem PATH)")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
+    os.close(fd)
+    tmp = Path(tmp)
+    try:
+        write_replay(tmp, robot, scene, *replay_inputs(table), title=replay_title(summary),
+                     key_points=replay_key_points(problem, robot))
+        publish_new(tmp, out)
+    finally:
+        tmp.unlink(missing_ok=True)
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB, {len(table.times)} frames): open "
+          "it in a browser")
+    return 0
+
+
+__all__ = ["view_command"]

@@ -1,0 +1,176 @@
+"""The MoveIt side of the export: ``robot.srdf`` and the ``joint_limits*.yaml`` files.
+
+``robot.srdf`` (for ``robot.urdf`` of :mod:`asdtrrt_ompl.model.urdf`) declares
+
+* the planning group ``arm``: the chain ``base_link`` -> ``tcp`` (joints j1..j6);
+* one ``group_state`` per key pose of the task (``home``, ``a1``, ``c1``, ...), the joint
+  values this project plans between;
+* ``disable_collisions`` for every pair of body links that
+  :meth:`asdtrrt_ompl.model.robot.Robot.self_collision_pairs` does not check: the nested
+  booms, column/boom and wrist/gripper touch by construction, so without these entries a
+  planner would find the arm in self-collision at its own key poses.
+
+The pipe is no link of ``robot.urdf``: it attaches at the grasp with the ``touch_links``
+of :func:`pipe_touch_links` (the bodies the project never checks against the pipe).
+
+``joint_limits.yaml`` (the free arm) and ``joint_limits_pipe_attached.yaml`` (the limits
+derated by eq (22), v and a times ``1 - m_pipe / m_max``) follow MoveIt's layout
+(``joint_limits: {j1: {has_velocity_limits, max_velocity, has_acceleration_limits,
+max_acceleration, ...}}``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from asdtrrt_ompl.model.atomic_file import write_atomic
+from asdtrrt_ompl.model.robot import Robot
+
+#: The planning group of the SRDF.
+GROUP = "arm"
+
+#: Random configurations (seed :data:`REASON_SEED`) over which a pair found in contact at
+#: every one is labelled ``Always`` rather than ``User``.
+REASON_SAMPLES = 200
+REASON_SEED = 0
+
+
+def _f(x: float) -> str:
+    # repr round-trips a double exactly (+ 0.0 turns -0.0 into 0.0).
+    return repr(float(x) + 0.0)
+
+
+def body_links(robot: Robot) -> tuple[str, ...]:
+    """The links of ``robot.urdf`` with collision geometry (every body but the pipe)."""
+    return tuple(n for n in robot.geometry_names if n != "pipe")
+
+
+def _always_in_contact(robot: Robot, a: str, b: str) -> bool:
+    import coal
+
+    cm = robot.collision_model
+    ia, ib = cm.getGeometryId(a), cm.getGeometryId(b)
+    data, gdata = robot.model.createData(), cm.createData()
+    rng = np.random.default_rng(REASON_SEED)
+    req, res = coal.CollisionRequest(), coal.CollisionResult()
+    for q in robot.random_configuration(rng, REASON_SAMPLES):
+        pin.forwardKinematics(robot.model, data, q)
+        pin.updateGeometryPlacements(robot.model, data, cm, gdata)
+        res.clear()
+        if not coal.collide(cm.geometryObjects[ia].geometry, gdata.oMg[ia],
+                            cm.geometryObjects[ib].geometry, gdata.oMg[ib], req, res):
+            return False
+    return True
+
+
+def disabled_collision_pairs(robot: Robot) -> list[tuple[str, str, str]]:
+    """``(link1, link2, reason)`` for each body pair the project does not check.
+
+    Reasons (MoveIt Setup Assistant's words): ``Adjacent`` for bodies on one DH link or
+    on consecutive ones; ``Never`` for the column against the wrist or the gripper (the
+    robot proves they cannot meet); ``Always`` for a pair in contact at every one of
+    :data:`REASON_SAMPLES` random configurations; ``User`` for the rest (they overlap by
+    design in part of the workspace, see ``Robot.self_collision_pairs``).
+    """
+    checked = {frozenset(p) for p in robot.self_collision_pairs(pipe_attached=False)}
+    out = []
+    for a, b in itertools.combinations(body_links(robot), 2):
+        if frozenset((a, b)) in checked:
+            continue
+        if abs(robot.body_joint(a) - robot.body_joint(b)) <= 1:
+            reason = "Adjacent"
+        elif a == "column" and b in ("wrist", "gripper"):
+            reason = "Never"
+        elif _always_in_contact(robot, a, b):
+            reason = "Always"
+        else:
+            reason = "User"
+        out.append((a, b, reason))
+    return out
+
+
+def pipe_touch_links(robot: Robot) -> list[str]:
+    """Links the held pipe may touch: the bodies the project never checks against it."""
+    checked = {frozenset(p) for p in robot.self_collision_pairs(pipe_attached=True)}
+    return [n for n in body_links(robot) if frozenset((n, "pipe")) not in checked]
+
+
+def build_srdf(robot: Robot, group_states: Mapping[str, np.ndarray]) -> ET.Element:
+    """The SRDF of ``robot.urdf`` (see the module docstring).
+
+    Parameters
+    ----------
+    robot : Robot
+    group_states : mapping name -> q
+        Named configurations of the group (the task's key poses), joint values in SI.
+    """
+    root = ET.Element("robot", name=robot.spec.name)
+    group = ET.SubElement(root, "group", name=GROUP)
+    ET.SubElement(group, "chain", base_link="base_link", tip_link="tcp")
+    for name, q in group_states.items():
+        q = np.asarray(q, dtype=float)
+        if q.shape != (len(robot.joint_names),):
+            raise ValueError(f"group state {name!r}: expected {len(robot.joint_names)} "
+                             f"joint values, got shape {q.shape}")
+        st = ET.SubElement(root, "group_state", name=name, group=GROUP)
+        for jn, v in zip(robot.joint_names, q, strict=True):
+            ET.SubElement(st, "joint", name=jn, value=_f(v))
+    for a, b, reason in disabled_collision_pairs(robot):
+        ET.SubElement(root, "disable_collisions", link1=a, link2=b, reason=reason)
+    return root
+
+
+def export_srdf(robot: Robot, path: str | Path,
+                group_states: Mapping[str, np.ndarray]) -> Path:
+    """Write ``robot.srdf`` (:func:`build_srdf`); returns the path."""
+    tree = ET.ElementTree(build_srdf(robot, group_states))
+    ET.indent(tree, space="  ")
+    body = ET.tostring(tree.getroot(), encoding="unicode")
+    return write_atomic(path, '<?xml version="1.0"?>\n'
+                        f"<!-- {robot.spec.name}: semantic description for robot.urdf, "
+                        "generated by asdtrrt_ompl.model.moveit; joint values in rad and m. "
+                        "-->\n" + body + "\n")
+
+
+def joint_limits_yaml(robot: Robot, load_mass: float = 0.0) -> str:
+    """MoveIt's ``joint_limits.yaml`` for the arm carrying ``load_mass`` [kg] (eq 22)."""
+    v = robot.velocity_limits(load_mass)
+    a = robot.acceleration_limits(load_mass)
+    derate = 1.0 - load_mass / robot.spec.payload_capacity
+    what = ("the free arm (no load)" if load_mass == 0.0 else
+            f"carrying {load_mass:g} kg: v and a derated x{derate:.6g} "
+            f"(eq 22, 1 - m / m_max, m_max = {robot.spec.payload_capacity:g} kg)")
+    lines = [f"# {robot.spec.name}: joint limits of {what}.",
+             "# Generated by asdtrrt_ompl.model.moveit; SI units (rad, m; rad/s, m/s; "
+             "rad/s^2, m/s^2).",
+             "# Position limits repeat robot.urdf's.",
+             "default_velocity_scaling_factor: 1.0",
+             "default_acceleration_scaling_factor: 1.0",
+             "joint_limits:"]
+    for i, name in enumerate(robot.joint_names):
+        lines += [f"  {name}:",
+                  "    has_position_limits: true",
+                  f"    min_position: {_f(robot.lower[i])}",
+                  f"    max_position: {_f(robot.upper[i])}",
+                  "    has_velocity_limits: true",
+                  f"    max_velocity: {_f(v[i])}",
+                  "    has_acceleration_limits: true",
+                  f"    max_acceleration: {_f(a[i])}",
+                  "    has_jerk_limits: false",
+                  "    has_effort_limits: false"]
+    return "\n".join(lines) + "\n"
+
+
+def export_joint_limits(robot: Robot, path: str | Path, load_mass: float = 0.0) -> Path:
+    """Write :func:`joint_limits_yaml` to ``path``; returns the path."""
+    return write_atomic(path, joint_limits_yaml(robot, load_mass))
+
+
+__all__ = ["GROUP", "body_links", "build_srdf", "disabled_collision_pairs", "export_joint_limits",
+           "export_srdf", "joint_limits_yaml", "pipe_touch_links"]

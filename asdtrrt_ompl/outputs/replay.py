@@ -1,0 +1,347 @@
+"""The plan as a 3-D replay: one self-contained HTML page that opens offline in a browser.
+
+The page is meshcat's three.js viewer (the ``main.min.js`` bundle that the ``meshcat``
+package ships, inlined) followed by the scene as meshcat commands: the arm (its collision
+bodies, placed by Pinocchio's ``MeshcatVisualizer``), the pipe, the scene's primitives, the
+point cloud, the TCP path and the traces of the pipe's two ends while it is carried (the
+paper's Fig 13), and one animation key per trajectory row.  The viewer's control panel
+(top right, *Animations > default*) plays, pauses and scrubs (*time*, in seconds).
+
+No meshcat server is started: :class:`_Recorder` stands in for meshcat's ZMQ window and
+keeps the commands, which the page decodes and runs in order at load time (the server's
+own static export fetches each one asynchronously, in no guaranteed order).  Object ids are
+numbered, so the same plan gives the same page byte for byte.
+
+The bundle's licence notices (three.js and friends, MIT / BSD, as meshcat ships them in
+``main.min.js.LICENSE.txt``) are inlined with it.
+
+Layout of the viewer tree (the tests rely on it)::
+
+    /meshcat/replay                 the world frame, shifted so that the orbit centre
+      robot/visuals/<body>          is the task's centre (see :func:`_camera`)
+      pipe                          the pipe: in the bin until the grasp, then held
+      scene/<object>                every primitive of the scene but the grasp pipe
+      point_cloud
+      traces/tcp, traces/pipe_end_a, traces/pipe_end_b
+      key_poses/<name>              a small ball at each key pose's TCP
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from collections.abc import Mapping
+from pathlib import Path
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from asdtrrt_ompl.model.atomic_file import write_atomic
+from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES, VEHICLE
+
+#: Root of everything this page draws in meshcat's tree.
+ROOT = "replay"
+
+#: Colours (0xRRGGBB) of the bodies; the pipe is orange as in the pictures.
+COLORS = {"column": 0x4D4D4D, "outer_boom": 0x2CA02C, "inner_boom": 0x5BC85B,
+          "wrist": 0x1F6F1F, "gripper": 0xD62728, "pipe": 0xFF7F0E, "vehicle": 0x777777,
+          "shell": 0xA89F91, "obstacle": 0x1F77B4, "tcp": 0x111111, "pipe_end_a": 0x9467BD,
+          "pipe_end_b": 0xE377C2, "key_pose": 0x111111}
+
+#: Opacity of the roadway's floor, roof and walls: they must not hide the arm from any side.
+SHELL_OPACITY = 0.12
+
+#: Diameter [m] of the drawn cloud points.
+POINT_SIZE = 0.04
+
+
+class _Recorder:
+    """A meshcat window that keeps the lowered commands instead of sending them."""
+
+    def __init__(self) -> None:
+        self.commands: list[bytes] = []
+        self._ids = 0
+
+    def _uuid(self) -> str:
+        self._ids += 1
+        # A fixed-format id (three.js only needs it unique within the page).
+        return f"00000000-0000-4000-8000-{self._ids:012d}"
+
+    def send(self, command) -> None:
+        import umsgpack
+        from meshcat.commands import SetObject
+
+        if isinstance(command, SetObject):
+            obj = command.object
+            for element in (obj, getattr(obj, "geometry", None), getattr(obj, "material", None)):
+                if element is not None and hasattr(element, "uuid"):
+                    element.uuid = self._uuid()
+        self.commands.append(umsgpack.packb(command.lower()))
+
+
+def _import_meshcat():
+    """``meshcat`` (its server module warns about a pyzmq API it imports; we use no server)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        import meshcat
+        import meshcat.visualizer  # noqa: F401
+    return meshcat
+
+
+def _viewer_js() -> str:
+    """meshcat's viewer bundle, preceded by its licence notices (JavaScript comments)."""
+    dist = Path(_import_meshcat().__file__).parent / "viewer" / "dist"
+    notices = dist / "main.min.js.LICENSE.txt"
+    head = notices.read_text(encoding="utf-8") if notices.is_file() else ""
+    return head + "\n" + (dist / "main.min.js").read_text(encoding="utf-8")
+
+
+def _primitive(geometry: coal.CollisionGeometry):
+    """The meshcat geometry of a coal primitive (Pinocchio's conversion)."""
+    from pinocchio.visualize.meshcat_visualizer import loadPrimitive
+
+    return loadPrimitive(pin.GeometryObject("shape", 0, pin.SE3.Identity(), geometry))
+
+
+def _material(color: int, opacity: float = 1.0):
+    import meshcat.geometry as mg
+
+    if opacity < 1.0:
+        # Transparent surfaces that do not write depth: what lies behind them stays visible
+        # whatever order three.js draws them in.
+        return mg.MeshPhongMaterial(color=color, opacity=opacity, transparent=True,
+                                    depthWrite=False)
+    return mg.MeshPhongMaterial(color=color)
+
+
+def _line(points: np.ndarray, color: int):
+    import meshcat.geometry as mg
+
+    return mg.Line(mg.PointsGeometry(np.asarray(points, dtype=np.float32).T),
+                   mg.LineBasicMaterial(color=color, linewidth=2.0))
+
+
+def _pipe_placements(robot, scene, q: np.ndarray, attached: np.ndarray) -> np.ndarray:
+    """World placement (N, 4, 4) of the pipe: in the bin before the grasp, then held."""
+    cm = robot.collision_model
+    gid = cm.getGeometryId("pipe")
+    data, gdata = robot.model.createData(), cm.createData()
+    rest = scene.object(GRASP_PIPE).placement.homogeneous
+    out = np.empty((len(q), 4, 4))
+    for i, (qi, held) in enumerate(zip(q, attached, strict=True)):
+        if held:
+            pin.forwardKinematics(robot.model, data, qi)
+            pin.updateGeometryPlacements(robot.model, data, cm, gdata)
+            out[i] = gdata.oMg[gid].homogeneous
+        else:
+            out[i] = rest
+    return out
+
+
+def _camera(viewer, centre: np.ndarray, eye: np.ndarray) -> None:
+    """Orbit about ``centre`` from ``eye`` (world points [m]).
+
+    meshcat's orbit controls turn about the origin of its own world, and its camera sits in
+    a frame rotated +90 deg about x (three.js is y-up): the replay's root is therefore
+    shifted by ``-centre``, and the camera placed at ``R_x(-90 deg) (eye - centre)``.
+    """
+    viewer[ROOT].set_transform(pin.SE3(np.eye(3), -np.asarray(centre)).homogeneous)
+    d = np.asarray(eye, dtype=float) - np.asarray(centre, dtype=float)
+    viewer["/Cameras/default/rotated/<object>"].set_property(
+        "position", [float(d[0]), float(d[2]), float(-d[1])])
+    viewer["/Grid"].set_property("visible", False)
+    viewer["/Axes"].set_property("visible", False)
+
+
+def replay_commands(robot, scene, times, q, pipe_attached, *,
+                    key_points: Mapping[str, np.ndarray] | None = None) -> list[bytes]:
+    """The meshcat commands (msgpack) of the replay, in the order the page runs them.
+
+    Parameters
+    ----------
+    robot : asdtrrt_ompl.model.robot.Robot
+        The arm, built with its pipe.
+    scene : asdtrrt_ompl.model.scene.Scene
+    times : (n,) array
+        Sample times [s], one animation key each (e.g. the rows of trajectory.csv).
+    q : (n, 6) array
+        Joint values at those times.
+    pipe_attached : (n,) bool array
+        Whether the pipe is held at each sample.
+    key_points : mapping name -> xyz, optional
+        TCP positions [m] of the key poses, each marked by a ball.
+    """
+    meshcat = _import_meshcat()
+    import meshcat.geometry as mg
+    from meshcat.animation import Animation
+    from pinocchio.visualize import MeshcatVisualizer
+
+    times = np.asarray(times, dtype=float)
+    q = np.asarray(q, dtype=float)
+    attached = np.asarray(pipe_attached, dtype=bool)
+    if q.ndim != 2 or q.shape[0] != times.shape[0] or attached.shape != times.shape:
+        raise ValueError(f"times {times.shape}, q {q.shape} and pipe_attached "
+                         f"{attached.shape} must have one row per sample")
+    if robot.pipe is None:
+        raise ValueError("the replay needs a robot built with its pipe")
+    recorder = _Recorder()
+    viewer = meshcat.Visualizer(window=recorder)
+
+    # The arm: every collision body but the pipe (drawn on its own, it leaves the gripper).
+    visual = pin.GeometryModel()
+    for obj in robot.collision_model.geometryObjects:
+        if obj.name == "pipe":
+            continue
+        obj = obj.copy()
+        c = COLORS.get(obj.name, 0x888888)
+        obj.meshColor = np.array([(c >> 16 & 255) / 255, (c >> 8 & 255) / 255,
+                                  (c & 255) / 255, 1.0])
+        visual.addGeometryObject(obj)
+    viz = MeshcatVisualizer(robot.model, visual, visual)
+    viz.initViewer(viewer=viewer)
+    viz.loadViewerModel(rootNodeName=f"{ROOT}/robot")
+    viz.display(q[0])
+
+    for o in scene.objects:
+        if o.name == GRASP_PIPE:
+            continue            # it is the pipe, drawn below
+        if o.name in SHELL_NAMES:
+            material = _material(COLORS["shell"], SHELL_OPACITY)
+        elif o.name == VEHICLE:
+            material = _material(COLORS["vehicle"])
+        else:
+            material = _material(COLORS["obstacle"])
+        node = viewer[f"{ROOT}/scene/{o.name}"]
+        node.set_object(_primitive(o.geometry), material)
+        node.set_transform(o.placement.homogeneous)
+
+    pts = np.asarray(scene.points, dtype=float)
+    if len(pts):
+        # Shade by height (darker low, lighter high): a depth cue without lighting.
+        z = pts[:, 2]
+        s = (z - z.min()) / max(float(np.ptp(z)), 1e-9)
+        rgb = np.outer(0.35 + 0.45 * s, [1.0, 0.9, 0.8])
+        viewer[f"{ROOT}/point_cloud"].set_object(mg.PointCloud(
+            pts.T.astype(np.float32), rgb.T.astype(np.float32), size=POINT_SIZE))
+
+    pipe_T = _pipe_placements(robot, scene, q, attached)
+    pipe_node = viewer[f"{ROOT}/pipe"]
+    pipe_node.set_object(_primitive(coal.Cylinder(robot.pipe.radius, robot.pipe.length)),
+                         _material(COLORS["pipe"]))
+    pipe_node.set_transform(pipe_T[0])
+
+    tcp = robot.fk_batch(q)[:, :3, 3]
+    viewer[f"{ROOT}/traces/tcp"].set_object(_line(tcp, COLORS["tcp"]))
+    if attached.any():
+        held = pipe_T[attached]
+        half = 0.5 * robot.pipe.length * held[:, :3, 2]     # the cylinder's axis is local z
+        for name, sign in (("pipe_end_a", -1.0), ("pipe_end_b", 1.0)):
+            viewer[f"{ROOT}/traces/{name}"].set_object(
+                _line(held[:, :3, 3] + sign * half, COLORS[name]))
+    for name, xyz in (key_points or {}).items():
+        node = viewer[f"{ROOT}/key_poses/{name}"]
+        node.set_object(mg.Sphere(0.05), _material(COLORS["key_pose"]))
+        node.set_transform(pin.SE3(np.eye(3), np.asarray(xyz, dtype=float)).homogeneous)
+
+    # One key per sample, at its time in seconds (clip rate 1 frame/s).
+    anim = Animation(default_framerate=1)
+    for t, qi, Ti in zip(times, q, pipe_T, strict=True):
+        with anim.at_frame(viewer, float(t)) as frame:
+            viz.viewer = frame
+            viz.display(qi)
+            frame[f"{ROOT}/pipe"].set_transform(Ti)
+    viz.viewer = viewer
+    viewer.set_animation(anim, play=False)
+
+    lo, hi = scene.bounds
+    centre = 0.5 * (tcp.min(axis=0) + tcp.max(axis=0))
+    # From beyond the roadway's open end at x = lo, above the deck and to the -y side, so
+    # that the arm, the bin and the +y wall are all in view.
+    eye = centre + np.array([-1.05, -0.5, 0.5]) * (hi - lo)
+    _camera(viewer, centre, eye)
+    return recorder.commands
+
+
+_PAGE = """<!DOCTYPE html>
+<html>
+<head>
+<meta charset="utf-8">
+<title>{title}</title>
+<style>
+body {{ margin: 0; }}
+#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
+#replay-caption {{ position: absolute; left: 10px; top: 8px; max-width: 55vw;
+  font: 13px/1.35 sans-serif; color: #222; background: rgba(255,255,255,0.75);
+  padding: 6px 9px; border-radius: 4px; pointer-events: none; }}
+#replay-caption span {{ display: inline-block; width: 10px; height: 10px;
+  margin: 0 3px 0 8px; vertical-align: -1px; }}
+</style>
+</head>
+<body>
+<div id="meshcat-pane"></div>
+<div id="replay-caption"><b>{title}</b><br>{legend}<br>
+Controls (top right): Animations &rsaquo; default &rsaquo; play / pause / <i>time</i> [s] to
+scrub (or open <i>replay.html#t=8.5</i>); drag to orbit, scroll to zoom, right-drag to
+pan.</div>
+<script>
+{viewer_js}
+</script>
+<script type="application/json" id="replay-commands">{commands}</script>
+<script>
+var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+var replayCommands = JSON.parse(document.getElementById("replay-commands").textContent);
+for (var i = 0; i < replayCommands.length; i++) {{
+  var raw = atob(replayCommands[i]);
+  var bytes = new Uint8Array(raw.length);
+  for (var k = 0; k < raw.length; k++) bytes[k] = raw.charCodeAt(k);
+  viewer.handle_command_bytearray(bytes);
+}}
+// The control panel open, so that Animations > default (play, time) is in sight.
+viewer.gui.open();
+// replay.html#t=SECONDS opens the replay at that time (paused there).
+var replayAt = /[#&]t=([0-9.]+)/.exec(window.location.hash);
+if (replayAt) {{
+  viewer.animator.play();
+  viewer.animator.pause();
+  viewer.animator.seek(parseFloat(replayAt[1]));
+  viewer.animator.display_progress(parseFloat(replayAt[1]));
+}}
+</script>
+</body>
+</html>
+"""
+
+
+def _legend() -> str:
+    items = (("arm", COLORS["outer_boom"]), ("gripper", COLORS["gripper"]),
+             ("pipe", COLORS["pipe"]), ("TCP path", COLORS["tcp"]),
+             ("pipe end A", COLORS["pipe_end_a"]), ("pipe end B", COLORS["pipe_end_b"]),
+             ("obstacles", COLORS["obstacle"]))
+    return "".join(f'<span style="background:#{c:06x}"></span>{html.escape(name)}'
+                   for name, c in items)
+
+
+def replay_html(commands: list[bytes], title: str) -> str:
+    """The self-contained page running ``commands`` (from :func:`replay_commands`)."""
+    encoded = json.dumps([base64.b64encode(c).decode("ascii") for c in commands])
+    return _PAGE.format(title=html.escape(title), legend=_legend(), viewer_js=_viewer_js(),
+                        commands=encoded)
+
+
+def write_replay(path, robot, scene, times, q, pipe_attached, *, title: str,
+                 key_points: Mapping[str, np.ndarray] | None = None) -> Path:
+    """Write the replay page to ``path`` atomically (a temporary name, then a rename).
+
+    The caller makes sure ``path`` is a file this run may write (see the ``view``
+    command, which never replaces an existing file).
+    """
+    page = replay_html(replay_commands(robot, scene, times, q, pipe_attached,
+                                       key_points=key_points), title)
+    return write_atomic(path, page)
+
+
+__all__ = ["COLORS", "ROOT", "replay_commands", "replay_html", "write_replay"]

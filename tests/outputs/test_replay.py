@@ -1,0 +1,207 @@
+"""The 3-D replay page: self-contained, the arm, pipe, scene and cloud, one key per row."""
+
+from __future__ import annotations
+
+import base64
+import json
+import shutil
+import subprocess
+from html.parser import HTMLParser
+
+import numpy as np
+import pytest
+
+from asdtrrt_ompl.model.scene import GRASP_PIPE
+from asdtrrt_ompl.outputs.replay import replay_commands, replay_html, write_replay
+
+DT = 0.1
+
+
+@pytest.fixture(scope="module")
+def samples(roadway_world):
+    """A short trajectory through key poses: a1 -> c1 free, then c1 -> a2 -> f carried."""
+    w = roadway_world
+    legs = [(w.q("a1"), w.q("c1"), False), (w.q("c1"), w.q("a2"), True),
+            (w.q("a2"), w.q("f"), True)]
+    q, att = [], []
+    for k, (qa, qb, held) in enumerate(legs):
+        for s in np.linspace(0.0, 1.0, 11)[(1 if k else 0):]:
+            q.append((1 - s) * qa + s * qb)
+            att.append(held)
+    q = np.array(q)
+    return np.arange(len(q)) * DT, q, np.array(att)
+
+
+class _Scripts(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.scripts, self.external, self._open = [], [], None
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag in ("script", "img", "iframe") and attrs.get("src"):
+            self.external.append(attrs["src"])
+        if tag == "link" and attrs.get("href"):
+            self.external.append(attrs["href"])
+        if tag == "script":
+            self._open = [attrs, []]
+
+    def handle_data(self, data):
+        if self._open is not None:
+            self._open[1].append(data)
+
+    def handle_endtag(self, tag):
+        if tag == "script" and self._open is not None:
+            self.scripts.append((self._open[0], "".join(self._open[1])))
+            self._open = None
+
+
+def _decode(page: str) -> tuple[list[dict], _Scripts]:
+    """The meshcat commands embedded in the page, as the viewer receives them."""
+    import umsgpack
+
+    parser = _Scripts()
+    parser.feed(page)
+    (payload,) = [text for attrs, text in parser.scripts
+                  if attrs.get("id") == "replay-commands"]
+    return [umsgpack.unpackb(base64.b64decode(c)) for c in json.loads(payload)], parser
+
+
+def _points(attribute) -> np.ndarray:
+    """A meshcat buffer attribute (item size 3, float32) as an (n, 3) array."""
+    assert attribute["itemSize"] == 3 and attribute["type"] == "Float32Array"
+    return np.frombuffer(attribute["array"].data, dtype=np.float32).reshape(-1, 3)
+
+
+@pytest.fixture(scope="module")
+def page(roadway_world, samples):
+    times, q, att = samples
+    w = roadway_world
+    keys = {n: w.robot.fk(w.q(n))[:3, 3] for n in ("a1", "c1", "f")}
+    return replay_html(replay_commands(w.robot, w.scene, times, q, att, key_points=keys),
+                       "test replay")
+
+
+def test_page_is_self_contained_and_holds_arm_pipe_scene_and_cloud(page, roadway_world):
+    commands, parser = _decode(page)
+    assert parser.external == []                       # nothing fetched: opens offline
+    assert any("MeshCat.Viewer" in text for _, text in parser.scripts)
+    objects = {c["path"]: c for c in commands if c["type"] == "set_object"}
+    w = roadway_world
+    for body in ("column", "outer_boom", "inner_boom", "wrist", "gripper"):
+        assert f"/meshcat/replay/robot/visuals/{body}" in objects, body
+    assert "/meshcat/replay/robot/visuals/pipe" not in objects   # the pipe is its own node
+    assert "/meshcat/replay/pipe" in objects
+    for o in w.scene.objects:
+        assert (f"/meshcat/replay/scene/{o.name}" in objects) == (o.name != GRASP_PIPE)
+    cloud = objects["/meshcat/replay/point_cloud"]["object"]
+    (geom,) = cloud["geometries"]
+    pts = _points(geom["data"]["attributes"]["position"])
+    assert len(w.scene.points) == 6000
+    np.testing.assert_allclose(pts, w.scene.points, atol=1e-6)
+    for name in ("tcp", "pipe_end_a", "pipe_end_b"):
+        assert f"/meshcat/replay/traces/{name}" in objects
+    assert {"/meshcat/replay/key_poses/a1", "/meshcat/replay/key_poses/f"} <= set(objects)
+    # The camera is placed (meshcat's default view of the roadway is from inside a wall).
+    assert any(c["type"] == "set_property" and c["path"] == "/Cameras/default/rotated/<object>"
+               and c["property"] == "position" for c in commands)
+
+
+def test_one_animation_key_per_row_with_the_pipe_in_the_bin_then_held(page, roadway_world,
+                                                                      samples):
+    times, q, att = samples
+    commands, _ = _decode(page)
+    (anim,) = [c for c in commands if c["type"] == "set_animation"]
+    assert anim["options"]["play"] is False
+    clips = {a["path"]: a["clip"] for a in anim["animations"]}
+    expected = {f"/meshcat/replay/robot/visuals/{b}"
+                for b in ("column", "outer_boom", "inner_boom", "wrist", "gripper")}
+    assert set(clips) == expected | {"/meshcat/replay/pipe"}
+    for clip in clips.values():
+        assert clip["fps"] == 1                       # key times are seconds
+        tracks = {t["name"]: t for t in clip["tracks"]}
+        assert set(tracks) == {".position", ".quaternion"}
+        for t in tracks.values():
+            np.testing.assert_allclose([k["time"] for k in t["keys"]], times)
+    robot, scene = roadway_world.robot, roadway_world.scene
+    pipe = {t["name"]: t for t in clips["/meshcat/replay/pipe"]["tracks"]}
+    pos = np.array([k["value"] for k in pipe[".position"]["keys"]])
+    rest = np.asarray(scene.object(GRASP_PIPE).placement.translation)
+    tcp = robot.fk_batch(q)[:, :3, 3]
+    np.testing.assert_allclose(pos[~att], np.broadcast_to(rest, pos[~att].shape), atol=1e-9)
+    np.testing.assert_allclose(pos[att], tcp[att], atol=1e-9)
+    assert np.ptp(pos[att], axis=0).max() > 0.3          # the held pipe travels
+    grip = {t["name"]: t for t in clips["/meshcat/replay/robot/visuals/gripper"]["tracks"]}
+    gpos = np.array([k["value"] for k in grip[".position"]["keys"]])
+    cm = robot.collision_model
+    data, gdata = robot.model.createData(), cm.createData()
+    import pinocchio as pin
+
+    gid = cm.getGeometryId("gripper")
+    for k in (0, len(q) // 2, len(q) - 1):
+        pin.forwardKinematics(robot.model, data, q[k])
+        pin.updateGeometryPlacements(robot.model, data, cm, gdata)
+        np.testing.assert_allclose(gpos[k], gdata.oMg[gid].translation, atol=1e-9)
+
+
+def test_the_page_is_the_same_for_the_same_plan(roadway_world, samples, page):
+    times, q, att = samples
+    w = roadway_world
+    keys = {n: w.robot.fk(w.q(n))[:3, 3] for n in ("a1", "c1", "f")}
+    again = replay_html(replay_commands(w.robot, w.scene, times, q, att, key_points=keys),
+                        "test replay")
+    assert again == page
+
+
+def test_bad_samples_are_refused(roadway_world, samples):
+    times, q, att = samples
+    with pytest.raises(ValueError, match="one row per sample"):
+        replay_commands(roadway_world.robot, roadway_world.scene, times[:-1], q, att)
+
+
+def _chromium() -> str | None:
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def _screenshot(browser: str, url: str, out, profile) -> np.ndarray:
+    from PIL import Image
+
+    subprocess.run([browser, "--headless", "--no-sandbox", "--enable-unsafe-swiftshader",
+                    "--use-angle=swiftshader", "--disable-gpu", "--no-first-run",
+                    "--disable-background-networking", "--disable-component-update",
+                    "--disable-sync", f"--user-data-dir={profile}", "--window-size=960,640",
+                    "--virtual-time-budget=8000", f"--screenshot={out}", url],
+                   capture_output=True, timeout=120, check=False)
+    assert out.is_file(), "chromium wrote no screenshot"
+    return np.asarray(Image.open(out).convert("RGB")).astype(int)
+
+
+def _orange(img: np.ndarray) -> np.ndarray:
+    """Pixels of the pipe's orange (lit or shaded)."""
+    r, g, b = img[..., 0], img[..., 1], img[..., 2]
+    return (r > 150) & (g > 0.3 * r) & (g < 0.75 * r) & (b < 0.35 * r)
+
+
+@pytest.mark.skipif(_chromium() is None, reason="no chromium on this machine")
+def test_headless_chromium_renders_the_arm_and_moves_the_pipe(tmp_path, roadway_world,
+                                                              samples):
+    times, q, att = samples
+    w = roadway_world
+    page = write_replay(tmp_path / "replay.html", w.robot, w.scene, times, q, att,
+                        title="render test")
+    browser = _chromium()
+    start = _screenshot(browser, page.as_uri(), tmp_path / "t0.png", tmp_path / "profile")
+    end = _screenshot(browser, page.as_uri() + f"#t={times[-1]:.1f}", tmp_path / "t1.png",
+                      tmp_path / "profile")
+    # WebGL drew the scene (not a blank page) ...
+    assert len(np.unique(start.reshape(-1, 3) // 16, axis=0)) > 50
+    a, b = _orange(start), _orange(end)
+    assert a.sum() > 300 and b.sum() > 300
+    # ... and the #t= time moved the pipe from the bin to the gripper.
+    ca = np.argwhere(a).mean(axis=0)
+    cb = np.argwhere(b).mean(axis=0)
+    assert np.linalg.norm(ca - cb) > 20
