@@ -29,18 +29,25 @@ s) and rejects it if a sample has no wrist solution or consecutive mapped config
 jump by more than :data:`MAX_JOINT_JUMP` in a revolute joint (a wrap of θ4/θ6, or a pass so
 close to the wrist singularity that the retimed motion would crawl); then the mapped curve
 is certified by the checker's swept path check (``CollisionChecker.check_path``).
+
+Speed.  The samples of a motion are mapped together (:meth:`CarrySpace.states_to_q`, the
+batched closed form of :mod:`asdtrrt_ompl.model.wrist_batch`, equal row by row to
+``state_to_q``), and mapped states are remembered (a bounded LRU keyed by the state's
+bytes: a planner maps its tree nodes again and again), as are the samples of the last
+motion (the validator's pre-check and its certificate look at the same motion).
 """
 
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from asdtrrt_ompl.errors import CarryMapError
-from asdtrrt_ompl.model.robot import pipe_level_rotation
+from asdtrrt_ompl.model.wrist_batch import PipeLevelWrist
 
 #: Default bounds of φ [rad]: π (gripper down) to 3π/2 (gripper facing the +y wall) with
 #: a quarter turn of margin on each side.
@@ -56,6 +63,16 @@ MAX_JOINT_JUMP = 0.3
 #: Dimension of the reduced space.
 DIM = 4
 
+#: Mapped states remembered by a :class:`CarrySpace` (least recently used dropped first).
+MAP_MEMO_SIZE = 4096
+
+
+def continuity_parameters(a: np.ndarray, b: np.ndarray,
+                          step: float = CONTINUITY_STEP) -> np.ndarray:
+    """The parameters t of :meth:`CarrySpace.motion_samples`' states a + t (b − a)."""
+    n = max(1, math.ceil(float(np.linalg.norm(np.asarray(b, dtype=float)
+                                              - np.asarray(a, dtype=float))) / step))
+    return np.linspace(0.0, 1.0, n + 1)
 
 
 def pipe_tilt_batch(robot, Q: np.ndarray, carry_axis: Sequence[float]) -> np.ndarray:
@@ -138,34 +155,84 @@ class CarrySpace:
         self.branch = branch
         self.low = np.array([*robot.lower[:3], phi_bounds[0]], dtype=float)
         self.high = np.array([*robot.upper[:3], phi_bounds[1]], dtype=float)
-        self._ref = np.array([branch.q4_ref, branch.q6_ref])
+        self.wrist = PipeLevelWrist(robot, self.carry_axis)
+        self._branch_args = (branch.sign, branch.q4_ref, branch.q6_ref)
         self.n_maps = 0
+        # state bytes -> joint values (None: no solution); read-only, callers get copies.
+        self._memo: OrderedDict[bytes, np.ndarray | None] = OrderedDict()
+        self.memo_size = MAP_MEMO_SIZE
+        self._last_motion: tuple[bytes, np.ndarray | None] | None = None
 
     # -- the map ------------------------------------------------------------------------
     def state_to_q(self, s: Sequence[float]) -> np.ndarray | None:
         """Joint values of reduced state ``s``, or None if the wrist has no solution.
 
         The arm joints are ``s[:3]``; the wrist solves ``pipe_level_rotation(s[3])`` (eqs
-        4-6) on this segment's branch, nearest the branch's reference (θ4, θ6).
+        4-6) on this segment's branch, nearest the branch's reference (θ4, θ6)
+        (:meth:`~asdtrrt_ompl.model.wrist_batch.PipeLevelWrist.solve_one`).  A new array
+        on every call.
         """
         s = np.asarray(s, dtype=float)
         self.n_maps += 1
-        if np.any(s[:3] < self.robot.lower[:3] - 1e-12) or \
-                np.any(s[:3] > self.robot.upper[:3] + 1e-12):
-            return None
-        R = pipe_level_rotation(float(s[3]), self.carry_axis)
-        sols = self.robot.wrist_for_orientation(s[:3], R, q4_ref=self.branch.q4_ref)
-        best, best_d = None, math.inf
-        for w in sols:
-            s5 = math.sin(w[1])
-            if s5 * self.branch.sign < -1e-12:
+        key = s.tobytes()
+        memo = self._memo
+        if key in memo:
+            memo.move_to_end(key)
+            q = memo[key]
+        else:
+            q = self.wrist.solve_one(s, *self._branch_args)
+            if q is not None:
+                q.flags.writeable = False
+            self._remember(key, q)
+        return None if q is None else q.copy()
+
+    def _remember(self, key: bytes, q: np.ndarray | None) -> None:
+        memo = self._memo
+        memo[key] = q
+        if len(memo) > self.memo_size:
+            memo.popitem(last=False)
+
+    def clear_memo(self) -> None:
+        """Forget the remembered states and motion (for timing from a cold start)."""
+        self._memo.clear()
+        self._last_motion = None
+
+    def states_to_q(self, S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`state_to_q` of every row of ``S`` (K, 4) at once: ``(Q, ok)``.
+
+        ``Q`` (K, 6) is a new array, NaN in the rows without a solution (``ok`` False).
+        Rows not remembered are solved together
+        (:meth:`~asdtrrt_ompl.model.wrist_batch.PipeLevelWrist.solve`).
+        """
+        S = np.ascontiguousarray(S, dtype=float).reshape(-1, DIM)
+        n = len(S)
+        self.n_maps += n
+        Q = np.full((n, 6), np.nan)
+        ok = np.zeros(n, dtype=bool)
+        memo = self._memo
+        keys = [row.tobytes() for row in S]
+        todo = []
+        for i, key in enumerate(keys):
+            q = memo.get(key, memo)
+            if q is memo:
+                todo.append(i)
                 continue
-            d = abs(w[0] - self._ref[0]) + abs(w[2] - self._ref[1])
-            if d < best_d:
-                best, best_d = w, d
-        if best is None:
-            return None
-        return np.array([s[0], s[1], s[2], best[0], best[1], best[2]])
+            memo.move_to_end(key)
+            if q is not None:
+                Q[i] = q
+                ok[i] = True
+        if todo:
+            rows = S[todo] if len(todo) < n else S
+            Qn, okn = self.wrist.solve(rows, *self._branch_args)
+            for j, i in enumerate(todo):
+                if okn[j]:
+                    Q[i] = q = Qn[j].copy()           # not a view: the batch is let go
+                    q.flags.writeable = False
+                    ok[i] = True
+                    self._remember(keys[i], q)
+                else:
+                    self._remember(keys[i], None)
+        return Q, ok
 
     def q_to_state(self, q: Sequence[float]) -> np.ndarray:
         """Reduced state of a pipe-level configuration: (q1, q2, q3, φ), φ wrapped into the
@@ -182,13 +249,12 @@ class CarrySpace:
 
     def map_path(self, S: np.ndarray) -> np.ndarray:
         """``state_to_q`` of every row of ``S`` (K, 4) → (K, 6); raises CarryMapError."""
-        out = []
-        for s in np.atleast_2d(S):
-            q = self.state_to_q(s)
-            if q is None:
-                raise CarryMapError(f"no wrist solution at s = {np.round(s, 4).tolist()}")
-            out.append(q)
-        return np.array(out)
+        S = np.atleast_2d(S)
+        Q, ok = self.states_to_q(S)
+        if not ok.all():
+            s = S[int(np.argmin(ok))]
+            raise CarryMapError(f"no wrist solution at s = {np.round(s, 4).tolist()}")
+        return Q
 
     def jacobian(self, s: Sequence[float], h: float = 1e-6) -> np.ndarray | None:
         """Numerical ∂q/∂s (6 × 4) by forward differences; None where the map fails.
@@ -220,16 +286,25 @@ class CarrySpace:
         """
         a = np.asarray(a, dtype=float)
         b = np.asarray(b, dtype=float)
-        n = max(1, math.ceil(float(np.linalg.norm(b - a)) / step))
-        qs = []
-        for t in np.linspace(0.0, 1.0, n + 1):
-            q = self.state_to_q(a + t * (b - a))
-            if q is None:
-                return None
-            if qs and np.max(np.abs(q[3:] - qs[-1][3:])) > MAX_JOINT_JUMP:
-                return None
-            qs.append(q)
-        return np.array(qs)
+        key = a.tobytes() + b.tobytes() + np.float64(step).tobytes()
+        last = self._last_motion
+        if last is not None and last[0] == key:
+            self.n_maps += 0 if last[1] is None else len(last[1])
+            return None if last[1] is None else last[1].copy()
+        t = continuity_parameters(a, b, step)
+        Q, ok = self.states_to_q(a + t[:, None] * (b - a))
+        if not ok.all() or np.any(np.abs(np.diff(Q[:, 3:], axis=0)) > MAX_JOINT_JUMP):
+            Q = None
+        else:
+            Q.flags.writeable = False
+        self._last_motion = (key, Q)
+        return None if Q is None else Q.copy()
+
+    def _curve_points(self, a: np.ndarray, d: np.ndarray):
+        """The mapped motion a + t d at many t at once (``check_path``'s batched curve)."""
+        def points(ts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            return self.states_to_q(a + np.asarray(ts, dtype=float)[:, None] * d)
+        return points
 
     def check_motion(self, checker, a: np.ndarray, b: np.ndarray) -> bool:
         """Continuity test, then the swept certificate of the mapped curve (module doc)."""
@@ -245,10 +320,10 @@ class CarrySpace:
             return q
 
         try:
-            return bool(checker.check_path(curve))
+            return bool(checker.check_path(curve, curve_points=self._curve_points(a, d)))
         except CarryMapError:
             return False
 
 
-__all__ = ["CONTINUITY_STEP", "CarryMapError", "CarrySpace", "MAX_JOINT_JUMP", "PHI_BOUNDS",
-           "WristBranch", "phi_of", "pipe_tilt_batch"]
+__all__ = ["CONTINUITY_STEP", "CarryMapError", "CarrySpace", "MAP_MEMO_SIZE", "MAX_JOINT_JUMP",
+           "PHI_BOUNDS", "WristBranch", "continuity_parameters", "phi_of", "pipe_tilt_batch"]

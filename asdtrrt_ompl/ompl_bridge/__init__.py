@@ -1,1 +1,2 @@
-"""Glue between the package and OMPL: state/path conversion, validity and motion adapters, spaces."""
+"""Glue between the package and OMPL: state/path conversion, validity and motion adapters,
+spaces."""

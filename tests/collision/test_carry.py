@@ -18,7 +18,7 @@ from asdtrrt_ompl.collision.world import build_world
 from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
 from asdtrrt_ompl.problem.roadway import load_problem
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")

@@ -11,19 +11,17 @@ import pinocchio as pin
 import pytest
 from ompl import base as ob
 
-from asdtrrt_ompl.collision.checker import CollisionChecker, _sphere_cover
-from asdtrrt_ompl.model.robot import Robot, pose_matrix
-from asdtrrt_ompl.model.scene import (
-    GRASP_PIPE,
-    Scene,
-    SceneObject,
-    export_scene,
-    load_exported_scene,
-)
+from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.collision.grids import GridCache
+from asdtrrt_ompl.collision.shapes import sphere_cover
+from asdtrrt_ompl.model.kinematics import pose_matrix
+from asdtrrt_ompl.model.robot import Robot
+from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
+from asdtrrt_ompl.model.scene_io import export_scene, load_exported_scene
 from asdtrrt_ompl.ompl_bridge.arm import ArmValidityChecker, SweptMotionValidator, setup_space
 from asdtrrt_ompl.problem.roadway import load_problem
 
-ROADWAY = Path(__file__).resolve().parents[1] / "problems" / "roadway.yaml"
+ROADWAY = Path(__file__).resolve().parents[2] / "problems" / "roadway.yaml"
 DEG = math.pi / 180
 
 
@@ -214,7 +212,7 @@ def test_is_valid_agrees_with_brute_force_coal(robot, scene, pipe_checker, free_
 
 def _brute_force_clearance(checker, q) -> float:
     """Every pair measured: coal for primitives and self pairs, every sphere for the cloud."""
-    st = checker._state(np.asarray(q, dtype=float))
+    st = checker.bound_state(np.asarray(q, dtype=float))
     gm, gd = checker.geometry_model, checker.geometry_data
     best = math.inf
     for pid in range(len(gm.collisionPairs)):
@@ -222,8 +220,8 @@ def _brute_force_clearance(checker, q) -> float:
             continue
         pin.computeDistance(gm, gd, pid)
         best = min(best, gd.distanceResults[pid].min_distance)
-    sel = np.flatnonzero(np.isfinite(checker._mask_sph[:, 1]))
-    best = min(best, checker._cloud_query(st[0], sel, math.inf)[0])
+    sel = np.flatnonzero(np.isfinite(checker.bounds.sphere_mask[:, 1]))
+    best = min(best, checker.bounds.cloud_query(st.centres, sel, math.inf)[0])
     return best
 
 
@@ -245,20 +243,21 @@ def test_cheap_bounds_are_below_the_exact_distances(robot, pipe_checker, near_co
     """Grid bounds (primitives, cloud) and sphere-obstacle bounds never exceed coal's
     distances (checked where positive: that is where the checker relies on them)."""
     ch = pipe_checker
+    bd = ch.bounds
     gm, gd = ch.geometry_model, ch.geometry_data
     rng = np.random.default_rng(29)
     qs = list(robot.random_configuration(rng, 150)) + [q for q, _ in near_contact]
     for q in qs:
-        st = ch._state(np.asarray(q, dtype=float))
-        W, L = st[0], st[2]
-        for a in range(len(ch._active)):
-            items = ch._act_env[a]
-            s0, s1 = ch._starts[a], ch._ends[a]
-            lb = ch._sphere_obstacle_lb(W[s0:s1], ch._rho[s0:s1]).min(axis=0)
-            lb = lb[ch._pair_col[items]]
+        st = ch.bound_state(np.asarray(q, dtype=float))
+        W, L = st.centres, st.body
+        for a in range(len(bd.cover.active)):
+            items = bd.act_env[a]
+            s0, s1 = bd.cover.starts[a], bd.cover.ends[a]
+            lb = bd.sphere_obstacle_lb(W[s0:s1], bd.cover.rho[s0:s1]).min(axis=0)
+            lb = lb[bd.pair_col[items]]
             exact = []
             for k in items.tolist():
-                pid = ch._n_self + k
+                pid = len(ch.self_pairs) + k
                 pin.computeDistance(gm, gd, pid)
                 exact.append(gd.distanceResults[pid].min_distance)
             exact = np.array(exact)
@@ -266,8 +265,8 @@ def test_cheap_bounds_are_below_the_exact_distances(robot, pipe_checker, near_co
             assert np.all(lb[pos] <= exact[pos] + 1e-7)
             if L[a, 0] > 0:
                 assert L[a, 0] <= exact.min() + 1e-7
-            if ch._act_cloud[a] and L[a, 1] > 0:
-                cloud, _ = ch._cloud_query(W, np.arange(s0, s1), math.inf)
+            if bd.act_cloud[a] and L[a, 1] > 0:
+                cloud, _ = bd.cloud_query(W, np.arange(s0, s1), math.inf)
                 assert L[a, 1] <= cloud + 1e-9
 
 
@@ -290,7 +289,7 @@ def test_sphere_covers_contain_their_shapes():
     rng = np.random.default_rng(2)
     for shape in (coal.Cylinder(0.075, 4.0), coal.Capsule(0.11, 2.25), coal.Sphere(0.15),
                   coal.Box(0.4, 0.2, 0.215)):
-        centres, radii = _sphere_cover(shape, 0.005)
+        centres, radii = sphere_cover(shape, 0.005)
         if isinstance(shape, coal.Box):
             p = rng.uniform(-1, 1, (4000, 3)) * np.array(shape.halfSide)
         elif isinstance(shape, coal.Sphere):
@@ -328,19 +327,20 @@ def test_point_cloud_bound_is_below_coal_octree_distance_for_every_body(robot, s
     qs = [q for q in robot.random_configuration(rng, 60) if pipe_checker.is_valid(q)][:8]
     for q in qs:
         d = pipe_checker.distances(q)
-        st = pipe_checker._state(q)
+        st = pipe_checker.bound_state(q)
+        bd = pipe_checker.bounds
         pin.updateGeometryPlacements(model, data, gm, gd, q)
-        for a, b in enumerate(pipe_checker._active.tolist()):
+        for a, b in enumerate(bd.cover.active.tolist()):
             name = pipe_checker.body_names[b]
             i = gm.getGeometryId(name)
             res = coal.DistanceResult()
             coal.distance(gm.geometryObjects[i].geometry,
                           coal.Transform3s(gd.oMg[i].rotation, gd.oMg[i].translation),
                           scene.octree, coal.Transform3s(), coal.DistanceRequest(), res)
-            s0, s1 = pipe_checker._starts[a], pipe_checker._ends[a]
-            cloud, _ = pipe_checker._cloud_query(st[0], np.arange(s0, s1), math.inf)
+            s0, s1 = bd.cover.starts[a], bd.cover.ends[a]
+            cloud, _ = bd.cloud_query(st.centres, np.arange(s0, s1), math.inf)
             assert cloud <= res.min_distance + 1e-9
-            assert st[2][a, 1] <= cloud + 1e-9
+            assert st.body[a, 1] <= cloud + 1e-9
             assert d[name].distance <= res.min_distance + 1e-9
 
 
@@ -375,6 +375,32 @@ def test_export_gives_identical_collision_answers(robot, scene, tmp_path):
         assert a.is_valid(q) == b.is_valid(q)
     for q in robot.random_configuration(rng, 20):
         assert a.clearance(q) == pytest.approx(b.clearance(q), abs=1e-12)
+
+
+def test_grid_cache_keys_by_scene_content_and_drops_the_oldest():
+    cache = GridCache(size=2)
+    built = []
+
+    def grids(*objs):
+        return cache.get(objs, np.zeros((0, 3)), 0.05, lambda: built.append(objs) or objs)
+
+    def box(name, x):
+        return SceneObject(name, "box", (0.1, 0.1, 0.1), (x, 0.0, 0.0))
+
+    first = grids(box("a", 0.0))
+    assert grids(box("a", 0.0)) is first          # equal content, other objects: shared
+    grids(box("a", 1.0))                          # moved: a new scene
+    grids(box("b", 0.0))                          # renamed: a new scene
+    assert len(cache) == 2 and len(built) == 3
+    assert grids(box("a", 0.0)) is not first      # the oldest was dropped: built again
+    assert len(built) == 4
+
+
+def test_checkers_of_one_scene_share_the_distance_grids(robot, scene):
+    one = CollisionChecker(robot, scene, pipe_attached=False)
+    two = CollisionChecker(robot, scene, pipe_attached=False)
+    assert two.bounds.grids is one.bounds.grids
+    assert not two.bounds.grids.values.flags.writeable
 
 
 def test_counters(robot, scene):
