@@ -38,6 +38,13 @@ from asdtrrt_ompl.ompl_bridge.convert import state_values
 #: pre-check (a tenth of the protocol's 100 mm step; the certificate closes the gaps).
 PRECHECK_STEP = 0.02
 
+#: Most segments of the joint-space pre-check: its ends, middle and quarter points.  A
+#: joint-space certificate is cheap (clearances let it skip free space), so a dense
+#: pre-check costs more than it saves; a few samples catch a motion through an obstacle
+#: (measured on the roadway approach: 4 segments 0.090 s, 8: 0.106 s, 20 mm spacing:
+#: 0.135 s, median AS-DTRRT solve).
+JOINT_PRECHECK_SEGMENTS = 4
+
 
 def _default_state_to_q(state) -> np.ndarray:
     return state_values(state, 6)
@@ -76,10 +83,13 @@ def precheck_configurations(checker: CollisionChecker, Q: np.ndarray) -> bool:
 
 
 def joint_samples(checker: CollisionChecker, qa: np.ndarray, qb: np.ndarray,
-                  step: float = PRECHECK_STEP) -> np.ndarray:
+                  step: float = PRECHECK_STEP, most: int | None = None) -> np.ndarray:
     """Configurations on the straight joint-space motion qa -> qb, at most ``step`` apart
-    in the reach-bound metric (both ends included)."""
+    in the reach-bound metric (both ends included), or ``most + 1`` evenly spaced ones if
+    that is fewer."""
     n = max(1, math.ceil(checker.reach_bound(qb - qa) / step))
+    if most is not None:
+        n = min(n, most)
     t = np.linspace(0.0, 1.0, n + 1)[:, None]
     return qa[None, :] + t * (qb - qa)[None, :]
 
@@ -149,7 +159,8 @@ class SweptMotionValidator(ob.MotionValidator):
         """Cheap necessary condition of the joint-space motion a -> b (module docstring)."""
         if self.interpolate is not None or self.state_to_q is not _default_state_to_q:
             return True  # a custom map: nothing cheap to say, the certificate decides
-        return precheck_configurations(self.checker, joint_samples(self.checker, a, b))
+        return precheck_configurations(self.checker, joint_samples(
+            self.checker, a, b, most=JOINT_PRECHECK_SEGMENTS))
 
     def checkMotion(self, s1, s2) -> bool:  # noqa: N802 (OMPL's name)
         if self.interpolate is not None:
