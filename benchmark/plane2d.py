@@ -24,8 +24,11 @@ Every seed is derived from --seed (per run, as in ``benchmark/run.py``).  Writes
   ``ompl_benchmark_statistics`` format; Planner Arena and ``benchmark/plot.py`` read it);
 * ``command.txt``.
 
-Ctrl-C or SIGTERM stops after the run in progress; the report is then made from the
-finished runs.
+``--out`` must be new or empty; ``--force`` replaces this script's earlier outputs there
+(never other files), as a run without ``--out`` does in ``results/plane2d``
+(:mod:`asdtrrt_ompl.outputs.safe_dir`).  Runs execute in worker processes (a planner's crash
+costs that run).  Ctrl-C or SIGTERM stops after the run in progress; the report is then
+made from the finished runs.
 """
 
 from __future__ import annotations
@@ -46,11 +49,15 @@ def parse_args(argv=None):
 
     ap = argparse.ArgumentParser(prog="benchmark/plane2d.py",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--problem", default=str(ROOT / "problems" / "plane2d.yaml"))
+    ap.add_argument("--problem", default=str(ROOT / "problems" / "plane2d.yaml"),
+                    help="the 2-D map (default: problems/plane2d.yaml)")
     ap.add_argument("--runs", type=int, default=None, help="default: the problem's (50)")
     ap.add_argument("--time", type=float, default=None, help="s per run; default: problem's")
     ap.add_argument("--seed", type=int, default=1, help="campaign seed (default 1)")
-    ap.add_argument("--out", default="results/plane2d")
+    ap.add_argument("--out", default=None, help="output directory (default: results/plane2d "
+                    "of this repository, replacing this script's earlier outputs there)")
+    ap.add_argument("--force", action="store_true", help="write into a non-empty --out, "
+                    "replacing this script's earlier outputs there (never other files)")
     ap.add_argument("--planners", default=",".join(TABLE2_PLANNERS),
                     help="comma-separated display names of packaged planner files "
                     f"(default: {','.join(TABLE2_PLANNERS)})")
@@ -58,33 +65,28 @@ def parse_args(argv=None):
 
 
 def main(argv=None) -> int:
+    from asdtrrt_ompl.bench.campaign import StopSignal
+    from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError
+
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
+    stop = StopSignal()
     try:
-        return _run(args, argv)
-    except UsageError as exc:
-        print(f"plane2d.py: error: {exc}", file=sys.stderr)
-        return 2
+        with stop:
+            return _run(args, argv, stop)
+    except KeyboardInterrupt:
+        return stop.exit_status()
+    except AsdtrrtError as exc:
+        print(f"plane2d.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2 if isinstance(exc, UsageError | ProblemError | PlannerError) else 1
 
 
-def _run(args, argv) -> int:
-    from dataclasses import replace
-
-    from asdtrrt_ompl.bench.campaign import Campaign, StopSignal, quiet_ompl, run_campaign
-    from asdtrrt_ompl.bench.database import build_database, read_runs
-    from asdtrrt_ompl.bench.equal_time import equal_time_phase, median_times
+def _run(args, argv, stop) -> int:
+    from asdtrrt_ompl.bench.campaign import Campaign, quiet_ompl
     from asdtrrt_ompl.bench.experiments import load_experiments, problem_kind
-    from asdtrrt_ompl.bench.plane2d_report import (
-        SAME_TIME,
-        check_targets,
-        draw_trees,
-        first_run_trees,
-        table_rows,
-        write_tables,
-        write_targets,
-    )
     from asdtrrt_ompl.bench.spec import ExperimentSource, select_planners
     from asdtrrt_ompl.errors import PlannerError, ProblemError
+    from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
     from asdtrrt_ompl.problem.plane2d import load_plane2d
 
@@ -109,29 +111,61 @@ def _run(args, argv) -> int:
     names = [c.display_name for c in configs]
     runs = args.runs or protocol.runs
     limit = args.time or protocol.time_limit
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = Path(args.out) if args.out else ROOT / "results" / "plane2d"
+    layout = Layout(files=LAYOUT_FILES, dirs=("logs",))
+    outputs = OutputDir(out, "plane2d.py", layout, "force" if args.force or not args.out
+                        else "new", hint="give a new or empty directory, or --force to "
+                        "replace this script's earlier outputs there").check()
+    outputs.open()
+    print(f"plane2d.py: writing into {out}/", file=sys.stderr)
     command = "python benchmark/plane2d.py " + shlex.join(argv)
-    (out / "command.txt").write_text(command + "\n")
+    outputs.write_text("command.txt", command + "\n")
+    outputs.claim_all(["table.md", "table.csv", "targets.md", "trees.png"])
 
     quiet_ompl()
     base = Campaign(source=ExperimentSource(argument=str(problem_path.resolve())),
                     experiments=(experiment.name,), planners=tuple(configs), runs=runs,
                     time_limit=limit, max_iterations=protocol.max_iterations, seed=args.seed,
                     out_dir=str(out))
-    with StopSignal() as stop:
-        result = run_campaign(base, show_progress=True, stop=stop)
-        if result.database is None:
-            print("plane2d.py: no run finished; nothing written", file=sys.stderr)
-            return 1
-        if "ASDTRRT" in names and "RRTstar" in names and not stop.flag.is_set():
-            rrtstar = next(c for c in configs if c.display_name == "RRTstar")
-            result = equal_time_phase(base, result, (replace(rrtstar, display_name=SAME_TIME),),
-                                      stop, log_prefix="rrtstar-same-time-")
-        stopped = stop.flag.is_set()
+    try:
+        return _campaign(args, outputs, base, configs, names, experiment, problem, protocol,
+                         runs, limit, command, stop)
+    finally:
+        outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+
+
+def _campaign(args, outputs, base, configs, names, experiment, problem, protocol, runs,
+              limit, command, stop) -> int:
+    from dataclasses import replace
+
+    from asdtrrt_ompl.bench.campaign import run_campaign
+    from asdtrrt_ompl.bench.database import build_database, read_runs
+    from asdtrrt_ompl.bench.equal_time import equal_time_phase, median_times
+    from asdtrrt_ompl.bench.plane2d_report import (
+        SAME_TIME,
+        check_targets,
+        draw_trees,
+        first_run_trees,
+        table_rows,
+        write_tables,
+        write_targets,
+    )
+
+    out = outputs.root
+    result = run_campaign(base, show_progress=True, stop=stop, outputs=outputs)
+    if result.database is None:
+        print("plane2d.py: no run finished; nothing written", file=sys.stderr)
+        return stop.exit_status() if stop.flag.is_set() else 1
+    if "ASDTRRT" in names and "RRTstar" in names and not stop.flag.is_set():
+        rrtstar = next(c for c in configs if c.display_name == "RRTstar")
+        result = equal_time_phase(base, result, (replace(rrtstar, display_name=SAME_TIME),),
+                                  stop, log_prefix="rrtstar-same-time-", outputs=outputs)
+    stopped = stop.flag.is_set()
     # Each phase left its own benchmark.db; the report's database holds both phases.
-    db = build_database(out / "plane2d.db", result.log_files)
-    (out / "benchmark.db").unlink(missing_ok=True)
+    with stop.deferred():
+        db = build_database(outputs.claim("plane2d.db"), result.log_files,
+                            claim=outputs.claim)
+    (out / "benchmark.db").unlink(missing_ok=True)  # written by this run's phases
     runs_df = read_runs(db)
     rows = table_rows(runs_df, [*names, SAME_TIME])
     same_time = median_times(db, [experiment.name]).get(experiment.name, float("nan"))
@@ -155,7 +189,11 @@ def _run(args, argv) -> int:
     if captures:
         draw_trees(out, problem, captures, rows, command)
     print(f"wrote {out}/ ({db.name}: {len(runs_df)} runs)", file=sys.stderr)
-    return 130 if stopped else 0
+    return stop.exit_status() if stopped else 0
+
+
+LAYOUT_FILES = ("table.md", "table.csv", "targets.md", "trees.png", "plane2d.db",
+                "benchmark.db", "command.txt")
 
 
 if __name__ == "__main__":

@@ -1,38 +1,50 @@
-"""A benchmark campaign: shards spread over processes or a Dask cluster, stoppable, merged.
+"""A benchmark campaign: shards over worker processes or a Dask cluster, stoppable, merged.
 
-Every experiment's runs are split into contiguous chunks (one shard each).  Shards run
+Every experiment's runs are split into contiguous chunks (one shard each).  Every shard runs
+under a supervisor (:func:`~asdtrrt_ompl.bench.supervisor.run_shard`) that executes its runs
+in worker processes, so a planner's native crash or a run that ignores its time limit costs
+that run only.  Shards run
 
-* in this process (``jobs=1``, no scheduler) — Ctrl-C / SIGTERM set a flag polled between
-  runs;
-* in ``jobs`` spawned processes — workers ignore SIGINT (the terminal sends it to the whole
-  process group) and poll a shared ``multiprocessing.Event`` the parent sets on a signal;
-* on a Dask ``distributed`` cluster (``scheduler="tcp://…"``) — workers poll a
-  ``distributed.Event`` and report progress through a ``distributed.Queue``.
+* here, ``jobs`` at a time (one supervising thread each; ``jobs=1`` too: the worker process
+  is what isolates a crash);
+* on a Dask ``distributed`` cluster (``scheduler="tcp://…"``): each Dask task supervises its
+  shard's worker processes on the Dask worker's machine, polls a ``distributed.Event`` to
+  stop, reports progress through a ``distributed.Queue`` and returns its log's text.  The
+  Dask workers must see the problem file (and any planner factory file) at the client's
+  absolute path, and have this package installed; :func:`connect` checks the former.
 
-A second signal stops at once.  Either way every shard's log is rewritten after each run, so
-the database built at the end (:func:`~asdtrrt_ompl.bench.database.build_database`) holds
-every finished run.
+SIGINT or SIGTERM stops after the runs in progress; a second signal stops at once.  Every
+shard's log is rewritten after each run, so the database built at the end
+(:func:`~asdtrrt_ompl.bench.database.build_database`, safe from a second signal) holds every
+finished run.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import queue as queue_mod
+import contextlib
+import os
 import re
 import signal
 import sys
 import threading
 import time
 import uuid
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from asdtrrt_ompl.bench.database import build_database
 from asdtrrt_ompl.bench.progress import Progress
-from asdtrrt_ompl.bench.runner import RunEvent, ShardResult, run_shard
+from asdtrrt_ompl.bench.records import RunEvent
 from asdtrrt_ompl.bench.spec import ExperimentSource, ShardTask
+from asdtrrt_ompl.bench.supervisor import ShardResult, Watchdog, run_shard
+from asdtrrt_ompl.bench.worker import quiet_ompl
+from asdtrrt_ompl.errors import CommandError, UsageError
 from asdtrrt_ompl.planners.configs import PlannerConfig
+
+#: Seconds to wait for a Dask scheduler before giving up.
+CONNECT_TIMEOUT = 5.0
 
 
 @dataclass(frozen=True)
@@ -49,15 +61,21 @@ class Campaign:
     out_dir : str
         ``logs/`` and ``benchmark.db`` go here.
     jobs : int
-        Processes (or, with a scheduler, shards per experiment).
+        Shards run at once (with a scheduler: shards per experiment).
     scheduler : str, optional
         Dask scheduler address.
     first_solution, simplify : bool
         See :class:`~asdtrrt_ompl.bench.spec.ShardTask`.
     time_limits : tuple of (experiment, display name, limit)
         Per-planner limits overriding ``time_limit`` (``--equal-time``).
+    log_prefix : str
+        Prefix of the log file names (a phase or a resumed part).
     first_run : int
-        Global index of the first run (a second phase continues the numbering).
+        Global index of the first run (a resumed campaign continues the numbering).
+    watchdog : Watchdog
+        When a run that ignores its time limit is killed.
+    quiet : bool
+        Keep OMPL's console output to warnings.
     """
 
     source: ExperimentSource
@@ -74,6 +92,9 @@ class Campaign:
     simplify: bool = False
     time_limits: tuple[tuple[str, str, float], ...] = ()
     log_prefix: str = ""
+    first_run: int = 0
+    watchdog: Watchdog = Watchdog()
+    quiet: bool = True
 
 
 @dataclass
@@ -83,6 +104,7 @@ class CampaignResult:
     results: list[ShardResult]
     stopped: bool
     failures: list[str] = field(default_factory=list)
+    errors: list[tuple[str, str, bool]] = field(default_factory=list)
 
 
 def _slug(name: str) -> str:
@@ -93,11 +115,11 @@ def plan_shards(c: Campaign) -> list[ShardTask]:
     """Split every experiment's runs into ``min(jobs, runs)`` contiguous shards."""
     tasks = []
     chunks = max(1, min(c.jobs, c.runs))
-    logs = Path(c.out_dir) / "logs"
+    logs = Path(os.path.abspath(c.out_dir)) / "logs"
     for experiment in c.experiments:
         limits = tuple((p, t) for e, p, t in c.time_limits if e == experiment)
         base, extra = divmod(c.runs, chunks)
-        first = 0
+        first = c.first_run
         for k in range(chunks):
             n = base + (1 if k < extra else 0)
             log = logs / f"{c.log_prefix}{_slug(experiment)}.s{k}.log"
@@ -111,12 +133,17 @@ def plan_shards(c: Campaign) -> list[ShardTask]:
 
 
 class StopSignal:
-    """SIGINT/SIGTERM → a stop request; a second signal → KeyboardInterrupt (stop now)."""
+    """SIGINT/SIGTERM → a stop request (:attr:`flag`); a second signal → stop at once
+    (:attr:`now`, and KeyboardInterrupt in the main thread, held back inside
+    :meth:`deferred`)."""
 
-    def __init__(self, on_stop=None):
+    def __init__(self):
         self.flag = threading.Event()
-        self._on_stop = on_stop
+        self.now = threading.Event()
+        self.signum: int | None = None
         self._previous: dict[int, object] = {}
+        self._deferred = 0
+        self._pending = False
 
     def __enter__(self):
         if threading.current_thread() is threading.main_thread():
@@ -127,197 +154,231 @@ class StopSignal:
     def __exit__(self, *exc):
         for sig, handler in self._previous.items():
             signal.signal(sig, handler)
+        self._previous.clear()
         return False
 
     def _handle(self, signum, frame):
         if self.flag.is_set():
+            self.now.set()
+            if self._deferred:
+                self._pending = True
+                return
             raise KeyboardInterrupt
         self.flag.set()
+        self.signum = signum
         print(f"\n{signal.Signals(signum).name}: stopping after the run(s) in progress; "
               "finished runs are kept (signal again to stop now)", file=sys.stderr, flush=True)
-        if self._on_stop is not None:
-            self._on_stop()
 
-    def request(self):
+    def request(self) -> None:
         """Request a stop programmatically (as a signal would)."""
         self.flag.set()
-        if self._on_stop is not None:
-            self._on_stop()
+
+    @contextlib.contextmanager
+    def deferred(self):
+        """Hold a second signal's KeyboardInterrupt back until the block ends (writing the
+        database must not be cut in the middle)."""
+        self._deferred += 1
+        try:
+            yield
+        finally:
+            self._deferred -= 1
+        if not self._deferred and self._pending:
+            self._pending = False
+            raise KeyboardInterrupt
+
+    def exit_status(self) -> int:
+        """128 + the first signal's number (130 for SIGINT, 143 for SIGTERM)."""
+        return 128 + (self.signum or signal.SIGINT)
 
 
-def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | None = None
+def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | None = None,
+                 outputs=None, on_run: Callable[[RunEvent], None] | None = None
                  ) -> CampaignResult:
-    """Run every shard of ``c``, then build ``out_dir/benchmark.db`` from the logs."""
+    """Run every shard of ``c``, then build ``out_dir/benchmark.db`` from the logs.
+
+    Parameters
+    ----------
+    outputs : asdtrrt_ompl.outputs.safe_dir.OutputDir, optional
+        Where every file written is claimed first (the command-line tools pass theirs).
+        Without it, the logs of an earlier campaign at the same paths are overwritten.
+    on_run : callable, optional
+        Called with every :class:`RunEvent` (besides the progress display).
+    """
     tasks = plan_shards(c)
-    logs_dir = Path(c.out_dir) / "logs"
-    logs_dir.mkdir(parents=True, exist_ok=True)
-    for task in tasks:  # a stale log of an earlier campaign must not enter this database
-        Path(task.log_path).unlink(missing_ok=True)
-    total = sum(t.runs for t in tasks) * len(c.planners)
-    progress = Progress(total, enabled=show_progress)
-    if c.scheduler:
-        results, failures, stopped = _run_dask(c, tasks, progress, stop)
-    elif c.jobs > 1:
-        results, failures, stopped = _run_processes(c, tasks, progress, stop)
-    else:
-        results, failures, stopped = _run_here(tasks, progress, stop)
-    progress.close()
-    for result, task in results:
-        if result.log_text:  # Dask workers may not share our disk: write what they returned
-            Path(task.log_path).write_text(result.log_text)
-    files = [Path(t.log_path) for t in tasks if Path(t.log_path).exists()]
-    db = build_database(Path(c.out_dir) / "benchmark.db", files) if files else None
-    return CampaignResult(db, files, [r for r, _ in results], stopped, failures)
+    claim = outputs.claim if outputs is not None else (lambda p: Path(p))
+    for task in tasks:
+        claim(task.log_path)
+        claim(task.log_path + ".tmp")
+    Path(tasks[0].log_path).parent.mkdir(parents=True, exist_ok=True)
+    progress = Progress(sum(t.runs for t in tasks) * len(c.planners), enabled=show_progress)
 
+    def report(event: RunEvent) -> None:
+        progress.update(event)
+        if on_run is not None:
+            on_run(event)
 
-def _run_here(tasks, progress, stop):
-    results, failures = [], []
     own = stop is None
     stop = stop or StopSignal()
+    if own:
+        stop.__enter__()
     try:
-        if own:
-            stop.__enter__()
-        for task in tasks:
-            if stop.flag.is_set():
-                break
-            try:
-                results.append((run_shard(task, stop.flag.is_set, progress.update), task))
-            except KeyboardInterrupt:
-                failures.append(f"{task.experiment} shard {task.shard}: interrupted at once")
-                break
+        if c.scheduler:
+            results, failures = _run_dask(c, tasks, report, stop)
+        else:
+            results, failures = _run_local(c, tasks, report, stop)
     finally:
         if own:
             stop.__exit__(None, None, None)
-    return results, failures, stop.flag.is_set()
+        progress.close()
+    for result, task in results:
+        if c.scheduler and result.log_text:
+            # Dask workers may not share our disk: write what they returned.
+            Path(task.log_path).write_text(result.log_text)
+    failures += [f for r, _ in results for f in r.failures]
+    errors = [e for r, _ in results for e in r.errors]
+    files = [Path(t.log_path) for t in tasks if Path(t.log_path).exists()]
+    db = None
+    if files:
+        with stop.deferred():
+            db = build_database(Path(c.out_dir) / "benchmark.db", files, claim=claim)
+    return CampaignResult(db, files, [r for r, _ in results], stop.flag.is_set(), failures,
+                          errors)
 
 
-# -- multiprocessing ----------------------------------------------------------------------
-_WORKER_STOP = None
-_WORKER_QUEUE = None
-
-
-def quiet_ompl() -> None:
-    """OMPL's Info lines (a dozen per run) would drown the progress display: warnings only."""
-    import ompl.util as ou
-
-    ou.setLogLevel(ou.LogLevel.LOG_WARN)
-
-
-def _worker_init(stop_event, events):
-    global _WORKER_STOP, _WORKER_QUEUE
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop
-    quiet_ompl()
-    _WORKER_STOP, _WORKER_QUEUE = stop_event, events
-
-
-def _worker_run(task: ShardTask) -> ShardResult:
-    return run_shard(task, _WORKER_STOP.is_set, _WORKER_QUEUE.put)
-
-
-def _run_processes(c, tasks, progress, stop):
-    ctx = mp.get_context("spawn")
-    stop_event, events = ctx.Event(), ctx.Queue()
-    own = stop is None
-    stop = stop or StopSignal()
-    stop._on_stop = stop_event.set
-    if stop.flag.is_set():
-        stop_event.set()
+def _run_local(c: Campaign, tasks: list[ShardTask], report, stop: StopSignal):
     results, failures = [], []
-    # One fresh process per shard: OMPL's global seed (stock planners' randomness) can only be
-    # set before a process's first RNG, so this makes each shard's stock runs repeatable.
-    with ProcessPoolExecutor(max_workers=c.jobs, mp_context=ctx, initializer=_worker_init,
-                             initargs=(stop_event, events), max_tasks_per_child=1) as pool:
-        if own:
-            stop.__enter__()
-        try:
-            futures = {pool.submit(_worker_run, t): t for t in tasks}
-            pending = set(futures)
-            while pending:
+    with ThreadPoolExecutor(max_workers=max(1, min(c.jobs, len(tasks)))) as pool:
+        futures = {pool.submit(run_shard, t, stop.flag.is_set, stop.now.is_set, report,
+                               c.watchdog, c.quiet): t for t in tasks}
+        pending = set(futures)
+        while pending:
+            try:
                 done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
-                _drain(events, progress)
-                for f in done:
-                    _collect(f, futures[f], results, failures)
-            _drain(events, progress)
-        except KeyboardInterrupt:
-            failures.append("interrupted at once: workers terminated")
-            for proc in list(getattr(pool, "_processes", {}).values()):
-                proc.terminate()
-        finally:
-            if own:
-                stop.__exit__(None, None, None)
-    return results, failures, stop.flag.is_set()
-
-
-def _drain(events, progress):
-    while True:
-        try:
-            progress.update(events.get_nowait())
-        except (queue_mod.Empty, OSError, ValueError):
-            return
+            except KeyboardInterrupt:  # a second signal: the supervisors kill their workers
+                stop.now.set()
+                continue
+            for f in done:
+                _collect(f, futures[f], results, failures)
+    if stop.now.is_set():
+        failures.append("stopped at once: the runs in progress were lost")
+    return results, failures
 
 
 def _collect(future, task, results, failures):
     try:
         results.append((future.result(), task))
-    except Exception as exc:  # noqa: BLE001 - a dead worker loses only its unfinished runs
+    except Exception as exc:  # noqa: BLE001 - a broken shard must not lose the others
         failures.append(f"{task.experiment} shard {task.shard}: {type(exc).__name__}: {exc}")
 
 
 # -- Dask ---------------------------------------------------------------------------------
-def _dask_shard(task: ShardTask, stop_name: str, queue_name: str) -> ShardResult:
+def connect(address: str, timeout: float = CONNECT_TIMEOUT):
+    """A ``distributed.Client`` of ``address``, or one line saying why not (in seconds).
+
+    Raises
+    ------
+    UsageError
+        ``distributed`` is not installed.
+    CommandError
+        The scheduler cannot be reached within ``timeout`` seconds.
+    """
+    try:
+        from distributed import Client
+    except ImportError:
+        raise UsageError("--scheduler needs the 'distributed' package "
+                         "(pip install 'asdtrrt-ompl[dask]')") from None
+    try:
+        return Client(address, timeout=f"{timeout}s")
+    except (OSError, TimeoutError) as exc:
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise CommandError(f"--scheduler {address}: cannot reach the scheduler within "
+                           f"{timeout:g} s ({text})") from None
+
+
+def _missing(paths: list[str]) -> list[str]:
+    return [p for p in paths if not os.path.exists(p)]
+
+
+def needed_paths(c: Campaign) -> list[str]:
+    """Files the Dask workers must see at these absolute paths."""
+    paths = []
+    if c.source.argument and os.path.isabs(c.source.argument):
+        paths.append(c.source.argument)
+    for ref in [c.source.loader] + [p.factory for p in c.planners if p.factory]:
+        module = ref.rpartition(":")[0]
+        if module.endswith(".py"):
+            paths.append(os.path.abspath(module))
+    return sorted(set(paths))
+
+
+def check_workers(client, paths: list[str]) -> None:
+    """Raise :class:`CommandError` if a Dask worker cannot see one of ``paths``."""
+    if not paths:
+        return
+    missing = {w: m for w, m in client.run(_missing, paths).items() if m}
+    if missing:
+        worker, files = next(iter(missing.items()))
+        raise CommandError(f"Dask worker {worker} cannot read {files[0]}: the workers need "
+                           "the problem (and planner factory files) at the same absolute path "
+                           "as this machine (a shared file system or the same checkout there)")
+
+
+def _dask_shard(task: ShardTask, tag: str, watchdog: Watchdog, quiet: bool) -> ShardResult:
     from distributed import Event, Queue
 
-    quiet_ompl()
-    stop_event, events = Event(stop_name), Queue(queue_name)
+    if quiet:
+        quiet_ompl()
+    stop_event, kill_event = Event(f"bench-stop-{tag}"), Event(f"bench-kill-{tag}")
+    events = Queue(f"bench-progress-{tag}")
 
-    def report(event: RunEvent):
+    def report(event: RunEvent) -> None:
         events.put(event.__dict__)
 
-    # The worker may not share the parent's disk: log to a local temp file, return the text.
-    local = ShardTask(**{**task.__dict__, "log_path": None})
-    return run_shard(local, stop_event.is_set, report)
+    # The worker may not share the client's disk: log to a local temp file, return the text.
+    return run_shard(replace(task, log_path=None), stop_event.is_set, kill_event.is_set,
+                     report, watchdog, quiet)
 
 
-def _run_dask(c, tasks, progress, stop):
-    from distributed import Client, Event, Queue
+def _run_dask(c: Campaign, tasks: list[ShardTask], report, stop: StopSignal):
+    from distributed import Event, Queue
 
     tag = uuid.uuid4().hex[:10]
     results, failures = [], []
-    with Client(c.scheduler) as client:
+    with connect(c.scheduler) as client:
+        check_workers(client, needed_paths(c))
         stop_event = Event(f"bench-stop-{tag}", client=client)
+        kill_event = Event(f"bench-kill-{tag}", client=client)
         events = Queue(f"bench-progress-{tag}", client=client)
-        own = stop is None
-        stop = stop or StopSignal()
-        stop._on_stop = stop_event.set
-        if stop.flag.is_set():
-            stop_event.set()
-        if own:
-            stop.__enter__()
-        try:
-            futures = {client.submit(_dask_shard, t, f"bench-stop-{tag}",
-                                     f"bench-progress-{tag}", pure=False,
-                                     key=f"bench-{tag}-{t.experiment}-{t.shard}"): t
-                       for t in tasks}
-            remaining = set(futures)
-            while remaining:
-                _drain_dask(events, progress)
+        futures = {client.submit(_dask_shard, t, tag, c.watchdog, c.quiet, pure=False,
+                                 key=f"bench-{tag}-{_slug(t.experiment)}-{t.shard}"): t
+                   for t in tasks}
+        remaining = set(futures)
+        give_up = None
+        while remaining:
+            try:
+                _drain_dask(events, report)
                 for f in list(remaining):
                     if f.done():
                         remaining.discard(f)
                         _collect(f, futures[f], results, failures)
+                if stop.flag.is_set() and not stop_event.is_set():
+                    stop_event.set()
+                if stop.now.is_set() and give_up is None:
+                    kill_event.set()
+                    give_up = time.monotonic() + 15.0  # time for the shards to return logs
+                if give_up is not None and time.monotonic() > give_up:
+                    client.cancel(list(remaining))
+                    failures.append("stopped at once: Dask shards cancelled")
+                    break
                 if remaining:
                     time.sleep(0.2)
-            _drain_dask(events, progress)
-        except KeyboardInterrupt:
-            failures.append("interrupted at once: Dask shards cancelled")
-            client.cancel(list(futures))
-        finally:
-            if own:
-                stop.__exit__(None, None, None)
-    return results, failures, stop.flag.is_set()
+            except KeyboardInterrupt:
+                stop.now.set()
+        _drain_dask(events, report)
+    return results, failures
 
 
-def _drain_dask(events, progress):
+def _drain_dask(events, report):
     while True:
         try:
             n = events.qsize()
@@ -326,8 +387,8 @@ def _drain_dask(events, progress):
         if not n:
             return
         for item in events.get(batch=n):
-            progress.update(RunEvent(**item))
+            report(RunEvent(**item))
 
 
-__all__ = ["Campaign", "CampaignResult", "ExperimentSource", "StopSignal", "plan_shards",
-           "run_campaign"]
+__all__ = ["Campaign", "CampaignResult", "ExperimentSource", "StopSignal", "check_workers",
+           "connect", "needed_paths", "plan_shards", "quiet_ompl", "run_campaign"]

@@ -3,7 +3,10 @@
 The database is built by OMPL's own log reader (``ompl.tools.readBenchmarkLog``).  Shards
 of one experiment arrive as separate logs, which the reader stores as separate experiment
 rows; :func:`merge_experiments` then folds rows of the same experiment name into one, so an
-experiment is one row whatever the number of processes that ran it.
+experiment is one row whatever the number of processes that ran it.  The reader also keeps
+one planner-settings row per distinct settings text, and OMPL's ``projection.cellsize.*``
+values are estimated by sampling in each process, so :func:`merge_planner_configs` folds the
+rows of one planner that differ only there.
 """
 
 from __future__ import annotations
@@ -12,28 +15,43 @@ import contextlib
 import io
 import os
 import sqlite3
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import pandas as pd
 
 
-def build_database(db_path: str | Path, log_files: Iterable[str | Path]) -> Path:
-    """Replace ``db_path`` by the database of ``log_files`` (merged per experiment name)."""
+def build_database(db_path: str | Path, log_files: Iterable[str | Path],
+                   claim: Callable[[Path], Path] | None = None) -> Path:
+    """Replace ``db_path`` by the database of ``log_files`` (merged per experiment name).
+
+    The database is built in ``<db_path>.tmp-<pid>`` and renamed into place (both paths are
+    passed to ``claim`` first, when given); the temporary file is removed however the build
+    ends.
+    """
     import ompl.tools as ot
 
     db_path = Path(db_path)
     files = [str(f) for f in log_files]
     if not files:
         raise ValueError("no OMPL log files to build a database from")
-    tmp = db_path.with_suffix(db_path.suffix + ".tmp")
-    if tmp.exists():
-        tmp.unlink()
-    # The reader prints a line per file and planner; keep the console for the progress bar.
-    with contextlib.redirect_stdout(io.StringIO()):
-        ot.readBenchmarkLog(str(tmp), files, False)
-    merge_experiments(tmp)
-    os.replace(tmp, db_path)
+    tmp = Path(f"{db_path}.tmp-{os.getpid()}")
+    if claim is not None:
+        claim(db_path)
+        claim(tmp)
+    leftovers = (tmp, Path(f"{tmp}-journal"))
+    for p in leftovers:  # named after this process: a leftover of ours
+        p.unlink(missing_ok=True)
+    try:
+        # The reader prints a line per file and planner; keep the console for the progress.
+        with contextlib.redirect_stdout(io.StringIO()):
+            ot.readBenchmarkLog(str(tmp), files, False)
+        merge_experiments(tmp)
+        merge_planner_configs(tmp)
+        os.replace(tmp, db_path)
+    finally:
+        for p in leftovers:
+            p.unlink(missing_ok=True)
     return db_path
 
 
@@ -59,6 +77,34 @@ def merge_experiments(db_path: str | Path) -> None:
                          (sum(r[2] or 0.0 for r in group), sum(max(r[3] or 0, 0) for r in group),
                           seeds, max(r[5] or 0.0 for r in group), keep))
             conn.execute(f"DELETE FROM experiments WHERE id IN ({marks})", others)
+
+
+#: Settings that OMPL estimates by sampling, so that every process records its own values.
+_SAMPLED_SETTINGS = ("projection.cellsize",)
+
+
+def _stable_settings(text: str | None) -> str:
+    lines = (text or "").split("\n;")
+    return "\n;".join(line for line in lines
+                      if not line.strip().startswith(_SAMPLED_SETTINGS))
+
+
+def merge_planner_configs(db_path: str | Path) -> None:
+    """Fold planner-settings rows of one name that differ only in sampled settings."""
+    with sqlite3.connect(db_path) as conn:
+        rows = conn.execute("SELECT id, name, settings FROM plannerConfigs ORDER BY id"
+                            ).fetchall()
+        groups: dict[tuple[str, str], list[int]] = {}
+        for pid, name, settings in rows:
+            groups.setdefault((name, _stable_settings(settings)), []).append(pid)
+        for ids in groups.values():
+            if len(ids) < 2:
+                continue
+            keep, others = ids[0], ids[1:]
+            marks = ",".join("?" * len(others))
+            conn.execute(f"UPDATE runs SET plannerid=? WHERE plannerid IN ({marks})",
+                         [keep, *others])
+            conn.execute(f"DELETE FROM plannerConfigs WHERE id IN ({marks})", others)
 
 
 def table_columns(conn: sqlite3.Connection, table: str) -> list[str]:

@@ -43,8 +43,8 @@ def median_times(db: str | Path, experiments: Iterable[str], reference: str = AS
 
 def equal_time_phase(base: Campaign, first: CampaignResult, peers: tuple[PlannerConfig, ...],
                      stop: StopSignal, show_progress: bool = True, reference: str = ASDTRRT,
-                     log_prefix: str = "peers-", warn: Callable[[str], None] = _stderr
-                     ) -> CampaignResult:
+                     log_prefix: str = "peers-", warn: Callable[[str], None] = _stderr,
+                     outputs=None) -> CampaignResult:
     """Run ``peers`` for full time after ``first``; optimizing ones get ``reference``'s
     median time of ``first`` per experiment, the others (and every peer where ``reference``
     never succeeded) ``base.time_limit``.
@@ -63,15 +63,15 @@ def equal_time_phase(base: Campaign, first: CampaignResult, peers: tuple[Planner
                    if p.optimizing]
     second = run_campaign(replace(base, planners=peers, first_solution=False,
                                   time_limits=tuple(limits), log_prefix=log_prefix),
-                          show_progress=show_progress, stop=stop)
+                          show_progress=show_progress, stop=stop, outputs=outputs)
     return CampaignResult(second.database, first.log_files + second.log_files,
                           first.results + second.results, stop.flag.is_set(),
-                          first.failures + second.failures)
+                          first.failures + second.failures, first.errors + second.errors)
 
 
 def run_equal_time(base: Campaign, stop: StopSignal, show_progress: bool = True,
-                   reference: str = ASDTRRT, warn: Callable[[str], None] = _stderr
-                   ) -> CampaignResult:
+                   reference: str = ASDTRRT, warn: Callable[[str], None] = _stderr,
+                   outputs=None) -> CampaignResult:
     """Phase 1: ``reference`` to its first solution; phase 2: every other planner of
     ``base`` (:func:`equal_time_phase`).
 
@@ -84,8 +84,10 @@ def run_equal_time(base: Campaign, stop: StopSignal, show_progress: bool = True,
     if not ours:
         raise UsageError(f"--equal-time needs the planner {reference} in --planners")
     peers = tuple(p for p in base.planners if p.display_name != reference)
-    first = run_campaign(replace(base, planners=ours, log_prefix=f"{reference.lower()}-"),
-                         show_progress=show_progress, stop=stop)
+    first = run_campaign(replace(base, planners=ours,
+                                 log_prefix=f"{base.log_prefix}{reference.lower()}-"),
+                         show_progress=show_progress, stop=stop, outputs=outputs)
     if first.database is None or stop.flag.is_set() or not peers:
         return first
-    return equal_time_phase(base, first, peers, stop, show_progress, reference, warn=warn)
+    return equal_time_phase(base, first, peers, stop, show_progress, reference,
+                            log_prefix=f"{base.log_prefix}peers-", warn=warn, outputs=outputs)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import re
 import sqlite3
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import matplotlib
@@ -110,11 +111,18 @@ def _box(ax, groups: dict[str, np.ndarray], ylabel: str, title: str) -> None:
     ax.grid(axis="y", alpha=0.3)
 
 
-def make_plots(db: str | Path, out_dir: str | Path) -> list[Path]:
-    """Draw every plot the database supports into ``out_dir``; return the files written."""
+def make_plots(db: str | Path, out_dir: str | Path,
+               claim: Callable[[Path], Path] | None = None) -> list[Path]:
+    """Draw every plot the database supports into ``out_dir``; return the files written.
+
+    ``claim(path) -> path`` is called before each file is written (a command's
+    :class:`~asdtrrt_ompl.outputs.safe_dir.OutputDir` records it, or refuses to replace a
+    file it did not write).
+    """
     runs, progress = read_database(db)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    claim = claim or (lambda path: path)
     written: list[Path] = []
     ok = success_mask(runs)
     for experiment, sub in runs.groupby("experiment", sort=True):
@@ -132,7 +140,7 @@ def make_plots(db: str | Path, out_dir: str | Path) -> list[Path]:
                 continue
             fig, ax = plt.subplots(figsize=(1.2 * len(planners) + 3, 4.5))
             _box(ax, groups, label, f"{experiment}: {label}")
-            written.append(_save(fig, out / f"{tag}_{key}.png"))
+            written.append(_save(fig, out / f"{tag}_{key}.png", claim))
         fig, ax = plt.subplots(figsize=(1.2 * len(planners) + 3, 4.0))
         counts = [int(ok.loc[sub.index][sub["planner"] == p].sum()) for p in planners]
         totals = [int((sub["planner"] == p).sum()) for p in planners]
@@ -144,13 +152,13 @@ def make_plots(db: str | Path, out_dir: str | Path) -> list[Path]:
         ax.set_title(f"{experiment}: successes")
         ax.tick_params(axis="x", rotation=30)
         ax.legend(loc="lower right")
-        written.append(_save(fig, out / f"{tag}_success.png"))
-        written += _progress_plots(sub, progress, experiment, out / f"{tag}_progress")
+        written.append(_save(fig, out / f"{tag}_success.png", claim))
+        written += _progress_plots(sub, progress, experiment, out / f"{tag}_progress", claim)
     return written
 
 
 def _progress_plots(sub: pd.DataFrame, progress: pd.DataFrame, experiment: str,
-                    stem: Path) -> list[Path]:
+                    stem: Path, claim: Callable[[Path], Path]) -> list[Path]:
     if progress.empty or "id" not in sub or "time" not in progress:
         return []
     rows = progress[progress["runid"].isin(sub["id"])]
@@ -183,12 +191,15 @@ def _progress_plots(sub: pd.DataFrame, progress: pd.DataFrame, experiment: str,
         ax.set_title(f"{experiment}: {prop.replace('_', ' ')} over time (mean)")
         ax.grid(alpha=0.3)
         ax.legend()
-        written.append(_save(fig, Path(f"{stem}_{_slug(prop)}.png")))
+        written.append(_save(fig, Path(f"{stem}_{_slug(prop)}.png"), claim))
     return written
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig, path: Path, claim: Callable[[Path], Path]) -> Path:
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        path = claim(path)
+        fig.savefig(path, dpi=120)
+    finally:
+        plt.close(fig)
     return path

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import threading
 import time
 
 _STATUS = {4: "timeout", 5: "approximate", 6: "exact", 7: "crash"}
@@ -20,6 +21,7 @@ class Progress:
     otherwise, so CI logs stay short.
 
     The estimate assumes the remaining runs take as long on average as the finished ones.
+    Thread-safe: the shards of a campaign report from their own threads.
     """
 
     def __init__(self, total: int, enabled: bool = True, stream=None):
@@ -30,6 +32,7 @@ class Progress:
         self.started = time.monotonic()
         self._last_print = 0.0
         self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self._lock = threading.Lock()
 
     def line(self, event=None) -> str:
         elapsed = time.monotonic() - self.started
@@ -44,6 +47,10 @@ class Progress:
         return text
 
     def update(self, event) -> None:
+        with self._lock:
+            self._update(event)
+
+    def _update(self, event) -> None:
         self.done += 1
         if not self.enabled:
             return

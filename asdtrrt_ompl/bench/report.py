@@ -35,6 +35,8 @@ class CampaignInfo:
         Dask scheduler address.
     stopped : bool
         Stopped early by a signal (only finished runs are counted).
+    earlier : tuple of str
+        Commands of the campaign's earlier parts (``--resume`` adds runs to them).
     """
 
     problem_name: str
@@ -48,6 +50,7 @@ class CampaignInfo:
     jobs: int
     scheduler: str | None = None
     stopped: bool = False
+    earlier: tuple[str, ...] = ()
 
 
 def protocol_line(info: CampaignInfo) -> str:
@@ -75,8 +78,11 @@ def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFra
     task_md : str
         The whole-task section (:func:`whole_task_markdown`), if it ran.
     """
-    md = [f"# Benchmark: {info.problem_name}", "", f"Command: `{info.command}`", "",
-          protocol_line(info), "",
+    md = [f"# Benchmark: {info.problem_name}", "", f"Command: `{info.command}`", ""]
+    if info.earlier:
+        md += ["Runs added to the campaign of: "
+               + "; ".join(f"`{c}`" for c in info.earlier), ""]
+    md += [protocol_line(info), "",
           "Statistics over successful (exact) runs; successes over all runs.", "",
           summary_markdown(summary), "", "## Targets (fixed in advance, never tuned)", "",
           "```", *check_targets(runs, equal_time=info.equal_time), "```"]
@@ -89,12 +95,14 @@ def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFra
 
 
 def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
-                        time_limit: float, out: str | Path,
-                        should_stop: Callable[[], bool] = lambda: False,
-                        report: Callable[[str], None] | None = None) -> str:
-    """Run the whole task per planner (:func:`~asdtrrt_ompl.bench.whole_task.run_whole_task`),
-    write ``out/task_runs.csv`` and return the Table 3 layout in Markdown."""
+                        time_limit: float, should_stop: Callable[[], bool] = lambda: False,
+                        report: Callable[[str], None] | None = None, first_trial: int = 0,
+                        previous: pd.DataFrame | None = None) -> tuple[pd.DataFrame, str]:
+    """Run the whole task per planner (:func:`~asdtrrt_ompl.bench.whole_task.run_whole_task`)
+    for trials ``first_trial`` … and return ``(table, Markdown)``: every trial (``previous``
+    ones first, as ``task_runs.csv`` holds them) and the Table 3 layout of them."""
     table = run_whole_task(str(problem), configs, trials, seed, time_limit,
-                           should_stop=should_stop, report=report)
-    table.to_csv(Path(out) / "task_runs.csv", index=False)
-    return task_table(table) if len(table) else "(no whole-task trial finished)"
+                           should_stop=should_stop, report=report, first_trial=first_trial)
+    if previous is not None and len(previous):
+        table = pd.concat([previous, table], ignore_index=True)
+    return table, (task_table(table) if len(table) else "(no whole-task trial finished)")

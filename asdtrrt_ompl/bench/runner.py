@@ -1,110 +1,67 @@
-"""Run one shard of one experiment through ``ompl.tools.Benchmark``, one run at a time.
+"""Run benchmark runs through ``ompl.tools.Benchmark``, one run and one fresh planner at a time.
 
-Why one run at a time (a ``Request`` with ``runCount=1`` per planner and run):
+This is what a worker process (:mod:`asdtrrt_ompl.bench.worker`) executes; the supervising
+process (:mod:`asdtrrt_ompl.bench.supervisor`) writes the log.  Per run:
 
-* a stop request (Ctrl-C, SIGTERM, a Dask event) is honoured between runs, and the log is
-  rewritten after every run, so every finished run survives even a killed process;
-* an exception escaping ``Benchmark.benchmark()`` (a Python validity checker raising inside a
-  stock planner, say) costs only that run, which is recorded as a crash;
-* each run of our planners gets its own seed, derived from (campaign seed, experiment,
-  planner, run), so a run is repeatable on its own, whatever the sharding
-  (:func:`replay_run` repeats one in-process, to read what the database cannot hold).
-
-What OMPL cannot record for Python planners is added to the recorded experiment data before
-the log is written (the only place additions survive, see ``docs/ompl-2.0.1-notes.md``):
-the planner's ``counters``, the per-run seed, and the experiment's path metrics
-(``ee path length mm REAL``, ``trajectory duration REAL``) computed from the run's solution
-path, which a post-run event copies into Python while the planner still holds it.
-``pe.common`` says which implementation ran (C++ or Python BiTRRT) and how the
-first-solution stop was made.  A Python planner's exception is a CRASH status
-(:func:`~asdtrrt_ompl.planners.base.guard_solve`).
+* a **fresh planner** is made from its :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`
+  (reusing one and calling ``clear()`` between runs crashes AORRTC in ompl 2.0.1, see
+  ``docs/ompl-2.0.1-notes.md``), run by a ``Benchmark`` with ``runCount=1``, so a stop
+  request is honoured between runs and an exception escaping ``benchmark()`` (a Python
+  validity checker raising inside a stock planner) costs only that run (a CRASH);
+* our planners get a seed derived from (campaign seed, experiment, planner, run), so a run
+  repeats on its own whatever the sharding (:func:`replay_run`);
+* a thin counting wrapper around a Python motion validator counts ``checkMotion`` calls and
+  valid answers while the planner solves (OMPL's own counters stay at zero for Python
+  validators, so its ``valid segment fraction`` would read 0): the run records
+  ``validator motion checks``, ``validator valid motions`` and the correct
+  ``valid segment fraction``;
+* a planner for which OMPL records no progress (every Python planner, and any planner
+  behind a wrapper) gets progress samples: time 0, the validator's counts every
+  ``timeBetweenUpdates`` while it solves, and a last sample with its ``iterations`` counter
+  and the ``best cost`` (the solution's length);
+* what OMPL cannot record for Python planners is added to the recorded run before it is
+  sent (see ``docs/ompl-2.0.1-notes.md``): counters (a pipeline's include ``post time``),
+  the seeds, the innermost planner's graph size, the experiment's path metrics; and the
+  settings of :func:`~asdtrrt_ompl.bench.records.planner_settings`.
 """
 
 from __future__ import annotations
 
 import inspect
 import math
-import os
+import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import ompl.base as ob
 import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 
+from asdtrrt_ompl.bench.logfile import MAX_MEM_MB, LogHeader
+from asdtrrt_ompl.bench.records import (
+    STATUS_CRASH,
+    RunRecord,
+    log_value,
+    planner_chain,
+    planner_settings,
+    property_name,
+)
 from asdtrrt_ompl.bench.spec import ShardTask
 from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
 from asdtrrt_ompl.planners.base import guard_solve
 from asdtrrt_ompl.planners.configs import PlannerConfig, load_reference
-from asdtrrt_ompl.planners.first_solution import first_solution_planner, set_path_length_objective
-from asdtrrt_ompl.planners.registry import implementation_of, planner_params
-from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
-
-#: Index of "Crash" in OMPL's ``status`` enum as the log writes it.
-STATUS_CRASH = 7
-_MAX_MEM_MB = 4096.0
-
-
-@dataclass(frozen=True)
-class RunEvent:
-    """One finished run, for progress displays."""
-
-    experiment: str
-    planner: str
-    run: int
-    status: int
-    time: float
-    shard: int
+from asdtrrt_ompl.planners.first_solution import (
+    FirstSolution,
+    first_solution_planner,
+    set_path_length_objective,
+)
+from asdtrrt_ompl.planners.registry import planner_params
+from asdtrrt_ompl.planners.seeding import derive_seed
 
 
-@dataclass
-class PlannerRecord:
-    """Everything recorded for one planner of a shard (plain Python, picklable)."""
-
-    name: str
-    common: dict[str, str] = field(default_factory=dict)
-    runs: list[dict[str, str]] = field(default_factory=list)
-    progress_names: list[str] = field(default_factory=list)
-    progress: list[list[dict[str, str]]] = field(default_factory=list)
-
-
-@dataclass
-class ShardResult:
-    """What a shard returns: its records, the log text, and whether it was stopped early."""
-
-    experiment: str
-    shard: int
-    records: list[PlannerRecord]
-    log_text: str
-    stopped: bool
-    global_seed: int
-
-
-# -- small helpers ------------------------------------------------------------------------
-def property_name(key: str) -> str:
-    """A counter name that survives the log format and SQL (letters, digits, spaces)."""
-    cleaned = "".join(c if c.isalnum() else " " for c in key)
-    return " ".join(cleaned.split()) or "value"
-
-
-def _value(x) -> str:
-    """A log value: the log is split on '; ', so no ';' or newlines may appear."""
-    if isinstance(x, bool):
-        return "1" if x else "0"
-    if isinstance(x, float):
-        return repr(x) if math.isfinite(x) else ("inf" if x > 0 else "nan")
-    return " ".join(str(x).replace(";", ",").split())
-
-
-def _runprops(d: dict[str, str]) -> ot.RunProperties:
-    rp = ot.RunProperties()
-    for k, v in d.items():
-        rp[k] = v
-    return rp
-
-
+# -- making planners ----------------------------------------------------------------------
 def _accepts(factory: Callable, name: str) -> bool:
     try:
         params = inspect.signature(factory).parameters
@@ -124,19 +81,6 @@ def make_planner_for(config: PlannerConfig, si: ob.SpaceInformation, extra: dict
         known = planner_params(config.planner)
         accepted = {k: v for k, v in extra.items() if known is None or k in known}
     return config.make(si, **accepted)
-
-
-# -- the shard ----------------------------------------------------------------------------
-@dataclass
-class _Entry:
-    config: PlannerConfig
-    planner: ob.Planner
-    inner: ob.Planner
-    setup: og.SimpleSetup
-    bench: ot.Benchmark
-    record: PlannerRecord
-    limit: float
-    captured: list = field(default_factory=list)
 
 
 def _objective_mode(config: PlannerConfig, first_solution: bool) -> str:
@@ -167,22 +111,26 @@ def _objective_setup(experiment, mode: str) -> og.SimpleSetup:
     return ss
 
 
-def _planner_pair(config: PlannerConfig, experiment, ss: og.SimpleSetup, mode: str,
-                  max_iterations: int) -> tuple[ob.Planner, ob.Planner, str]:
-    """``(inner, planner to run, how it stops)``: ``inner`` is the configured planner, the
-    one to run may wrap it to stop at the first solution."""
-    extra = {**experiment.planner_params(config.planner), "max_iterations": max_iterations}
-    inner = make_planner_for(config, ss.getSpaceInformation(), extra)
-    guard_solve(inner)
-    planner, stop_how = inner, "n/a"
-    if mode == "first-solution":
-        planner, stop_how = first_solution_planner(inner, config.planner)
-    return inner, planner, stop_how
-
-
 def run_seed(campaign_seed: int, experiment: str, display_name: str, run: int) -> int:
     """The seed of one run of a seeded planner: the same in every process and sharding."""
     return derive_seed(campaign_seed, experiment, display_name, run)
+
+
+def _planner_pair(config: PlannerConfig, experiment, ss: og.SimpleSetup, mode: str,
+                  max_iterations: int, seed: int) -> tuple[ob.Planner, str]:
+    """``(planner to run, how it stops)``: the configured planner, wrapped to stop at its
+    first solution where the protocol needs it; seeded where it has a seed."""
+    extra = {**experiment.planner_params(config.planner), "max_iterations": max_iterations,
+             "seed": seed}
+    planner = make_planner_for(config, ss.getSpaceInformation(), extra)
+    guard_solve(planner)
+    stop_how = "n/a"
+    if mode == "first-solution":
+        planner, stop_how = first_solution_planner(planner, config.planner)
+    for p in planner_chain(planner):
+        if hasattr(p, "seed"):
+            p.seed = seed
+    return planner, stop_how
 
 
 def experiment_named(task: ShardTask):
@@ -194,81 +142,12 @@ def experiment_named(task: ShardTask):
     return by_name[task.experiment]
 
 
-def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,
-              report: Callable[[RunEvent], None] | None = None) -> ShardResult:
-    """Run ``task``'s runs of every planner; write and return the OMPL log.
-
-    Parameters
-    ----------
-    task : ShardTask
-    should_stop : callable
-        Polled before every run; True ends the shard after the run in progress.
-    report : callable, optional
-        Called with a :class:`RunEvent` after every run.
-    """
-    global_seed = seed_global_rng(derive_seed(task.seed, "global", task.experiment, task.shard))
-    experiment = experiment_named(task)
-
-    setups: dict[str, og.SimpleSetup] = {}
-    entries: list[_Entry] = []
-    for config in task.planners:
-        mode = _objective_mode(config, task.first_solution)
-        if mode not in setups:
-            setups[mode] = _objective_setup(experiment, mode)
-        ss = setups[mode]
-        inner, planner, stop_how = _planner_pair(config, experiment, ss, mode,
-                                                 task.max_iterations)
-        bench = ot.Benchmark(ss, experiment.name)
-        bench.addPlanner(planner)
-        record = PlannerRecord(name="")
-        entry = _Entry(config, planner, inner, ss, bench, record,
-                       task.limit_for(config.display_name))
-        record.common = {"implementation": implementation_of(inner),
-                         "planner": config.planner,
-                         "first solution stop": stop_how,
-                         "protocol": "first solution" if task.first_solution else "equal time"}
-        bench.setPostRunEvent(_capture(entry))
-        entries.append(entry)
-
-    header: dict | None = None
-    stopped = False
-    started = time.time()
-    for run in range(task.first_run, task.first_run + task.runs):
-        for entry in entries:
-            if should_stop():
-                stopped = True
-                break
-            event_status, event_time = _one_run(entry, task, experiment, run)
-            if header is None:
-                header = _header(entry.bench)
-            if report is not None:
-                report(RunEvent(experiment.name, entry.config.display_name, run, event_status,
-                                event_time, task.shard))
-            if task.log_path:
-                _write_log(task.log_path, entries, setups, experiment.name, header, task,
-                           time.time() - started, global_seed)
-        if stopped:
-            break
-    text = ""
-    if header is not None:
-        path = task.log_path or os.path.join(
-            os.environ.get("TMPDIR", "/tmp"), f"bench-{os.getpid()}-{task.shard}.log")
-        _write_log(path, entries, setups, experiment.name, header, task,
-                   time.time() - started, global_seed)
-        with open(path) as fh:
-            text = fh.read()
-        if not task.log_path:
-            os.remove(path)
-    return ShardResult(experiment.name, task.shard, [e.record for e in entries], text, stopped,
-                       global_seed)
-
-
 def replay_run(experiment, config: PlannerConfig, campaign_seed: int, run: int,
                time_limit: float, max_iterations: int, first_solution: bool = True
                ) -> tuple[ob.Planner, og.SimpleSetup, ob.PlannerStatus]:
     """Run one run of a campaign again, in this process and outside OMPL's Benchmark.
 
-    The planner is made, configured and seeded as :func:`run_shard` makes it, so a seeded
+    The planner is made, configured and seeded as the benchmark makes it, so a seeded
     planner (ours) repeats its run exactly when the run ended on its own (a solution, the
     iteration cap) rather than at the time limit; stock planners draw from OMPL's global
     RNG and do not repeat.  The caller can then read what the database cannot hold, such as
@@ -281,148 +160,312 @@ def replay_run(experiment, config: PlannerConfig, campaign_seed: int, run: int,
     """
     mode = _objective_mode(config, first_solution)
     ss = _objective_setup(experiment, mode)
-    inner, planner, _ = _planner_pair(config, experiment, ss, mode, max_iterations)
-    if hasattr(inner, "seed"):
-        inner.seed = run_seed(campaign_seed, experiment.name, config.display_name, run)
+    seed = run_seed(campaign_seed, experiment.name, config.display_name, run)
+    planner, _ = _planner_pair(config, experiment, ss, mode, max_iterations, seed)
     ss.setPlanner(planner)
     status = ss.solve(time_limit)
-    return inner, ss, status
+    return (planner.inner if isinstance(planner, FirstSolution) else planner), ss, status
 
 
-def _capture(entry: _Entry):
+# -- counting motion checks ---------------------------------------------------------------
+class CountingMotionValidator(ob.MotionValidator):
+    """A Python motion validator's checks, counted while :attr:`armed`.
+
+    Everything else (``exact``, ``precheck``, ``check_fine``, ...) is the wrapped
+    validator's; ``check_values`` (the array form our planners call instead of
+    ``si.checkMotion``) is counted like ``checkMotion``.
+    """
+
+    def __init__(self, si: ob.SpaceInformation, inner: ob.MotionValidator):
+        super().__init__(si)
+        self._inner = inner
+        self.calls = 0
+        self.valid = 0
+        self.armed = False
+        direct = getattr(inner, "check_values", None)
+        if callable(direct):
+            def check_values(a, b):
+                return self._count(direct(a, b))
+            self.check_values = check_values
+
+    def __getattr__(self, name):
+        if name.startswith("__") or name == "_inner":
+            raise AttributeError(name)
+        return getattr(self._inner, name)
+
+    def _count(self, ok) -> bool:
+        ok = bool(ok)
+        if self.armed:
+            self.calls += 1
+            self.valid += ok
+        return ok
+
+    def checkMotion(self, s1, s2) -> bool:  # noqa: N802 - OMPL's name
+        return self._count(self._inner.checkMotion(s1, s2))
+
+    def reset(self) -> None:
+        self.calls = self.valid = 0
+        self.armed = False
+
+
+def install_counter(ss: og.SimpleSetup) -> CountingMotionValidator | None:
+    """Wrap ``ss``'s motion validator in a counter if it is a Python one (a C++ validator
+    keeps OMPL's own counters, which are right)."""
+    si = ss.getSpaceInformation()
+    mv = si.getMotionValidator()
+    if mv is None or (type(mv).__module__ or "").startswith("ompl"):
+        return None
+    counter = CountingMotionValidator(si, mv)
+    si.setMotionValidator(counter)
+    si._asdtrrt_counter = (counter, mv)  # both must outlive the setup
+    return counter
+
+
+class _Sampler:
+    """Samples a counter every ``interval`` seconds of a solve (a Python thread: it gets the
+    interpreter whenever the planner or the validator runs Python code)."""
+
+    def __init__(self, counter: CountingMotionValidator | None, interval: float):
+        self.counter = counter
+        self.interval = interval
+        self.samples: list[tuple[float, int, int]] = []
+        self.t0 = 0.0
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    def start(self) -> None:
+        self.t0 = time.perf_counter()
+        if self.counter is not None:
+            self.counter.armed = True
+            self._thread = threading.Thread(target=self._loop, daemon=True)
+            self._thread.start()
+
+    def _loop(self) -> None:
+        while not self._stop.wait(self.interval):
+            c = self.counter
+            self.samples.append((time.perf_counter() - self.t0, c.calls, c.valid))
+
+    def stop(self) -> None:
+        if self.counter is not None:
+            self.counter.armed = False
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join()
+
+
+# -- one run ------------------------------------------------------------------------------
+@dataclass
+class _Setup:
+    ss: og.SimpleSetup
+    counter: CountingMotionValidator | None
+
+
+def _request(limit: float, simplify: bool) -> ot.Request:
+    return ot.Request(limit, MAX_MEM_MB, 1, _update_interval(limit), False, False, simplify)
+
+
+def _update_interval(limit: float) -> float:
+    return min(0.5, max(0.05, limit / 400.0))
+
+
+def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
+            global_seed: int, on_made: Callable[[int | None], None] = lambda seed: None
+            ) -> tuple[RunRecord, LogHeader | None]:
+    """Run ``task.planners[index]`` once (run index ``run``) on a fresh planner.
+
+    ``on_made(seed)`` is called once the planner is made, with its seed (None for a planner
+    without one), before it runs.
+    """
+    config = task.planners[index]
+    mode = _objective_mode(config, task.first_solution)
+    limit = task.limit_for(config.display_name)
+    seed = run_seed(task.seed, experiment.name, config.display_name, run)
+    planner, stop_how = _planner_pair(config, experiment, setup.ss, mode, task.max_iterations,
+                                      seed)
+    chain = planner_chain(planner)
+    seeded = any(hasattr(p, "seed") for p in chain)
+    on_made(seed if seeded else None)
+    counter = setup.counter
+    if counter is not None:
+        counter.reset()
+    sampler = _Sampler(counter, _update_interval(limit))
+    captured: list = []
+    bench = ot.Benchmark(setup.ss, experiment.name)
+    bench.addPlanner(planner)
+    bench.setPreRunEvent(lambda p: sampler.start())
+    bench.setPostRunEvent(_capture(setup.ss, chain, sampler, captured))
+    header = None
+    progress_names: list[str] = []
+    progress: list[dict[str, str]] = []
+    t0 = time.perf_counter()
+    try:
+        bench.benchmark(_request(limit, task.simplify))
+        data = bench.getRecordedExperimentData()
+        pe = data.planners[0]
+        name = pe.name
+        props = pe.runs[0].to_dict()
+        common = pe.common.to_dict()
+        header = LogHeader.from_benchmark(bench)
+        if list(pe.progressPropertyNames) and len(pe.runsProgressData):
+            progress_names = sorted(pe.progressPropertyNames)
+            progress = [s if isinstance(s, dict) else s.to_dict()
+                        for s in pe.runsProgressData[0]]
+    except Exception as exc:  # noqa: BLE001 - one run's failure must not end the campaign
+        sampler.stop()
+        elapsed = time.perf_counter() - t0
+        ou.OMPL_ERROR(f"{config.display_name}: run {run} raised {type(exc).__name__}: {exc}")
+        name, common = "geometric_" + planner.getName(), {}
+        props = {"status ENUM": str(STATUS_CRASH), "solved BOOLEAN": "0",
+                 "time REAL": log_value(min(elapsed, limit)),
+                 "crash message VARCHAR": log_value(f"{type(exc).__name__}: {exc}")[:400]}
+    values, graph, counters, error = (captured[-1] if captured else
+                                      (None, None, _counters(chain), _last_error(chain)))
+    settings = planner_settings(config, planner, stop_how, task.first_solution)
+    common = {**settings, **common}
+    props.update(_extras(setup.ss, experiment, run, seed if seeded else None, global_seed,
+                         values, graph, counters, error, task.shard))
+    if counter is not None:
+        props["validator motion checks INTEGER"] = str(counter.calls)
+        props["validator valid motions INTEGER"] = str(counter.valid)
+        props["valid segment fraction REAL"] = (log_value(counter.valid / counter.calls)
+                                                if counter.calls else "nan")
+    if not progress_names:
+        progress_names, progress = _our_progress(sampler, props, counters, counter)
+    record = RunRecord(planner=index, run=run, name=name, common=common, props=props,
+                       progress_names=progress_names, progress=progress)
+    return record, header
+
+
+def _counters(chain: list[ob.Planner]) -> dict:
+    for p in chain:
+        counters = getattr(p, "counters", None)
+        if isinstance(counters, dict):
+            return dict(counters)
+    return {}
+
+
+def _last_error(chain: list[ob.Planner]) -> str | None:
+    for p in chain:
+        error = getattr(p, "last_error", None)
+        if error:
+            return error
+    return None
+
+
+def _capture(ss: og.SimpleSetup, chain: list[ob.Planner], sampler: _Sampler, captured: list):
     """Post-run event: copy the solution path while the planner's pdef still holds it.
 
     Properties added here are dropped by OMPL (the callback gets a copy), so the values are
-    kept in Python and injected after ``benchmark()``.
+    kept in Python and added to the recorded run after ``benchmark()``.
     """
-    si = entry.setup.getSpaceInformation()
+    si = ss.getSpaceInformation()
     dim = si.getStateDimension()
 
     def post_run(planner, run):
+        sampler.stop()
         pdef = planner.getProblemDefinition()
         values = None
         if pdef.hasExactSolution():
             values = path_values(pdef.getSolutionPath(), dim)
         graph = None
-        if entry.inner is not entry.planner:
+        core = chain[-1]
+        if core is not chain[0] and (type(core).__module__ or "").startswith("ompl."):
+            # OMPL reads the graph of the planner it runs (a wrapper): read the inner one.
             data = ob.PlannerData(si)
-            entry.inner.getPlannerData(data)
+            core.getPlannerData(data)
             if data.numVertices() > 0:
                 graph = (data.numVertices(), data.numEdges())
-        # Benchmark clears the planner after its runs: read the counters now.
-        counters = dict(getattr(entry.inner, "counters", {}) or {})
-        error = getattr(entry.inner, "last_error", None)
-        entry.captured.append((values, graph, counters, error))
+        captured.append((values, graph, _counters(chain), _last_error(chain)))
 
     return post_run
 
 
-def _one_run(entry: _Entry, task: ShardTask, experiment, run: int) -> tuple[int, float]:
-    planner = entry.inner
-    seed = None
-    if hasattr(planner, "seed"):
-        seed = run_seed(task.seed, experiment.name, entry.config.display_name, run)
-        planner.seed = seed
-    if hasattr(planner, "counters"):
-        planner.counters = {}
-    if hasattr(planner, "last_error"):
-        planner.last_error = None
-    entry.captured.clear()
-    request = ot.Request(entry.limit, _MAX_MEM_MB, 1,
-                         min(0.5, max(0.05, entry.limit / 400.0)), False, False, task.simplify)
-    t0 = time.perf_counter()
-    props: dict[str, str]
-    progress: list[dict[str, str]] = []
-    try:
-        entry.bench.benchmark(request)
-        data = entry.bench.getRecordedExperimentData()
-        pe = data.planners[0]
-        entry.record.name = pe.name
-        props = pe.runs[0].to_dict()
-        common = pe.common.to_dict()
-        entry.record.common = {**common, **entry.record.common}
-        if list(pe.progressPropertyNames):
-            entry.record.progress_names = list(pe.progressPropertyNames)
-            progress = [s if isinstance(s, dict) else s.to_dict()
-                        for s in pe.runsProgressData[0]] if len(pe.runsProgressData) else []
-    except Exception as exc:  # noqa: BLE001 - one run's failure must not end the campaign
-        elapsed = time.perf_counter() - t0
-        ou.OMPL_ERROR(f"{entry.config.display_name}: run {run} raised {type(exc).__name__}: {exc}")
-        if not entry.record.name:
-            entry.record.name = "geometric_" + entry.planner.getName()
-        props = {"status ENUM": str(STATUS_CRASH), "solved BOOLEAN": "0",
-                 "time REAL": _value(min(elapsed, entry.limit)),
-                 "crash message VARCHAR": _value(f"{type(exc).__name__}: {exc}")[:400]}
-    values, graph, counters, error = (entry.captured[-1] if entry.captured else
-                                      (None, None, {}, getattr(planner, "last_error", None)))
-    props.update(_extras(entry, experiment, run, seed, values, graph, counters, error,
-                         task.shard))
-    entry.record.runs.append(props)
-    if entry.record.progress_names or progress:
-        # Keep progress rows aligned with runs (the log reader pairs them by index).
-        while len(entry.record.progress) < len(entry.record.runs) - 1:
-            entry.record.progress.append([])
-        entry.record.progress.append(progress)
-    status = int(props.get("status ENUM", STATUS_CRASH) or STATUS_CRASH)
-    return status, float(props.get("time REAL") or 0.0)
-
-
-def _extras(entry: _Entry, experiment, run: int, seed: int | None, values, graph,
-            counters: dict, error: str | None, shard: int) -> dict[str, str]:
-    out = {"run INTEGER": str(run), "shard INTEGER": str(shard)}
+def _extras(ss: og.SimpleSetup, experiment, run: int, seed: int | None, global_seed: int,
+            values, graph, counters: dict, error: str | None, shard: int) -> dict[str, str]:
+    out = {"run INTEGER": str(run), "shard INTEGER": str(shard),
+           "global seed INTEGER": str(global_seed)}
     if seed is not None:
         out["seed INTEGER"] = str(seed)
     for key, value in sorted(counters.items()):
-        out[f"{property_name(key)} REAL"] = _value(float(value))
+        try:
+            out[f"{property_name(key)} REAL"] = log_value(float(value))
+        except (TypeError, ValueError):
+            continue
     if error:
-        out["crash message VARCHAR"] = _value(error)[:400]
+        out["crash message VARCHAR"] = log_value(error)[:400]
     if graph is not None:
         out["graph states INTEGER"], out["graph motions INTEGER"] = map(str, graph)
     if values is not None and len(values):
-        si = entry.setup.getSpaceInformation()
+        si = ss.getSpaceInformation()
         try:
-            metrics = experiment.path_metrics(entry.setup, make_path(si, values))
+            metrics = experiment.path_metrics(ss, make_path(si, values))
         except Exception as exc:  # noqa: BLE001 - a metric bug must not lose the run
             ou.OMPL_WARN(f"{experiment.name}: path metrics failed: {type(exc).__name__}: {exc}")
             metrics = {}
         for key, value in metrics.items():
-            out[key] = _value(float(value))
+            out[key] = log_value(float(value))
     return out
 
 
-def _header(bench: ot.Benchmark) -> dict:
-    data = bench.getRecordedExperimentData()
-    return {k: getattr(data, k) for k in ("host", "cpuInfo", "setupInfo", "startTime")}
+def _our_progress(sampler: _Sampler, props: dict, counters: dict,
+                  counter: CountingMotionValidator | None
+                  ) -> tuple[list[str], list[dict[str, str]]]:
+    """Progress samples of a planner OMPL records none for (see the module docstring)."""
+    end = float(props.get("time REAL") or 0.0)
+    solved = props.get("status ENUM") == "6"
+    cost = props.get("solution length REAL") if solved else None
+    iterations = counters.get("iterations")
+    names = ["best cost REAL", "iterations INTEGER", "time REAL"]
+    if counter is not None:
+        names += ["validator motion checks INTEGER", "validator valid motions INTEGER"]
+    # Iterations are known only from a planner's counter (at the end); 0 at the start then.
+    start_iterations = "0" if iterations is not None else "nan"
+    rows = [{"time REAL": "0.0", "iterations INTEGER": start_iterations, "best cost REAL": "inf",
+             "validator motion checks INTEGER": "0", "validator valid motions INTEGER": "0"}]
+    for t, calls, valid in sampler.samples:
+        if 0.0 < t < end:  # a sample taken after the solve ended (a starved thread) is dropped
+            rows.append({"time REAL": log_value(t), "iterations INTEGER": "nan",
+                         "best cost REAL": "inf",
+                         "validator motion checks INTEGER": str(calls),
+                         "validator valid motions INTEGER": str(valid)})
+    if end > 0.0:
+        rows.append({"time REAL": log_value(end),
+                     "iterations INTEGER": (str(int(iterations)) if iterations is not None
+                                            else "nan"),
+                     "best cost REAL": cost if cost else "inf",
+                     "validator motion checks INTEGER": str(counter.calls if counter else 0),
+                     "validator valid motions INTEGER": str(counter.valid if counter else 0)})
+    return names, [{k: v for k, v in row.items() if k in names} for row in rows]
 
 
-def _write_log(path: str, entries: list[_Entry], setups: dict, name: str, header: dict,
-               task: ShardTask, duration: float, global_seed: int) -> None:
-    """Write the shard's OMPL log through OMPL's own writer (atomically)."""
-    writer = ot.Benchmark(next(iter(setups.values())), name)
-    data = writer.getRecordedExperimentData()
-    for key, value in header.items():
-        setattr(data, key, value)
-    data.name = name
-    data.seed = global_seed
-    data.maxTime = max(e.limit for e in entries)
-    data.maxMem = _MAX_MEM_MB
-    data.totalDuration = duration
-    data.runCount = max((len(e.record.runs) for e in entries), default=0)
-    planners = []
-    for e in entries:
-        if not e.record.runs:
-            continue
-        pe = ot.PlannerExperiment()
-        pe.name = e.record.name
-        pe.common = _runprops({**e.record.common, "time limit": _value(e.limit)})
-        pe.runs = [_runprops(r) for r in e.record.runs]
-        if e.record.progress_names:
-            progress = e.record.progress + [[]] * (len(e.record.runs) - len(e.record.progress))
-            pe.progressPropertyNames = e.record.progress_names
-            pe.runsProgressData = progress
-        planners.append(pe)
-    data.planners = planners
-    tmp = f"{path}.tmp{os.getpid()}"
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    writer.saveResultsToFile(tmp)
-    os.replace(tmp, path)
+# -- a worker's share of a shard ----------------------------------------------------------
+def run_items(task: ShardTask, items: list[tuple[int, int]], global_seed: int,
+              should_stop: Callable[[], bool],
+              on_start: Callable[[int, int], None],
+              on_record: Callable[[RunRecord, LogHeader | None], None],
+              on_made: Callable[[int | None], None] = lambda seed: None) -> None:
+    """Run ``items`` (``(run, planner index)`` pairs) of ``task`` in this process.
+
+    ``should_stop`` is polled before every run; ``on_start(run, index)`` is called before a
+    run's planner is made, ``on_made(seed)`` once it is made, ``on_record(record, header)``
+    after the run (``header`` with the first record only).
+    """
+    experiment = experiment_named(task)
+    setups: dict[str, _Setup] = {}
+    sent_header = False
+    for run, index in items:
+        if should_stop():
+            return
+        mode = _objective_mode(task.planners[index], task.first_solution)
+        if mode not in setups:
+            ss = _objective_setup(experiment, mode)
+            setups[mode] = _Setup(ss, install_counter(ss))
+        on_start(run, index)
+        record, header = one_run(task, experiment, setups[mode], index, run, global_seed,
+                                 on_made)
+        on_record(record, None if sent_header else header)
+        sent_header = sent_header or header is not None
+
+
+__all__ = ["CountingMotionValidator", "experiment_named", "install_counter",
+           "make_planner_for", "one_run", "replay_run", "run_items", "run_seed"]

@@ -17,19 +17,21 @@ from asdtrrt_ompl.planners.seeding import derive_seed
 
 def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limit: float,
                    should_stop: Callable[[], bool] = lambda: False,
-                   report: Callable[[str], None] | None = None) -> pd.DataFrame:
+                   report: Callable[[str], None] | None = None,
+                   first_trial: int = 0) -> pd.DataFrame:
     """One row per planner and trial: planner, trial, seed, success, operation_time [s],
     ee_path_mm, planning_time [s].
 
     ``configs`` are :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is
-    polled before every trial, ``report`` gets one line per finished trial.
+    polled before every trial, ``report`` gets one line per finished trial.  Trials are
+    numbered from ``first_trial`` (a resumed campaign continues the numbering and seeds).
     """
     from asdtrrt_ompl.problem.roadway import load_problem
     from asdtrrt_ompl.task.plan import run_task
 
     problem = load_problem(problem_path)
     rows = []
-    for trial in range(trials):
+    for trial in range(first_trial, first_trial + trials):
         trial_seed = derive_seed(seed, "whole task", trial)
         for config in configs:
             if should_stop():

@@ -5,18 +5,25 @@ from __future__ import annotations
 import os
 import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 from asdtrrt_ompl.errors import CommandError
+from asdtrrt_ompl.outputs.safe_dir import STAGING_PREFIX, Layout, OutputDir
+
+#: Who writes a plan's directory (its manifest says so).
+TOOL = "asdtrrt plan"
 
 
 def plan_command(args) -> int:
     """``python -m asdtrrt_ompl plan PROBLEM [--planner] [--retime] [--seed] [--time] --out``.
 
-    Writes into a temporary directory beside ``--out`` and renames it at the end, so a
-    failure leaves no output directory.  Exit 0 on success, 1 when a segment fails (the
-    message names it) or the final trajectory fails its re-check.
+    ``--out`` is checked before planning (:mod:`asdtrrt_ompl.outputs.safe_dir`): it must be
+    a new or empty directory (with ``--force``, where the parser offers it: one holding only
+    an earlier plan's outputs, which are replaced); no other file is ever deleted or
+    replaced.  The outputs are written into a staging directory inside ``--out`` and moved
+    into place when all are written, so a failure leaves no output (and no directory, if
+    this run would have created it).  Exit 0 on success, 1 when a segment fails (the message
+    names it) or the final trajectory fails its re-check.
     """
     from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.outputs.plan_outputs import summary_dict, write_command, write_outputs
@@ -30,6 +37,9 @@ def plan_command(args) -> int:
         float(args.time)
     config = find_planner_config(args.planner)
     out = Path(args.out)
+    outputs = OutputDir(out, TOOL, Layout(exclusive=True),
+                        "force" if getattr(args, "force", False) else "new",
+                        hint="give a new or empty directory").check()
 
     def report(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
@@ -41,29 +51,38 @@ def plan_command(args) -> int:
         raise CommandError(result.message)
     world = build_world(problem)
     summary = summary_dict(result, config, retime, seed, limit, world)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
-    try:
-        write_outputs(tmp, result, world, summary)
-        write_command(tmp, f"python -m asdtrrt_ompl plan {args.problem} --planner {args.planner} "
-                           f"--retime {retime} --seed {seed}"
-                           + (f" --time {args.time:g}" if getattr(args, "time", None) is not None
-                              else "")
-                           + f" --out {args.out}")
-        if out.exists():
-            old = out.with_name(f".{out.name}.old-{os.getpid()}")
-            out.rename(old)
-            tmp.rename(out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            tmp.rename(out)
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp, ignore_errors=True)
+    command = (f"python -m asdtrrt_ompl plan {args.problem} --planner {args.planner} "
+               f"--retime {retime} --seed {seed}"
+               + (f" --time {args.time:g}" if getattr(args, "time", None) is not None else "")
+               + f" --out {args.out}")
+    _write(outputs, lambda d: (write_outputs(d, result, world, summary),
+                               write_command(d, command)))
     print(f"wrote {out}: duration {summary['duration_s']:.2f} s, EE path "
           f"{summary['ee_path_length_mm']:.0f} mm, tilt {summary['max_pipe_tilt_deg']:.3f} deg, "
           f"planning {summary['planning_time_s']:.2f} s")
     return 0
+
+
+def _write(outputs: OutputDir, write) -> None:
+    """Run ``write(directory)`` in a staging directory, then move every file it made into
+    ``outputs`` (each claimed first); a failure removes what this run made."""
+    outputs.open()
+    staging = outputs.root / f"{STAGING_PREFIX}{os.getpid()}"
+    staging.mkdir()
+    try:
+        write(staging)
+        mask = os.umask(0)
+        os.umask(mask)
+        for made in sorted(p for p in staging.rglob("*") if p.is_file()):
+            # Normal modes for every output (a writer using mkstemp leaves 0600).
+            os.chmod(made, 0o666 & ~mask)
+            os.replace(made, outputs.claim(made.relative_to(staging)))
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        outputs.discard()
+        raise
+    shutil.rmtree(staging, ignore_errors=True)  # this run's own, now empty, directory
+    outputs.set_status("complete")
 
 
 __all__ = ["plan_command"]

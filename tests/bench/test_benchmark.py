@@ -291,21 +291,18 @@ def test_stop_request_keeps_finished_runs(tmp_path):
     stop = StopSignal()
     seen = []
 
-    class Counting:
-        def update(self, event):
-            seen.append(event)
-            if len(seen) == 4:
-                stop.request()
+    def counting(event):
+        seen.append(event)
+        if len(seen) == 4:
+            stop.request()
 
-    from asdtrrt_ompl.bench import campaign as campaign_mod
-
-    c = _campaign(tmp_path, runs=20)
-    shards = campaign_mod.plan_shards(c)
-    results, failures, stopped = campaign_mod._run_here(shards, Counting(), stop)
-    assert stopped and not failures
-    db = build_database(tmp_path / "benchmark.db", [s.log_path for s in shards])
-    runs = _runs(db)
-    assert len(runs) == 4 == len(seen)  # stopped after the run in progress, kept all four
+    result = run_campaign(_campaign(tmp_path, runs=20), show_progress=False, stop=stop,
+                          on_run=counting)
+    assert result.stopped and not result.failures
+    runs = _runs(result.database)
+    # Stopped after the run in progress when the request came (the worker may have started
+    # the fifth), and every finished run was reported and kept.
+    assert 4 <= len(runs) == len(seen) <= 5
 
 
 def test_sigint_to_run_py_keeps_finished_runs(tmp_path):
@@ -414,7 +411,7 @@ def test_summary_tables_and_targets():
     df = pd.DataFrame(rows)
     lines = check_targets(df)
     assert any(line.strip().startswith("MISS") and "0.8 x RRTstar" in line for line in lines)
-    assert any(line.strip().startswith("PASS") and "0.85 x RRTConnect" in line
+    assert any(line.strip().startswith("PASS") and "0.6 x RRTConnect " in line
                for line in lines)
     assert any(line.strip().startswith("PASS") and "every run: 3/3" in line for line in lines)
     table = task_table(pd.DataFrame({

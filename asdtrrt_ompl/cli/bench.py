@@ -1,0 +1,216 @@
+"""``asdtrrt bench PROBLEM`` (and ``benchmark/run.py PROBLEM``): the benchmark campaign.
+
+    asdtrrt bench problems/roadway.yaml
+    asdtrrt bench problems/plane2d.yaml --quick --planners ASDTRRT,RRTConnect
+    asdtrrt bench problems/roadway.yaml --jobs 2 --seed 7 --out runs/roadway
+    asdtrrt bench problems/roadway.yaml --resume --out runs/roadway --runs 10
+
+Defaults come from the problem file's ``benchmark`` section (the paper's protocol); ``--quick``
+uses its quick preset.  Writes ``logs/*.log`` (OMPL logs), ``benchmark.db`` (OMPL's log
+reader: Planner Arena opens it), ``summary.csv``, ``summary.md`` (targets, failures and, for
+the roadway, the whole-task table), ``task_runs.csv``, ``plots/*.png`` and ``command.txt``
+into ``--out``; without it, into ``results/<problem>/`` (replacing this tool's earlier
+outputs there, as ``--force`` does), or with ``--quick`` into a new scratch directory under
+the system's temporary directory (printed).  A directory that is not empty is refused
+unless ``--force`` (replace this tool's outputs there, never other files) or ``--resume``
+(add runs to its campaign) is given; the rules are in
+:mod:`asdtrrt_ompl.outputs.safe_dir`.
+
+Runs execute in worker processes (one per shard, replaced after a crash), a fresh planner per
+run: a planner that crashes its process costs that run (a CRASH row), one that overruns its
+limit is killed and recorded as a timeout.  Ctrl-C or SIGTERM stops after the runs in
+progress and keeps every finished run (exit 130 / 143); a second signal stops at once.
+Bad input ends in one line ``<prog>: error: ...`` with exit status 2, a job that could not
+be done with exit status 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import sys
+import traceback
+from pathlib import Path
+
+from asdtrrt_ompl.bench.job import JobRequest, run_job
+from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
+
+BAD_INPUT = (ProblemError, PlannerError, UsageError)
+
+
+# -- the command line ---------------------------------------------------------------------
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not value > 0 or value != value or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+    return value
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of ``benchmark/run.py`` and ``asdtrrt bench`` (one list for both)."""
+    p.add_argument("problem", help="problem file (problems/roadway.yaml, problems/plane2d.yaml)")
+    p.add_argument("--planners", help="comma-separated display names (default: every file in "
+                   "--planner-dir)")
+    p.add_argument("--planner-dir", default=None,
+                   help="directory of planner YAML files (default: the package's, also at "
+                   "planners/)")
+    p.add_argument("--runs", type=_positive_int, help="runs per planner and experiment "
+                   "(default: the problem's; with --resume: runs to add)")
+    p.add_argument("--time", type=_positive_float, help="time limit per run [s] (default: "
+                   "the problem's)")
+    p.add_argument("--seed", type=_seed, default=None, help="campaign seed (default 0)")
+    p.add_argument("--jobs", type=_positive_int, default=1,
+                   help="shards run at once, each in its own worker process (with "
+                   "--scheduler: shards per experiment)")
+    p.add_argument("--scheduler", help="Dask distributed scheduler address (tcp://host:port); "
+                   "its workers must see the problem at this machine's absolute path")
+    p.add_argument("--out", help="output directory (default: results/<problem>/; with --quick "
+                   "a new scratch directory under the system's temporary directory)")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--force", action="store_true",
+                      help="write into a non-empty --out, replacing this tool's earlier "
+                      "outputs there (never other files)")
+    mode.add_argument("--resume", action="store_true",
+                      help="add runs to the campaign in --out (same protocol; run numbers "
+                      "continue; earlier runs are kept)")
+    p.add_argument("--quick", action="store_true", help="the problem's quick preset (CI)")
+    p.add_argument("--equal-time", action="store_true",
+                   help="optimizing planners get AS-DTRRT's median time; compare path quality")
+    p.add_argument("--simplify", action="store_true",
+                   help="let OMPL simplify solutions (adds its 'simplified ...' columns; the "
+                   "path metrics are then of the simplified path)")
+    p.add_argument("--no-task", action="store_true",
+                   help="skip the whole-task table (roadway problems)")
+    p.add_argument("--no-plots", action="store_true", help="skip plots/")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.add_argument("--verbose", action="store_true", help="keep OMPL's Info messages")
+
+
+def build_parser(prog: str = "run.py") -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog=prog, description="Benchmark planners on a problem with "
+                                "OMPL (runs in worker processes: a crash costs one run).")
+    add_arguments(p)
+    return p
+
+
+def command_line(prog: str, args: argparse.Namespace) -> str:
+    """The command that reproduces ``args`` (what ``command.txt`` records)."""
+    parts = [args.problem]
+    for flag, value in (("--planners", args.planners), ("--planner-dir", args.planner_dir),
+                        ("--runs", args.runs), ("--time", args.time), ("--seed", args.seed),
+                        ("--scheduler", args.scheduler), ("--out", args.out)):
+        if value is not None:
+            parts += [flag, str(value)]
+    if args.jobs != 1:
+        parts += ["--jobs", str(args.jobs)]
+    for flag in ("force", "resume", "quick", "equal_time", "simplify", "no_task", "no_plots"):
+        if getattr(args, flag):
+            parts.append("--" + flag.replace("_", "-"))
+    return f"{prog} {shlex.join(parts)}"
+
+
+# -- entry points -------------------------------------------------------------------------
+def main(argv: list[str] | None = None, prog: str = "run.py",
+         default_root: str | Path | None = None) -> int:
+    """Parse ``argv`` and run; the exit status (argparse's 2 for a bad command line)."""
+    args = build_parser(prog).parse_args(sys.argv[1:] if argv is None else argv)
+    return run(args, prog, f"python benchmark/{prog}" if prog.endswith(".py") else prog,
+               default_root)
+
+
+def bench_command(args: argparse.Namespace) -> int:
+    """``asdtrrt bench`` (registered by :mod:`asdtrrt_ompl.cli.main`)."""
+    return run(args, "asdtrrt bench", "asdtrrt bench", None)
+
+
+def entry_point(argv: list[str] | None = None, prog: str = "run.py",
+                default_root: str | Path | None = None) -> None:
+    """Run :func:`main`, flush, and leave with ``os._exit`` on every path.
+
+    nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
+    ``docs/ompl-2.0.1-notes.md``); leaving this way keeps the console to what we printed.
+    """
+    try:
+        code = main(argv, prog, default_root)
+    except SystemExit as exc:  # argparse: --help (0) or a bad command line (2)
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
+    except KeyboardInterrupt:
+        code = 130
+    except BaseException:  # noqa: BLE001 - a bug: show it, then still leave quietly
+        traceback.print_exc()
+        code = 1
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
+def run(args: argparse.Namespace, prog: str, command_prog: str,
+        default_root: str | Path | None) -> int:
+    """Run the campaign of ``args``; every error of the package becomes one line."""
+    from asdtrrt_ompl.bench.campaign import StopSignal
+
+    stop = StopSignal()
+    try:
+        with stop:
+            return _run(args, prog, command_prog, default_root, stop)
+    except KeyboardInterrupt:
+        print(f"{prog}: stopped at once; finished runs are in the logs", file=sys.stderr)
+        return stop.exit_status()
+    except AsdtrrtError as exc:
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        print(f"{prog}: error: {text}", file=sys.stderr)
+        return 2 if isinstance(exc, BAD_INPUT) else 1
+
+
+# -- the campaign -------------------------------------------------------------------------
+def request_of(args: argparse.Namespace) -> JobRequest:
+    """The parsed command line as a :class:`~asdtrrt_ompl.bench.job.JobRequest`."""
+    return JobRequest(
+        problem=Path(args.problem), planners=args.planners, planner_dir=args.planner_dir,
+        runs=args.runs, time=args.time, seed=args.seed, jobs=args.jobs,
+        scheduler=args.scheduler, out=args.out, force=args.force, resume=args.resume,
+        quick=args.quick, equal_time=args.equal_time, simplify=args.simplify,
+        no_task=args.no_task, no_plots=args.no_plots, quiet=args.quiet, verbose=args.verbose)
+
+
+def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
+    request = request_of(args)
+    if not request.problem.is_file():
+        raise UsageError(f"{request.problem}: file not found")
+    if request.scheduler and "://" not in request.scheduler:
+        raise UsageError(f"--scheduler {request.scheduler!r}: expected an address like "
+                         "tcp://host:8786")
+    if request.resume and request.equal_time:
+        raise UsageError("--resume cannot extend an --equal-time campaign (its peers' limits "
+                         "come from the first phase's median); start a new one")
+    return run_job(request, command_line(command_prog, args), stop,
+                   say=lambda line: print(f"{prog}: {line}", file=sys.stderr),
+                   default_root=default_root)
+
+
+__all__ = ["add_arguments", "bench_command", "build_parser", "command_line", "entry_point",
+           "main", "request_of", "run"]
