@@ -92,6 +92,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="planning time limit per segment [s] (default: the problem's)")
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output directory (new or empty)")
+    p.add_argument("--force", action="store_true",
+                   help="replace this command's own earlier outputs in --out (never other "
+                        "files)")
     p.add_argument("--verbose", action="store_true",
                    help="also print OMPL's Info lines (one per planner run)")
     p.set_defaults(func=plan_command)
@@ -109,8 +112,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "(benchmark/run.py)",
                        description="Run the problem's benchmark campaign (the paper's "
                                    "protocol; --quick for its quick preset) through OMPL's "
-                                   "Benchmark, one worker process per run, and write the "
-                                   "database, summaries and plots.")
+                                   "Benchmark (worker processes, a fresh planner per run) "
+                                   "and write the database, summaries and plots.")
     add_bench_arguments(p)
     p.set_defaults(func=bench_command)
     return parser

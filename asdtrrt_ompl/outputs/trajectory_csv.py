@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from asdtrrt_ompl.model.atomic_file import make_public_file
+
 
 def csv_columns(dof: int = 6) -> list[str]:
     """Column names of the trajectory CSV for ``dof`` joints (``j1..j{dof}``)."""
@@ -44,11 +46,14 @@ class TrajectoryTable:
 
 
 def atomic_target(path: Path, suffix: str) -> Path:
-    """A new empty temporary file beside ``path`` (parents created), to be renamed onto it."""
+    """A new empty temporary file beside ``path`` (parents created), to be renamed onto it.
+
+    It has a plain ``open``'s mode (``0o666`` less the umask), not ``mkstemp``'s ``0o600``.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
     os.close(fd)
-    return Path(tmp)
+    return make_public_file(tmp)
 
 
 def write_trajectory_csv(path, times, q, qd, qdd, ee_xyz, pipe_attached) -> Path:

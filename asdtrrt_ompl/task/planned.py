@@ -5,9 +5,10 @@ s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.collision.carry` (pipe level on eve
 motion, eqs 15-18 made exact), solved by the chosen planner, corner-cut by
 :func:`asdtrrt_ompl.planners.shortcut.shorten` (the same post-processing for every planner,
 fully checked by the segment's swept validator), mapped to joints and densified by bisection
-in s until every joint chord keeps the pipe within :data:`~asdtrrt_ompl.task.straight.DENSIFY_TILT` of
-level and within :data:`DENSIFY_DEVIATION` of the certified curve; every chord is certified
-again.  (A free planned segment, the benchmark's approach, uses the 6-D joint space.)
+in s until every joint chord keeps the pipe within
+:data:`~asdtrrt_ompl.task.straight.DENSIFY_TILT` of level and within
+:data:`DENSIFY_DEVIATION` of the certified curve; every chord is certified again.  (A free
+planned segment, the benchmark's approach, uses the 6-D joint space.)
 
 Planner step (paper §4.2: initial step 100 mm)
 ----------------------------------------------
