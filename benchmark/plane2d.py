@@ -4,8 +4,8 @@
     python benchmark/plane2d.py [--runs 50] [--time 20] [--seed 1] [--out results/plane2d]
                                 [--problem problems/plane2d.yaml] [--planners A,B,...]
 
-The planners (default: the packaged planner files ASDTRRT, ASDTRRT-noAPF, ASDTRRT-fixedStep,
-RRTstar, RRTConnect) run as one campaign of :mod:`asdtrrt_ompl.bench`, as
+The planners (default: every packaged planner file: AS-DTRRT, its ablations, its raw search,
+the stock planners and the pipelines) run as one campaign of :mod:`asdtrrt_ompl.bench`, as
 ``benchmark/run.py`` runs them, under the problem file's protocol: the paper's 50 runs,
 20 s per run, S0 = 10 mm (AS-DTRRT's initial step and the stock planners' ``range``: "the
 core parameters of the comparison algorithms are matched"), 5000 iterations at most
@@ -172,8 +172,9 @@ def _campaign(args, outputs, base, configs, names, experiment, problem, protocol
     note = (f"{runs} runs per planner, {limit:g} s limit, S0 = range = "
             f"{protocol.initial_step:g} mm, AS-DTRRT variants capped at "
             f"{protocol.max_iterations} iterations, campaign seed {args.seed} (each run's seed "
-            "derived from it). Time = OMPL's solve time; path = the path each planner returned "
-            "(AS-DTRRT's after its corner cutting, stock planners' raw). RRTstar stops at its "
+            "derived from it). Time = OMPL's solve time (post-processing included); path = the "
+            "path each planner returned, raw paths and pipelines in separate tables. RRTstar "
+            "stops at its "
             f"first solution; {SAME_TIME} optimises for AS-DTRRT's median time "
             f"({same_time:.4f} s)."
             + (" STOPPED EARLY: only finished runs are counted." if stopped else ""))

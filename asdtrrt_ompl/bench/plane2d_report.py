@@ -25,13 +25,17 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench.runner import replay_run, run_seed
-from asdtrrt_ompl.bench.summary import successful
+from asdtrrt_ompl.bench.summary import is_pipeline, successful
 from asdtrrt_ompl.planners.configs import PlannerConfig
 
-#: AS-DTRRT and its two ablations (display names of the packaged planner files).
-OURS = ("ASDTRRT", "ASDTRRT-noAPF", "ASDTRRT-fixedStep")
-#: Table 2's planners: ours, RRT* stopped at its first solution, RRTConnect.
-TABLE2_PLANNERS = (*OURS, "RRTstar", "RRTConnect")
+#: AS-DTRRT and its ablations whose trees are drawn (display names of packaged planner files).
+OURS = ("ASDTRRT", "ASDTRRT-noAPF", "ASDTRRT-fixedStep", "DTRRT")
+#: Table 2's planners: every packaged planner file -- AS-DTRRT, its ablations (the paper's
+#: D-RRT is DTRRT), its raw search, the stock planners (RRT* stopped at its first solution,
+#: RRTConnect, BiTRRT, AORRTC: the stand-in for the paper's Bi-RRT*) and the pipelines.
+TABLE2_PLANNERS = ("ASDTRRT", "ASDTRRT-noAPF", "ASDTRRT-fixedStep", "ASDTRRT-noRetry",
+                   "ASDTRRT-eager", "DTRRT", "ASDTRRT-raw", "RRTstar", "RRTConnect", "BiTRRT",
+                   "AORRTC", "RRTConnect+simplify", "RRTConnect+cut", "BiTRRT+simplify")
 #: RRT* optimising for AS-DTRRT's median time (the equal-time phase).
 SAME_TIME = "RRTstar-sameTime"
 
@@ -89,14 +93,22 @@ def write_tables(out: Path, rows: list[dict], command: str, note: str) -> None:
         w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["planner"])
         w.writeheader()
         w.writerows(rows)
-    lines = [f"Command: `{command}`", "", note, "",
-             "| Search algorithm | Average time /s | Average path /mm | Successful trials | "
-             "Median time /s | Median path /mm | Median nodes |",
-             "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r['planner']} | {r['mean time s']:.4f} | {r['mean path mm']:.3f} | "
-                     f"{r['successes']}/{r['runs']} | {r['median time s']:.4f} | "
-                     f"{r['median path mm']:.3f} | {r['median nodes']:.0f} |")
+    lines = [f"Command: `{command}`", "", note]
+    pipelines = [r for r in rows if is_pipeline(r["planner"])]
+    raw = [r for r in rows if not is_pipeline(r["planner"])]
+    for title, part in (("Raw paths (the search's own path)", raw),
+                        ("Pipelines (search + post-processing, timed together)", pipelines)):
+        if not part:
+            continue
+        lines += ["", f"### {title}", "",
+                  "| Search algorithm | Average time /s | Average path /mm | Successful "
+                  "trials | Median time /s | Median path /mm | Median nodes |",
+                  "|---|---|---|---|---|---|---|"]
+        for r in part:
+            lines.append(f"| {r['planner']} | {r['mean time s']:.4f} | "
+                         f"{r['mean path mm']:.3f} | {r['successes']}/{r['runs']} | "
+                         f"{r['median time s']:.4f} | {r['median path mm']:.3f} | "
+                         f"{r['median nodes']:.0f} |")
     lines += ["", PAPER_TABLE2]
     (out / "table.md").write_text("\n".join(lines) + "\n")
 
@@ -116,46 +128,50 @@ def _ratio(a: float, b: float) -> float:
 
 
 def check_targets(rows: list[dict]) -> list[Check]:
-    """AS-DTRRT against RRTConnect, RRT* given the same time and the fixed-step ablation
-    (medians over successful runs); N/A where a planner was not run."""
+    """AS-DTRRT's targets on the 2-D map (medians over successful runs); N/A where a planner
+    was not run.  Paths are compared like with like: AS-DTRRT's cut path with pipelines and
+    with RRT* given the same time, its raw search (ASDTRRT-raw) with raw peers; times always
+    include everything inside the solve (AS-DTRRT's corner cutting included)."""
     r = {row["planner"]: row for row in rows}
-    a, c, fixed, same = (r.get(n) for n in ("ASDTRRT", "RRTConnect", "ASDTRRT-fixedStep",
-                                            SAME_TIME))
 
-    def na(target: str, *needed: tuple[str, dict | None]) -> Check | None:
-        missing = [name for name, row in needed if row is None]
+    def na(target: str, names: tuple[str, ...]) -> Check | None:
+        missing = [name for name in names if name not in r]
         return Check(target, f"{', '.join(missing)} not run", None) if missing else None
+
+    def compare(target, mine, peer, key, factor, strict=False, unit="") -> Check:
+        m, p = r[mine][key], r[peer][key]
+        limit = factor * p
+        return Check(target, f"{m:.4g}{unit} / {p:.4g}{unit} = {_ratio(m, p):.3f}",
+                     m < limit if strict else m <= limit)
 
     checks = []
     t = "AS-DTRRT succeeds in every run"
-    checks.append(na(t, ("ASDTRRT", a)) or Check(t, f"{a['successes']}/{a['runs']}",
-                                                 a["successes"] == a["runs"]))
-    t = "median time <= RRTConnect's"
-    checks.append(na(t, ("ASDTRRT", a), ("RRTConnect", c)) or Check(
-        t, f"{a['median time s']:.4f} s / {c['median time s']:.4f} s = "
-        f"{_ratio(a['median time s'], c['median time s']):.2f}",
-        a["median time s"] <= c["median time s"]))
-    t = "median path <= 0.8 x RRTConnect's"
-    checks.append(na(t, ("ASDTRRT", a), ("RRTConnect", c)) or Check(
-        t, f"{a['median path mm']:.2f} / {c['median path mm']:.2f} = "
-        f"{_ratio(a['median path mm'], c['median path mm']):.3f}",
-        a["median path mm"] <= 0.8 * c["median path mm"]))
-    t = "median path <= RRT* given the same time"
-    checks.append(na(t, ("ASDTRRT", a), (SAME_TIME, same)) or Check(
-        t, f"{a['median path mm']:.2f} / {same['median path mm']:.2f} = "
-        f"{_ratio(a['median path mm'], same['median path mm']):.3f} "
-        f"(RRT* solved {same['successes']}/{same['runs']} in {a['median time s']:.4f} s)",
-        a["median path mm"] <= same["median path mm"]))
-    t = "adaptive step: fewer nodes than fixed step"
-    checks.append(na(t, ("ASDTRRT", a), ("ASDTRRT-fixedStep", fixed)) or Check(
-        t, f"{a['median nodes']:.0f} / {fixed['median nodes']:.0f} = "
-        f"{_ratio(a['median nodes'], fixed['median nodes']):.2f}",
-        a["median nodes"] < fixed["median nodes"]))
-    t = "adaptive step: less time than fixed step"
-    checks.append(na(t, ("ASDTRRT", a), ("ASDTRRT-fixedStep", fixed)) or Check(
-        t, f"{a['median time s']:.4f} s / {fixed['median time s']:.4f} s = "
-        f"{_ratio(a['median time s'], fixed['median time s']):.2f}",
-        a["median time s"] < fixed["median time s"]))
+    a = r.get("ASDTRRT")
+    checks.append(na(t, ("ASDTRRT",)) or Check(t, f"{a['successes']}/{a['runs']}",
+                                               a["successes"] == a["runs"]))
+    table = (
+        ("median time <= RRTConnect's (AS-DTRRT's corner cutting included)", "ASDTRRT",
+         "RRTConnect", "median time s", 1.0, False, " s"),
+        ("median path <= RRTConnect+simplify's (pipelines)", "ASDTRRT",
+         "RRTConnect+simplify", "median path mm", 1.0, False, ""),
+        ("median time <= RRTConnect+cut's (pipelines)", "ASDTRRT", "RRTConnect+cut",
+         "median time s", 1.0, False, " s"),
+        ("raw search: median path <= 0.8 x RRTConnect's (raw paths)", "ASDTRRT-raw",
+         "RRTConnect", "median path mm", 0.8, False, ""),
+        ("median path <= RRT* given the same time", "ASDTRRT", SAME_TIME, "median path mm",
+         1.0, False, ""),
+        ("adaptive step: fewer nodes than fixed step", "ASDTRRT", "ASDTRRT-fixedStep",
+         "median nodes", 1.0, True, ""),
+        ("adaptive step: less time than fixed step", "ASDTRRT", "ASDTRRT-fixedStep",
+         "median time s", 1.0, True, " s"),
+        ("AS-DTRRT: less time than the paper's D-RRT (DTRRT)", "ASDTRRT", "DTRRT",
+         "median time s", 1.0, True, " s"),
+        ("AS-DTRRT: shorter path than the paper's D-RRT (DTRRT)", "ASDTRRT", "DTRRT",
+         "median path mm", 1.0, True, ""),
+    )
+    for target, mine, peer, key, factor, strict, unit in table:
+        checks.append(na(target, (mine, peer))
+                      or compare(target, mine, peer, key, factor, strict, unit))
     return checks
 
 
@@ -167,8 +183,8 @@ def write_targets(out: Path, checks: list[Check], command: str) -> list[str]:
     """``targets.md``; returns one ``PASS/MISS/N/A  target: measured`` line per check."""
     lines = [f"Command: `{command}`", "",
              "Targets (fixed in advance, never tuned) as ratios from this one run "
-             "(medians over successful runs; RRTConnect's path is its raw path, as the "
-             "planners returned them).", "",
+             "(medians over successful runs; paths compared like with like: pipelines with "
+             "pipelines, raw paths with raw paths).", "",
              "| Target | Measured | Result |", "|---|---|---|"]
     lines += [f"| {c.target} | {c.measured} | {_verdict(c)} |" for c in checks]
     (out / "targets.md").write_text("\n".join(lines) + "\n")
