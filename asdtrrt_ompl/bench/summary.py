@@ -241,20 +241,43 @@ def _target_line(runs: pd.DataFrame, t: Target) -> str:
 
 
 # -- the whole task (paper Table 3) -------------------------------------------------------
+#: The paper's Table 3 changes of AS-DTRRT against its baselines (time %, path %), by the
+#: planner of this suite that stands in for each baseline (A-RRT has none).
+PAPER_TABLE3_CHANGE = {"RRTstar": ("RRT*", -20.22, -21.17), "DTRRT": ("D-RRT", -15.48, -13.78),
+                       "AORRTC": ("Bi-RRT*", -4.69, -6.85)}
+
+#: Retimings of the whole-task table: (title, time column, path column).
+TASK_RETIMINGS = (("TOPP-RA (time-optimal under the joint limits)", "operation_time",
+                   "ee_path_mm"),
+                  ("quintic segments, the paper's retiming (eqs 19-20), same joint path",
+                   "quintic_operation_time", "quintic_ee_path_mm"))
+
+
 def task_table(results: pd.DataFrame) -> str:
-    """Markdown in the paper's Table 3 layout from whole-task results.
+    """Markdown in the paper's Table 3 layout from whole-task results, one table per retiming.
 
     ``results`` has one row per planner and trial: ``planner``, ``success`` (bool),
-    ``operation_time`` [s] and ``ee_path_mm``.  μ ± σ are over successful trials; the last
-    columns give AS-DTRRT's change against each peer, ``(ours − peer) / peer`` in percent.
+    ``operation_time`` [s] and ``ee_path_mm`` (TOPP-RA) and, where present,
+    ``quintic_operation_time`` and ``quintic_ee_path_mm``.  μ ± σ are over successful trials;
+    below each table, AS-DTRRT's change against each peer, ``(ours − peer) / peer`` in
+    percent, beside the paper's Table 3 change against the baseline the peer stands in for.
     """
+    parts = []
+    for title, time_col, path_col in TASK_RETIMINGS:
+        if time_col not in results or results[time_col].isna().all():
+            continue
+        parts.append(f"**{title}**\n\n" + _task_table(results, time_col, path_col))
+    return "\n\n".join(parts)
+
+
+def _task_table(results: pd.DataFrame, time_col: str, path_col: str) -> str:
     stats = {}
     for planner, group in results.groupby("planner", sort=False):
         ok = group[group["success"].astype(bool)]
         stats[planner] = {
             "n": len(group), "k": len(ok),
-            "t": (ok["operation_time"].mean(), ok["operation_time"].std(ddof=1)),
-            "p": (ok["ee_path_mm"].mean(), ok["ee_path_mm"].std(ddof=1)),
+            "t": (ok[time_col].mean(), ok[time_col].std(ddof=1)),
+            "p": (ok[path_col].mean(), ok[path_col].std(ddof=1)),
         }
     header = ["planner", "operation time s (μ ± σ)", "end-effector path mm (μ ± σ)",
               "successful trials"]
@@ -267,11 +290,15 @@ def task_table(results: pd.DataFrame) -> str:
         for name, s in stats.items():
             if name == ASDTRRT:
                 continue
+            paper = PAPER_TABLE3_CHANGE.get(name)
             change.append([name, _percent(mine["t"][0], s["t"][0]),
-                           _percent(mine["p"][0], s["p"][0])])
+                           _percent(mine["p"][0], s["p"][0]),
+                           f"{paper[0]}: {paper[1]:+.2f} % / {paper[2]:+.2f} %" if paper
+                           else "—"])
         if change:
             out += ("\n\nAS-DTRRT's change against each peer (negative: AS-DTRRT is lower)\n\n"
-                    + markdown_table(["peer", "operation time", "end-effector path"], change))
+                    + markdown_table(["peer", "operation time", "end-effector path",
+                                      "paper (baseline: time / path)"], change))
     return out
 
 

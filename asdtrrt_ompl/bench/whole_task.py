@@ -19,8 +19,9 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
                    should_stop: Callable[[], bool] = lambda: False,
                    report: Callable[[str], None] | None = None,
                    first_trial: int = 0) -> pd.DataFrame:
-    """One row per planner and trial: planner, trial, seed, success, operation_time [s],
-    ee_path_mm, planning_time [s].
+    """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
+    ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
+    retiming, eqs 19-20, of the same joint path), planning_time [s].
 
     ``configs`` are :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is
     polled before every trial, ``report`` gets one line per finished trial.  Trials are
@@ -43,9 +44,17 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
                 "success": success,
                 "operation_time": float(result.operation_time) if success else math.nan,
                 "ee_path_mm": float(result.ee_path_length_mm) if success else math.nan,
+                **_quintic(result, success),
                 "planning_time": float(result.planning_time),
             })
             if report is not None:
                 report(f"whole task: {config.display_name} trial {trial}: "
                        f"{'success' if success else 'failure'}")
     return pd.DataFrame(rows)
+
+
+def _quintic(result, success: bool) -> dict[str, float]:
+    """The quintic retiming of the trial's path (``run_task`` computes it beside TOPP-RA)."""
+    alt = result.plan.alternative if (success and result.plan is not None) else {}
+    return {"quintic_operation_time": float(alt.get("duration_s", math.nan)),
+            "quintic_ee_path_mm": float(alt.get("ee_path_length_mm", math.nan))}

@@ -61,6 +61,10 @@ BITRRT_FRONTIER_PER_RANGE = 0.01 / 0.035
 #: The paper's α of eq (12) [1/mm].
 PAPER_ALPHA_PER_MM = 0.8
 
+#: Largest difference [state units] between a returned path's ends and the segment's start
+#: and goal states.
+ENDPOINT_TOL = 1e-6
+
 
 def paper_alpha(world: World) -> float:
     """The paper's α = 0.8 per mm of TCP travel, in the planning space's units (module doc)."""
@@ -214,12 +218,14 @@ def plan_segment(world: World, name: str, q_start, q_goal, attached: bool, confi
     seg = make_segment_setup(world, name, q_start, q_goal, attached)
     ss = seg.setup
     si = ss.getSpaceInformation()
-    params = planner_params_for(world, config.planner, seg, attached, seed)
-    from asdtrrt_ompl.planners.registry import planner_params as accepted
+    params = {}
+    if getattr(config, "factory", None) is None:  # a registry planner: what it accepts
+        from asdtrrt_ompl.planners.registry import planner_params as accepted
 
-    known = accepted(config.planner)
-    if known is not None and "max_iterations" in known:
-        params["max_iterations"] = world.problem.benchmark.max_iterations
+        params = planner_params_for(world, config.planner, seg, attached, seed)
+        known = accepted(config.planner)
+        if known is not None and "max_iterations" in known:
+            params["max_iterations"] = world.problem.benchmark.max_iterations
     planner = config.make(si, **params)
     # The paper's protocol: every planner runs to its first solution (optimizing planners
     # such as RRT* and AORRTC too), within the time limit, as in the benchmark.
@@ -238,12 +244,20 @@ def plan_segment(world: World, name: str, q_start, q_goal, attached: bool, confi
                                  f"{time_limit:g} s (status: {status})")
     dim = len(seg.start)
     S_raw = path_values(ss.getSolutionPath(), dim)
+    # A planner's "exact" path must run from the start to the goal: AORRTC (ompl 2.0.1)
+    # reports a zero-length path for directly connectable queries, which would leave the
+    # start -> goal motion unchecked if the ends were simply overwritten below.
+    if (len(S_raw) < 2 or np.max(np.abs(S_raw[0] - seg.start)) > ENDPOINT_TOL
+            or np.max(np.abs(S_raw[-1] - seg.goal)) > ENDPOINT_TOL):
+        raise SegmentError(name, f"{config.display_name} returned a path that does not run "
+                                 f"from the segment's start to its goal (status: {status})")
     S, simplified = simplify_states(seg, S_raw) if simplify else (S_raw, False)
     if attached:
         W = densify_carried(world, name, seg.carry, S)
     else:
         W = S.copy()
         certify_chords(name, world.free, W)
+    # The ends equal the key configurations up to rounding of the state <-> joint map.
     W[0], W[-1] = np.asarray(q_start), seg.to_q(seg.goal)[0]
     info = {"planner": config.display_name, "status": str(status),
             "states_raw": int(len(S_raw)), "states_simplified": int(len(S)),

@@ -23,7 +23,9 @@ import numpy as np
 from asdtrrt_ompl.collision.carry import pipe_tilt_batch
 from asdtrrt_ompl.collision.world import World
 from asdtrrt_ompl.errors import RetimingError
-from asdtrrt_ompl.task.segments import SegmentResult
+from asdtrrt_ompl.problem.roadway import MM
+from asdtrrt_ompl.task.recheck import RECHECK_DT
+from asdtrrt_ompl.task.segments import SegmentResult, tcp_length
 from asdtrrt_ompl.trajectory import (
     Trajectory,
     concatenate,
@@ -57,7 +59,8 @@ def retime_task(world: World, segments: Sequence[SegmentResult], retime: str
 
     Returns (trajectory, grasp time, (2, 6) velocity limits, (2, 6) acceleration limits,
     info); row 0 of the limits is the free phase, row 1 the carried one.  ``info`` holds the
-    other retimer's duration on the same path under ``"alternative"``.
+    other retimer's duration and TCP path length on the same joint path under
+    ``"alternative"``.
     """
     if retime not in RETIMERS:
         raise ValueError(f"retime must be one of {RETIMERS}, got {retime!r}")
@@ -82,7 +85,9 @@ def retime_task(world: World, segments: Sequence[SegmentResult], retime: str
     try:
         alt = concatenate([_retime(W_free, v_free, a_free, other, world.free.is_valid),
                            _retime(W_car, v_car, a_car, other, valid_carried)])
-        info["alternative"] = {"retime": other, "duration_s": alt.duration}
+        dense = np.append(np.arange(0.0, alt.duration, RECHECK_DT), alt.duration)
+        info["alternative"] = {"retime": other, "duration_s": alt.duration,
+                               "ee_path_length_mm": tcp_length(robot, alt.sample(dense)[0]) / MM}
     except RetimingError as exc:
         info["alternative"] = {"retime": other, "error": str(exc)}
     return traj, float(free.duration), np.stack([v_free, v_car]), np.stack([a_free, a_car]), info

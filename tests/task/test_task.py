@@ -11,14 +11,19 @@ import math
 from pathlib import Path
 
 import numpy as np
+import ompl.base as ob
+import ompl.geometric as og
 import pytest
 
 from asdtrrt_ompl.cli.main import main
 from asdtrrt_ompl.collision.carry import pipe_tilt_batch
 from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.errors import SegmentError
 from asdtrrt_ompl.outputs.trajectory_csv import csv_columns, read_trajectory_csv
+from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.task.experiments import roadway_experiments
 from asdtrrt_ompl.task.plan import find_planner_config, run_task
+from asdtrrt_ompl.task.planned import plan_segment
 from asdtrrt_ompl.trajectory import limit_ratios
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -163,3 +168,28 @@ def test_roadway_experiments(problem):
     metrics = approach.path_metrics(ss, path)
     assert metrics["ee path length mm REAL"] > 1000
     assert metrics["trajectory duration REAL"] > 0
+
+
+class StartOnlyPlanner(ob.Planner):
+    """Claims an exact solution that is only the start state (as AORRTC in ompl 2.0.1 does
+    for a directly connectable query, with a zero-length path)."""
+
+    def __init__(self, si, **_):
+        super().__init__(si, "StartOnly")
+
+    def solve(self, ptc):
+        pdef = self.getProblemDefinition()
+        start = self.getPlannerInputStates().nextStart()
+        path = og.PathGeometric(self.getSpaceInformation())
+        path.append(start)
+        path.append(start)
+        pdef.addSolutionPath(path, False, 0.0, self.getName())
+        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+
+
+def test_a_path_that_does_not_reach_the_goal_is_refused(world):
+    """The segment's ends are never overwritten onto a path that does not reach them: that
+    would add an unchecked start -> goal motion."""
+    config = PlannerConfig("StartOnly", "StartOnly", factory=f"{__file__}:StartOnlyPlanner")
+    with pytest.raises(SegmentError, match="does not run from the segment's start to its goal"):
+        plan_segment(world, "a2-d", world.q("a2"), world.q("d"), True, config, 1, 5.0)
