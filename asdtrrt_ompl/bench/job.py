@@ -250,7 +250,7 @@ def _finish(req: JobRequest, job: Job, protocol, outputs: OutputDir, stop, resul
     from asdtrrt_ompl.bench.experiments import problem_kind
     from asdtrrt_ompl.bench.plots import make_plots
     from asdtrrt_ompl.bench.report import CampaignInfo, summary_document, whole_task_markdown
-    from asdtrrt_ompl.bench.summary import planner_summary
+    from asdtrrt_ompl.bench.summary import planner_summary, task_planners
 
     out = outputs.root
     logs = sorted(p for p in (out / "logs").glob("*.log") if outputs.owned(p))
@@ -281,7 +281,7 @@ def _finish(req: JobRequest, job: Job, protocol, outputs: OutputDir, stop, resul
         if job.task_trials and (out / "task_runs.csv").is_file():
             previous = pd.read_csv(out / "task_runs.csv")
         table, task_md = whole_task_markdown(
-            req.problem, list(job.configs), job.runs, job.seed, job.time_limit,
+            req.problem, task_planners(job.configs), job.runs, job.seed, job.time_limit,
             should_stop=stop.flag.is_set, report=say, first_trial=job.task_trials,
             previous=previous)
         _write_csv(outputs, "task_runs.csv", table)

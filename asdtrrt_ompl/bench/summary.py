@@ -241,6 +241,17 @@ def _target_line(runs: pd.DataFrame, t: Target) -> str:
 
 
 # -- the whole task (paper Table 3) -------------------------------------------------------
+def task_planners(configs) -> list:
+    """The planners of the whole-task table (Table 3), from the campaign's ``configs``.
+
+    The task corner-cuts every planner's path the same way (its own post-processing), so a
+    pipeline's post-processor and AS-DTRRT's ``-raw`` / ``-eager`` variants would only repeat
+    the rows of the planners they are built on: they are left out.
+    """
+    return [c for c in configs if "+" not in c.display_name
+            and not c.display_name.endswith(("-raw", "-eager"))]
+
+
 #: The paper's Table 3 changes of AS-DTRRT against its baselines (time %, path %), by the
 #: planner of this suite that stands in for each baseline (A-RRT has none).
 PAPER_TABLE3_CHANGE = {"RRTstar": ("RRT*", -20.22, -21.17), "DTRRT": ("D-RRT", -15.48, -13.78),
