@@ -1,166 +1,121 @@
-"""BiTRRT vs RRTConnect on a 6-D box problem, in one ompl.tools.Benchmark run.
-
-Both planners come from :func:`asdtrrt_ompl.make_planner` with OMPL's default parameters, so
-"BiTRRT" is whichever implementation the registry hands out (recorded in the output).  The
-problem: the unit 6-cube, a wall across x0 = 0.5 with one window, and random boxes from a
-fixed seed; start and goal on either side of the wall.
-
-Usage::
+#!/usr/bin/env python
+"""BiTRRT vs RRTConnect on a 6-D box problem, through the benchmark machinery.
 
     python benchmark/bitrrt_vs_rrtconnect.py [--runs 20] [--time 10] [--seed 1]
-        [--out results/bitrrt]
+        [--out results/bitrrt] [--force]
 
-Writes ``comparison.md`` (the command first) and OMPL's log ``bitrrt_vs_rrtconnect.log``.
+Both planners come from :func:`asdtrrt_ompl.make_planner` with OMPL's default parameters, so
+"BiTRRT" is whichever implementation the registry hands out (the database records which).
+The problem is :mod:`asdtrrt_ompl.task.boxes6d` (scene seed = ``--seed``); the campaign
+(worker processes, a fresh planner per run, per-run seeds derived from ``--seed``) is
+:mod:`asdtrrt_ompl.bench`'s, as for ``benchmark/run.py``.  Writes ``comparison.md`` (the
+command first), ``benchmark.db``, ``logs/`` and ``command.txt`` into ``--out`` (new or
+empty; ``--force`` replaces this script's earlier outputs there, never other files).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shlex
 import sys
 from pathlib import Path
 
-import numpy as np
-import ompl.base as ob
-import ompl.geometric as og
-import ompl.tools as ot
-import ompl.util as ou
-
-from asdtrrt_ompl.planners.registry import implementation_of, make_planner
-
-DIM = 6
-START = np.array([0.1, 0.2, 0.5, 0.5, 0.5, 0.5])
-GOAL = np.array([0.9, 0.2, 0.5, 0.5, 0.5, 0.5])
+ROOT = Path(__file__).resolve().parents[1]
+PLANNERS = ("BiTRRT", "RRTConnect")
 
 
-def make_scene(seed: int, n_boxes: int = 40, side: float = 0.25) -> list[tuple[np.ndarray, ...]]:
-    """Axis-aligned boxes (low, high) in the unit 6-cube.
-
-    A wall across x0 = 0.5 (open only where x1 > 0.7 and x2 > 0.6), then random boxes that
-    keep clear of the start and the goal.
-    """
-    wall_low = np.array([0.45, 0.0, 0.0, 0.0, 0.0, 0.0])
-    boxes = [(wall_low, np.array([0.55, 0.7, 1.0, 1.0, 1.0, 1.0])),
-             (wall_low, np.array([0.55, 1.0, 0.6, 1.0, 1.0, 1.0]))]
-    rng = np.random.default_rng(seed)  # the scene only; planners use their own RNGs
-    while len(boxes) < n_boxes + 2:
-        low = rng.uniform(0.0, 1.0 - side, DIM)
-        high = low + side
-        clear = all(np.any((p < low - 0.05) | (p > high + 0.05)) for p in (START, GOAL))
-        if clear:
-            boxes.append((low, high))
-    return boxes
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="benchmark/bitrrt_vs_rrtconnect.py",
+                                 description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=20, help="runs per planner (default 20)")
+    ap.add_argument("--time", type=float, default=10.0, help="time limit per run [s]")
+    ap.add_argument("--seed", type=int, default=1, help="scene and campaign seed (default 1)")
+    ap.add_argument("--out", default=str(ROOT / "results" / "bitrrt"),
+                    help="output directory (default: results/bitrrt)")
+    ap.add_argument("--force", action="store_true",
+                    help="replace this script's earlier outputs in --out (never other files)")
+    return ap.parse_args(argv)
 
 
-def make_setup(boxes) -> og.SimpleSetup:
-    space = ob.RealVectorStateSpace(DIM)
-    bounds = ob.RealVectorBounds(DIM)
-    bounds.setLow(0.0)
-    bounds.setHigh(1.0)
-    space.setBounds(bounds)
-    ss = og.SimpleSetup(space)
-    lows = np.array([b[0] for b in boxes])
-    highs = np.array([b[1] for b in boxes])
+def main(argv=None) -> int:
+    from asdtrrt_ompl.bench.campaign import StopSignal
+    from asdtrrt_ompl.errors import AsdtrrtError, UsageError
 
-    def valid(state) -> bool:
-        q = np.fromiter((state[i] for i in range(DIM)), dtype=float, count=DIM)
-        return not np.any(np.all((q > lows) & (q < highs), axis=1))
-
-    ss.setStateValidityChecker(valid)
-    start, goal = space.allocState(), space.allocState()
-    for i in range(DIM):
-        start[i], goal[i] = float(START[i]), float(GOAL[i])
-    ss.setStartAndGoalStates(start, goal)
-    return ss
+    argv = sys.argv[1:] if argv is None else argv
+    args = parse_args(argv)
+    stop = StopSignal()
+    try:
+        with stop:
+            return _run(args, argv, stop)
+    except KeyboardInterrupt:
+        return stop.exit_status()
+    except AsdtrrtError as exc:
+        print(f"bitrrt_vs_rrtconnect.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2 if isinstance(exc, UsageError) else 1
 
 
-def summarize(experiment, implementations: dict[str, str]) -> list[dict]:
-    rows = []
-    for planner in experiment.planners:
-        runs = planner.runs
-        solved = [r["solved BOOLEAN"] == "1" for r in runs]
-        times = np.array([float(r["time REAL"]) for r in runs])
-        lengths = np.array([float(r["solution length REAL"])
-                            for r, ok in zip(runs, solved, strict=True) if ok])
-        name = planner.name.removeprefix("geometric_")
-        rows.append({
-            "planner": name,
-            "implementation": implementations.get(name, "?"),
-            "success": f"{sum(solved)}/{len(runs)}",
-            "median time s": float(np.median(times)),
-            "time mean ± sd s": f"{times.mean():.4f} ± {times.std(ddof=1):.4f}",
-            "median path length": float(np.median(lengths)) if len(lengths) else float("nan"),
-            "path length mean ± sd": (f"{lengths.mean():.3f} ± {lengths.std(ddof=1):.3f}"
-                                      if len(lengths) > 1 else "-"),
-        })
-    return rows
+def _run(args, argv, stop) -> int:
+    from asdtrrt_ompl.bench.campaign import Campaign, quiet_ompl, run_campaign
+    from asdtrrt_ompl.bench.database import read_runs
+    from asdtrrt_ompl.bench.spec import ExperimentSource
+    from asdtrrt_ompl.bench.summary import markdown_table, planner_summary
+    from asdtrrt_ompl.errors import UsageError
+    from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
+    from asdtrrt_ompl.planners.configs import PlannerConfig
+    from asdtrrt_ompl.task.boxes6d import GOAL, NAME, START
 
-
-def to_markdown(rows: list[dict]) -> str:
-    keys = list(rows[0])
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    for row in rows:
-        cells = [f"{v:.4f}" if isinstance(v, float) else str(v) for v in row.values()]
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=20)
-    parser.add_argument("--time", type=float, default=10.0, help="time limit per run, s")
-    parser.add_argument("--seed", type=int, default=1,
-                        help="OMPL global seed (set at process start) and scene seed")
-    parser.add_argument("--out", type=Path, default=Path("results/bitrrt"))
-    args = parser.parse_args(argv)
-
-    # Before any RNG exists, so RRTConnect's runs and BiTRRT's drawn seed repeat.
-    ou.RNG.setSeed(args.seed)
-    ou.setLogLevel(ou.LOG_WARN)
-    ss = make_setup(make_scene(args.seed))
-    si = ss.getSpaceInformation()
-    bench = ot.Benchmark(ss, "bitrrt_vs_rrtconnect_6d")
-    implementations = {}
-    for name in ("BiTRRT", "RRTConnect"):
-        planner = make_planner(name, si)
-        implementations[name] = implementation_of(planner)
-        bench.addPlanner(planner)
-    req = ot.Request()
-    req.maxTime = args.time
-    req.runCount = args.runs
-    req.displayProgress = False
-    bench.benchmark(req)
-
-    args.out.mkdir(parents=True, exist_ok=True)
-    log = args.out / "bitrrt_vs_rrtconnect.log"
-    bench.saveResultsToFile(str(log))
-    rows = summarize(bench.getRecordedExperimentData(), implementations)
-    command = "python " + " ".join(shlex.quote(a) for a in [sys.argv[0], *(argv or sys.argv[1:])])
-    extent = si.getMaximumExtent()
-    text = "\n".join([
-        "# BiTRRT vs RRTConnect, 6-D box problem",
-        "",
-        "```",
-        command,
-        "```",
-        "",
-        f"Unit 6-cube, a wall across x0 = 0.5 with one window and 40 random boxes of side "
-        f"0.25 (scene seed {args.seed}); start {START.tolist()}, goal {GOAL.tolist()}. "
-        f"{args.runs} runs each in one `ompl.tools.Benchmark`, {args.time:g} s limit per run, "
-        f"OMPL global seed {args.seed}. OMPL default parameters: RRTConnect range = "
-        f"0.2 x max extent = {0.2 * extent:.3f}; BiTRRT range = 0.035 x max extent = "
-        f"{0.035 * extent:.3f}, other BiTRRT parameters at OMPL's defaults. Path length is "
-        "the unsimplified solution. Times are wall-clock on a shared 2-core machine.",
-        "",
-        to_markdown(rows),
-        "",
-        f"OMPL log: `{log.name}` (in this directory).",
-        "",
-    ])
-    (args.out / "comparison.md").write_text(text)
-    print(text)
-    return 0
+    if args.runs < 1 or not 0 < args.time < float("inf") or args.seed < 0:
+        raise UsageError("--runs must be >= 1, --time positive and finite, --seed >= 0")
+    outputs = OutputDir(args.out, "bitrrt_vs_rrtconnect.py",
+                        Layout(files=("comparison.md", "benchmark.db", "command.txt"),
+                               dirs=("logs",)),
+                        "force" if args.force else "new",
+                        hint="give a new or empty directory, or --force").check()
+    outputs.open()
+    command = "python benchmark/bitrrt_vs_rrtconnect.py " + shlex.join(argv)
+    outputs.write_text("command.txt", command + "\n")
+    quiet_ompl()
+    campaign = Campaign(
+        source=ExperimentSource("asdtrrt_ompl.task.boxes6d:load_boxes6d", str(args.seed)),
+        experiments=(NAME,), planners=tuple(PlannerConfig(n, n) for n in PLANNERS),
+        runs=args.runs, time_limit=args.time, max_iterations=0, seed=args.seed,
+        out_dir=str(outputs.root))
+    try:
+        result = run_campaign(campaign, show_progress=True, stop=stop, outputs=outputs)
+        if result.database is None:
+            print("bitrrt_vs_rrtconnect.py: no run finished", file=sys.stderr)
+            return 1
+        runs = read_runs(result.database)
+        summary = planner_summary(runs)
+        rows = []
+        for _, r in summary.iterrows():
+            rows.append([r["planner"], f"{r['successes']}/{r['runs']}",
+                         f"{r['time s median']:.4f}",
+                         f"{r['time s mean']:.4f} ± {r['time s std']:.4f}",
+                         f"{r['path length median']:.4f}",
+                         f"{r['path length mean']:.3f} ± {r['path length std']:.3f}"])
+        text = "\n".join([
+            "# BiTRRT vs RRTConnect, 6-D box problem", "", "```", command, "```", "",
+            f"Unit 6-cube, a wall across x0 = 0.5 with one window and 40 random boxes of "
+            f"side 0.25 (scene seed {args.seed}); start {START.tolist()}, goal "
+            f"{GOAL.tolist()}. {args.runs} runs each, {args.time:g} s limit per run, "
+            "OMPL's default parameters (RRTConnect range 0.2 x max extent, BiTRRT range "
+            "0.035 x max extent); path length is the planner's own (unsimplified) path. "
+            "Which BiTRRT ran is in the database's planner settings (`implementation`). "
+            "Times are wall clock on this 2-core machine.", "",
+            markdown_table(["planner", "success", "median time s", "time mean ± sd s",
+                            "median path length", "path length mean ± sd"], rows), ""])
+        outputs.write_text("comparison.md", text)
+        print(text)
+    finally:
+        outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+    return stop.exit_status() if stop.flag.is_set() else 0
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    status = main()
+    # nanobind reports "leaked instances" at interpreter exit (docs/ompl-2.0.1-notes.md).
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)

@@ -153,7 +153,10 @@ class OutputDir:
                  flag: str = "--out", hint: str = ""):
         if mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
-        self.root = Path(root)
+        # Absolute, so that every path made from it (``root / "plots" / name``) is claimed
+        # as the file it is, whatever the current directory; messages name it as given.
+        self.root = Path(os.path.abspath(root))
+        self._given = Path(root)
         self._abs = Path(os.path.abspath(root))
         self.tool = tool
         self.layout = layout
@@ -169,7 +172,7 @@ class OutputDir:
 
     # -- before any work ------------------------------------------------------------------
     def _error(self, what: str) -> UsageError:
-        return UsageError(f"{self.flag} {self.root}: {what}")
+        return UsageError(f"{self.flag} {self._given}: {what}")
 
     def check(self) -> OutputDir:
         """Refuse a path that cannot take this tool's outputs; change nothing.

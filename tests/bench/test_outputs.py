@@ -259,3 +259,17 @@ def test_plan_writes_normal_modes_and_never_over_an_earlier_plan(tmp_path, capsy
     assert main(["plan", str(ROOT / "problems" / "roadway.yaml"), "--out", str(out)]) == 2
     assert "not empty" in capsys.readouterr().err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_a_relative_out_claims_paths_made_from_its_root(tmp_path, monkeypatch):
+    """``outputs.root / "plots" / name`` lands in ``<out>/plots``, not ``<out>/<out>/plots``,
+    when ``--out`` is a path relative to the current directory."""
+    from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
+
+    monkeypatch.chdir(tmp_path)
+    outputs = OutputDir("results/x", "test-tool", Layout(dirs=("plots",))).check()
+    outputs.open()
+    path = outputs.claim(outputs.root / "plots" / "a.png")
+    path.write_text("png")
+    assert path == tmp_path / "results" / "x" / "plots" / "a.png"
+    assert not (tmp_path / "results" / "x" / "results").exists()
