@@ -240,7 +240,8 @@ def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | Non
     db = None
     if files:
         with stop.deferred():
-            db = build_database(Path(c.out_dir) / "benchmark.db", files, claim=claim)
+            db = build_database(Path(os.path.abspath(c.out_dir)) / "benchmark.db", files,
+                                claim=claim)
     return CampaignResult(db, files, [r for r, _ in results], stop.flag.is_set(), failures,
                           errors)
 

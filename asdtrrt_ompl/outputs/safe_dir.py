@@ -391,6 +391,11 @@ class OutputDir:
         rel = Path(rel)
         if rel.is_absolute():
             rel = Path(os.path.abspath(rel)).relative_to(self._abs)
+        elif (not self._given.is_absolute() and self._given.parts
+              and rel.parts[:len(self._given.parts)] == self._given.parts):
+            # A path built from the root as the user gave it (``Path(args.out) / name``),
+            # relative to the current directory: the same file as ``name`` under the root.
+            rel = rel.relative_to(self._given)
         return _relative(rel)
 
     def claim_all(self, rels: Iterable[str | Path]) -> list[Path]:

@@ -55,6 +55,47 @@ def _grid(lo: float, hi: float, spacing: float) -> np.ndarray:
     return np.linspace(lo, hi, n + 1)
 
 
+#: Cell [m] of the obstacle-point counts that let a query skip control points with no
+#: obstacle point near them (most of them, most of the time) before the KD-tree is asked.
+BOX_CELL = 0.1
+
+
+class _BoxCounts:
+    """Obstacle points per cell of a regular grid, with 3-D prefix sums.
+
+    :meth:`any_within` tells, for many balls at once, whether the grid cells that cover
+    each ball hold any point: a cheap, exact "certainly none" for most control points, so
+    that only the others are queried in the KD-tree (the answers do not change).
+    """
+
+    def __init__(self, points: np.ndarray, cell: float):
+        self.cell = float(cell)
+        self.origin = points.min(axis=0) - self.cell
+        shape = np.floor((points.max(axis=0) - self.origin) / self.cell).astype(int) + 2
+        idx = np.floor((points - self.origin) / self.cell).astype(int)
+        counts = np.zeros(shape, dtype=np.int64)
+        np.add.at(counts, tuple(idx.T), 1)
+        sat = np.zeros(tuple(s + 1 for s in shape), dtype=np.int64)
+        sat[1:, 1:, 1:] = counts.cumsum(0).cumsum(1).cumsum(2)
+        self._sat = sat
+        self._last = np.array(shape) - 1
+
+    def any_within(self, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+        """Whether the cells covering each ball (centre, radius) hold any obstacle point."""
+        r = np.asarray(radii, dtype=float).reshape(-1, 1)
+        lo = np.floor((centres - r - self.origin) / self.cell).astype(int)
+        hi = np.floor((centres + r - self.origin) / self.cell).astype(int)
+        outside = np.any((hi < 0) | (lo > self._last), axis=1)
+        lo = np.clip(lo, 0, self._last)
+        hi = np.clip(hi, 0, self._last) + 1
+        s = self._sat
+        x0, y0, z0 = lo.T
+        x1, y1, z1 = hi.T
+        total = (s[x1, y1, z1] - s[x0, y1, z1] - s[x1, y0, z1] - s[x1, y1, z0]
+                 + s[x0, y0, z1] + s[x0, y1, z0] + s[x1, y0, z0] - s[x0, y0, z0])
+        return (total > 0) & ~outside
+
+
 def surface_points(obj, spacing: float = SURFACE_SPACING) -> np.ndarray:
     """Points [m] on the surface of one scene primitive, about ``spacing`` apart (world)."""
     if obj.shape == "box":
@@ -132,6 +173,7 @@ class ArmEnvironment:
         self.state_jacobian = state_jacobian
         self.points = obstacle_points(scene, self.pipe_attached, surface_spacing)
         self._tree = cKDTree(self.points)
+        self._boxes = _BoxCounts(self.points, BOX_CELL)
         self._model = robot.model
         self._data = robot.model.createData()
         self._controls = self._control_points(control_spacing)
@@ -208,7 +250,12 @@ class ArmEnvironment:
 
     def _force(self, x: np.ndarray, q: np.ndarray, P, R, J, phi_rep: float, d0: float):
         d0w = d0 * self.length_scale
-        dist, idx = self._tree.query(P, distance_upper_bound=d0w + float(R.max()))
+        dist = np.full(len(P), np.inf)
+        idx = np.zeros(len(P), dtype=int)
+        ask = self._boxes.any_within(P, d0w + R)  # the rest have no point that near
+        if ask.any():
+            dist[ask], idx[ask] = self._tree.query(P[ask],
+                                                   distance_upper_bound=d0w + float(R.max()))
         near = np.isfinite(dist)
         if not near.any():
             return np.zeros(len(x))
@@ -230,7 +277,10 @@ class ArmEnvironment:
 
     def _count(self, P, R, radius: float) -> float:
         rw = radius * self.length_scale
-        hits = self._tree.query_ball_point(P, rw + R, return_sorted=False)
+        ask = self._boxes.any_within(P, rw + R)  # the rest have no point that near
+        if not ask.any():
+            return 0.0
+        hits = self._tree.query_ball_point(P[ask], (rw + R)[ask], return_sorted=False)
         found = [h for h in hits if h]
         return float(len(np.unique(np.concatenate(found)))) if found else 0.0
 

@@ -273,3 +273,13 @@ def test_a_relative_out_claims_paths_made_from_its_root(tmp_path, monkeypatch):
     path.write_text("png")
     assert path == tmp_path / "results" / "x" / "plots" / "a.png"
     assert not (tmp_path / "results" / "x" / "results").exists()
+
+
+def test_a_path_built_from_a_relative_out_as_given_is_claimed_once(tmp_path, monkeypatch):
+    from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
+
+    monkeypatch.chdir(tmp_path)
+    outputs = OutputDir("results/y", "test-tool", Layout(files=("benchmark.db",))).check()
+    outputs.open()
+    assert outputs.claim("results/y/benchmark.db") == tmp_path / "results" / "y" / "benchmark.db"
+    assert not (tmp_path / "results" / "y" / "results").exists()

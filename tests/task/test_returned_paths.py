@@ -1,0 +1,83 @@
+"""Whatever AS-DTRRT returns has passed the strongest validator the problem has.
+
+Lazy certification decides most motions with a cheap pre-check; the returned path must still
+be fully certified.  Every returned path of a few roadway runs (lazy and eager) is re-checked
+here with a fresh checker — the swept certificate of each motion and a dense collision
+check of its mapped samples — and on the 2-D map, whose validator samples motions, every
+returned path is re-checked with the exact segment test (no shortcut slips between samples).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import ompl.base as ob
+import pytest
+
+from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
+from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.ompl_bridge.convert import path_values
+from asdtrrt_ompl.planners.asdtrrt import ASDTRRT
+from asdtrrt_ompl.problem.plane2d import Plane2DGeometry, load_plane2d
+from asdtrrt_ompl.task.experiments import roadway_experiments
+from asdtrrt_ompl.task.plane2d import plane2d_experiment
+
+
+@pytest.fixture(scope="module")
+def experiments(roadway_problem):
+    return {e.name: e for e in roadway_experiments(roadway_problem)}
+
+
+def solve(experiment, seed: int, lazy: bool) -> np.ndarray:
+    ss = experiment.make_setup()
+    params = experiment.planner_params("ASDTRRT")
+    planner = ASDTRRT(ss.getSpaceInformation(), seed=seed, lazy=lazy, **params)
+    ss.setPlanner(planner)
+    status = ss.solve(ob.timedPlannerTerminationCondition(60.0))
+    assert status == ob.PlannerStatus.EXACT_SOLUTION, status
+    return path_values(ss.getSolutionPath(), ss.getSpaceInformation().getStateDimension())
+
+
+@pytest.mark.parametrize("lazy,seed", [(True, 101), (True, 102), (False, 103)])
+def test_returned_transport_paths_pass_a_fresh_swept_check(roadway_world, experiments, lazy,
+                                                           seed):
+    world = roadway_world
+    path = solve(experiments["roadway-transport"], seed, lazy)
+    fresh = CollisionChecker(world.robot, world.scene, pipe_attached=True)
+    carry = CarrySpace(world.robot, world.carry_axis, WristBranch.of(world.q("a2")))
+    assert np.allclose(path[0], carry.q_to_state(world.q("a2")))
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        assert carry.check_motion(fresh, a, b), "a returned motion fails the swept certificate"
+        samples = carry.motion_samples(a, b, step=0.0025)
+        assert samples is not None
+        assert all(fresh.is_valid(q) for q in samples), "a returned motion collides"
+
+
+@pytest.mark.parametrize("lazy,seed", [(True, 201), (False, 202)])
+def test_returned_approach_paths_pass_a_fresh_swept_check(roadway_world, experiments, lazy,
+                                                          seed):
+    world = roadway_world
+    path = solve(experiments["roadway-approach"], seed, lazy)
+    fresh = CollisionChecker(world.robot, world.scene, pipe_attached=False)
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        assert fresh.check_motion(a, b), "a returned motion fails the swept certificate"
+        n = max(2, int(np.ceil(fresh.reach_bound(b - a) / 0.005)))
+        assert all(fresh.is_valid(a + t * (b - a)) for t in np.linspace(0.0, 1.0, n))
+
+
+def test_plane2d_paths_do_not_slip_between_the_validators_samples(plane2d_path):
+    problem = load_plane2d(plane2d_path)
+    geometry = Plane2DGeometry(problem)
+    experiment = plane2d_experiment(problem)
+    for seed in range(1, 16):
+        ss = experiment.make_setup()
+        planner = ASDTRRT(ss.getSpaceInformation(), seed=seed,
+                          **experiment.planner_params("ASDTRRT"))
+        ss.setPlanner(planner)
+        assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+        path = path_values(ss.getSolutionPath(), 2)
+        raw = {(tuple(a), tuple(b)) for a, b in zip(planner.raw_path[:-1], planner.raw_path[1:],
+                                                     strict=True)}
+        for a, b in zip(path[:-1], path[1:], strict=True):
+            if (tuple(a), tuple(b)) in raw:
+                continue  # a tree edge: judged by the validator's samples, as any planner's
+            assert geometry.segment_free(a, b), f"seed {seed}: a shortcut enters an obstacle"
