@@ -15,13 +15,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
 
 from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.collision.keyposes import KeyConfiguration, key_pose_configurations
-from asdtrrt_ompl.errors import SegmentError
+from asdtrrt_ompl.errors import ProblemError, SegmentError
 from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.model.scene import Scene
 from asdtrrt_ompl.problem.roadway import Problem
@@ -98,14 +99,31 @@ def lever_arm(robot) -> float:
     return math.hypot(dh[2].a, d3_mid) + dh[5].d + robot.tcp_offset
 
 
+@contextmanager
+def _problem_errors(problem: Problem, where: str):
+    """Turn a ValueError raised while building from ``problem`` into a one-line
+    :class:`~asdtrrt_ompl.errors.ProblemError` naming the file (a ProblemError passes)."""
+    try:
+        yield
+    except ProblemError:
+        raise
+    except ValueError as exc:
+        message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        prefix = "" if message.startswith(("robot.", "scene.", "pipe.", "task.")) else \
+            f"{where}: "
+        raise ProblemError(f"{problem.file}: {prefix}{message}") from None
+
+
 def build_robot(problem: Problem) -> Robot:
     """The arm of ``problem`` (with its pipe body)."""
-    return Robot(problem.robot, problem.pipe)
+    with _problem_errors(problem, "robot"):
+        return Robot(problem.robot, problem.pipe)
 
 
 def build_scene(problem: Problem) -> Scene:
     """The collision scene of ``problem``."""
-    return Scene.from_spec(problem.scene, problem.pipe)
+    with _problem_errors(problem, "scene"):
+        return Scene.from_spec(problem.scene, problem.pipe)
 
 
 # One entry: the last problem object and its world (identity, not equality: a problem
@@ -119,8 +137,11 @@ def build_world(problem: Problem) -> World:
         return _WORLD[0][1]
     robot = build_robot(problem)
     scene = build_scene(problem)
-    free = CollisionChecker(robot, scene, pipe_attached=False)
-    carried = CollisionChecker(robot, scene, pipe_attached=True)
+    # A robot body that overlaps a scene object in every configuration (a mount inside an
+    # obstacle) is a fault of the problem file: say so in one line.
+    with _problem_errors(problem, "robot.mount / scene"):
+        free = CollisionChecker(robot, scene, pipe_attached=False)
+        carried = CollisionChecker(robot, scene, pipe_attached=True)
     key = {k.name: k for k in key_pose_configurations(problem, robot, free, carried)}
     world = World(problem, robot, scene, free, carried, key, lever_arm(robot),
                   tuple(problem.task.carry_axis))
