@@ -9,6 +9,8 @@ OMPL owns, see ``docs/ompl-2.0.1-notes.md``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
@@ -53,13 +55,21 @@ def make_path(si: ob.SpaceInformation, rows) -> og.PathGeometric:
     return path
 
 
-def motions_valid(si: ob.SpaceInformation, rows) -> bool:
-    """Whether ``si.checkMotion`` accepts every segment of the polyline ``rows``."""
-    rows = np.atleast_2d(np.asarray(rows, dtype=float))
-    a, b = si.allocState(), si.allocState()
-    for k in range(len(rows) - 1):
-        set_state(a, rows[k])
-        set_state(b, rows[k + 1])
-        if not si.checkMotion(a, b):
-            return False
-    return True
+def motion_checker(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray], bool]:
+    """``check(a, b)``: ``si.checkMotion`` on two coordinate arrays.
+
+    A motion validator of this package answers the same question on arrays
+    (``check_values``), which saves the round trip through OMPL states; any other validator
+    is asked through two scratch states.
+    """
+    direct = getattr(si.getMotionValidator(), "check_values", None)
+    if direct is not None:
+        return lambda a, b: bool(direct(a, b))
+    sa, sb = si.allocState(), si.allocState()
+
+    def check(a: np.ndarray, b: np.ndarray) -> bool:
+        set_state(sa, a)
+        set_state(sb, b)
+        return bool(si.checkMotion(sa, sb))
+
+    return check

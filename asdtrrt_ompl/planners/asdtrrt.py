@@ -100,7 +100,7 @@ import numpy as np
 import ompl.base as ob
 import ompl.util as ou
 
-from asdtrrt_ompl.ompl_bridge.convert import make_path, set_state, state_values
+from asdtrrt_ompl.ompl_bridge.convert import make_path, motion_checker, set_state, state_values
 from asdtrrt_ompl.planners.base import PythonPlanner
 from asdtrrt_ompl.planners.environment import NoEnvironment
 from asdtrrt_ompl.planners.environment import query as env_query
@@ -266,18 +266,6 @@ class ASDTRRT(PythonPlanner):
         self._reset_results()
 
     # -- geometry helpers -----------------------------------------------------------------
-    def _motion_ok(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """``si.checkMotion(a, b)``: the installed validator checks ``b`` and the motion.
-
-        A validator of this package answers the same question on coordinate arrays
-        (``check_values``), which saves the round trip through OMPL states.
-        """
-        if self._direct is not None:
-            return bool(self._direct(a, b))
-        set_state(self._sa, a)
-        set_state(self._sb, b)
-        return bool(self._si.checkMotion(self._sa, self._sb))
-
     def _state_ok(self, x: np.ndarray) -> bool:
         set_state(self._sa, x)
         self._n_valid += 1
@@ -410,13 +398,13 @@ class ASDTRRT(PythonPlanner):
             resolved["radius"],
         )
         self._env = self.environment if self.environment is not None else NoEnvironment()
-        self._sa, self._sb = self._si.allocState(), self._si.allocState()
+        self._sa = self._si.allocState()
         self._n_valid = self._n_retry = self._n_blocked = self._n_env = 0
         self._n_unguided = self._n_repairs = 0
         self._search_calls: int | None = None
-        self._certified = MotionMemo(self._motion_ok)
+        # si.checkMotion: the installed validator checks the end state and the motion.
+        self._certified = MotionMemo(motion_checker(self._si))
         validator = self._si.getMotionValidator()
-        self._direct = getattr(validator, "check_values", None)
         precheck = getattr(validator, "precheck", None) if self.lazy else None
         self._lazy = callable(precheck)
         self._visible = (LazyMotionMemo(precheck, self._certified) if self._lazy

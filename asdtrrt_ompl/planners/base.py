@@ -27,6 +27,14 @@ from asdtrrt_ompl.planners.params import ParamTable, declare
 from asdtrrt_ompl.planners.seeding import check_seed, draw_global_seed
 
 
+def termination_condition(ptc):
+    """``ptc`` itself, or for a time limit in seconds OMPL's timed termination condition
+    (``Planner.solve(double)`` in C++)."""
+    if isinstance(ptc, int | float) and not isinstance(ptc, bool):
+        return ob.timedPlannerTerminationCondition(float(ptc))
+    return ptc
+
+
 def crash_status(planner: ob.Planner, exc: BaseException) -> ob.PlannerStatus:
     """Record ``exc`` on ``planner`` (``last_error``, logged) and return a CRASH status.
 
@@ -171,8 +179,7 @@ class PythonPlanner(ob.Planner):
         ``ptc`` is a termination condition or a time limit in seconds.
         """
         try:
-            if isinstance(ptc, int | float) and not isinstance(ptc, bool):
-                ptc = ob.timedPlannerTerminationCondition(float(ptc))
+            ptc = termination_condition(ptc)
             if not self._is_setup:
                 self.setup()
             self.check_parameters()

@@ -33,7 +33,7 @@ import ompl.base as ob
 import ompl.geometric as og
 
 from asdtrrt_ompl.ompl_bridge.convert import path_values
-from asdtrrt_ompl.planners.base import WrappingPlanner, crash_status
+from asdtrrt_ompl.planners.base import WrappingPlanner, crash_status, termination_condition
 from asdtrrt_ompl.planners.shortcut import shorten
 
 
@@ -101,8 +101,7 @@ class PostProcessed(WrappingPlanner):
             return crash_status(self, exc)
 
     def _solve(self, ptc):
-        if isinstance(ptc, int | float) and not isinstance(ptc, bool):
-            ptc = ob.timedPlannerTerminationCondition(float(ptc))
+        ptc = termination_condition(ptc)
         pdef = self.getProblemDefinition()
         self.inner.setProblemDefinition(pdef)
         status = self.inner.solve(ptc)

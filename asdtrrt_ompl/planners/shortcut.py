@@ -39,7 +39,7 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 
-from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values, set_state
+from asdtrrt_ompl.ompl_bridge.convert import make_path, motion_checker, path_values, set_state
 
 #: Bisection steps of the cut depth ``t`` per vertex in one corner-cutting round.
 CUT_BISECTIONS = 4
@@ -377,17 +377,7 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
         return bool(ptc()) if ptc is not None else False
 
     validator = si.getMotionValidator()
-    direct = getattr(validator, "check_values", None)
-    sa, sb = si.allocState(), si.allocState()
-
-    def check(a: np.ndarray, b: np.ndarray) -> bool:
-        if direct is not None:
-            return bool(direct(a, b))
-        set_state(sa, a)
-        set_state(sb, b)
-        return bool(si.checkMotion(sa, sb))
-
-    full = MotionMemo(check)
+    full = MotionMemo(motion_checker(si))
     precheck = getattr(validator, "precheck", None) if lazy else None
     visible = LazyMotionMemo(precheck, full) if callable(precheck) else full
     scale = step if step is not None else DEFAULT_STEP_FRACTION * si.getMaximumExtent()
