@@ -18,15 +18,20 @@ MAX_SECONDS = 1e6
 MAX_SAMPLES = 1_000_000
 
 
-def _whole(text: str) -> int:
-    # int() refuses "1.5" and "1e3" as it should; the length guard keeps int() of a
-    # 5000-digit string (ValueError in Python >= 3.11) and its cost out of the way.
-    if len(text.strip()) > 30:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:30]!r}...")
+def _int(text: str) -> int:
+    # int() refuses "1.5" and "1e3" as it should.
     try:
         return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+
+
+def _whole(text: str) -> int:
+    # The length guard keeps int() of a 5000-digit string (ValueError in Python >= 3.11)
+    # and its cost out of the way.
+    if len(text.strip()) > 30:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text[:30]!r}...")
+    return _int(text)
 
 
 def seed(text: str) -> int:
@@ -58,4 +63,32 @@ def samples(text: str) -> int:
     return value
 
 
-__all__ = ["MAX_SAMPLES", "MAX_SECONDS", "MAX_SEED", "samples", "seconds", "seed"]
+# -- the benchmark's options (asdtrrt bench, benchmark/run.py) ------------------------------
+def positive_int(text: str) -> int:
+    """A whole number of at least 1 (runs, jobs)."""
+    value = _int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def nonnegative_int(text: str) -> int:
+    """A whole number of at least 0 (the campaign seed)."""
+    value = _int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """A positive, finite number (a time limit per run [s])."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not value > 0 or value != value or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+    return value
+
+__all__ = ["MAX_SAMPLES", "MAX_SECONDS", "MAX_SEED", "nonnegative_int", "positive_float",
+           "positive_int", "samples", "seconds", "seed"]

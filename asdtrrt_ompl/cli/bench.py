@@ -34,42 +34,13 @@ import traceback
 from pathlib import Path
 
 from asdtrrt_ompl.bench.job import JobRequest, run_job
+from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
 
 BAD_INPUT = (ProblemError, PlannerError, UsageError)
 
 
 # -- the command line ---------------------------------------------------------------------
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
-    return value
-
-
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not value > 0 or value != value or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
-    return value
-
-
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The options of ``benchmark/run.py`` and ``asdtrrt bench`` (one list for both)."""
     p.add_argument("problem", help="problem file (problems/roadway.yaml, problems/plane2d.yaml)")
@@ -78,12 +49,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner-dir", default=None,
                    help="directory of planner YAML files (default: the package's, also at "
                    "planners/)")
-    p.add_argument("--runs", type=_positive_int, help="runs per planner and experiment "
+    p.add_argument("--runs", type=argtypes.positive_int, help="runs per planner and experiment "
                    "(default: the problem's; with --resume: runs to add)")
-    p.add_argument("--time", type=_positive_float, help="time limit per run [s] (default: "
+    p.add_argument("--time", type=argtypes.positive_float, help="time limit per run [s] (default: "
                    "the problem's)")
-    p.add_argument("--seed", type=_seed, default=None, help="campaign seed (default 0)")
-    p.add_argument("--jobs", type=_positive_int, default=1,
+    p.add_argument("--seed", type=argtypes.nonnegative_int, default=None,
+                   help="campaign seed (default 0)")
+    p.add_argument("--jobs", type=argtypes.positive_int, default=1,
                    help="shards run at once, each in its own worker process (with "
                    "--scheduler: shards per experiment)")
     p.add_argument("--scheduler", help="Dask distributed scheduler address (tcp://host:port); "
