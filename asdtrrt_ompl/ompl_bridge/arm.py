@@ -32,7 +32,7 @@ import numpy as np
 from ompl import base as ob
 
 from asdtrrt_ompl.collision.checker import CollisionChecker
-from asdtrrt_ompl.ompl_bridge.convert import state_values
+from asdtrrt_ompl.ompl_bridge.convert import bounded_space, state_values
 
 #: Largest displacement [m] of any point of the robot between two configurations of a
 #: pre-check (a tenth of the protocol's 100 mm step; the certificate closes the gaps).
@@ -181,12 +181,7 @@ def setup_space(checker: CollisionChecker, robot) -> tuple[object, object]:
     -------
     (ompl.base.RealVectorStateSpace, ompl.base.SpaceInformation)
     """
-    space = ob.RealVectorStateSpace(6)
-    bounds = ob.RealVectorBounds(6)
-    for i in range(6):
-        bounds.setLow(i, float(robot.lower[i]))
-        bounds.setHigh(i, float(robot.upper[i]))
-    space.setBounds(bounds)
+    space = bounded_space(robot.lower[:6], robot.upper[:6])
     si = ob.SpaceInformation(space)
     vc = ArmValidityChecker(si, checker)
     mv = SweptMotionValidator(si, checker)

@@ -18,7 +18,7 @@ from asdtrrt_ompl.ompl_bridge.arm import (
     ArmValidityChecker,
     precheck_configurations,
 )
-from asdtrrt_ompl.ompl_bridge.convert import state_values
+from asdtrrt_ompl.ompl_bridge.convert import bounded_space, state_values
 
 
 class CarryMotionValidator(ob.MotionValidator):
@@ -100,12 +100,7 @@ def setup_carry_space(checker, carry: CarrySpace):
     (ompl.base.RealVectorStateSpace, ompl.base.SpaceInformation)
         ``si.setup()`` has been called (before it OMPL's checkMotion accepts anything).
     """
-    space = ob.RealVectorStateSpace(DIM)
-    bounds = ob.RealVectorBounds(DIM)
-    for i in range(DIM):
-        bounds.setLow(i, float(carry.low[i]))
-        bounds.setHigh(i, float(carry.high[i]))
-    space.setBounds(bounds)
+    space = bounded_space(carry.low[:DIM], carry.high[:DIM])
     si = ob.SpaceInformation(space)
     vc = ArmValidityChecker(si, checker,
                             state_to_q=lambda st: carry.state_to_q(state_values(st, DIM)))

@@ -16,6 +16,18 @@ import ompl.base as ob
 import ompl.geometric as og
 
 
+def bounded_space(low, high) -> ob.RealVectorStateSpace:
+    """A ``RealVectorStateSpace`` of ``len(low)`` dimensions bounded by ``low`` .. ``high``."""
+    dim = len(low)
+    space = ob.RealVectorStateSpace(dim)
+    bounds = ob.RealVectorBounds(dim)
+    for i in range(dim):
+        bounds.setLow(i, float(low[i]))
+        bounds.setHigh(i, float(high[i]))
+    space.setBounds(bounds)
+    return space
+
+
 def state_values(state, dim: int) -> np.ndarray:
     """The first ``dim`` values of a real-vector state as a new float array."""
     return np.fromiter((state[i] for i in range(dim)), dtype=float, count=dim)

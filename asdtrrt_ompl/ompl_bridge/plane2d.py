@@ -15,6 +15,7 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 
+from asdtrrt_ompl.ompl_bridge.convert import bounded_space
 from asdtrrt_ompl.problem.plane2d import Plane2DGeometry, Plane2DProblem
 
 
@@ -113,12 +114,7 @@ def make_setup(problem: Plane2DProblem) -> og.SimpleSetup:
     Motions are checked at OMPL's discrete samples every ``problem.collision_resolution``
     mm (:class:`Plane2DMotionValidator`).  The planner is left for the caller to set.
     """
-    space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    for i in range(2):
-        bounds.setLow(i, problem.low[i])
-        bounds.setHigh(i, problem.high[i])
-    space.setBounds(bounds)
+    space = bounded_space(problem.low[:2], problem.high[:2])
     ss = og.SimpleSetup(space)
     si = ss.getSpaceInformation()
     checker = Plane2DValidityChecker(si, problem)
