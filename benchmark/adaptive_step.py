@@ -7,7 +7,7 @@
     python benchmark/adaptive_step.py --trend DB [--experiment NAME] [--planners A,B,...]
                                       --out DIR [--force]
 
-The study (:mod:`asdtrrt_ompl.bench.adaptive_study`): AS-DTRRT with APF guidance and the
+The study (:mod:`asdtrrt_ompl.studies.adaptive_study`): AS-DTRRT with APF guidance and the
 shrink-retry on, under five step settings — fixed S0; eq (12) as printed and in the prose's
 form, each with the query-scaled alpha and with the paper's literal alpha (0.8 per mm,
 converted to the state units) — each with the raw path and with the corner cutting
@@ -103,8 +103,8 @@ def _outputs(args, layout):
 
 
 def _study(args, command: str) -> int:
-    from asdtrrt_ompl.bench.adaptive_run import LAYOUT, StudyRequest, resolve, run_study
-    from asdtrrt_ompl.bench.campaign import StopSignal, quiet_ompl
+    from asdtrrt_ompl.bench import StopSignal, quiet_ompl
+    from asdtrrt_ompl.studies.adaptive_run import LAYOUT, StudyRequest, resolve, run_study
 
     problem = Path(args.problem)
     if not problem.is_file():
@@ -123,8 +123,8 @@ def _study(args, command: str) -> int:
 
 
 def _trend(args, command: str) -> int:
-    from asdtrrt_ompl.bench.trend_plot import experiments_in, trend_chart
     from asdtrrt_ompl.outputs.safe_dir import Layout
+    from asdtrrt_ompl.studies.trend_plot import experiments_in, trend_chart
 
     db = Path(args.trend)
     if not db.is_file():

@@ -39,7 +39,7 @@ def parse_args(argv):
 
 
 def main(argv=None) -> int:
-    from asdtrrt_ompl.bench.campaign import StopSignal
+    from asdtrrt_ompl.bench import StopSignal
     from asdtrrt_ompl.errors import AsdtrrtError, UsageError
 
     argv = sys.argv[1:] if argv is None else argv
@@ -56,10 +56,16 @@ def main(argv=None) -> int:
 
 
 def _run(args, argv, stop) -> int:
-    from asdtrrt_ompl.bench.campaign import Campaign, quiet_ompl, run_campaign
-    from asdtrrt_ompl.bench.database import read_runs
-    from asdtrrt_ompl.bench.spec import ExperimentSource
-    from asdtrrt_ompl.bench.summary import markdown_table, planner_summary
+    from asdtrrt_ompl.bench import (
+        Campaign,
+        ExperimentSource,
+        RunProtocol,
+        markdown_table,
+        planner_summary,
+        quiet_ompl,
+        read_runs,
+        run_campaign,
+    )
     from asdtrrt_ompl.errors import UsageError
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
     from asdtrrt_ompl.planners.configs import PlannerConfig
@@ -79,7 +85,8 @@ def _run(args, argv, stop) -> int:
     campaign = Campaign(
         source=ExperimentSource("asdtrrt_ompl.task.boxes6d:load_boxes6d", str(args.seed)),
         experiments=(NAME,), planners=tuple(PlannerConfig(n, n) for n in PLANNERS),
-        runs=args.runs, time_limit=args.time, max_iterations=0, seed=args.seed,
+        protocol=RunProtocol(runs=args.runs, time_limit=args.time, max_iterations=0,
+                             seed=args.seed),
         out_dir=str(outputs.root))
     try:
         result = run_campaign(campaign, show_progress=True, stop=stop, outputs=outputs)

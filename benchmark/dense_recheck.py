@@ -58,7 +58,7 @@ def main(argv=None) -> int:
     import ompl.base as ob
     import ompl.util as ou
 
-    from asdtrrt_ompl.bench.summary import markdown_table
+    from asdtrrt_ompl.bench import markdown_table
     from asdtrrt_ompl.errors import AsdtrrtError
     from asdtrrt_ompl.ompl_bridge.convert import path_values
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir

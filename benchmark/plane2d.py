@@ -45,7 +45,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def parse_args(argv=None):
-    from asdtrrt_ompl.bench.plane2d_report import TABLE2_PLANNERS
+    from asdtrrt_ompl.studies.plane2d_report import TABLE2_PLANNERS
 
     ap = argparse.ArgumentParser(prog="benchmark/plane2d.py",
                                  description=__doc__.splitlines()[0])
@@ -65,7 +65,7 @@ def parse_args(argv=None):
 
 
 def main(argv=None) -> int:
-    from asdtrrt_ompl.bench.campaign import StopSignal
+    from asdtrrt_ompl.bench import StopSignal
     from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError
 
     argv = sys.argv[1:] if argv is None else argv
@@ -82,9 +82,16 @@ def main(argv=None) -> int:
 
 
 def _run(args, argv, stop) -> int:
-    from asdtrrt_ompl.bench.campaign import Campaign, quiet_ompl
-    from asdtrrt_ompl.bench.experiments import load_experiments, problem_kind
-    from asdtrrt_ompl.bench.spec import ExperimentSource, select_planners
+    from dataclasses import replace
+
+    from asdtrrt_ompl.bench import (
+        Campaign,
+        ExperimentSource,
+        load_experiments,
+        problem_kind,
+        quiet_ompl,
+        select_planners,
+    )
     from asdtrrt_ompl.errors import PlannerError, ProblemError
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
@@ -102,15 +109,15 @@ def _run(args, argv, stop) -> int:
     try:
         if problem_kind(problem_path) != "plane2d":
             raise UsageError(f"{problem_path}: not a 2-D map (benchmark/run.py runs the others)")
-        protocol, (experiment,) = load_experiments(problem_path)
+        defaults, (experiment,) = load_experiments(problem_path)
         problem = load_plane2d(problem_path)
         packaged = load_planner_configs(default_planner_dir())
         configs = select_planners(packaged, args.planners)
     except (ProblemError, PlannerError) as exc:
         raise UsageError(str(exc).splitlines()[0]) from None
     names = [c.display_name for c in configs]
-    runs = args.runs or protocol.runs
-    limit = args.time or protocol.time_limit
+    protocol = replace(defaults.protocol, runs=args.runs or defaults.protocol.runs,
+                       time_limit=args.time or defaults.protocol.time_limit, seed=args.seed)
     out = Path(args.out) if args.out else ROOT / "results" / "plane2d"
     layout = Layout(files=LAYOUT_FILES, dirs=("logs",))
     outputs = OutputDir(out, "plane2d.py", layout, "force" if args.force or not args.out
@@ -124,34 +131,39 @@ def _run(args, argv, stop) -> int:
 
     quiet_ompl()
     base = Campaign(source=ExperimentSource(argument=str(problem_path.resolve())),
-                    experiments=(experiment.name,), planners=tuple(configs), runs=runs,
-                    time_limit=limit, max_iterations=protocol.max_iterations, seed=args.seed,
-                    out_dir=str(out))
+                    experiments=(experiment.name,), planners=tuple(configs),
+                    protocol=protocol, out_dir=str(out))
     try:
-        return _campaign(args, outputs, base, configs, names, experiment, problem, protocol,
-                         runs, limit, command, stop)
+        return _campaign(outputs, base, configs, names, experiment, problem,
+                         defaults.initial_step, command, stop)
     finally:
         outputs.set_status("stopped" if stop.flag.is_set() else "complete")
 
 
-def _campaign(args, outputs, base, configs, names, experiment, problem, protocol, runs,
-              limit, command, stop) -> int:
+def _campaign(outputs, base, configs, names, experiment, problem, initial_step, command,
+              stop) -> int:
     from dataclasses import replace
 
-    from asdtrrt_ompl.bench.campaign import run_campaign
-    from asdtrrt_ompl.bench.database import build_database, read_runs
-    from asdtrrt_ompl.bench.equal_time import equal_time_phase, median_times
-    from asdtrrt_ompl.bench.plane2d_report import (
+    from asdtrrt_ompl.bench import (
+        build_database,
+        equal_time_phase,
+        median_times,
+        read_runs,
+        run_campaign,
+    )
+    from asdtrrt_ompl.studies.plane2d_report import (
         SAME_TIME,
         check_targets,
         draw_trees,
         first_run_trees,
+        table_lines,
         table_rows,
-        write_tables,
         write_targets,
     )
+    from asdtrrt_ompl.studies.tables import write_tables
 
     out = outputs.root
+    protocol = base.protocol
     result = run_campaign(base, show_progress=True, stop=stop, outputs=outputs)
     if result.database is None:
         print("plane2d.py: no run finished; nothing written", file=sys.stderr)
@@ -169,24 +181,23 @@ def _campaign(args, outputs, base, configs, names, experiment, problem, protocol
     runs_df = read_runs(db)
     rows = table_rows(runs_df, [*names, SAME_TIME])
     same_time = median_times(db, [experiment.name]).get(experiment.name, float("nan"))
-    note = (f"{runs} runs per planner, {limit:g} s limit, S0 = range = "
-            f"{protocol.initial_step:g} mm, AS-DTRRT variants capped at "
-            f"{protocol.max_iterations} iterations, campaign seed {args.seed} (each run's seed "
+    note = (f"{protocol.runs} runs per planner, {protocol.time_limit:g} s limit, S0 = range = "
+            f"{initial_step:g} mm, AS-DTRRT variants capped at "
+            f"{protocol.max_iterations} iterations, campaign seed {protocol.seed} (each run's seed "
             "derived from it). Time = OMPL's solve time (post-processing included); path = the "
             "path each planner returned, raw paths and pipelines in separate tables. RRTstar "
             "stops at its "
             f"first solution; {SAME_TIME} optimises for AS-DTRRT's median time "
             f"({same_time:.4f} s)."
             + (" STOPPED EARLY: only finished runs are counted." if stopped else ""))
-    write_tables(out, rows, command, note)
+    write_tables(out, rows, command, note, table_lines(rows), empty_header="planner")
     for r in rows:
         print(f"{r['planner']:20s} mean {r['mean time s']:.4f} s  {r['mean path mm']:.2f} mm  "
               f"{r['successes']}/{r['runs']}  median {r['median time s']:.4f} s "
               f"{r['median path mm']:.2f} mm  nodes {r['median nodes']:.0f}")
     for line in write_targets(out, check_targets(rows), command):
         print(line)
-    captures = first_run_trees(experiment, configs, args.seed, limit, protocol.max_iterations,
-                               runs_df)
+    captures = first_run_trees(experiment, configs, protocol, runs_df)
     if captures:
         draw_trees(out, problem, captures, rows, command)
     print(f"wrote {out}/ ({db.name}: {len(runs_df)} runs)", file=sys.stderr)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Plots from any OMPL benchmark database: ``python benchmark/plot.py DB --out DIR``.
 
-The command line of :mod:`asdtrrt_ompl.bench.plots`, which reads databases written by
+The command line of :func:`asdtrrt_ompl.bench.make_plots`, which reads databases written by
 ``ompl_benchmark_statistics`` / ``ompl.tools.readBenchmarkLog`` (ours, C++ OMPL's, MoveIt's)
 and draws, per experiment, box plots of time and path metrics, success bars and progress
 curves.  Prints the files it wrote.  ``--out`` (default: the database's directory/plots)
@@ -24,7 +24,7 @@ TOOL = "asdtrrt plot"
 
 
 def main(argv: list[str] | None = None) -> int:
-    from asdtrrt_ompl.bench.plots import make_plots, read_database
+    from asdtrrt_ompl.bench import make_plots, read_database
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
 
     parser = argparse.ArgumentParser(prog="plot.py", description=__doc__.splitlines()[0])

@@ -1,9 +1,12 @@
 """The package's layer contract: every import points down the data flow, and none is cyclic.
 
 problem -> model -> collision -> ompl_bridge -> planners -> trajectory -> task -> outputs
--> bench -> cli.  A module may import its own subpackage and the subpackages before it;
-``asdtrrt_ompl.errors`` (and the package root, for the version) are the base every layer
-may use.  Imports inside functions count: a lazy import is still a dependency.
+-> bench -> studies -> cli.  A module may import its own subpackage and the subpackages
+before it; ``asdtrrt_ompl.errors`` (and the package root, for the version) are the base every
+layer may use.  Imports inside functions count: a lazy import is still a dependency.
+
+The paper's studies use the benchmark machinery through its public surface only (the names
+``asdtrrt_ompl.bench`` exports), and the machinery never reaches up into the studies.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "asdtrrt_ompl"
 LAYERS = ("problem", "model", "collision", "ompl_bridge", "planners", "trajectory", "task",
-          "outputs", "bench", "cli")
+          "outputs", "bench", "studies", "cli")
 BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors"}
 
 
@@ -110,6 +113,38 @@ def test_no_import_cycle():
             visit(m)
 
 
+def _in(module: str, package: str) -> bool:
+    return module == package or module.startswith(package + ".")
+
+
+def test_bench_never_imports_the_studies():
+    bad = [f"{m} imports {t}" for m, imports in _graph().items() if _in(m, "asdtrrt_ompl.bench")
+           for t in imports if _in(t, "asdtrrt_ompl.studies")]
+    assert not bad, "\n".join(sorted(bad))
+
+
+def test_studies_use_only_the_public_surface_of_bench():
+    import asdtrrt_ompl.bench as bench
+
+    bad = []
+    for path in (PACKAGE / "studies").rglob("*.py"):
+        tree = ast.parse(path.read_text(), filename=str(path))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module == "asdtrrt_ompl.bench":
+                bad += [f"{path.name}: {a.name} is not exported by asdtrrt_ompl.bench"
+                        for a in node.names if a.name not in bench.__all__]
+        bad += [f"{path.name} imports {t}" for t in _imports(path)
+                if _in(t, "asdtrrt_ompl.bench") and t != "asdtrrt_ompl.bench"]
+    assert not bad, "\n".join(sorted(bad))
+
+
+def test_every_public_name_of_bench_resolves():
+    import asdtrrt_ompl.bench as bench
+
+    for name in bench.__all__:
+        assert getattr(bench, name) is not None, name
+
+
 def test_the_contract_catches_a_violation(tmp_path, monkeypatch):
     """The checker itself works: an upward import in a fake package is reported."""
     fake = tmp_path / "asdtrrt_ompl"
@@ -122,3 +157,19 @@ def test_the_contract_catches_a_violation(tmp_path, monkeypatch):
     monkeypatch.setattr(__import__(__name__), "PACKAGE", fake)
     with pytest.raises(AssertionError, match="model.robot imports asdtrrt_ompl.bench.runner"):
         test_no_upward_import()
+
+
+def test_the_bench_and_studies_rules_catch_violations(tmp_path, monkeypatch):
+    """bench/ reaching up into studies/, and a study importing a bench module, are reported."""
+    fake = tmp_path / "asdtrrt_ompl"
+    for d in (fake, fake / "bench", fake / "studies"):
+        d.mkdir(parents=True, exist_ok=True)
+        (d / "__init__.py").write_text("")
+    (fake / "bench" / "campaign.py").write_text("from asdtrrt_ompl.studies import tables\n")
+    (fake / "studies" / "tables.py").write_text("")
+    (fake / "studies" / "run.py").write_text("from asdtrrt_ompl.bench.campaign import x\n")
+    monkeypatch.setattr(__import__(__name__), "PACKAGE", fake)
+    with pytest.raises(AssertionError, match="bench.campaign imports asdtrrt_ompl.studies"):
+        test_bench_never_imports_the_studies()
+    with pytest.raises(AssertionError, match="run.py imports asdtrrt_ompl.bench.campaign"):
+        test_studies_use_only_the_public_surface_of_bench()

@@ -1,8 +1,9 @@
-"""The benchmark machinery behind ``asdtrrt bench`` (``benchmark/run.py``) and
-``benchmark/plane2d.py``.
+"""The benchmark machinery behind ``asdtrrt bench`` (``benchmark/run.py``): campaigns of runs
+through ``ompl.tools.Benchmark`` in worker processes, their logs, database and report.
 
-``spec``            frozen campaign parts: protocol, experiment source, shard; planner selection;
-``experiments``     problem file → protocol and experiments (roadway or 2-D map);
+``spec``            frozen campaign parts: the run protocol, experiment source, shard; planner
+                    selection;
+``problem_file``    problem file → protocol defaults and experiments (roadway or 2-D map);
 ``runner``          runs through ``ompl.tools.Benchmark``, a fresh planner per run (in a worker
                     process); counting motion checks, progress samples; replaying one run;
 ``worker``          the worker process: runs its share of a shard, streams the records back;
@@ -10,13 +11,48 @@
 ``records``         what a run records beyond OMPL's columns: settings, lost runs;
 ``logfile``         plain records → an OMPL log, through OMPL's own writer;
 ``campaign``        shards over worker processes / Dask, stop on signals, database at the end;
-``job``             a campaign as the command runs it: checks, output directory, resume, report;
 ``equal_time``      the equal-time phase: optimizing peers get AS-DTRRT's median time;
+``job``             a campaign as the command runs it: checks, output directory, resume, report,
+                    follow-ups the layer above adds;
 ``database``        OMPL logs → ``benchmark.db`` (OMPL's reader) and back into pandas;
-``summary``         summary tables, the whole-task table and the targets check;
-``whole_task``      the whole roadway task per planner (paper Table 3);
-``report``          ``summary.md`` of a campaign, with the whole-task section;
+``summary``         summary tables and the targets check;
+``report``          ``summary.md`` of a campaign;
 ``plots``           plots from any OMPL benchmark database;
-``plane2d_report``  the paper's Table 2 report: tables, targets and the trees picture;
 ``progress``        the progress line.
+
+The names below are the package's public surface: the layer above (the paper's studies,
+:mod:`asdtrrt_ompl.studies`, and the scripts in ``benchmark/``) imports them from here, never
+from the modules.  They are loaded on first use, so a worker process that imports one module
+does not pay for the others (pandas, matplotlib).
 """
+
+from __future__ import annotations
+
+import importlib
+
+#: Module -> the public names it defines.
+_EXPORTS = {
+    "spec": ("ExperimentSource", "ProtocolDefaults", "RunProtocol", "ShardTask",
+             "select_planners"),
+    "problem_file": ("load_experiments", "problem_kind"),
+    "runner": ("replay_run", "run_seed"),
+    "campaign": ("Campaign", "CampaignResult", "StopSignal", "quiet_ompl", "run_campaign"),
+    "equal_time": ("equal_time_phase", "median_times", "run_equal_time"),
+    "job": ("FinishedJob", "FollowUp", "Job", "JobRequest", "run_job", "write_csv"),
+    "database": ("build_database", "read_runs"),
+    "summary": ("ASDTRRT", "is_pipeline", "markdown_table", "planner_summary", "plus_minus",
+                "successful"),
+    "plots": ("make_plots", "read_database"),
+}
+_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
+
+__all__ = sorted(_MODULE_OF)
+
+
+def __getattr__(name: str):
+    module = _MODULE_OF.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value
+    return value

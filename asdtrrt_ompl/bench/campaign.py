@@ -37,7 +37,7 @@ from pathlib import Path
 from asdtrrt_ompl.bench.database import build_database
 from asdtrrt_ompl.bench.progress import Progress
 from asdtrrt_ompl.bench.records import RunEvent
-from asdtrrt_ompl.bench.spec import ExperimentSource, ShardTask
+from asdtrrt_ompl.bench.spec import ExperimentSource, RunProtocol, ShardTask
 from asdtrrt_ompl.bench.supervisor import ShardResult, Watchdog, run_shard
 from asdtrrt_ompl.bench.worker import quiet_ompl
 from asdtrrt_ompl.errors import CommandError, UsageError
@@ -51,23 +51,25 @@ CONNECT_TIMEOUT = 5.0
 class Campaign:
     """What to run and where to write it.
 
+    :func:`plan_shards` splits it into :class:`~asdtrrt_ompl.bench.spec.ShardTask` objects,
+    each carrying the one :attr:`protocol` whole.
+
     Attributes
     ----------
     source : ExperimentSource
     experiments : tuple of str
         Experiment names (as the source names them).
     planners : tuple of PlannerConfig
-    runs, time_limit, max_iterations, seed : protocol and seed
+    protocol : RunProtocol
+        How every run runs (passed whole to every shard).
     out_dir : str
         ``logs/`` and ``benchmark.db`` go here.
     jobs : int
         Shards run at once (with a scheduler: shards per experiment).
     scheduler : str, optional
         Dask scheduler address.
-    first_solution, simplify : bool
-        See :class:`~asdtrrt_ompl.bench.spec.ShardTask`.
     time_limits : tuple of (experiment, display name, limit)
-        Per-planner limits overriding ``time_limit`` (``--equal-time``).
+        Per-planner limits overriding ``protocol.time_limit`` (``--equal-time``).
     log_prefix : str
         Prefix of the log file names (a phase or a resumed part).
     first_run : int
@@ -81,15 +83,10 @@ class Campaign:
     source: ExperimentSource
     experiments: tuple[str, ...]
     planners: tuple[PlannerConfig, ...]
-    runs: int
-    time_limit: float
-    max_iterations: int
-    seed: int
+    protocol: RunProtocol
     out_dir: str
     jobs: int = 1
     scheduler: str | None = None
-    first_solution: bool = True
-    simplify: bool = False
     time_limits: tuple[tuple[str, str, float], ...] = ()
     log_prefix: str = ""
     first_run: int = 0
@@ -114,20 +111,19 @@ def _slug(name: str) -> str:
 def plan_shards(c: Campaign) -> list[ShardTask]:
     """Split every experiment's runs into ``min(jobs, runs)`` contiguous shards."""
     tasks = []
-    chunks = max(1, min(c.jobs, c.runs))
+    chunks = max(1, min(c.jobs, c.protocol.runs))
     logs = Path(os.path.abspath(c.out_dir)) / "logs"
     for experiment in c.experiments:
         limits = tuple((p, t) for e, p, t in c.time_limits if e == experiment)
-        base, extra = divmod(c.runs, chunks)
+        base, extra = divmod(c.protocol.runs, chunks)
         first = c.first_run
         for k in range(chunks):
             n = base + (1 if k < extra else 0)
             log = logs / f"{c.log_prefix}{_slug(experiment)}.s{k}.log"
             tasks.append(ShardTask(
-                source=c.source, experiment=experiment, planners=c.planners, first_run=first,
-                runs=n, time_limit=c.time_limit, max_iterations=c.max_iterations, seed=c.seed,
-                shard=k, log_path=str(log), first_solution=c.first_solution,
-                simplify=c.simplify, time_limits=limits))
+                source=c.source, experiment=experiment, planners=c.planners,
+                protocol=c.protocol, first_run=first, run_count=n, shard=k,
+                log_path=str(log), time_limits=limits))
             first += n
     return tasks
 
@@ -210,7 +206,7 @@ def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | Non
         claim(task.log_path)
         claim(task.log_path + ".tmp")
     Path(tasks[0].log_path).parent.mkdir(parents=True, exist_ok=True)
-    progress = Progress(sum(t.runs for t in tasks) * len(c.planners), enabled=show_progress)
+    progress = Progress(sum(t.run_count for t in tasks) * len(c.planners), enabled=show_progress)
 
     def report(event: RunEvent) -> None:
         progress.update(event)
@@ -391,5 +387,6 @@ def _drain_dask(events, report):
             report(RunEvent(**item))
 
 
-__all__ = ["Campaign", "CampaignResult", "ExperimentSource", "StopSignal", "check_workers",
-           "connect", "needed_paths", "plan_shards", "quiet_ompl", "run_campaign"]
+__all__ = ["Campaign", "CampaignResult", "ExperimentSource", "RunProtocol", "StopSignal",
+           "check_workers", "connect", "needed_paths", "plan_shards", "quiet_ompl",
+           "run_campaign"]

@@ -47,7 +47,7 @@ def equal_time_phase(base: Campaign, first: CampaignResult, peers: tuple[Planner
                      outputs=None) -> CampaignResult:
     """Run ``peers`` for full time after ``first``; optimizing ones get ``reference``'s
     median time of ``first`` per experiment, the others (and every peer where ``reference``
-    never succeeded) ``base.time_limit``.
+    never succeeded) ``base.protocol.time_limit``.
 
     Returns both phases together: log files, results, failures; ``database`` is phase 2's
     (:func:`~asdtrrt_ompl.bench.database.build_database` of ``log_files`` has both).
@@ -57,11 +57,12 @@ def equal_time_phase(base: Campaign, first: CampaignResult, peers: tuple[Planner
     for experiment in base.experiments:
         if experiment not in medians:
             warn(f"{reference} never succeeded on {experiment}: peers keep "
-                 f"{base.time_limit:g} s")
+                 f"{base.protocol.time_limit:g} s")
             continue
         limits += [(experiment, p.display_name, medians[experiment]) for p in peers
                    if p.optimizing]
-    second = run_campaign(replace(base, planners=peers, first_solution=False,
+    full_time = replace(base.protocol, first_solution=False)
+    second = run_campaign(replace(base, planners=peers, protocol=full_time,
                                   time_limits=tuple(limits), log_prefix=log_prefix),
                           show_progress=show_progress, stop=stop, outputs=outputs)
     return CampaignResult(second.database, first.log_files + second.log_files,

@@ -5,43 +5,60 @@ resumed campaign's protocol, that every experiment can be set up, that a Dask sc
 answers), then opens the output directory (:class:`~asdtrrt_ompl.outputs.safe_dir.OutputDir`:
 its manifest is what ``--force`` and ``--resume`` recognise), runs the campaign, and writes
 the database (from every log of the campaign, earlier parts included), ``summary.csv``,
-``summary.md``, ``plots/`` and, for the roadway, the whole task (``task_runs.csv``).
+``summary.md`` and ``plots/``.  Work the layer above adds after the campaign (the roadway's
+whole task, say) comes as :class:`FollowUp` objects: they run in the job's process and add
+their own files and a section of ``summary.md``.
 
 A resumed campaign (``--resume``) keeps the protocol recorded in the manifest (problem file
-content, planner setups, time limit, seed, OMPL simplification); options that contradict it
-are refused.  Its runs are numbered after the campaign's last, its logs are a new part
-(``logs/partN-*.log``), and the whole-task trials continue their numbering too.
+content, planner setups, the :class:`~asdtrrt_ompl.bench.spec.RunProtocol` but its runs);
+options that contradict it are refused.  Its runs are numbered after the campaign's last,
+its logs are a new part (``logs/partN-*.log``), and the manifest entries of its follow-ups
+are carried over (so a follow-up can continue its own numbering).
 """
 
 from __future__ import annotations
 
+import abc
 import hashlib
 import io
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
+from typing import Any
 
+from asdtrrt_ompl.bench.spec import (
+    ProtocolDefaults,
+    RunProtocol,
+    describe_field,
+    protocol_from_record,
+    protocol_keys,
+    protocol_record,
+)
 from asdtrrt_ompl.errors import AsdtrrtError, CommandError, UsageError
 from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir, scratch_dir
 
 TOOL = "asdtrrt bench"
-#: Where the benchmark writes (its ``--force`` replaces these, never other files).
-LAYOUT = Layout(files=("benchmark.db", "summary.csv", "summary.md", "task_runs.csv",
-                       "command.txt"), dirs=("logs", "plots"))
+#: Where the benchmark writes (its ``--force`` replaces these, never other files), besides
+#: its follow-ups' files.
+FILES = ("benchmark.db", "summary.csv", "summary.md", "command.txt")
+DIRS = ("logs", "plots")
 _HINT = ("give a new or empty directory, --force to replace this tool's earlier outputs "
          "there, or --resume to add runs to its campaign")
 
 
 @dataclass(frozen=True)
 class JobRequest:
-    """What the command line asked for (``None``: not given)."""
+    """What the command line asked for.
+
+    ``protocol`` holds the :class:`~asdtrrt_ompl.bench.spec.RunProtocol` fields the command
+    line set, as ``(field name, value)`` pairs; the others come from the problem file (its
+    quick preset with ``quick``) or, with ``resume``, from the campaign.
+    """
 
     problem: Path
     planners: str | None = None
     planner_dir: str | None = None
-    runs: int | None = None
-    time: float | None = None
-    seed: int | None = None
+    protocol: tuple[tuple[str, Any], ...] = ()
     jobs: int = 1
     scheduler: str | None = None
     out: str | None = None
@@ -49,8 +66,6 @@ class JobRequest:
     resume: bool = False
     quick: bool = False
     equal_time: bool = False
-    simplify: bool = False
-    no_task: bool = False
     no_plots: bool = False
     quiet: bool = False
     verbose: bool = False
@@ -58,45 +73,108 @@ class JobRequest:
 
 @dataclass(frozen=True)
 class Job:
-    """The protocol a job runs (a resumed campaign's, or the request's)."""
+    """What a job runs: the planners and the protocol (a resumed campaign's, or the
+    request's), and where it continues the campaign."""
 
     configs: tuple
-    runs: int
-    time_limit: float
-    seed: int
-    simplify: bool
+    protocol: RunProtocol
     first_run: int = 0
     part: int = 0
     runs_done: tuple[int, ...] = ()
     commands: tuple[str, ...] = ()
-    task_trials: int = 0
 
     @property
     def total_runs(self) -> int:
-        return sum(self.runs_done) + self.runs
+        return sum(self.runs_done) + self.protocol.runs
+
+
+@dataclass(frozen=True)
+class FinishedJob:
+    """What a :class:`FollowUp` gets once the campaign is done: the job, where it wrote,
+    and how to talk to the user.
+
+    Attributes
+    ----------
+    request : JobRequest
+    job : Job
+    outputs : OutputDir
+        The job's output directory (open; claim files there before writing them).
+    meta : dict
+        The manifest entries of the campaign being resumed (empty for a new campaign).
+    should_stop : callable
+        True once a stop was requested (poll it between pieces of work).
+    say : callable
+        Prints one line for the user.
+    """
+
+    request: JobRequest
+    job: Job
+    outputs: OutputDir
+    meta: dict
+    should_stop: Callable[[], bool]
+    say: Callable[[str], None]
+
+
+class FollowUp(abc.ABC):
+    """Work a job does in its own process after its campaign, owned by the layer above
+    ``bench/``, which passes it to :func:`run_job`.
+
+    It runs only when the campaign was not stopped and :meth:`wanted` says so, writes its
+    own files (listed in :attr:`files`, part of the job's output layout) and keeps its own
+    manifest entries (``outputs.set_meta``; a resumed job carries them over).
+    """
+
+    #: Files it writes into the output directory.
+    files: tuple[str, ...] = ()
+
+    def process_seed(self, job: Job, meta: dict) -> int | None:
+        """OMPL's global seed the job's process must have for this work, or None.
+
+        The job fixes it before anything draws from OMPL's global RNG (checking the
+        experiments does), since it can be set only once per process; ``meta`` as in
+        :class:`FinishedJob`.
+        """
+        return None
+
+    def wanted(self, request: JobRequest, kind: str) -> bool:
+        """Whether it runs for ``request`` on a problem of ``kind`` (``"roadway"``, ...)."""
+        return True
+
+    @abc.abstractmethod
+    def run(self, done: FinishedJob) -> str:
+        """Do the work; return a section of ``summary.md`` (Markdown, "" for none)."""
 
 
 def config_record(config) -> dict:
     """A planner setup as the manifest records it (JSON)."""
-    return {"display_name": config.display_name, "planner": config.planner,
-            "params": [[k, v] for k, v in config.params], "factory": config.factory,
-            "postprocess": config.postprocess, "post_budget": config.post_budget}
+    record = {"display_name": config.display_name, "planner": config.planner,
+              "params": [[k, v] for k, v in config.params], "factory": config.factory,
+              "postprocess": config.postprocess, "post_budget": config.post_budget}
+    if config.seed_group is not None:  # absent otherwise: older records stay equal
+        record["seed_group"] = config.seed_group
+    return record
 
 
 def sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def output_dir(req: JobRequest, default_root: str | Path | None = None
-               ) -> tuple[OutputDir, str]:
+def layout(follow_ups: Sequence[FollowUp] = ()) -> Layout:
+    """Where a job with ``follow_ups`` writes."""
+    return Layout(files=FILES + tuple(f for fu in follow_ups for f in fu.files), dirs=DIRS)
+
+
+def output_dir(req: JobRequest, default_root: str | Path | None = None,
+               follow_ups: Sequence[FollowUp] = ()) -> tuple[OutputDir, str]:
     """The job's output directory (not checked yet) and a note for the user."""
+    where = layout(follow_ups)
     stem = req.problem.stem + ("-equal-time" if req.equal_time else "")
     if req.out:
         mode = "force" if req.force else "resume" if req.resume else "new"
-        return OutputDir(req.out, TOOL, LAYOUT, mode, hint=_HINT), ""
+        return OutputDir(req.out, TOOL, where, mode, hint=_HINT), ""
     if req.quick and not req.resume:
         path = scratch_dir(stem)
-        return (OutputDir(path, TOOL, LAYOUT, "new", hint=_HINT),
+        return (OutputDir(path, TOOL, where, "new", hint=_HINT),
                 f"--quick without --out: writing into the scratch directory {path}")
     root = Path(default_root) if default_root is not None else Path.cwd()
     path = root / "results" / stem
@@ -104,14 +182,14 @@ def output_dir(req: JobRequest, default_root: str | Path | None = None
     if not req.resume and path.is_dir() and any(path.iterdir()):
         note = (f"replacing this tool's earlier outputs in {path} (other files there are "
                 "kept; give --out to write elsewhere)")
-    return OutputDir(path, TOOL, LAYOUT, "resume" if req.resume else "force",
+    return OutputDir(path, TOOL, where, "resume" if req.resume else "force",
                      flag="output directory", hint=_HINT), note
 
 
-def resolve(req: JobRequest, protocol, previous: dict | None, problem_sha: str, available,
-            where: str = "") -> Job:
-    """The protocol of the job: the request's, or (``--resume``) the campaign's, which the
-    request may not contradict.
+def resolve(req: JobRequest, defaults: ProtocolDefaults, previous: dict | None,
+            problem_sha: str, available, where: str = "") -> Job:
+    """The job: the request's planners and protocol, or (``--resume``) the campaign's, which
+    the request may not contradict (it may add runs).
 
     Raises
     ------
@@ -120,13 +198,13 @@ def resolve(req: JobRequest, protocol, previous: dict | None, problem_sha: str, 
     """
     from asdtrrt_ompl.bench.spec import select_planners
 
-    quick = protocol.quick() if req.quick else protocol
+    base = defaults.quick() if req.quick else defaults.protocol
+    given = dict(req.protocol)
     if previous is None:
         configs = select_planners(available, req.planners)
-        return Job(tuple(configs), req.runs or quick.runs, req.time or quick.time_limit,
-                   0 if req.seed is None else req.seed, req.simplify)
-    keys = ("problem sha256", "planners", "time limit", "max iterations", "seed", "simplify",
-            "equal time", "runs", "next run", "commands")
+        return Job(tuple(configs), replace(base, **given))
+    keys = ("problem sha256", "planners", *protocol_keys(), "equal time", "runs", "next run",
+            "commands")
     if any(k not in previous for k in keys):
         raise UsageError(f"--resume: the campaign record in {where} is incomplete")
 
@@ -148,21 +226,21 @@ def resolve(req: JobRequest, protocol, previous: dict | None, problem_sha: str, 
             raise differs(f"the setup of planner {config.display_name}")
     if [c.display_name for c in configs] != names:
         raise differs("the list of planners")
-    requested = req.time if req.time is not None else (quick.time_limit if req.quick else None)
-    if requested is not None and requested != previous["time limit"]:
-        raise differs(f"the time limit ({requested:g} s, not {previous['time limit']:g} s)")
-    if req.seed is not None and req.seed != previous["seed"]:
-        raise differs(f"the seed ({req.seed}, not {previous['seed']})")
-    if req.simplify and not previous["simplify"]:
-        raise differs("--simplify")
-    if protocol.max_iterations != previous["max iterations"]:
-        raise differs("the iteration cap")
-    runs = req.runs or (quick.runs if req.quick else previous["runs"][0])
-    return Job(tuple(configs), runs, previous["time limit"], previous["seed"],
-               previous["simplify"], first_run=previous["next run"],
-               part=len(previous["runs"]), runs_done=tuple(previous["runs"]),
-               commands=tuple(previous["commands"]),
-               task_trials=int(previous.get("task trials", 0)))
+    recorded = protocol_from_record(previous, runs=previous["runs"][0])
+    # What this request sets: the problem's iteration cap, the quick preset's runs and time
+    # limit, the options given.  Only the runs (the runs to add) may differ.
+    asked = {"max_iterations": defaults.protocol.max_iterations}
+    if req.quick:
+        asked.update(runs=base.runs, time_limit=base.time_limit)
+    asked.update(given)
+    for f in fields(RunProtocol):
+        old = getattr(recorded, f.name)
+        if f.name != "runs" and f.name in asked and asked[f.name] != old:
+            what, new_text = describe_field(f.name, asked[f.name])
+            raise differs(f"{what} ({new_text}, not {describe_field(f.name, old)[1]})")
+    return Job(tuple(configs), replace(recorded, runs=asked.get("runs", recorded.runs)),
+               first_run=previous["next run"], part=len(previous["runs"]),
+               runs_done=tuple(previous["runs"]), commands=tuple(previous["commands"]))
 
 
 def check_experiments(experiments) -> None:
@@ -180,38 +258,42 @@ def check_experiments(experiments) -> None:
 
 
 def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
-            default_root: str | Path | None = None) -> int:
-    """Run the job; its exit status (0, 1 for a failed job, 2 for bad input found late,
-    128 + signal when stopped)."""
+            default_root: str | Path | None = None, follow_ups: Sequence[FollowUp] = ()
+            ) -> int:
+    """Run the job, then its ``follow_ups``; its exit status (0, 1 for a failed job, 2 for
+    bad input found late, 128 + signal when stopped)."""
     from asdtrrt_ompl.bench.campaign import Campaign, connect, quiet_ompl, run_campaign
     from asdtrrt_ompl.bench.equal_time import run_equal_time
-    from asdtrrt_ompl.bench.experiments import load_experiments
+    from asdtrrt_ompl.bench.problem_file import load_experiments
     from asdtrrt_ompl.bench.spec import ExperimentSource, select_planners
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
-    protocol, experiments = load_experiments(req.problem)
+    defaults, experiments = load_experiments(req.problem)
     available = load_planner_configs(req.planner_dir or default_planner_dir())
     select_planners(available, req.planners)  # an unknown name is bad input: say so first
-    outputs, note = output_dir(req, default_root)
+    outputs, note = output_dir(req, default_root, follow_ups)
     outputs.check()
     previous = (outputs.previous or {}).get("meta") if req.resume else None
-    job = resolve(req, protocol, previous, sha256(req.problem), available, str(outputs.root))
-    # OMPL's global seed can be set once per process, before anything draws from it: this
-    # process's is the one the whole task's first trial would set (run_task seeds it so),
-    # fixed now because checking the experiments below draws from it.
-    from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
+    job = resolve(req, defaults, previous, sha256(req.problem), available, str(outputs.root))
+    meta = dict(previous or {})
+    # OMPL's global seed can be set once per process, before anything draws from it: the
+    # one a follow-up needs (the whole task's first trial), fixed now because checking the
+    # experiments below draws from it.
+    from asdtrrt_ompl.planners.seeding import seed_global_rng
 
-    seed_global_rng(derive_seed(job.seed, "whole task", job.task_trials) % (2**31 - 2) + 1)
+    seeds = [s for s in (f.process_seed(job, meta) for f in follow_ups) if s is not None]
+    if seeds:
+        seed_global_rng(seeds[0])
     check_experiments(experiments)
     if req.scheduler:
         connect(req.scheduler).close()
     outputs.open(meta={
+        **meta,  # a resumed campaign's follow-up entries
         "problem": str(req.problem.resolve()), "problem sha256": sha256(req.problem),
-        "planners": [config_record(c) for c in job.configs], "time limit": job.time_limit,
-        "max iterations": protocol.max_iterations, "seed": job.seed,
-        "simplify": job.simplify, "equal time": req.equal_time,
-        "runs": [*job.runs_done, job.runs], "next run": job.first_run + job.runs,
-        "commands": [*job.commands, command], "task trials": job.task_trials})
+        "planners": [config_record(c) for c in job.configs],
+        **protocol_record(job.protocol), "equal time": req.equal_time,
+        "runs": [*job.runs_done, job.protocol.runs],
+        "next run": job.first_run + job.protocol.runs, "commands": [*job.commands, command]})
     if note:
         say(note)
     say(f"writing into {outputs.root}/")
@@ -222,36 +304,36 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
         base = Campaign(
             source=ExperimentSource(argument=str(req.problem.resolve())),
             experiments=tuple(e.name for e in experiments), planners=job.configs,
-            runs=job.runs, time_limit=job.time_limit, max_iterations=protocol.max_iterations,
-            seed=job.seed, out_dir=str(outputs.root), jobs=req.jobs, scheduler=req.scheduler,
-            simplify=job.simplify, first_run=job.first_run,
+            protocol=job.protocol, out_dir=str(outputs.root), jobs=req.jobs,
+            scheduler=req.scheduler, first_run=job.first_run,
             log_prefix=f"part{job.part}-" if job.part else "", quiet=not req.verbose)
         show = not req.quiet
         if req.equal_time:
             result = run_equal_time(base, stop, show, warn=say, outputs=outputs)
         else:
             result = run_campaign(base, show_progress=show, stop=stop, outputs=outputs)
-        return _finish(req, job, protocol, outputs, stop, result, command, say)
+        done = FinishedJob(req, job, outputs, meta, stop.flag.is_set, say)
+        return _finish(done, defaults, stop, result, command, follow_ups)
     finally:
         outputs.set_status("stopped" if stop.flag.is_set() else "complete")
 
 
-def _write_csv(outputs: OutputDir, rel: str, table) -> None:
+def write_csv(outputs: OutputDir, rel: str, table) -> None:
+    """Write the DataFrame ``table`` as ``rel`` in ``outputs`` (no index column)."""
     buffer = io.StringIO()
     table.to_csv(buffer, index=False)
     outputs.write_text(rel, buffer.getvalue())
 
 
-def _finish(req: JobRequest, job: Job, protocol, outputs: OutputDir, stop, result,
-            command: str, say) -> int:
-    import pandas as pd
-
+def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command: str,
+            follow_ups: Sequence[FollowUp]) -> int:
     from asdtrrt_ompl.bench.database import build_database, read_runs
-    from asdtrrt_ompl.bench.experiments import problem_kind
     from asdtrrt_ompl.bench.plots import make_plots
-    from asdtrrt_ompl.bench.report import CampaignInfo, summary_document, whole_task_markdown
-    from asdtrrt_ompl.bench.summary import planner_summary, task_planners
+    from asdtrrt_ompl.bench.problem_file import problem_kind
+    from asdtrrt_ompl.bench.report import CampaignInfo, summary_document
+    from asdtrrt_ompl.bench.summary import planner_summary
 
+    req, job, outputs, say = done.request, done.job, done.outputs, done.say
     out = outputs.root
     logs = sorted(p for p in (out / "logs").glob("*.log") if outputs.owned(p))
     stopped = stop.flag.is_set()
@@ -264,31 +346,23 @@ def _finish(req: JobRequest, job: Job, protocol, outputs: OutputDir, stop, resul
         db = build_database(out / "benchmark.db", logs, claim=outputs.claim)
     runs_df = read_runs(db)
     summary = planner_summary(runs_df)
-    _write_csv(outputs, "summary.csv", summary)
+    write_csv(outputs, "summary.csv", summary)
     info = CampaignInfo(problem_name=req.problem.name, command=command,
-                        equal_time=req.equal_time, runs=job.total_runs,
-                        time_limit=job.time_limit, initial_step=protocol.initial_step,
-                        max_iterations=protocol.max_iterations, seed=job.seed, jobs=req.jobs,
-                        scheduler=req.scheduler, stopped=stopped, earlier=job.commands)
+                        equal_time=req.equal_time, protocol=job.protocol,
+                        total_runs=job.total_runs, initial_step=defaults.initial_step,
+                        jobs=req.jobs, scheduler=req.scheduler, stopped=stopped,
+                        earlier=job.commands)
     failures = list(result.failures)
     outputs.write_text("summary.md", summary_document(info, summary, runs_df, failures))
     outputs.remove_own_in("plots")  # plots of the database before this part are stale
     if not req.no_plots:
         make_plots(db, out / "plots", claim=outputs.claim)
-    if (problem_kind(req.problem) == "roadway" and not req.no_task and not req.equal_time
-            and not stopped):
-        previous = None
-        if job.task_trials and (out / "task_runs.csv").is_file():
-            previous = pd.read_csv(out / "task_runs.csv")
-        table, task_md = whole_task_markdown(
-            req.problem, task_planners(job.configs), job.runs, job.seed, job.time_limit,
-            should_stop=stop.flag.is_set, report=say, first_trial=job.task_trials,
-            previous=previous)
-        _write_csv(outputs, "task_runs.csv", table)
-        if len(table):
-            outputs.set_meta(**{"task trials": int(table["trial"].max()) + 1})
-        outputs.write_text("summary.md", summary_document(info, summary, runs_df, failures,
-                                                          task_md))
+    if not stopped:
+        kind = problem_kind(req.problem)
+        sections = [text for f in follow_ups if f.wanted(req, kind) and (text := f.run(done))]
+        if sections:
+            outputs.write_text("summary.md", summary_document(info, summary, runs_df,
+                                                              failures, sections))
     for _, message, _ in dict.fromkeys(result.errors):
         say(f"error: {message}")
     say(f"wrote {out}/ (benchmark.db: {len(runs_df)} runs)")
@@ -299,5 +373,6 @@ def _finish(req: JobRequest, job: Job, protocol, outputs: OutputDir, stop, resul
     return 1 if failures else 0
 
 
-__all__ = ["LAYOUT", "TOOL", "Job", "JobRequest", "check_experiments", "config_record",
-           "output_dir", "resolve", "run_job"]
+__all__ = ["DIRS", "FILES", "TOOL", "FinishedJob", "FollowUp", "Job", "JobRequest",
+           "check_experiments", "config_record", "layout", "output_dir", "resolve", "run_job",
+           "write_csv"]

@@ -16,12 +16,10 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402 - after choosing the backend
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
+from asdtrrt_ompl.outputs.plots import agg_pyplot
 
 # Known spellings (OMPL first, then MoveIt's) of what the box plots show.
 BOX_METRICS = (
@@ -49,6 +47,19 @@ def _short(name) -> str:
     return name
 
 
+def _named(runs: pd.DataFrame, conn: sqlite3.Connection, tables: set[str], table: str,
+           key: str, column: str) -> pd.DataFrame:
+    """``runs`` with ``column``: the ``name`` of the row of ``table`` that ``runs[key]``
+    points at (the column's own name where the database has no such table or key)."""
+    if table in tables and key in runs:
+        names = pd.read_sql_query(f"SELECT id, name FROM {table}", conn)
+        runs = runs.merge(names.rename(columns={"id": key, "name": column}), on=key,
+                          how="left")
+    if column not in runs:
+        runs[column] = column
+    return runs
+
+
 def read_database(db: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Runs (with ``experiment`` and ``planner`` names) and progress rows of a database.
 
@@ -65,18 +76,8 @@ def read_database(db: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
         if "runs" not in tables:
             raise ValueError(f"{db}: not an OMPL benchmark database (no 'runs' table)")
         runs = pd.read_sql_query("SELECT * FROM runs", conn)
-        if "experiments" in tables and "experimentid" in runs:
-            exps = pd.read_sql_query("SELECT id, name FROM experiments", conn)
-            runs = runs.merge(exps.rename(columns={"id": "experimentid", "name": "experiment"}),
-                              on="experimentid", how="left")
-        if "experiment" not in runs:
-            runs["experiment"] = "experiment"
-        if "plannerConfigs" in tables and "plannerid" in runs:
-            cfg = pd.read_sql_query("SELECT id, name FROM plannerConfigs", conn)
-            runs = runs.merge(cfg.rename(columns={"id": "plannerid", "name": "planner"}),
-                              on="plannerid", how="left")
-        if "planner" not in runs:
-            runs["planner"] = "planner"
+        runs = _named(runs, conn, tables, "experiments", "experimentid", "experiment")
+        runs = _named(runs, conn, tables, "plannerConfigs", "plannerid", "planner")
         runs["planner"] = runs["planner"].map(_short)
         progress = pd.DataFrame()
         if "progress" in tables and "runid" in _columns(conn, "progress"):
@@ -119,6 +120,7 @@ def make_plots(db: str | Path, out_dir: str | Path,
     :class:`~asdtrrt_ompl.outputs.safe_dir.OutputDir` records it, or refuses to replace a
     file it did not write).
     """
+    plt = agg_pyplot()
     runs, progress = read_database(db)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -165,6 +167,7 @@ def _progress_plots(sub: pd.DataFrame, progress: pd.DataFrame, experiment: str,
     if rows.empty:
         return []
     rows = rows.merge(sub[["id", "planner"]].rename(columns={"id": "runid"}), on="runid")
+    plt = agg_pyplot()
     written = []
     for prop in [c for c in progress.columns if c not in ("runid", "time")]:
         data = rows[["runid", "planner", "time", prop]].copy()
@@ -201,5 +204,5 @@ def _save(fig, path: Path, claim: Callable[[Path], Path]) -> Path:
         path = claim(path)
         fig.savefig(path, dpi=120)
     finally:
-        plt.close(fig)
+        agg_pyplot().close(fig)
     return path

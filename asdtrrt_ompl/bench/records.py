@@ -6,7 +6,7 @@
   parameter value (our planners' ``parameter_values()``; a wrapped stock planner's values
   read through its getters, since OMPL records only the outer planner's parameters), the
   pipeline's post-processor and budget, which code ran, how the first-solution stop was
-  made, and the package versions;
+  made, its seed group, and the package versions;
 * :func:`lost_run`: the record of a run whose worker process died (OMPL's CRASH status) or
   was killed for overrunning its time limit (TIMEOUT, with the time it really took).
 """
@@ -36,7 +36,21 @@ VERSIONED = ("asdtrrt-ompl", "ompl", "pin", "coal", "toppra", "numpy")
 
 @dataclass(frozen=True)
 class RunEvent:
-    """One finished (or lost) run, for progress displays."""
+    """One finished (or lost) run, for progress displays.
+
+    Attributes
+    ----------
+    experiment, planner : str
+        Experiment name and the planner's display name.
+    run : int
+        Global run index.
+    status : int
+        OMPL's status of the run (:data:`STATUS_EXACT`, :data:`STATUS_CRASH`, ...).
+    time : float
+        Its solve time [s].
+    shard : int
+        The shard that ran it.
+    """
 
     experiment: str
     planner: str
@@ -173,6 +187,8 @@ def planner_settings(config: PlannerConfig, planner: ob.Planner, stop_how: str,
     })
     if config.factory is not None:
         out["factory"] = log_value(config.factory)
+    if config.seed_group is not None:
+        out["seed group"] = log_value(config.seed_group)
     out.update(package_versions())
     return out
 

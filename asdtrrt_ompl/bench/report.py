@@ -1,21 +1,20 @@
-"""The report of a ``benchmark/run.py`` campaign: ``summary.md`` and the whole-task table.
+"""The report of a ``benchmark/run.py`` campaign: ``summary.md``.
 
 ``summary.md`` holds the command, the protocol line, the per-planner tables
-(:func:`~asdtrrt_ompl.bench.summary.summary_markdown`), the targets check, failures and,
-for the roadway, the whole task in the paper's Table 3 layout (:func:`whole_task_markdown`,
-which also writes ``task_runs.csv``).
+(:func:`~asdtrrt_ompl.bench.summary.summary_markdown`), the targets check, failures and the
+sections the job's follow-ups add (:class:`~asdtrrt_ompl.bench.job.FollowUp`: for the
+roadway, the whole task in the paper's Table 3 layout).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import pandas as pd
 
-from asdtrrt_ompl.bench.summary import check_targets, summary_markdown, task_table
-from asdtrrt_ompl.bench.whole_task import run_whole_task
+from asdtrrt_ompl.bench.spec import RunProtocol
+from asdtrrt_ompl.bench.summary import check_targets, summary_markdown
 
 
 @dataclass(frozen=True)
@@ -30,7 +29,14 @@ class CampaignInfo:
         The command line that ran it.
     equal_time : bool
         The equal-time protocol (else first solution).
-    runs, time_limit, initial_step, max_iterations, seed, jobs : protocol and execution
+    protocol : RunProtocol
+        The protocol of the campaign (of its last part, if resumed).
+    total_runs : int
+        Runs per planner and experiment over every part of the campaign.
+    initial_step : float
+        The problem's initial step S0.
+    jobs : int
+        Shards run at once.
     scheduler : str, optional
         Dask scheduler address.
     stopped : bool
@@ -42,11 +48,9 @@ class CampaignInfo:
     problem_name: str
     command: str
     equal_time: bool
-    runs: int
-    time_limit: float
+    protocol: RunProtocol
+    total_runs: int
     initial_step: float
-    max_iterations: int
-    seed: int
     jobs: int
     scheduler: str | None = None
     stopped: bool = False
@@ -54,16 +58,17 @@ class CampaignInfo:
 
 
 def protocol_line(info: CampaignInfo) -> str:
+    p = info.protocol
     return (f"Protocol: {'equal time' if info.equal_time else 'first solution'}; "
-            f"{info.runs} runs, {info.time_limit:g} s per run, initial step "
-            f"{info.initial_step:g}, max iterations {info.max_iterations}, seed {info.seed}, "
+            f"{info.total_runs} runs, {p.time_limit:g} s per run, initial step "
+            f"{info.initial_step:g}, max iterations {p.max_iterations}, seed {p.seed}, "
             f"jobs {info.jobs}"
             + (f", scheduler {info.scheduler}" if info.scheduler else "")
             + (" — STOPPED EARLY: only finished runs are counted" if info.stopped else ""))
 
 
 def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFrame,
-                     failures: Iterable[str] = (), task_md: str = "") -> str:
+                     failures: Iterable[str] = (), sections: Sequence[str] = ()) -> str:
     """The text of ``summary.md``.
 
     Parameters
@@ -75,8 +80,8 @@ def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFra
         :func:`~asdtrrt_ompl.bench.database.read_runs` of the database.
     failures : iterable of str
         Shards that failed (one line each).
-    task_md : str
-        The whole-task section (:func:`whole_task_markdown`), if it ran.
+    sections : sequence of str
+        Sections (Markdown, each with its heading) the job's follow-ups added.
     """
     md = [f"# Benchmark: {info.problem_name}", "", f"Command: `{info.command}`", ""]
     if info.earlier:
@@ -89,20 +94,9 @@ def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFra
     failures = list(failures)
     if failures:
         md += ["", "## Failures", ""] + [f"- {f}" for f in failures]
-    if task_md:
-        md += ["", "## Whole task (paper Table 3 layout)", "", task_md]
+    for section in sections:
+        md += ["", section]
     return "\n".join(md) + "\n"
 
 
-def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
-                        time_limit: float, should_stop: Callable[[], bool] = lambda: False,
-                        report: Callable[[str], None] | None = None, first_trial: int = 0,
-                        previous: pd.DataFrame | None = None) -> tuple[pd.DataFrame, str]:
-    """Run the whole task per planner (:func:`~asdtrrt_ompl.bench.whole_task.run_whole_task`)
-    for trials ``first_trial`` … and return ``(table, Markdown)``: every trial (``previous``
-    ones first, as ``task_runs.csv`` holds them) and the Table 3 layout of them."""
-    table = run_whole_task(str(problem), configs, trials, seed, time_limit,
-                           should_stop=should_stop, report=report, first_trial=first_trial)
-    if previous is not None and len(previous):
-        table = pd.concat([previous, table], ignore_index=True)
-    return table, (task_table(table) if len(table) else "(no whole-task trial finished)")
+__all__ = ["CampaignInfo", "protocol_line", "summary_document"]

@@ -9,7 +9,8 @@ process (:mod:`asdtrrt_ompl.bench.supervisor`) writes the log.  Per run:
   request is honoured between runs and an exception escaping ``benchmark()`` (a Python
   validity checker raising inside a stock planner) costs only that run (a CRASH);
 * our planners get a seed derived from (campaign seed, experiment, planner, run), so a run
-  repeats on its own whatever the sharding (:func:`replay_run`);
+  repeats on its own whatever the sharding (:func:`replay_run`); the planner is named by
+  its setup's seed group where it has one, so a group's setups draw the same seed per run;
 * a thin counting wrapper around a Python motion validator counts ``checkMotion`` calls and
   valid answers while the planner solves (OMPL's own counters stay at zero for Python
   validators, so its ``valid segment fraction`` would read 0): the run records
@@ -48,7 +49,7 @@ from asdtrrt_ompl.bench.records import (
     planner_settings,
     property_name,
 )
-from asdtrrt_ompl.bench.spec import ShardTask
+from asdtrrt_ompl.bench.spec import RunProtocol, ShardTask
 from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
 from asdtrrt_ompl.planners.base import guard_solve
 from asdtrrt_ompl.planners.configs import PlannerConfig, load_reference
@@ -111,9 +112,13 @@ def _objective_setup(experiment, mode: str) -> og.SimpleSetup:
     return ss
 
 
-def run_seed(campaign_seed: int, experiment: str, display_name: str, run: int) -> int:
-    """The seed of one run of a seeded planner: the same in every process and sharding."""
-    return derive_seed(campaign_seed, experiment, display_name, run)
+def run_seed(campaign_seed: int, experiment: str, seed_name: str, run: int) -> int:
+    """The seed of one run of a seeded planner: the same in every process and sharding.
+
+    ``seed_name`` is the setup's :attr:`~asdtrrt_ompl.planners.configs.PlannerConfig.seed_name`
+    (its display name unless it belongs to a seed group).
+    """
+    return derive_seed(campaign_seed, experiment, seed_name, run)
 
 
 def _planner_pair(config: PlannerConfig, experiment, ss: og.SimpleSetup, mode: str,
@@ -142,10 +147,10 @@ def experiment_named(task: ShardTask):
     return by_name[task.experiment]
 
 
-def replay_run(experiment, config: PlannerConfig, campaign_seed: int, run: int,
-               time_limit: float, max_iterations: int, first_solution: bool = True
+def replay_run(experiment, config: PlannerConfig, protocol: RunProtocol, run: int
                ) -> tuple[ob.Planner, og.SimpleSetup, ob.PlannerStatus]:
-    """Run one run of a campaign again, in this process and outside OMPL's Benchmark.
+    """Run run ``run`` of a campaign under ``protocol`` again, in this process and outside
+    OMPL's Benchmark.
 
     The planner is made, configured and seeded as the benchmark makes it, so a seeded
     planner (ours) repeats its run exactly when the run ended on its own (a solution, the
@@ -158,12 +163,12 @@ def replay_run(experiment, config: PlannerConfig, campaign_seed: int, run: int,
     (planner, setup, status)
         ``planner`` is the configured planner (not a first-solution wrapper).
     """
-    mode = _objective_mode(config, first_solution)
+    mode = _objective_mode(config, protocol.first_solution)
     ss = _objective_setup(experiment, mode)
-    seed = run_seed(campaign_seed, experiment.name, config.display_name, run)
-    planner, _ = _planner_pair(config, experiment, ss, mode, max_iterations, seed)
+    seed = run_seed(protocol.seed, experiment.name, config.seed_name, run)
+    planner, _ = _planner_pair(config, experiment, ss, mode, protocol.max_iterations, seed)
     ss.setPlanner(planner)
-    status = ss.solve(time_limit)
+    status = ss.solve(protocol.time_limit)
     return (planner.inner if isinstance(planner, FirstSolution) else planner), ss, status
 
 
@@ -277,11 +282,12 @@ def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
     without one), before it runs.
     """
     config = task.planners[index]
-    mode = _objective_mode(config, task.first_solution)
+    protocol = task.protocol
+    mode = _objective_mode(config, protocol.first_solution)
     limit = task.limit_for(config.display_name)
-    seed = run_seed(task.seed, experiment.name, config.display_name, run)
-    planner, stop_how = _planner_pair(config, experiment, setup.ss, mode, task.max_iterations,
-                                      seed)
+    seed = run_seed(protocol.seed, experiment.name, config.seed_name, run)
+    planner, stop_how = _planner_pair(config, experiment, setup.ss, mode,
+                                      protocol.max_iterations, seed)
     chain = planner_chain(planner)
     seeded = any(hasattr(p, "seed") for p in chain)
     on_made(seed if seeded else None)
@@ -299,7 +305,7 @@ def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
     progress: list[dict[str, str]] = []
     t0 = time.perf_counter()
     try:
-        bench.benchmark(_request(limit, task.simplify))
+        bench.benchmark(_request(limit, protocol.simplify))
         data = bench.getRecordedExperimentData()
         pe = data.planners[0]
         name = pe.name
@@ -320,7 +326,7 @@ def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
                  "crash message VARCHAR": log_value(f"{type(exc).__name__}: {exc}")[:400]}
     values, graph, counters, error = (captured[-1] if captured else
                                       (None, None, _counters(chain), _last_error(chain)))
-    settings = planner_settings(config, planner, stop_how, task.first_solution)
+    settings = planner_settings(config, planner, stop_how, protocol.first_solution)
     common = {**settings, **common}
     props.update(_extras(setup.ss, experiment, run, seed if seeded else None, global_seed,
                          values, graph, counters, error, task.shard))
@@ -456,7 +462,7 @@ def run_items(task: ShardTask, items: list[tuple[int, int]], global_seed: int,
     for run, index in items:
         if should_stop():
             return
-        mode = _objective_mode(task.planners[index], task.first_solution)
+        mode = _objective_mode(task.planners[index], task.protocol.first_solution)
         if mode not in setups:
             ss = _objective_setup(experiment, mode)
             setups[mode] = _Setup(ss, install_counter(ss))

@@ -7,8 +7,6 @@
   **pipelines** (search plus post-processing, all inside the timed solve: AS-DTRRT with its
   corner cutting, ``RRTConnect+simplify``, ``RRTConnect+cut``, ``BiTRRT+simplify``, ...);
   :func:`is_pipeline` says which is which;
-* :func:`task_table` — the whole task in the paper's Table 3 layout with AS-DTRRT's change
-  against each peer in percent;
 * :func:`check_targets` — the targets (fixed in advance, never tuned): AS-DTRRT's ratios
   against its peers, one PASS / MISS / N/A line each, every one reported.
 
@@ -22,7 +20,6 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-import numpy as np
 import pandas as pd
 
 STATUS_EXACT = 6
@@ -62,13 +59,15 @@ def planner_summary(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _pm(mean: float, std: float, digits: int) -> str:
+def plus_minus(mean: float, std: float, digits: int) -> str:
+    """``mean ± std`` with ``digits`` decimals (``mean`` alone without a std, — for nan)."""
     if mean != mean:
         return "—"
     return f"{mean:.{digits}f} ± {std:.{digits}f}" if std == std else f"{mean:.{digits}f}"
 
 
 def markdown_table(header: list[str], rows: Iterable[list[str]]) -> str:
+    """A Markdown table of ``rows`` under ``header``."""
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
     return "\n".join(lines)
@@ -113,9 +112,9 @@ def _summary_table(group: pd.DataFrame) -> str:
     rows = []
     for _, r in group.iterrows():
         row = [r["planner"], f"{r['successes']}/{r['runs']}",
-               _pm(r.get("time s mean", math.nan), r.get("time s std", math.nan), 3),
-               _pm(r.get("time s median", math.nan), math.nan, 3)]
-        row += [_pm(r.get(f"{lbl} mean", math.nan), r.get(f"{lbl} std", math.nan), d)
+               plus_minus(r.get("time s mean", math.nan), r.get("time s std", math.nan), 3),
+               plus_minus(r.get("time s median", math.nan), math.nan, 3)]
+        row += [plus_minus(r.get(f"{lbl} mean", math.nan), r.get(f"{lbl} std", math.nan), d)
                 for lbl, d in labels]
         rows.append(row)
     return markdown_table(header, rows)
@@ -240,80 +239,7 @@ def _target_line(runs: pd.DataFrame, t: Target) -> str:
             f"(ratio {ratio:.3f}, limit {t.factor:g})")
 
 
-# -- the whole task (paper Table 3) -------------------------------------------------------
-def task_planners(configs) -> list:
-    """The planners of the whole-task table (Table 3), from the campaign's ``configs``.
-
-    The task corner-cuts every planner's path the same way (its own post-processing), so a
-    pipeline's post-processor and AS-DTRRT's ``-raw`` / ``-eager`` variants would only repeat
-    the rows of the planners they are built on: they are left out.
-    """
-    return [c for c in configs if "+" not in c.display_name
-            and not c.display_name.endswith(("-raw", "-eager"))]
-
-
-#: The paper's Table 3 changes of AS-DTRRT against its baselines (time %, path %), by the
-#: planner of this suite that stands in for each baseline (A-RRT has none).
-PAPER_TABLE3_CHANGE = {"RRTstar": ("RRT*", -20.22, -21.17), "DTRRT": ("D-RRT", -15.48, -13.78),
-                       "AORRTC": ("Bi-RRT*", -4.69, -6.85)}
-
-#: Retimings of the whole-task table: (title, time column, path column).
-TASK_RETIMINGS = (("TOPP-RA (time-optimal under the joint limits)", "operation_time",
-                   "ee_path_mm"),
-                  ("quintic segments, the paper's retiming (eqs 19-20), same joint path",
-                   "quintic_operation_time", "quintic_ee_path_mm"))
-
-
-def task_table(results: pd.DataFrame) -> str:
-    """Markdown in the paper's Table 3 layout from whole-task results, one table per retiming.
-
-    ``results`` has one row per planner and trial: ``planner``, ``success`` (bool),
-    ``operation_time`` [s] and ``ee_path_mm`` (TOPP-RA) and, where present,
-    ``quintic_operation_time`` and ``quintic_ee_path_mm``.  μ ± σ are over successful trials;
-    below each table, AS-DTRRT's change against each peer, ``(ours − peer) / peer`` in
-    percent, beside the paper's Table 3 change against the baseline the peer stands in for.
-    """
-    parts = []
-    for title, time_col, path_col in TASK_RETIMINGS:
-        if time_col not in results or results[time_col].isna().all():
-            continue
-        parts.append(f"**{title}**\n\n" + _task_table(results, time_col, path_col))
-    return "\n\n".join(parts)
-
-
-def _task_table(results: pd.DataFrame, time_col: str, path_col: str) -> str:
-    stats = {}
-    for planner, group in results.groupby("planner", sort=False):
-        ok = group[group["success"].astype(bool)]
-        stats[planner] = {
-            "n": len(group), "k": len(ok),
-            "t": (ok[time_col].mean(), ok[time_col].std(ddof=1)),
-            "p": (ok[path_col].mean(), ok[path_col].std(ddof=1)),
-        }
-    header = ["planner", "operation time s (μ ± σ)", "end-effector path mm (μ ± σ)",
-              "successful trials"]
-    rows = [[name, _pm(*s["t"], 2), _pm(*s["p"], 1), f"{s['k']}/{s['n']}"]
-            for name, s in stats.items()]
-    out = markdown_table(header, rows)
-    if ASDTRRT in stats:
-        mine = stats[ASDTRRT]
-        change = []
-        for name, s in stats.items():
-            if name == ASDTRRT:
-                continue
-            paper = PAPER_TABLE3_CHANGE.get(name)
-            change.append([name, _percent(mine["t"][0], s["t"][0]),
-                           _percent(mine["p"][0], s["p"][0]),
-                           f"{paper[0]}: {paper[1]:+.2f} % / {paper[2]:+.2f} %" if paper
-                           else "—"])
-        if change:
-            out += ("\n\nAS-DTRRT's change against each peer (negative: AS-DTRRT is lower)\n\n"
-                    + markdown_table(["peer", "operation time", "end-effector path",
-                                      "paper (baseline: time / path)"], change))
-    return out
-
-
-def _percent(mine: float, peer: float) -> str:
-    if not (np.isfinite(mine) and np.isfinite(peer)) or peer == 0:
-        return "—"
-    return f"{100.0 * (mine - peer) / peer:+.2f} %"
+__all__ = ["APPROACH_TARGETS", "ASDTRRT", "EQUAL_TIME_TARGETS", "PLANE2D_TARGETS",
+           "RAW_VARIANTS", "STATUS_EXACT", "TRANSPORT_TARGETS", "Target", "check_targets",
+           "is_pipeline", "markdown_table", "planner_summary", "plus_minus", "successful",
+           "summary_markdown", "targets_for"]

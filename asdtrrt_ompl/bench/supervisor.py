@@ -161,16 +161,16 @@ class _Worker:
 
 def shard_items(task: ShardTask) -> list[tuple[int, int]]:
     """``(run, planner index)`` of every run of the shard, run by run."""
-    return [(run, i) for run in range(task.first_run, task.first_run + task.runs)
+    return [(run, i) for run in range(task.first_run, task.first_run + task.run_count)
             for i in range(len(task.planners))]
 
 
 def global_seed(task: ShardTask, restarts: int) -> int:
     """OMPL's global seed of the shard's worker process after ``restarts`` restarts."""
     if task.first_run == 0 and restarts == 0:
-        return derive_seed(task.seed, "global", task.experiment, task.shard)
-    return derive_seed(task.seed, "global", task.experiment, task.shard, task.first_run,
-                       restarts)
+        return derive_seed(task.protocol.seed, "global", task.experiment, task.shard)
+    return derive_seed(task.protocol.seed, "global", task.experiment, task.shard,
+                       task.first_run, restarts)
 
 
 def run_shard(task: ShardTask, should_stop: Callable[[], bool] = lambda: False,

@@ -33,11 +33,22 @@ import sys
 import traceback
 from pathlib import Path
 
-from asdtrrt_ompl.bench.job import JobRequest, run_job
+from asdtrrt_ompl.bench import JobRequest, run_job
 from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
 
 BAD_INPUT = (ProblemError, PlannerError, UsageError)
+#: The on/off options after --force/--resume, with their help texts.
+SWITCHES = (
+    ("--quick", "the problem's quick preset (CI)"),
+    ("--equal-time", "optimizing planners get AS-DTRRT's median time; compare path quality"),
+    ("--simplify", "let OMPL simplify solutions (adds its 'simplified ...' columns; the path "
+     "metrics are then of the simplified path)"),
+    ("--no-task", "skip the whole-task table (roadway problems)"),
+    ("--no-plots", "skip plots/"),
+    ("--quiet", "no progress display"),
+    ("--verbose", "keep OMPL's Info messages"),
+)
 
 
 # -- the command line ---------------------------------------------------------------------
@@ -69,17 +80,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     mode.add_argument("--resume", action="store_true",
                       help="add runs to the campaign in --out (same protocol; run numbers "
                       "continue; earlier runs are kept)")
-    p.add_argument("--quick", action="store_true", help="the problem's quick preset (CI)")
-    p.add_argument("--equal-time", action="store_true",
-                   help="optimizing planners get AS-DTRRT's median time; compare path quality")
-    p.add_argument("--simplify", action="store_true",
-                   help="let OMPL simplify solutions (adds its 'simplified ...' columns; the "
-                   "path metrics are then of the simplified path)")
-    p.add_argument("--no-task", action="store_true",
-                   help="skip the whole-task table (roadway problems)")
-    p.add_argument("--no-plots", action="store_true", help="skip plots/")
-    p.add_argument("--quiet", action="store_true", help="no progress display")
-    p.add_argument("--verbose", action="store_true", help="keep OMPL's Info messages")
+    for flag, text in SWITCHES:
+        p.add_argument(flag, action="store_true", help=text)
 
 
 def build_parser(prog: str = "run.py") -> argparse.ArgumentParser:
@@ -143,7 +145,7 @@ def entry_point(argv: list[str] | None = None, prog: str = "run.py",
 def run(args: argparse.Namespace, prog: str, command_prog: str,
         default_root: str | Path | None) -> int:
     """Run the campaign of ``args``; every error of the package becomes one line."""
-    from asdtrrt_ompl.bench.campaign import StopSignal
+    from asdtrrt_ompl.bench import StopSignal
 
     stop = StopSignal()
     try:
@@ -160,13 +162,16 @@ def run(args: argparse.Namespace, prog: str, command_prog: str,
 
 # -- the campaign -------------------------------------------------------------------------
 def request_of(args: argparse.Namespace) -> JobRequest:
-    """The parsed command line as a :class:`~asdtrrt_ompl.bench.job.JobRequest`."""
+    """The parsed command line as a :class:`~asdtrrt_ompl.bench.JobRequest`: the protocol
+    fields it sets (``--simplify`` only when given: off is the default, not a request)."""
+    given = {"runs": args.runs, "time_limit": args.time, "seed": args.seed,
+             "simplify": True if args.simplify else None}
     return JobRequest(
         problem=Path(args.problem), planners=args.planners, planner_dir=args.planner_dir,
-        runs=args.runs, time=args.time, seed=args.seed, jobs=args.jobs,
+        protocol=tuple((k, v) for k, v in given.items() if v is not None), jobs=args.jobs,
         scheduler=args.scheduler, out=args.out, force=args.force, resume=args.resume,
-        quick=args.quick, equal_time=args.equal_time, simplify=args.simplify,
-        no_task=args.no_task, no_plots=args.no_plots, quiet=args.quiet, verbose=args.verbose)
+        quick=args.quick, equal_time=args.equal_time, no_plots=args.no_plots,
+        quiet=args.quiet, verbose=args.verbose)
 
 
 def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
@@ -179,10 +184,13 @@ def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
     if request.resume and request.equal_time:
         raise UsageError("--resume cannot extend an --equal-time campaign (its peers' limits "
                          "come from the first phase's median); start a new one")
+    from asdtrrt_ompl.studies.whole_task import WholeTask
+
     return run_job(request, command_line(command_prog, args), stop,
                    say=lambda line: print(f"{prog}: {line}", file=sys.stderr),
-                   default_root=default_root)
+                   default_root=default_root,
+                   follow_ups=(WholeTask(enabled=not args.no_task),))
 
 
-__all__ = ["add_arguments", "bench_command", "build_parser", "command_line", "entry_point",
-           "main", "request_of", "run"]
+__all__ = ["SWITCHES", "add_arguments", "bench_command", "build_parser", "command_line",
+           "entry_point", "main", "request_of", "run"]

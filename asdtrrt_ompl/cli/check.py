@@ -3,7 +3,7 @@
 A roadway problem is summarised (robot, pipe, scene) and every key pose is solved and
 checked; a 2-D map's bounds, obstacles, start and goal are shown with the clearance of start
 and goal.  The kind is told by the file's top-level keys
-(:func:`asdtrrt_ompl.bench.experiments.problem_kind`, the rule ``benchmark/run.py`` uses).
+(:func:`asdtrrt_ompl.bench.problem_kind`, the rule ``benchmark/run.py`` uses).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ def check_command(args) -> int:
     line on stderr naming the first failing pose.  2-D map: exit 0 (the loader already
     refuses a start or goal outside the bounds or inside an obstacle).
     """
-    from asdtrrt_ompl.bench.experiments import problem_kind
+    from asdtrrt_ompl.bench import problem_kind
 
     if problem_kind(args.problem) == "plane2d":
         return _check_plane2d(args.problem)

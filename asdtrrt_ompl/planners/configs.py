@@ -90,6 +90,10 @@ class PlannerConfig:
         the pipeline is timed and recorded as one planner.
     post_budget : float
         Seconds given to the post-processor.
+    seed_group : str, optional
+        The name run seeds are derived from instead of the display name (:attr:`seed_name`):
+        setups that share a group draw the same seed in the same run, so a study comparing
+        them is paired run by run.
     """
 
     display_name: str
@@ -99,6 +103,13 @@ class PlannerConfig:
     factory: str | None = None
     postprocess: str | None = None
     post_budget: float = 1.0
+    seed_group: str | None = None
+
+    @property
+    def seed_name(self) -> str:
+        """The name the benchmark derives this setup's run seeds from: :attr:`seed_group`,
+        else the display name (each setup its own random streams)."""
+        return self.seed_group or self.display_name
 
     @property
     def kwargs(self) -> dict[str, Any]:

@@ -7,7 +7,7 @@ are checked by OMPL's discrete validator at its default resolution; every planne
 OMPL's default parameters (no problem-implied step).
 
 :func:`load_boxes6d` is an experiment loader for the benchmark
-(:class:`~asdtrrt_ompl.bench.spec.ExperimentSource`): ``load_boxes6d("1")`` builds the
+(:class:`~asdtrrt_ompl.bench.ExperimentSource`): ``load_boxes6d("1")`` builds the
 scene of seed 1.
 """
 

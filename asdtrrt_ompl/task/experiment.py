@@ -1,9 +1,9 @@
 """What a benchmark experiment is: one planning query every planner is run on.
 
-The task modules (:mod:`asdtrrt_ompl.task.plane2d` for the paper's 2-D map,
-:mod:`asdtrrt_ompl.task.experiments` for the roadway arm) turn a problem into
-:class:`Experiment` objects; the benchmark (:mod:`asdtrrt_ompl.bench`) knows nothing else
-about a problem.
+The task modules (:mod:`asdtrrt_ompl.task.roadway` for the roadway arm,
+:mod:`asdtrrt_ompl.task.plane2d` for the paper's 2-D map, :mod:`asdtrrt_ompl.task.boxes6d`
+for a 6-D box problem) turn a problem into :class:`Experiment` objects; the benchmark
+(:mod:`asdtrrt_ompl.bench`) knows nothing else about a problem.
 """
 
 from __future__ import annotations

@@ -59,7 +59,7 @@ class TaskPlan:
 
 @dataclass(frozen=True)
 class TaskResult:
-    """What ``bench.whole_task`` and ``plan_command`` read (see :func:`run_task`).
+    """What ``studies.whole_task`` and ``plan_command`` read (see :func:`run_task`).
 
     Attributes
     ----------

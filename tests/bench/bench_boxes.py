@@ -23,7 +23,7 @@ import ompl.base as ob
 import ompl.geometric as og
 import ompl.util as ou
 
-from asdtrrt_ompl.bench.spec import ExperimentSource, Protocol
+from asdtrrt_ompl.bench.spec import ExperimentSource, ProtocolDefaults, RunProtocol
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.task.experiment import Experiment
@@ -86,8 +86,9 @@ def _length_mm(setup, path) -> dict[str, float]:
 
 
 def boxes_experiments(argument: str = ""):
-    protocol = Protocol(runs=3, time_limit=1.0, initial_step=0.05, max_iterations=2000,
-                        quick_runs=2, quick_time_limit=0.5)
+    defaults = ProtocolDefaults(RunProtocol(runs=3, time_limit=1.0, max_iterations=2000,
+                                            seed=0),
+                                initial_step=0.05, quick_runs=2, quick_time_limit=0.5)
     experiments = [Experiment("boxes", boxes_setup, path_metrics=_length_mm)]
     if argument == "walled":
         experiments.append(Experiment("boxes-walled", lambda: boxes_setup(_sealed)))
@@ -95,7 +96,7 @@ def boxes_experiments(argument: str = ""):
         experiments.append(Experiment("boxes-pymv",
                                       lambda: boxes_setup(python_validator=True),
                                       path_metrics=_length_mm))
-    return protocol, experiments
+    return defaults, experiments
 
 
 class ViaPointPlanner(ob.Planner):

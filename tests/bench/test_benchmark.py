@@ -7,7 +7,6 @@ LocalCluster) import it by path through ``ExperimentSource`` / ``PlannerConfig.f
 from __future__ import annotations
 
 import dataclasses
-import math
 import pickle
 import signal
 import sqlite3
@@ -29,8 +28,8 @@ from asdtrrt_ompl.bench.database import build_database, read_runs
 from asdtrrt_ompl.bench.equal_time import run_equal_time
 from asdtrrt_ompl.bench.plots import make_plots
 from asdtrrt_ompl.bench.runner import replay_run
-from asdtrrt_ompl.bench.spec import ExperimentSource, Protocol
-from asdtrrt_ompl.bench.summary import check_targets, planner_summary, task_table
+from asdtrrt_ompl.bench.spec import ExperimentSource, ProtocolDefaults, RunProtocol
+from asdtrrt_ompl.bench.summary import check_targets, planner_summary
 from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
@@ -76,13 +75,14 @@ def _length_mm(setup, path) -> dict[str, float]:
 def boxes_experiments(argument: str = ""):
     """ExperimentSource loader: the boxes query, and one whose checker raises (argument
     ``"broken"``) after its first runs."""
-    protocol = Protocol(runs=3, time_limit=1.0, initial_step=0.05, max_iterations=2000,
-                        quick_runs=2, quick_time_limit=0.5)
+    defaults = ProtocolDefaults(RunProtocol(runs=3, time_limit=1.0, max_iterations=2000,
+                                            seed=0),
+                                initial_step=0.05, quick_runs=2, quick_time_limit=0.5)
     experiments = [Experiment("boxes", _boxes_setup, path_metrics=_length_mm)]
     if argument == "broken":
         experiments.append(Experiment("boxes-broken", lambda: _boxes_setup(broken_after=400),
                                       path_metrics=_length_mm))
-    return protocol, experiments
+    return defaults, experiments
 
 
 class ViaPointPlanner(ob.Planner):
@@ -162,11 +162,13 @@ def _spec(name: str) -> PlannerConfig:
 
 
 def _campaign(out: Path, planners=("RRTConnect", "RRT", "ViaPoint"), runs=3, **kw) -> Campaign:
-    kw.setdefault("time_limit", 1.0)
+    protocol = RunProtocol(runs=runs, time_limit=kw.pop("time_limit", 1.0), max_iterations=2000,
+                           seed=kw.pop("seed", 11))
     return Campaign(source=ExperimentSource(f"{HERE}:boxes_experiments", kw.pop("arg", "")),
                     experiments=kw.pop("experiments", ("boxes",)),
-                    planners=tuple(_spec(p) for p in planners), runs=runs,
-                    max_iterations=2000, seed=kw.pop("seed", 11), out_dir=str(out), **kw)
+                    planners=tuple(p if isinstance(p, PlannerConfig) else _spec(p)
+                                   for p in planners),
+                    protocol=protocol, out_dir=str(out), **kw)
 
 
 def _runs(db) -> pd.DataFrame:
@@ -221,6 +223,22 @@ def test_repeatable_from_seed(tmp_path):
     assert list(a["seed"]) != list(c["seed"])
 
 
+def test_a_seed_group_gives_its_setups_the_same_seeds(tmp_path):
+    twin = dataclasses.replace(_spec("ViaPoint"), display_name="ViaTwin", seed_group="ViaPoint")
+    assert twin.seed_name == "ViaPoint" and _spec("ViaPoint").seed_name == "ViaPoint"
+    result = run_campaign(_campaign(tmp_path, planners=("ViaPoint", twin)), show_progress=False)
+    runs = _runs(result.database)
+    by = {name: group.sort_values("run") for name, group in runs.groupby("planner_name")}
+    via, same = by["geometric_ViaPoint"], by["geometric_ViaTwin"]
+    assert list(same["seed"]) == list(via["seed"]) == [derive_seed(11, "boxes", "ViaPoint", r)
+                                                       for r in range(3)]
+    assert list(same["solution_length"]) == list(via["solution_length"])  # same random stream
+    with sqlite3.connect(result.database) as conn:
+        settings = dict(conn.execute("SELECT name, settings FROM plannerConfigs").fetchall())
+    assert "seed group = ViaPoint" in settings["geometric_ViaTwin"]
+    assert "seed group" not in settings["geometric_ViaPoint"]
+
+
 def test_raising_planner_is_a_crash_and_the_benchmark_goes_on(tmp_path):
     result = run_campaign(_campaign(tmp_path, planners=("Raising", "RRTConnect"), runs=2,
                                     arg="broken", experiments=("boxes", "boxes-broken")),
@@ -257,8 +275,9 @@ def test_replay_run_repeats_a_recorded_run(tmp_path):
     result = run_campaign(_campaign(tmp_path, planners=("ViaPoint",)), show_progress=False)
     runs = _runs(result.database)
     _, (experiment,) = boxes_experiments()
+    protocol = RunProtocol(runs=3, time_limit=1.0, max_iterations=2000, seed=11)
     for run in range(3):
-        planner, ss, status = replay_run(experiment, _spec("ViaPoint"), 11, run, 1.0, 2000)
+        planner, ss, status = replay_run(experiment, _spec("ViaPoint"), protocol, run)
         recorded = runs[runs["run"] == run].iloc[0]
         assert status == ob.PlannerStatus.EXACT_SOLUTION
         assert planner.seed == recorded["seed"]
@@ -414,13 +433,6 @@ def test_summary_tables_and_targets():
     assert any(line.strip().startswith("PASS") and "0.6 x RRTConnect " in line
                for line in lines)
     assert any(line.strip().startswith("PASS") and "every run: 3/3" in line for line in lines)
-    table = task_table(pd.DataFrame({
-        "planner": ["ASDTRRT", "ASDTRRT", "RRTstar", "RRTstar"],
-        "success": [True, True, True, False],
-        "operation_time": [10.0, 12.0, 20.0, math.nan],
-        "ee_path_mm": [800.0, 1000.0, 1000.0, math.nan]}))
-    assert "2/2" in table and "1/2" in table
-    assert "-45.00 %" in table and "-10.00 %" in table  # (11-20)/20 and (900-1000)/1000
 
 
 def _run_py(*args, timeout=240):

@@ -13,6 +13,7 @@ import pytest
 from bench_boxes import CRASH_SEED, SEED, SLEEP_SEED, source, spec
 
 from asdtrrt_ompl.bench.campaign import Campaign, run_campaign
+from asdtrrt_ompl.bench.spec import RunProtocol
 from asdtrrt_ompl.bench.supervisor import Watchdog, global_seed
 from asdtrrt_ompl.planners.configs import PlannerConfig
 
@@ -22,9 +23,10 @@ CRASH, TIMEOUT, EXACT = 7, 4, 6
 
 def _campaign(out: Path, planners, runs=3, arg="", experiments=("boxes",), **kw) -> Campaign:
     configs = tuple(p if isinstance(p, PlannerConfig) else spec(p) for p in planners)
-    kw.setdefault("time_limit", 1.0)
-    return Campaign(source=source(arg), experiments=experiments, planners=configs, runs=runs,
-                    max_iterations=2000, seed=SEED, out_dir=str(out), **kw)
+    protocol = RunProtocol(runs=runs, time_limit=kw.pop("time_limit", 1.0),
+                           max_iterations=2000, seed=SEED)
+    return Campaign(source=source(arg), experiments=experiments, planners=configs,
+                    protocol=protocol, out_dir=str(out), **kw)
 
 
 def _runs(db) -> pd.DataFrame:

@@ -355,7 +355,7 @@ def test_the_harness_catches_a_loader_that_crashes(tmp_path, monkeypatch):
     from asdtrrt_ompl.problem import fields
 
     binary = _write(tmp_path, b"\x89PNG\r\n\x1a\n\x00\xff\xfe")
-    for module in ("asdtrrt_ompl.bench.experiments", "asdtrrt_ompl.problem.roadway"):
+    for module in ("asdtrrt_ompl.bench.problem_file", "asdtrrt_ompl.problem.roadway"):
         monkeypatch.setattr(f"{module}.read_yaml", _old_read_yaml(fields))
     outcome = run_cli(["check", str(binary)])
     assert outcome.crash is not None and "UnicodeDecodeError" in outcome.crash

@@ -18,8 +18,8 @@ from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.planners.asdtrrt import ASDTRRT
 from asdtrrt_ompl.problem.plane2d import Plane2DGeometry, load_plane2d
-from asdtrrt_ompl.task.experiments import roadway_experiments
 from asdtrrt_ompl.task.plane2d import plane2d_experiment
+from asdtrrt_ompl.task.roadway import roadway_experiments
 
 
 @pytest.fixture(scope="module")

@@ -21,9 +21,9 @@ from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.errors import SegmentError
 from asdtrrt_ompl.outputs.trajectory_csv import csv_columns, read_trajectory_csv
 from asdtrrt_ompl.planners.configs import PlannerConfig
-from asdtrrt_ompl.task.experiments import roadway_experiments
 from asdtrrt_ompl.task.plan import find_planner_config, run_task
 from asdtrrt_ompl.task.planned import plan_segment
+from asdtrrt_ompl.task.roadway import roadway_experiments
 from asdtrrt_ompl.trajectory import limit_ratios
 
 ROOT = Path(__file__).resolve().parents[2]

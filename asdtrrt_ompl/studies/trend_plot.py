@@ -9,7 +9,7 @@ means ± one standard deviation over the successful runs (as the paper's Table 2
 means), the medians drawn as open circles.
 
 Raw-path planners and pipelines are never mixed (see
-:func:`asdtrrt_ompl.bench.summary.is_pipeline`): a pipeline's time includes its
+:func:`asdtrrt_ompl.bench.is_pipeline`): a pipeline's time includes its
 post-processing and its path is the post-processed one, so the two groups are drawn as two
 separate trend lines, in two colours, on either side of a divider.
 """
@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench.database import read_runs
-from asdtrrt_ompl.bench.summary import is_pipeline, successful
+from asdtrrt_ompl.bench import is_pipeline, read_runs, successful
+from asdtrrt_ompl.outputs.plots import agg_pyplot
 
 #: Colours of the two groups.
 GROUP_COLOURS = {"raw": "tab:blue", "pipeline": "tab:orange"}
@@ -105,11 +105,7 @@ def trend_chart(db: str | Path, experiment: str, out_png: str | Path,
 
     See :func:`trend_rows` for ``planners`` and ``raw``.  Returns the written path.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = agg_pyplot()
     runs = read_runs(db)
     rows = trend_rows(runs, experiment, planners, raw)
     if not rows:

@@ -11,8 +11,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from asdtrrt_ompl.bench.adaptive_findings import acts_word, findings_markdown, paired
-from asdtrrt_ompl.bench.adaptive_study import (
+from asdtrrt_ompl.bench import RunProtocol, is_pipeline, replay_run, run_seed
+from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
+from asdtrrt_ompl.studies.adaptive_findings import acts_word, findings_markdown, paired
+from asdtrrt_ompl.studies.adaptive_study import (
     COMMON_SEED_NAME,
     STEP_SETTINGS,
     study_configs,
@@ -20,10 +22,7 @@ from asdtrrt_ompl.bench.adaptive_study import (
     variant_params,
     variant_rows,
 )
-from asdtrrt_ompl.bench.runner import replay_run, run_seed
-from asdtrrt_ompl.bench.summary import is_pipeline
-from asdtrrt_ompl.bench.trend_plot import trend_rows
-from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
+from asdtrrt_ompl.studies.trend_plot import trend_rows
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "benchmark" / "adaptive_step.py"
@@ -46,17 +45,21 @@ def test_variants_cover_every_step_setting_raw_and_cut():
 
 
 def test_seeds_are_paired_and_raw_and_cut_variants_grow_the_same_trees(plane2d_path):
-    from asdtrrt_ompl.bench.experiments import load_experiments
+    from asdtrrt_ompl.bench import load_experiments
 
-    protocol, (experiment,) = load_experiments(plane2d_path)
+    defaults, (experiment,) = load_experiments(plane2d_path)
     variants = [v for v in study_variants() if v.setting.label in ("AS-fixed",
                                                                     "AS-printed-query")]
-    configs = study_configs(variants, 0.8, 7, experiment.name, 2)
+    configs = study_configs(variants, 0.8)
+    # Plain AS-DTRRT setups of the registry, paired by their seed group alone.
+    assert {(c.planner, c.factory, c.seed_name) for c in configs} == {
+        ("ASDTRRT", None, COMMON_SEED_NAME)}
+    protocol = RunProtocol(runs=2, time_limit=5.0,
+                           max_iterations=defaults.protocol.max_iterations, seed=7)
     by_name = {}
     for config in configs:
-        planner, _, _ = replay_run(experiment, config, 7, 1, 5.0, protocol.max_iterations)
+        planner, _, _ = replay_run(experiment, config, protocol, 1)
         assert planner.seed == run_seed(7, experiment.name, COMMON_SEED_NAME, 1)
-        assert planner.counters["paired seed"] == planner.seed
         by_name[config.display_name] = planner
     raw, cut = by_name["AS-printed-query"], by_name["AS-printed-query+cut"]
     assert raw.counters["nodes"] == cut.counters["nodes"]

@@ -1,34 +1,41 @@
 """The adaptive-step study from start to finish (``benchmark/adaptive_step.py`` is its front end).
 
-:func:`run_study` runs the variants of :mod:`asdtrrt_ompl.bench.adaptive_study` as one
-campaign (:func:`~asdtrrt_ompl.bench.campaign.run_campaign`: the logs, ``benchmark.db``),
-then writes from the database ``table.md`` / ``table.csv``, ``steps.png``, ``findings.md``
-(:mod:`~asdtrrt_ompl.bench.adaptive_findings`) and, on a 2-D map, ``fig7_trees.png``
-(:mod:`~asdtrrt_ompl.bench.adaptive_plots`).  Every file is claimed in the output
+:func:`run_study` runs the variants of :mod:`asdtrrt_ompl.studies.adaptive_study` as one
+campaign (:func:`~asdtrrt_ompl.bench.run_campaign`: the logs, ``benchmark.db``), then writes
+from the database ``table.md`` / ``table.csv``, ``steps.png``, ``findings.md``
+(:mod:`~asdtrrt_ompl.studies.adaptive_findings`) and, on a 2-D map, ``fig7_trees.png``
+(:mod:`~asdtrrt_ompl.studies.adaptive_plots`).  Every file is claimed in the output
 directory's manifest before it is written (:class:`~asdtrrt_ompl.outputs.safe_dir.OutputDir`).
 """
 
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
-from asdtrrt_ompl.bench.adaptive_findings import findings_markdown
-from asdtrrt_ompl.bench.adaptive_plots import draw_fig7, draw_steps, fig7_captures
-from asdtrrt_ompl.bench.adaptive_study import (
+from asdtrrt_ompl.bench import (
+    Campaign,
+    ExperimentSource,
+    RunProtocol,
+    StopSignal,
+    load_experiments,
+    problem_kind,
+    read_runs,
+    run_campaign,
+)
+from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.outputs.safe_dir import Layout
+from asdtrrt_ompl.studies.adaptive_findings import findings_markdown
+from asdtrrt_ompl.studies.adaptive_plots import draw_fig7, draw_steps, fig7_captures
+from asdtrrt_ompl.studies.adaptive_study import (
     paper_alpha_for,
     study_configs,
     study_variants,
+    table_lines,
     variant_rows,
-    write_tables,
 )
-from asdtrrt_ompl.bench.campaign import Campaign, StopSignal, run_campaign
-from asdtrrt_ompl.bench.database import read_runs
-from asdtrrt_ompl.bench.experiments import load_experiments, problem_kind
-from asdtrrt_ompl.bench.spec import ExperimentSource
-from asdtrrt_ompl.errors import UsageError
-from asdtrrt_ompl.outputs.safe_dir import Layout
+from asdtrrt_ompl.studies.tables import write_tables
 
 #: The experiment studied on a roadway problem unless another is named.
 ROADWAY_DEFAULT = "roadway-transport"
@@ -58,13 +65,12 @@ class StudyRequest:
 
 @dataclass(frozen=True)
 class StudyPlan:
-    """The request resolved against the problem file."""
+    """The request resolved against the problem file: the campaign's protocol and what the
+    study's outputs need."""
 
     kind: str
     experiment: object
-    runs: int
-    time_limit: float
-    max_iterations: int
+    protocol: RunProtocol
     initial_step: float
     paper_alpha: float
 
@@ -72,31 +78,32 @@ class StudyPlan:
 def resolve(req: StudyRequest) -> StudyPlan:
     """Read the problem and check the request against it (UsageError, one line)."""
     kind = problem_kind(req.problem)
-    protocol, experiments = load_experiments(req.problem)
+    defaults, experiments = load_experiments(req.problem)
     names = [e.name for e in experiments]
     wanted = req.experiment or (ROADWAY_DEFAULT if kind == "roadway" else names[0])
     if wanted not in names:
         raise UsageError(f"--experiment {wanted}: not an experiment of {req.problem} "
                          f"(it has: {', '.join(names)})")
-    runs = req.runs or protocol.runs
-    if not 0 <= req.fig_run < runs:
-        raise UsageError(f"--fig-run must be a run index in 0..{runs - 1}, got {req.fig_run}")
-    return StudyPlan(kind, next(e for e in experiments if e.name == wanted), runs,
-                     req.time_limit or protocol.time_limit, protocol.max_iterations,
-                     protocol.initial_step, paper_alpha_for(req.problem, kind))
+    protocol = replace(defaults.protocol, runs=req.runs or defaults.protocol.runs,
+                       time_limit=req.time_limit or defaults.protocol.time_limit, seed=req.seed)
+    if not 0 <= req.fig_run < protocol.runs:
+        raise UsageError(f"--fig-run must be a run index in 0..{protocol.runs - 1}, got "
+                         f"{req.fig_run}")
+    return StudyPlan(kind, next(e for e in experiments if e.name == wanted), protocol,
+                     defaults.initial_step, paper_alpha_for(req.problem, kind))
 
 
 def run_study(req: StudyRequest, plan: StudyPlan, outputs, stop: StopSignal) -> int:
     """Run the campaign and write every output; the exit status (0, or the signal's)."""
     out = outputs.root
     experiment = plan.experiment
+    protocol = plan.protocol
     variants = study_variants()
-    configs = study_configs(variants, plan.paper_alpha, req.seed, experiment.name, plan.runs)
+    configs = study_configs(variants, plan.paper_alpha)
     outputs.write_text("command.txt", req.command + "\n")
     campaign = Campaign(source=ExperimentSource(argument=str(req.problem.resolve())),
-                        experiments=(experiment.name,), planners=configs, runs=plan.runs,
-                        time_limit=plan.time_limit, max_iterations=plan.max_iterations,
-                        seed=req.seed, out_dir=str(out), jobs=req.jobs, log_prefix=LOG_PREFIX)
+                        experiments=(experiment.name,), planners=configs, protocol=protocol,
+                        out_dir=str(out), jobs=req.jobs, log_prefix=LOG_PREFIX)
     outputs.claim("benchmark.db")  # run_campaign claims the logs and the database's tmp
     result = run_campaign(campaign, show_progress=True, stop=stop, outputs=outputs)
     for failure in result.failures:
@@ -107,18 +114,19 @@ def run_study(req: StudyRequest, plan: StudyPlan, outputs, stop: StopSignal) -> 
     stopped = stop.flag.is_set()
     runs = read_runs(result.database)
     rows = variant_rows(runs, variants, experiment.name)
-    note = (f"{experiment.name}: {plan.runs} runs per variant, {plan.time_limit:g} s limit, "
-            f"at most {plan.max_iterations} iterations, S0 = {plan.initial_step:g} (problem "
-            f"units), campaign seed {req.seed}; seeds paired: run r of every variant uses the "
-            "seed the runner derives for ASDTRRT's run r. All variants: APF guidance and "
-            "shrink-retry on; no suffix = raw path (simplify: false), +cut = AS-DTRRT's "
-            f"corner cutting. The paper's alpha = 0.8 per mm = {plan.paper_alpha:.6g} per "
-            "state unit here; the query-scaled alpha is ln(10)/D, D the start-goal distance "
-            "(column alpha: its value). Time, nodes and path over successful runs; steps over "
-            "all runs." + (" STOPPED EARLY: only finished runs are counted." if stopped else ""))
+    note = (f"{experiment.name}: {protocol.runs} runs per variant, {protocol.time_limit:g} s "
+            f"limit, at most {protocol.max_iterations} iterations, S0 = {plan.initial_step:g} "
+            f"(problem units), campaign seed {protocol.seed}; seeds paired: run r of every "
+            "variant uses the seed the runner derives for ASDTRRT's run r. All variants: APF "
+            "guidance and shrink-retry on; no suffix = raw path (simplify: false), +cut = "
+            "AS-DTRRT's corner cutting. The paper's alpha = 0.8 per mm = "
+            f"{plan.paper_alpha:.6g} per state unit here; the query-scaled alpha is ln(10)/D, "
+            "D the start-goal distance (column alpha: its value). Time, nodes and path over "
+            "successful runs; steps over all runs."
+            + (" STOPPED EARLY: only finished runs are counted." if stopped else ""))
     outputs.claim("table.md")
     outputs.claim("table.csv")
-    write_tables(out, rows, req.command, note)
+    write_tables(out, rows, req.command, note, table_lines(rows), empty_header="variant")
     for r in rows:
         print(f"{r['variant']:22s} {r['successes']}/{r['runs']}  nodes {r['median nodes']:.0f} "
               f"(mean {r['mean nodes']:.1f})  time {r['median time s']:.4f} s  path "
@@ -140,8 +148,7 @@ def _fig7(req: StudyRequest, plan: StudyPlan, outputs, variants, configs, runs) 
     from asdtrrt_ompl.problem.plane2d import load_plane2d
 
     chosen = [c for name in FIG7_VARIANTS for c in configs if c.display_name == name]
-    captures = fig7_captures(plan.experiment, chosen, req.seed, req.fig_run, plan.time_limit,
-                             plan.max_iterations, runs)
+    captures = fig7_captures(plan.experiment, chosen, plan.protocol, req.fig_run, runs)
     draw_fig7(outputs.claim("fig7_trees.png"), load_plane2d(req.problem), captures,
               "Fig 7 analogue: one run, one seed, three step settings (edges coloured by "
               "length / S0; start tree o, goal tree ^; red: raw path dashed, cut path "

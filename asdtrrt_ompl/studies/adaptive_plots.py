@@ -5,7 +5,7 @@
   step / S0 (counters ``step hist 0..``, summed over every run; if two bins meet at
   exactly S0 drawn as one), the fixed step's as an outline in every panel;
 * :func:`fig7_captures`, :func:`draw_fig7` — one run of each chosen variant repeated
-  in-process (:func:`~asdtrrt_ompl.bench.runner.replay_run`; the study's seeds are paired,
+  in-process (:func:`~asdtrrt_ompl.bench.replay_run`; the study's seeds are paired,
   so every variant's run ``r`` starts from one seed), drawn on the 2-D map: both trees
   with every edge coloured by its length / S0, the raw path (dashed) and the corner-cut
   path.  The database cannot hold a tree, hence the repetition; a repeated path that
@@ -21,25 +21,18 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench.adaptive_study import N_BINS, REFERENCE, bin_labels
-from asdtrrt_ompl.bench.runner import replay_run
+from asdtrrt_ompl.bench import RunProtocol, replay_run
+from asdtrrt_ompl.outputs.map_plot import draw_map
+from asdtrrt_ompl.outputs.plots import agg_pyplot
 from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
 from asdtrrt_ompl.planners.configs import PlannerConfig
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from asdtrrt_ompl.studies.adaptive_study import N_BINS, REFERENCE, bin_labels
 
 
 def draw_steps(out_png: Path, rows: list[dict], title: str) -> Path:
     """``steps.png`` from the table rows (one panel per step setting; raw variants' counts,
     or the corner-cut ones' where a setting has no raw variant)."""
-    plt = _pyplot()
+    plt = agg_pyplot()
     panels: dict[str, dict] = {}
     for r in rows:  # raw rows come first: they win
         panels.setdefault(r["step"], r)
@@ -104,14 +97,13 @@ def _length(p: np.ndarray | None) -> float:
     return float(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)))
 
 
-def fig7_captures(experiment, configs: list[PlannerConfig], campaign_seed: int, run: int,
-                  time_limit: float, max_iterations: int,
+def fig7_captures(experiment, configs: list[PlannerConfig], protocol: RunProtocol, run: int,
                   runs: pd.DataFrame | None = None) -> list[Capture]:
-    """Repeat run ``run`` of every config (AS-DTRRT variants) and keep its trees."""
+    """Repeat run ``run`` of every config (AS-DTRRT variants) under the campaign's
+    ``protocol`` and keep its trees."""
     out = []
     for config in configs:
-        planner, _, _ = replay_run(experiment, config, campaign_seed, run, time_limit,
-                                   max_iterations)
+        planner, _, _ = replay_run(experiment, config, protocol, run)
         trees = tuple(t.edges() for t in (planner.start_tree, planner.goal_tree)
                       if t is not None)
         recorded: dict = {}
@@ -132,21 +124,15 @@ def draw_fig7(out_png: Path, problem, captures: list[Capture], title: str,
               labels: dict[str, str] | None = None) -> Path:
     """``fig7_trees.png``: one panel per capture on the 2-D map (module docstring);
     ``labels`` adds a line per variant name to its panel's title."""
-    plt = _pyplot()
+    plt = agg_pyplot()
     from matplotlib.collections import LineCollection
-    from matplotlib.patches import Circle as CirclePatch
-    from matplotlib.patches import Rectangle as RectPatch
 
     cmap = plt.get_cmap("viridis")
     norm = plt.Normalize(0.0, STEP_HIST_EDGES[-1])
     fig, axes = plt.subplots(1, len(captures), figsize=(5.2 * len(captures), 5.6),
                              squeeze=False)
     for ax, cap in zip(axes[0], captures, strict=True):
-        for r in problem.rectangles:
-            ax.add_patch(RectPatch(r.low, r.high[0] - r.low[0], r.high[1] - r.low[1],
-                                   color="0.35"))
-        for c in problem.discs:
-            ax.add_patch(CirclePatch(c.centre, c.radius, color="0.35"))
+        draw_map(ax, problem, colour="0.35")
         for k, edges in enumerate(cap.trees):
             if not len(edges):
                 continue
@@ -162,10 +148,6 @@ def draw_fig7(out_png: Path, problem, captures: list[Capture], title: str,
         if cap.path is not None and (cap.raw is None or not np.array_equal(cap.path, cap.raw)):
             ax.plot(cap.path[:, 0], cap.path[:, 1], "-", color="tab:red", lw=2.2,
                     label=f"cut path {_length(cap.path):.1f} mm")
-        ax.plot(*problem.start, "ks", ms=7)
-        ax.plot(*problem.goal, "k*", ms=11)
-        ax.set(xlim=(problem.low[0], problem.high[0]), ylim=(problem.low[1], problem.high[1]),
-               aspect="equal", xlabel="x / mm", ylabel="y / mm")
         c = cap.counters
         text = (f"{cap.name}: run {cap.run}, seed {cap.seed}\n"
                 + (f"{labels[cap.name]}\n" if labels and cap.name in labels else "")

@@ -6,22 +6,21 @@ settings — the fixed step S0, and eq (12) as printed and in the form the paper
 describes, each with the query-scaled ``alpha`` (the planner's default) and with the paper's
 literal ``alpha`` (0.8 per mm, converted to the planning space's units) — each once with the
 raw path (``simplify: false``) and once with AS-DTRRT's corner cutting (name ``+cut``), as
-one campaign of the benchmark machinery (:mod:`asdtrrt_ompl.bench.campaign`).
+one campaign of the benchmark machinery (:func:`asdtrrt_ompl.bench.run_campaign`).
 
 Paired seeds.  The runner derives each run's seed from the planner's display name, so
-variants would draw different random streams.  The study's planners
-(:class:`PairedSeedASDTRRT`, made by the factory :func:`paired_asdtrrt`) map the seed the
-runner derives for their own name to the seed it derives for the name ``ASDTRRT`` with the
-same run index, so run ``r`` of every variant starts from one seed (the one the main
-benchmark's ASDTRRT uses for run ``r`` under the same campaign seed): the comparison is
-paired.  The seed used is recorded as the counter ``paired seed``.  A raw and a ``+cut``
+variants would draw different random streams.  Every variant's setup belongs to the seed
+group ``ASDTRRT`` (:attr:`~asdtrrt_ompl.planners.configs.PlannerConfig.seed_group`), so the
+runner derives its seeds from that name: run ``r`` of every variant starts from one seed
+(the one the main benchmark's ASDTRRT uses for run ``r`` under the same campaign seed), and
+the comparison is paired.  The database's ``seed`` column is that seed.  A raw and a ``+cut``
 variant of one step setting grow the same trees unless lazy certification repairs one of
 them (``lazy repairs``): the raw path is fully checked edge by edge, the cut path only on
 its own edges, so a raw edge that fails its full check prunes the raw variant's tree and
 its search goes on (on the arm, where the swept certificate is the full check), while the
 cut variant never checks that edge.
 
-Variant names are chosen so that :func:`asdtrrt_ompl.bench.summary.is_pipeline` classifies
+Variant names are chosen so that :func:`asdtrrt_ompl.bench.is_pipeline` classifies
 them right (``+cut``: search and corner cutting timed together; no ``+``: the raw search).
 """
 
@@ -34,16 +33,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench.runner import run_seed
-from asdtrrt_ompl.bench.summary import successful
-from asdtrrt_ompl.planners.asdtrrt import ASDTRRT, STEP_HIST_EDGES
+from asdtrrt_ompl.bench import successful
+from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
 from asdtrrt_ompl.planners.configs import PlannerConfig
-from asdtrrt_ompl.planners.seeding import check_seed
 
-#: The display name whose derived seeds every variant uses (paired comparison).
+#: The seed group of every variant: the display name whose derived seeds they all use.
 COMMON_SEED_NAME = "ASDTRRT"
-#: Import reference of the study's planner factory (workers import it by this name).
-FACTORY = "asdtrrt_ompl.bench.adaptive_study:paired_asdtrrt"
 #: Suffix of the variants with AS-DTRRT's corner cutting (a pipeline in the summary's sense).
 CUT_SUFFIX = "+cut"
 #: Number of step-histogram bins (counters ``step hist 0`` ...).
@@ -111,45 +106,6 @@ def study_variants(settings=STEP_SETTINGS) -> list[Variant]:
     return [Variant(s, cut) for cut in (False, True) for s in settings]
 
 
-# -- the paired-seed planner ------------------------------------------------------------
-class PairedSeedASDTRRT(ASDTRRT):
-    """AS-DTRRT whose ``seed`` setter maps seeds through ``seed_map`` (module docstring).
-
-    A seed not in the map is used as given, so outside the study the planner is AS-DTRRT.
-    """
-
-    def __init__(self, si, *, seed_map=(), **params):
-        super().__init__(si, **params)
-        self._seed_map = {int(a): int(b) for a, b in seed_map}
-
-    @property
-    def seed(self) -> int:
-        return self._seed
-
-    @seed.setter
-    def seed(self, value: int) -> None:
-        value = check_seed(value)
-        ASDTRRT.seed.fset(self, getattr(self, "_seed_map", {}).get(value, value))
-
-    def _solve(self, ptc):
-        status = super()._solve(ptc)
-        self.counters["paired seed"] = float(self.seed)
-        return status
-
-
-def paired_asdtrrt(si, *, seed_map=(), **params) -> PairedSeedASDTRRT:
-    """Factory of :class:`PairedSeedASDTRRT` (a :attr:`PlannerConfig.factory`)."""
-    return PairedSeedASDTRRT(si, seed_map=seed_map, **params)
-
-
-def seed_map(campaign_seed: int, experiment: str, display_name: str, runs: int
-             ) -> tuple[tuple[int, int], ...]:
-    """Runner's seed of ``display_name``'s run r -> its seed of :data:`COMMON_SEED_NAME`."""
-    return tuple((run_seed(campaign_seed, experiment, display_name, r),
-                  run_seed(campaign_seed, experiment, COMMON_SEED_NAME, r))
-                 for r in range(runs))
-
-
 def variant_params(variant: Variant, paper_alpha: float) -> dict:
     """AS-DTRRT keywords of a variant (APF and shrink-retry always on)."""
     s = variant.setting
@@ -161,16 +117,14 @@ def variant_params(variant: Variant, paper_alpha: float) -> dict:
     return params
 
 
-def study_configs(variants: list[Variant], paper_alpha: float, campaign_seed: int,
-                  experiment: str, runs: int) -> tuple[PlannerConfig, ...]:
-    """One :class:`PlannerConfig` per variant, seeds paired over ``runs`` runs."""
+def study_configs(variants: list[Variant], paper_alpha: float) -> tuple[PlannerConfig, ...]:
+    """One :class:`PlannerConfig` per variant, all in the seed group
+    :data:`COMMON_SEED_NAME` (paired seeds)."""
     return tuple(
-        PlannerConfig(display_name=v.name, planner="ASDTRRT", factory=FACTORY,
-                      source="asdtrrt_ompl.bench.adaptive_study",
-                      params=tuple(sorted({
-                          **variant_params(v, paper_alpha),
-                          "seed_map": seed_map(campaign_seed, experiment, v.name, runs),
-                      }.items())))
+        PlannerConfig(display_name=v.name, planner="ASDTRRT",
+                      source="asdtrrt_ompl.studies.adaptive_study",
+                      params=tuple(sorted(variant_params(v, paper_alpha).items())),
+                      seed_group=COMMON_SEED_NAME)
         for v in variants)
 
 
@@ -266,16 +220,10 @@ def bin_labels() -> list[str]:
             for i in range(N_BINS)]
 
 
-def write_tables(out: Path, rows: list[dict], command: str, note: str) -> None:
-    """``table.csv`` (the command as a comment line first) and ``table.md``."""
-    import csv
-
-    with open(out / "table.csv", "w", newline="") as f:
-        f.write(f"# command: {command}\n")
-        w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["variant"])
-        w.writeheader()
-        w.writerows(rows)
-    lines = [f"Command: `{command}`", "", note, "",
+def table_lines(rows: list[dict]) -> list[str]:
+    """``table.md`` below its command and note (:func:`~asdtrrt_ompl.studies.tables.write_tables`):
+    the variants' table, their step histograms, the paper's Fig 7 numbers."""
+    lines = ["",
              "| variant | rho form | alpha | successes | median nodes | mean nodes | "
              "median time s | median path | median ee path mm | median env queries | "
              "mean lazy repairs | mean pruned nodes | mean step / S0 | max step / S0 | "
@@ -303,10 +251,9 @@ def write_tables(out: Path, rows: list[dict], command: str, note: str) -> None:
     lines += ["", f"The paper's Fig 7 (its own map): fixed step {fixed[0]} nodes / "
               f"{adaptive[0]} s / {PAPER_FIG7['path mm'][0]} mm, adaptive step {fixed[1]} "
               f"nodes / {adaptive[1]} s / {PAPER_FIG7['path mm'][1]} mm."]
-    (out / "table.md").write_text("\n".join(lines) + "\n")
+    return lines
 
 
-__all__ = ["COMMON_SEED_NAME", "CUT_SUFFIX", "FACTORY", "PAPER_FIG7", "REFERENCE",
-           "STEP_SETTINGS", "PairedSeedASDTRRT", "StepSetting", "Variant", "bin_labels",
-           "paired_asdtrrt", "paper_alpha_for", "seed_map", "step_histogram", "study_configs",
-           "study_variants", "variant_params", "variant_rows", "write_tables"]
+__all__ = ["COMMON_SEED_NAME", "CUT_SUFFIX", "PAPER_FIG7", "REFERENCE", "STEP_SETTINGS",
+           "StepSetting", "Variant", "bin_labels", "paper_alpha_for", "step_histogram",
+           "study_configs", "study_variants", "table_lines", "variant_params", "variant_rows"]

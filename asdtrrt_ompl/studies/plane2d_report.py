@@ -1,13 +1,14 @@
 """The paper's Table 2 report on the 2-D map, from a campaign's database (``benchmark/plane2d.py``).
 
-* :func:`table_rows`, :func:`write_tables` — ``table.md`` / ``table.csv``: Table 2's columns
-  (mean time, mean path, successes) plus medians, standard deviations and nodes;
+* :func:`table_rows`, :func:`table_lines` — ``table.md`` / ``table.csv``
+  (:func:`~asdtrrt_ompl.studies.tables.write_tables`): Table 2's columns (mean time, mean
+  path, successes) plus medians, standard deviations and nodes;
 * :func:`check_targets`, :func:`write_targets` — ``targets.md``: the targets (fixed in
   advance, never tuned) as ratios, PASS, MISS or N/A;
 * :func:`first_run_trees`, :func:`draw_trees` — ``trees.png``: both trees and the path of
   each AS-DTRRT variant's first run, as the paper's Fig 7/8.  The database cannot hold a
   tree, so the run is repeated in-process with the seed the campaign derived for it
-  (:func:`~asdtrrt_ompl.bench.runner.replay_run`).
+  (:func:`~asdtrrt_ompl.bench.replay_run`).
 
 Statistics are over the successful runs (exact and correct solutions); successes are counted
 over all runs.
@@ -15,7 +16,6 @@ over all runs.
 
 from __future__ import annotations
 
-import csv
 import math
 import sys
 from dataclasses import dataclass
@@ -24,8 +24,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench.runner import replay_run, run_seed
-from asdtrrt_ompl.bench.summary import is_pipeline, successful
+from asdtrrt_ompl.bench import RunProtocol, is_pipeline, replay_run, run_seed, successful
+from asdtrrt_ompl.outputs.map_plot import draw_map
+from asdtrrt_ompl.outputs.plots import agg_pyplot
 from asdtrrt_ompl.planners.configs import PlannerConfig
 
 #: AS-DTRRT and its ablations whose trees are drawn (display names of packaged planner files).
@@ -86,14 +87,10 @@ def table_rows(runs: pd.DataFrame, order: list[str]) -> list[dict]:
     return rows
 
 
-def write_tables(out: Path, rows: list[dict], command: str, note: str) -> None:
-    """``table.csv`` (the command as a comment line first) and ``table.md``."""
-    with open(out / "table.csv", "w", newline="") as f:
-        f.write(f"# command: {command}\n")
-        w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["planner"])
-        w.writeheader()
-        w.writerows(rows)
-    lines = [f"Command: `{command}`", "", note]
+def table_lines(rows: list[dict]) -> list[str]:
+    """``table.md`` below its command and note (:func:`~asdtrrt_ompl.studies.tables.write_tables`):
+    raw paths and pipelines in separate tables, then the paper's Table 2."""
+    lines: list[str] = []
     pipelines = [r for r in rows if is_pipeline(r["planner"])]
     raw = [r for r in rows if not is_pipeline(r["planner"])]
     for title, part in (("Raw paths (the search's own path)", raw),
@@ -110,7 +107,7 @@ def write_tables(out: Path, rows: list[dict], command: str, note: str) -> None:
                          f"{r['median time s']:.4f} | {r['median path mm']:.3f} | "
                          f"{r['median nodes']:.0f} |")
     lines += ["", PAPER_TABLE2]
-    (out / "table.md").write_text("\n".join(lines) + "\n")
+    return lines
 
 
 # -- the targets --------------------------------------------------------------------------
@@ -206,10 +203,10 @@ class RunTrees:
     length: float
 
 
-def first_run_trees(experiment, configs: list[PlannerConfig], campaign_seed: int,
-                    time_limit: float, max_iterations: int, runs: pd.DataFrame | None = None,
-                    run: int = 0) -> dict[str, RunTrees]:
-    """Repeat run ``run`` of every AS-DTRRT variant in ``configs`` and keep its trees.
+def first_run_trees(experiment, configs: list[PlannerConfig], protocol: RunProtocol,
+                    runs: pd.DataFrame | None = None, run: int = 0) -> dict[str, RunTrees]:
+    """Repeat run ``run`` of every AS-DTRRT variant in ``configs`` under the campaign's
+    ``protocol`` and keep its trees.
 
     With ``runs`` (the database's), a repeated path length that differs from the recorded
     one is reported on stderr: the run was cut by the time limit and is not repeatable.
@@ -218,15 +215,14 @@ def first_run_trees(experiment, configs: list[PlannerConfig], campaign_seed: int
     for config in configs:
         if config.planner != "ASDTRRT":
             continue
-        planner, _, _ = replay_run(experiment, config, campaign_seed, run, time_limit,
-                                   max_iterations)
+        planner, _, _ = replay_run(experiment, config, protocol, run)
         snapshots = [t for t in (planner.start_tree, planner.goal_tree) if t is not None]
         trees = tuple(t.edges() for t in snapshots)
         nodes = sum(len(t) for t in snapshots)
         path = planner.path
         length = (float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
                   if path is not None and len(path) > 1 else math.nan)
-        seed = (run_seed(campaign_seed, experiment.name, config.display_name, run)
+        seed = (run_seed(protocol.seed, experiment.name, config.seed_name, run)
                 if hasattr(planner, "seed") else None)
         out[config.display_name] = RunTrees(run, seed, trees, nodes, path, planner.raw_path,
                                            length)
@@ -251,13 +247,7 @@ def draw_trees(out: Path, problem, captures: dict[str, RunTrees], rows: list[dic
                command: str) -> Path:
     """``trees.png``: the map, both trees (start blue, goal green) and the path of each run
     in ``captures`` (red; dashed before corner cutting)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.patches import Circle as CirclePatch
-    from matplotlib.patches import Rectangle as RectPatch
-
+    plt = agg_pyplot()
     names = [r["planner"] for r in rows if r["planner"] in captures]
     names += [n for n in captures if n not in names]
     cols = min(3, max(1, len(names)))
@@ -265,11 +255,7 @@ def draw_trees(out: Path, problem, captures: dict[str, RunTrees], rows: list[dic
     fig, axes = plt.subplots(nrows, cols, figsize=(5 * cols, 5 * nrows), squeeze=False)
     by_name = {r["planner"]: r for r in rows}
     for ax, name in zip(np.ravel(axes), names, strict=False):
-        for r in problem.rectangles:
-            ax.add_patch(RectPatch(r.low, r.high[0] - r.low[0], r.high[1] - r.low[1],
-                                   color="0.3"))
-        for c in problem.discs:
-            ax.add_patch(CirclePatch(c.centre, c.radius, color="0.3"))
+        draw_map(ax, problem, colour="0.3")
         cap = captures[name]
         for k, edges in enumerate(cap.trees):
             colour = ("tab:blue", "tab:green")[k % 2]
@@ -279,10 +265,6 @@ def draw_trees(out: Path, problem, captures: dict[str, RunTrees], rows: list[dic
             ax.plot(cap.raw[:, 0], cap.raw[:, 1], "--", color="tab:red", lw=1)
         if cap.path is not None:
             ax.plot(cap.path[:, 0], cap.path[:, 1], "-o", color="tab:red", lw=2, ms=3)
-        ax.plot(*problem.start, "ks", ms=7)
-        ax.plot(*problem.goal, "k*", ms=11)
-        ax.set(xlim=(problem.low[0], problem.high[0]), ylim=(problem.low[1], problem.high[1]),
-               aspect="equal", xlabel="x / mm", ylabel="y / mm")
         title = (f"{name}: run {cap.run} (seed {cap.seed}), {cap.nodes} nodes, "
                  f"{cap.length:.1f} mm")
         if name in by_name:

@@ -1,7 +1,8 @@
-"""Problem file → (benchmark protocol, experiments), for ``benchmark/run.py``.
+"""Problem file → (its protocol defaults, experiments): the default experiment source of a
+campaign (:class:`~asdtrrt_ompl.bench.spec.ExperimentSource`).
 
 The kind of problem is read from the file's top-level keys: a roadway problem has ``robot``
-(experiments from :func:`asdtrrt_ompl.task.experiments.roadway_experiments`), a 2-D map has
+(experiments from :func:`asdtrrt_ompl.task.roadway.roadway_experiments`), a 2-D map has
 ``bounds`` (one experiment from :func:`asdtrrt_ompl.task.plane2d.plane2d_experiment`).  Problem
 modules are imported only for the kind asked for, so a 2-D benchmark does not pay for
 Pinocchio and coal.
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from asdtrrt_ompl.bench.spec import Protocol
+from asdtrrt_ompl.bench.spec import ProtocolDefaults, RunProtocol
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.fields import read_yaml
 from asdtrrt_ompl.task.experiment import Experiment
@@ -32,8 +33,8 @@ def problem_kind(path: str | Path) -> str:
                        "'robot', a 2-D map has 'bounds')")
 
 
-def load_experiments(problem_path: str | Path) -> tuple[Protocol, list[Experiment]]:
-    """Read a problem file into its benchmark protocol and experiments.
+def load_experiments(problem_path: str | Path) -> tuple[ProtocolDefaults, list[Experiment]]:
+    """Read a problem file into its protocol defaults and experiments.
 
     Raises
     ------
@@ -46,25 +47,29 @@ def load_experiments(problem_path: str | Path) -> tuple[Protocol, list[Experimen
     return _roadway(problem_path)
 
 
-def _roadway(path) -> tuple[Protocol, list[Experiment]]:
+def _defaults(b, quick_runs: int, quick_time_limit: float) -> ProtocolDefaults:
+    """The defaults of a problem's ``benchmark`` section ``b`` (seed 0)."""
+    protocol = RunProtocol(runs=b.runs, time_limit=b.time_limit,
+                           max_iterations=b.max_iterations, seed=0)
+    return ProtocolDefaults(protocol, initial_step=b.initial_step, quick_runs=quick_runs,
+                            quick_time_limit=quick_time_limit)
+
+
+def _roadway(path) -> tuple[ProtocolDefaults, list[Experiment]]:
     from asdtrrt_ompl.problem.roadway import load_problem
-    from asdtrrt_ompl.task.experiments import roadway_experiments
+    from asdtrrt_ompl.task.roadway import roadway_experiments
 
     problem = load_problem(path)
     b = problem.benchmark
-    protocol = Protocol(runs=b.runs, time_limit=b.time_limit, initial_step=b.initial_step,
-                        max_iterations=b.max_iterations, quick_runs=b.quick_runs,
-                        quick_time_limit=b.quick_time_limit)
-    return protocol, list(roadway_experiments(problem))
+    return _defaults(b, b.quick_runs, b.quick_time_limit), list(roadway_experiments(problem))
 
 
-def _plane2d(path) -> tuple[Protocol, list[Experiment]]:
+def _plane2d(path) -> tuple[ProtocolDefaults, list[Experiment]]:
     from asdtrrt_ompl.problem.plane2d import load_plane2d
     from asdtrrt_ompl.task.plane2d import plane2d_experiment
 
     problem = load_plane2d(path)
     b = problem.benchmark
-    protocol = Protocol(runs=b.runs, time_limit=b.time_limit, initial_step=b.initial_step,
-                        max_iterations=b.max_iterations, quick_runs=min(PLANE2D_QUICK_RUNS, b.runs),
-                        quick_time_limit=min(PLANE2D_QUICK_TIME_LIMIT, b.time_limit))
-    return protocol, [plane2d_experiment(problem)]
+    defaults = _defaults(b, min(PLANE2D_QUICK_RUNS, b.runs),
+                         min(PLANE2D_QUICK_TIME_LIMIT, b.time_limit))
+    return defaults, [plane2d_experiment(problem)]

@@ -1,0 +1,216 @@
+"""The whole roadway task per planner (paper Table 3), through ``task.plan.run_task``.
+
+* :func:`run_whole_task` — every segment planned and retimed by ``run_task``, per planner
+  and trial; each planner gets the same seeds (derived from the campaign seed and the
+  trial index, not the planner), so the trials differ only by the planner;
+* :func:`task_table` — the trials in the paper's Table 3 layout, with AS-DTRRT's change
+  against each peer in percent beside the paper's;
+* :class:`WholeTask` — the whole task as a follow-up of the main benchmark job
+  (:class:`~asdtrrt_ompl.bench.FollowUp`): after a roadway campaign, ``task_runs.csv``
+  and the "Whole task" section of ``summary.md``; a resumed campaign continues the trial
+  numbering (the manifest's ``task trials``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from asdtrrt_ompl.bench import (
+    ASDTRRT,
+    FinishedJob,
+    FollowUp,
+    Job,
+    JobRequest,
+    markdown_table,
+    plus_minus,
+    write_csv,
+)
+from asdtrrt_ompl.planners.seeding import derive_seed
+
+#: The manifest entry holding the next trial index of a campaign.
+TRIALS_KEY = "task trials"
+#: The file of every trial.
+TASK_RUNS = "task_runs.csv"
+
+
+def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limit: float,
+                   should_stop: Callable[[], bool] = lambda: False,
+                   report: Callable[[str], None] | None = None,
+                   first_trial: int = 0) -> pd.DataFrame:
+    """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
+    ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
+    retiming, eqs 19-20, of the same joint path), planning_time [s].
+
+    ``configs`` are :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is
+    polled before every trial, ``report`` gets one line per finished trial.  Trials are
+    numbered from ``first_trial`` (a resumed campaign continues the numbering and seeds).
+    """
+    from asdtrrt_ompl.problem.roadway import load_problem
+    from asdtrrt_ompl.task.plan import run_task
+
+    problem = load_problem(problem_path)
+    rows = []
+    for trial in range(first_trial, first_trial + trials):
+        trial_seed = derive_seed(seed, "whole task", trial)
+        for config in configs:
+            if should_stop():
+                return pd.DataFrame(rows)
+            result = run_task(problem, config, trial_seed, time_limit, retime="toppra")
+            success = bool(result.success)
+            rows.append({
+                "planner": config.display_name, "trial": trial, "seed": trial_seed,
+                "success": success,
+                "operation_time": float(result.operation_time) if success else math.nan,
+                "ee_path_mm": float(result.ee_path_length_mm) if success else math.nan,
+                **_quintic(result, success),
+                "planning_time": float(result.planning_time),
+            })
+            if report is not None:
+                report(f"whole task: {config.display_name} trial {trial}: "
+                       f"{'success' if success else 'failure'}")
+    return pd.DataFrame(rows)
+
+
+def _quintic(result, success: bool) -> dict[str, float]:
+    """The quintic retiming of the trial's path (``run_task`` computes it beside TOPP-RA)."""
+    alt = result.plan.alternative if (success and result.plan is not None) else {}
+    return {"quintic_operation_time": float(alt.get("duration_s", math.nan)),
+            "quintic_ee_path_mm": float(alt.get("ee_path_length_mm", math.nan))}
+
+
+def task_planners(configs) -> list:
+    """The planners of the whole-task table (Table 3), from the campaign's ``configs``.
+
+    The task corner-cuts every planner's path the same way (its own post-processing), so a
+    pipeline's post-processor and AS-DTRRT's ``-raw`` / ``-eager`` variants would only repeat
+    the rows of the planners they are built on: they are left out.
+    """
+    return [c for c in configs if "+" not in c.display_name
+            and not c.display_name.endswith(("-raw", "-eager"))]
+
+
+#: The paper's Table 3 changes of AS-DTRRT against its baselines (time %, path %), by the
+#: planner of this suite that stands in for each baseline (A-RRT has none).
+PAPER_TABLE3_CHANGE = {"RRTstar": ("RRT*", -20.22, -21.17), "DTRRT": ("D-RRT", -15.48, -13.78),
+                       "AORRTC": ("Bi-RRT*", -4.69, -6.85)}
+
+#: Retimings of the whole-task table: (title, time column, path column).
+TASK_RETIMINGS = (("TOPP-RA (time-optimal under the joint limits)", "operation_time",
+                   "ee_path_mm"),
+                  ("quintic segments, the paper's retiming (eqs 19-20), same joint path",
+                   "quintic_operation_time", "quintic_ee_path_mm"))
+
+
+def task_table(results: pd.DataFrame) -> str:
+    """Markdown in the paper's Table 3 layout from whole-task results, one table per retiming.
+
+    ``results`` has one row per planner and trial: ``planner``, ``success`` (bool),
+    ``operation_time`` [s] and ``ee_path_mm`` (TOPP-RA) and, where present,
+    ``quintic_operation_time`` and ``quintic_ee_path_mm``.  μ ± σ are over successful trials;
+    below each table, AS-DTRRT's change against each peer, ``(ours − peer) / peer`` in
+    percent, beside the paper's Table 3 change against the baseline the peer stands in for.
+    """
+    parts = []
+    for title, time_col, path_col in TASK_RETIMINGS:
+        if time_col not in results or results[time_col].isna().all():
+            continue
+        parts.append(f"**{title}**\n\n" + _task_table(results, time_col, path_col))
+    return "\n\n".join(parts)
+
+
+def _task_table(results: pd.DataFrame, time_col: str, path_col: str) -> str:
+    stats = {}
+    for planner, group in results.groupby("planner", sort=False):
+        ok = group[group["success"].astype(bool)]
+        stats[planner] = {
+            "n": len(group), "k": len(ok),
+            "t": (ok[time_col].mean(), ok[time_col].std(ddof=1)),
+            "p": (ok[path_col].mean(), ok[path_col].std(ddof=1)),
+        }
+    header = ["planner", "operation time s (μ ± σ)", "end-effector path mm (μ ± σ)",
+              "successful trials"]
+    rows = [[name, plus_minus(*s["t"], 2), plus_minus(*s["p"], 1), f"{s['k']}/{s['n']}"]
+            for name, s in stats.items()]
+    out = markdown_table(header, rows)
+    if ASDTRRT in stats:
+        mine = stats[ASDTRRT]
+        change = []
+        for name, s in stats.items():
+            if name == ASDTRRT:
+                continue
+            paper = PAPER_TABLE3_CHANGE.get(name)
+            change.append([name, _percent(mine["t"][0], s["t"][0]),
+                           _percent(mine["p"][0], s["p"][0]),
+                           f"{paper[0]}: {paper[1]:+.2f} % / {paper[2]:+.2f} %" if paper
+                           else "—"])
+        if change:
+            out += ("\n\nAS-DTRRT's change against each peer (negative: AS-DTRRT is lower)\n\n"
+                    + markdown_table(["peer", "operation time", "end-effector path",
+                                      "paper (baseline: time / path)"], change))
+    return out
+
+
+def _percent(mine: float, peer: float) -> str:
+    if not (np.isfinite(mine) and np.isfinite(peer)) or peer == 0:
+        return "—"
+    return f"{100.0 * (mine - peer) / peer:+.2f} %"
+
+
+def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
+                        time_limit: float, should_stop: Callable[[], bool] = lambda: False,
+                        report: Callable[[str], None] | None = None, first_trial: int = 0,
+                        previous: pd.DataFrame | None = None) -> tuple[pd.DataFrame, str]:
+    """Run the whole task per planner (:func:`run_whole_task`) for trials ``first_trial`` …
+    and return ``(table, Markdown)``: every trial (``previous`` ones first, as
+    ``task_runs.csv`` holds them) and the Table 3 layout of them."""
+    table = run_whole_task(str(problem), configs, trials, seed, time_limit,
+                           should_stop=should_stop, report=report, first_trial=first_trial)
+    if previous is not None and len(previous):
+        table = pd.concat([previous, table], ignore_index=True)
+    return table, (task_table(table) if len(table) else "(no whole-task trial finished)")
+
+
+class WholeTask(FollowUp):
+    """The whole task after a roadway campaign of the main job (module docstring).
+
+    Its trials are the job's runs (as many as the protocol's), under the job's seed and
+    time limit, for the planners :func:`task_planners` keeps.  Off with ``enabled=False``
+    (``--no-task``) and under ``--equal-time``.
+    """
+
+    files = (TASK_RUNS,)
+
+    def __init__(self, enabled: bool = True):
+        self.enabled = enabled
+
+    def process_seed(self, job: Job, meta: dict) -> int:
+        # The global seed run_task sets for the first trial (OMPL takes 1..2**31-2).
+        first = int(meta.get(TRIALS_KEY, 0))
+        return derive_seed(job.protocol.seed, "whole task", first) % (2**31 - 2) + 1
+
+    def wanted(self, request: JobRequest, kind: str) -> bool:
+        return self.enabled and kind == "roadway" and not request.equal_time
+
+    def run(self, done: FinishedJob) -> str:
+        protocol, outputs = done.job.protocol, done.outputs
+        first = int(done.meta.get(TRIALS_KEY, 0))
+        previous = None
+        if first and (outputs.root / TASK_RUNS).is_file():
+            previous = pd.read_csv(outputs.root / TASK_RUNS)
+        table, text = whole_task_markdown(
+            done.request.problem, task_planners(done.job.configs), protocol.runs,
+            protocol.seed, protocol.time_limit, should_stop=done.should_stop,
+            report=done.say, first_trial=first, previous=previous)
+        write_csv(outputs, TASK_RUNS, table)
+        if len(table):
+            outputs.set_meta(**{TRIALS_KEY: int(table["trial"].max()) + 1})
+        return "## Whole task (paper Table 3 layout)\n\n" + text
+
+
+__all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "TASK_RUNS", "TRIALS_KEY", "WholeTask",
+           "run_whole_task", "task_planners", "task_table", "whole_task_markdown"]

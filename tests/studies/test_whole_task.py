@@ -1,0 +1,42 @@
+"""The whole-task table (paper Table 3 layout) and the whole task as the main job's follow-up."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from asdtrrt_ompl.bench import Job, JobRequest, RunProtocol
+from asdtrrt_ompl.planners.configs import PlannerConfig
+from asdtrrt_ompl.studies.whole_task import TRIALS_KEY, WholeTask, task_planners, task_table
+
+
+def test_task_table_counts_successes_and_compares_with_the_peers():
+    table = task_table(pd.DataFrame({
+        "planner": ["ASDTRRT", "ASDTRRT", "RRTstar", "RRTstar"],
+        "success": [True, True, True, False],
+        "operation_time": [10.0, 12.0, 20.0, math.nan],
+        "ee_path_mm": [800.0, 1000.0, 1000.0, math.nan]}))
+    assert "2/2" in table and "1/2" in table
+    assert "-45.00 %" in table and "-10.00 %" in table  # (11-20)/20 and (900-1000)/1000
+    assert "RRT*: -20.22 % / -21.17 %" in table  # the paper's change beside ours
+
+
+def test_task_planners_leave_out_rows_that_would_repeat():
+    names = ["ASDTRRT", "ASDTRRT-raw", "ASDTRRT-eager", "RRTConnect", "RRTConnect+cut"]
+    kept = task_planners([PlannerConfig(n, "RRTConnect") for n in names])
+    assert [c.display_name for c in kept] == ["ASDTRRT", "RRTConnect"]
+
+
+def test_the_follow_up_runs_for_roadway_campaigns_and_continues_its_seeds(tmp_path):
+    request = JobRequest(problem=tmp_path / "roadway.yaml")
+    follow_up = WholeTask()
+    assert follow_up.wanted(request, "roadway")
+    assert not follow_up.wanted(request, "plane2d")
+    assert not WholeTask(enabled=False).wanted(request, "roadway")
+    assert not follow_up.wanted(JobRequest(problem=request.problem, equal_time=True),
+                                "roadway")
+    job = Job((), RunProtocol(runs=2, time_limit=1.0, max_iterations=0, seed=3))
+    first, later = follow_up.process_seed(job, {}), follow_up.process_seed(job, {TRIALS_KEY: 2})
+    assert 1 <= first < 2**31 - 1 and first != later  # a resumed campaign's next trial
+    assert follow_up.files == ("task_runs.csv",)
