@@ -19,7 +19,7 @@ _PUBLIC = {
     "load_planner_configs": "asdtrrt_ompl.planners.configs",
     "PlannerConfig": "asdtrrt_ompl.planners.configs",
     "PostProcessed": "asdtrrt_ompl.planners.pipeline",
-    "shorten": "asdtrrt_ompl.planners.shortcut",
+    "shorten": "asdtrrt_ompl.planners.corner_cutting",
     "load_problem": "asdtrrt_ompl.problem.roadway",
     "ProblemError": "asdtrrt_ompl.errors",
     "AsdtrrtError": "asdtrrt_ompl.errors",

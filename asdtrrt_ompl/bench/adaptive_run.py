@@ -111,7 +111,7 @@ def run_study(req: StudyRequest, plan: StudyPlan, outputs, stop: StopSignal) -> 
             f"at most {plan.max_iterations} iterations, S0 = {plan.initial_step:g} (problem "
             f"units), campaign seed {req.seed}; seeds paired: run r of every variant uses the "
             "seed the runner derives for ASDTRRT's run r. All variants: APF guidance and "
-            "shrink-retry on; no suffix = raw path (simplify: false), +cut = AS-DTRRT's "
+            "shrink-retry on; no suffix = raw path (cut_corners: false), +cut = AS-DTRRT's "
             f"corner cutting. The paper's alpha = 0.8 per mm = {plan.paper_alpha:.6g} per "
             "state unit here; the query-scaled alpha is ln(10)/D, D the start-goal distance "
             "(column alpha: its value). Time, nodes and path over successful runs; steps over "

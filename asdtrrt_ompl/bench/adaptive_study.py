@@ -5,7 +5,7 @@ This study runs AS-DTRRT (APF guidance and the shrink-retry of §3.1.2 on) with 
 settings — the fixed step S0, and eq (12) as printed and in the form the paper's prose
 describes, each with the query-scaled ``alpha`` (the planner's default) and with the paper's
 literal ``alpha`` (0.8 per mm, converted to the planning space's units) — each once with the
-raw path (``simplify: false``) and once with AS-DTRRT's corner cutting (name ``+cut``), as
+raw path (``cut_corners: false``) and once with AS-DTRRT's corner cutting (name ``+cut``), as
 one campaign of the benchmark machinery (:mod:`asdtrrt_ompl.bench.campaign`).
 
 Paired seeds.  The runner derives each run's seed from the planner's display name, so
@@ -154,7 +154,7 @@ def variant_params(variant: Variant, paper_alpha: float) -> dict:
     """AS-DTRRT keywords of a variant (APF and shrink-retry always on)."""
     s = variant.setting
     params = {"apf": True, "shrink_retry": True, "adaptive_step": s.adaptive,
-              "simplify": variant.cut}
+              "cut_corners": variant.cut}
     if s.adaptive:
         params["rho_form"] = s.rho_form
         params["alpha"] = 0.0 if s.alpha == "query" else float(paper_alpha)

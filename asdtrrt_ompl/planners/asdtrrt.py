@@ -68,23 +68,28 @@ Algorithm (one iteration grows one tree; the trees take turns, as in RRTConnect)
    outcome while the trees are apart, and retries there only added short nodes against
    walls (measured on ``problems/plane2d.yaml``: +40 % motion checks, longer paths).
 
-Corner cutting (``simplify``, on by default).  It stops at the first solution, then cuts
-the corners of the raw path with :func:`asdtrrt_ompl.planners.shortcut.cut_corners` (a far
-visible node per kept node by bisection, then rounds of cuts at the corners; the
-:mod:`~asdtrrt_ompl.planners.shortcut` module says how).  The same post-processing is offered
-to any planner's path as :func:`asdtrrt_ompl.shorten`.
+Corner cutting (``cut_corners``, on by default).  It stops at the first solution, then cuts
+the corners of the raw path with :func:`asdtrrt_ompl.planners.corner_cutting.cut_corners` (a
+far visible node per kept node by bisection, then rounds of cuts at the corners; the
+:mod:`~asdtrrt_ompl.planners.corner_cutting` module says how).  The same post-processing is
+offered to any planner's path as :func:`asdtrrt_ompl.shorten`.
 
 No motion is checked twice in a solve: every check goes through one
-:class:`~asdtrrt_ompl.planners.shortcut.MotionMemo` keyed on the end points (either
+:class:`~asdtrrt_ompl.planners.visibility.MotionMemo` keyed on the end points (either
 direction), which the corner cutting shares with the search.  In the search it catches the
 goal-biased sample that meets the same blocked node again.
+
+One solve's state is a :class:`~asdtrrt_ompl.planners.asdtrrt_solve.SolveState`, made at
+its start and passed through the search as OMPL's RRTConnect passes its
+``TreeGrowingInfo`` (:mod:`~asdtrrt_ompl.planners.asdtrrt_solve`); the counters are computed
+from it once, when the solve ends.
 
 Ablations (the paper's Fig 7 and Table 2), one switch each: ``apf=False`` uses
 ``F = F_rand`` (no attraction, no repulsion, no blocked-node marks); ``adaptive_step=False``
 uses the fixed step ``S0`` everywhere (extension and connect; eqs 10-12 off);
 ``shrink_retry=False`` drops a blocked step at once (§3.1.2 off).  All three off is the
 paper's D-RRT, a plain dual-tree RRT with greedy connect (the benchmark's ``DTRRT``).  All
-variants share the corner cutting; ``simplify=False`` returns the raw path.
+variants share the corner cutting; ``cut_corners=False`` returns the raw path.
 
 Status: ``EXACT_SOLUTION`` with the path added to the problem definition, or ``TIMEOUT`` when
 ``ptc`` fires or ``max_iterations`` is reached — never an approximate or fake path.  Any
@@ -100,104 +105,24 @@ import numpy as np
 import ompl.base as ob
 import ompl.util as ou
 
-from asdtrrt_ompl.ompl_bridge.convert import make_path, motion_checker, set_state, state_values
+from asdtrrt_ompl.ompl_bridge.convert import make_path, set_state, state_values
+from asdtrrt_ompl.planners.asdtrrt_params import PARAMS
+from asdtrrt_ompl.planners.asdtrrt_solve import (
+    STEP_HIST_EDGES,
+    GuidedTree,
+    SolveCounts,
+    SolveState,
+    search_counters,
+    solution_counters,
+)
 from asdtrrt_ompl.planners.base import PythonPlanner
+from asdtrrt_ompl.planners.corner_cutting import DEFAULT_STEP_FRACTION, certified_cut
 from asdtrrt_ompl.planners.environment import NoEnvironment
 from asdtrrt_ompl.planners.environment import query as env_query
-from asdtrrt_ompl.planners.params import anything, choice, declare, integer, numeric, switch
-from asdtrrt_ompl.planners.shortcut import (
-    LazyMotionMemo,
-    MotionMemo,
-    certified_cut,
-    fine_check,
-    polyline_length,
-    sampling_margin,
-)
-from asdtrrt_ompl.planners.tree import Tree, TreeSnapshot
+from asdtrrt_ompl.planners.tree import TreeSnapshot
+from asdtrrt_ompl.planners.visibility import motion_visibility
 
-#: Bin edges of the step-size histogram, in units of ``S0`` (counters "step hist 0" ...).
-#: S0 itself lies inside a bin ([0.95, 1.05)), so a fixed step is not split by rounding.
-STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 0.95, 1.05, 1.25, 1.5, 1.75, 2.0 + 1e-9)
-
-#: S0 when ``step_size`` is 0: this fraction of the space's maximum extent.  The paper's
-#: 10 mm on a ~100 mm map is about 0.07 of the map's diagonal; 0.05 keeps the largest
-#: adaptive step (2 S0) at 0.1 of the extent, half of RRTConnect's default range.
-DEFAULT_STEP_FRACTION = 0.05
-
-#: Choices of ``rho_form``: eq (12) as printed, or as the paper's prose describes it.
-RHO_FORMS = ("printed", "prose")
-
-#: Choices of ``attract_to``: the target of eq (7)'s attraction for a tree's extension.
-ATTRACT_TO = ("nearest", "root")
-
-#: AS-DTRRT's parameters (the paper's symbols in the docs), declared once.
-PARAMS = declare(
-    switch("apf", True, "Artificial potential field guidance, eq (9) (False: F = F_rand)."),
-    switch("adaptive_step", True, "Adaptive step of eqs (10)-(12) (False: the fixed step S0)."),
-    switch("shrink_retry", True, "Shrink a blocked extension step and retry it (§3.1.2; "
-           "False: a blocked step is dropped)."),
-    numeric("step_size", 0.0, "S0 of eq (10), state units; 0 = DEFAULT_STEP_FRACTION x the "
-            "space's maximum extent."),
-    numeric("alpha", 0.0, "Distance sensitivity of eq (12), 1/(state unit); 0 = ln(10) / the "
-            "start-goal distance (rho spans 0.1-0.9 over the query); the paper's literal 0.8 "
-            "is per mm."),
-    choice("rho_form", "printed", RHO_FORMS, "Eq (12) as printed, rho = 1 - exp(-alpha d) "
-           "(the step grows away from the target), or as the paper's prose describes it, "
-           "rho = exp(-alpha d) (the step grows near the target)."),
-    numeric("phi_att", 0.5, "Magnitude of F_att relative to the unit F_rand (eq 7's "
-            "coefficient; not given in the paper: 0.5 makes the target direction a bias, "
-            "not a rule)."),
-    numeric("phi_rep", 0.25, "Dimensionless repulsive coefficient of eq (8) (see "
-            "environment.repulsive_magnitude): |F_rep| is 4 phi_rep at d0/2; capped by "
-            "rep_limit."),
-    numeric("d0", 0.0, "Distance threshold of eq (8), state units; 0 = S0/2 (repulsion acts "
-            "only in the last half step before an obstacle; d0 = S0 pushed the trees out of "
-            "the 10-20 mm gaps of problems/plane2d.yaml, measured)."),
-    numeric("d_obs", 10.0, "D_obs of eq (11), obstacle points (not given in the paper).",
-            low_open=True),
-    numeric("radius", 0.0, "Neighbourhood radius in which N_obs (eq 11) is counted, state "
-            "units; 0 = 2 S0 (the largest step)."),
-    numeric("shrink", 0.5, "Factor applied to a blocked step before retrying (§3.1.2).",
-            low_open=True, high=1.0, high_open=True),
-    numeric("shrink_floor", 0.5, "Smallest retried step as a fraction of S0 (a blocked step "
-            "of S0 to 2 S0 is retried once or twice; 0.2 added many short nodes against "
-            "walls, measured).", low_open=True, high=1.0),
-    numeric("goal_bias", 0.05, "Probability that x_rand is one of the other tree's roots.",
-            high=1.0),
-    switch("simplify", True, "Cut corners after the first solution (planners.shortcut)."),
-    anything("environment", "Source of F_rep and N_obs (an environment.Environment); "
-             "None: NoEnvironment (F_rep = 0, N_obs = 0)."),
-    integer("max_iterations", 0, "Stop with TIMEOUT after this many extensions (0: "
-            "unlimited); the paper's protocol uses 5000."),
-    choice("attract_to", "nearest", ATTRACT_TO, "Target of the attraction (eq 7) and of rho "
-           "(eq 12): the other tree's node nearest x_near (§3.1.1's rapid connection of the "
-           "dual trees) or the other tree's nearest root (the goal for the start tree)."),
-    numeric("rep_limit", 1.0, "Cap on |F_rep| as a multiple of |F_rand + F_att| (inf: eq (8) "
-            "uncapped, which doubled nodes and motion checks on problems/plane2d.yaml).",
-            allow_inf=True),
-    integer("shortcut_rounds", 3, "Rounds of corner cuts after the far-visible-node pass "
-            "(each costs about one more check of the path's length)."),
-    switch("lazy", True, "Lazy certification: where the motion validator offers a cheap "
-           "pre-check (ours do), the search and the corner cutting use it, and only the "
-           "returned path's motions get the full check (si.checkMotion); failures are "
-           "remembered and repaired, so the returned path is always fully checked."),
-)
-
-
-class _GuidedTree(Tree):
-    """A tree whose nodes remember whether their APF-guided extension was blocked.
-
-    ``guided[i]`` is False once an APF-guided extension from node ``i`` was blocked: later
-    extensions from that node use ``F_rand`` alone (see the module docstring, step 3).
-    """
-
-    def __init__(self, dim: int, capacity: int = 256):
-        super().__init__(dim, capacity)
-        self.guided = np.ones(capacity, dtype=bool)
-
-    def _grow(self) -> None:
-        super()._grow()
-        self.guided = np.concatenate([self.guided, np.ones_like(self.guided)])
+__all__ = ["ASDTRRT", "PARAMS", "STEP_HIST_EDGES"]
 
 
 class ASDTRRT(PythonPlanner):
@@ -242,16 +167,21 @@ class ASDTRRT(PythonPlanner):
     def __init__(self, si: ob.SpaceInformation, *, seed: int | None = None,
                  name: str | None = None, **params):
         super().__init__(si, seed=seed, name=name, **params)
+        self._last_counts: SolveCounts | None = None  # the last solve's, with its alpha
         self._reset_results()
 
     # -- parameters -----------------------------------------------------------------------
-    def _resolved_parameters(self) -> dict[str, float]:
+    def _step_scales(self) -> tuple[float, float, float]:
         """S0, d0 and the N_obs radius with their 0 = default choices resolved."""
         s0 = self.step_size or DEFAULT_STEP_FRACTION * self._space.getMaximumExtent()
-        out = {"step_size": s0, "d0": self.d0 or 0.5 * s0, "radius": self.radius or 2.0 * s0}
-        alpha = getattr(self, "_alpha", None)  # resolved by a solve (from its query)
-        if alpha is not None:
-            out["alpha"] = alpha
+        return s0, self.d0 or 0.5 * s0, self.radius or 2.0 * s0
+
+    def _resolved_parameters(self) -> dict[str, float]:
+        """S0, d0, the N_obs radius and (after a solve resolved it) alpha."""
+        s0, d0, radius = self._step_scales()
+        out = {"step_size": s0, "d0": d0, "radius": radius}
+        if self._last_counts is not None and self._last_counts.alpha is not None:
+            out["alpha"] = self._last_counts.alpha
         return out
 
     # -- hooks of PythonPlanner -----------------------------------------------------------
@@ -266,64 +196,67 @@ class ASDTRRT(PythonPlanner):
         self._reset_results()
 
     # -- geometry helpers -----------------------------------------------------------------
-    def _state_ok(self, x: np.ndarray) -> bool:
-        set_state(self._sa, x)
-        self._n_valid += 1
-        return bool(self._si.isValid(self._sa))
+    def _state_ok(self, run: SolveState, x: np.ndarray) -> bool:
+        set_state(run.scratch, x)
+        run.counts.valid += 1
+        return bool(self._si.isValid(run.scratch))
 
-    def _environment(self, x: np.ndarray, repulsion: bool) -> tuple[np.ndarray | None, float]:
+    def _environment(self, run: SolveState, x: np.ndarray, repulsion: bool
+                     ) -> tuple[np.ndarray | None, float]:
         """``(F_rep, N_obs)`` at ``x`` from one environment query (what the settings need)."""
         count = self.adaptive_step
         if not (repulsion or count):
             return None, 0.0
-        self._n_env += 1
+        run.counts.env_queries += 1
         if repulsion and count:
-            f_rep, n_obs = env_query(self._env, x, self.phi_rep, self._d0, self._radius)
+            f_rep, n_obs = env_query(run.env, x, self.phi_rep, run.d0, run.radius)
             return np.asarray(f_rep, dtype=float), float(n_obs)
         if repulsion:
-            return np.asarray(self._env.repulsion(x, self.phi_rep, self._d0), dtype=float), 0.0
-        return None, float(self._env.obstacle_count(x, self._radius))
+            return np.asarray(run.env.repulsion(x, self.phi_rep, run.d0), dtype=float), 0.0
+        return None, float(run.env.obstacle_count(x, run.radius))
 
-    def _auto_alpha(self, start: np.ndarray, goal: np.ndarray) -> float:
+    @staticmethod
+    def _auto_alpha(run: SolveState, start: np.ndarray, goal: np.ndarray) -> float:
         """``alpha = ln(10) / D`` for the start-goal distance ``D`` (module docstring, 4)."""
         d = float(np.linalg.norm(goal - start))
-        return math.log(10.0) / d if d > 0.0 else 1.0 / self._s0
+        return math.log(10.0) / d if d > 0.0 else 1.0 / run.s0
 
-    def _step_length(self, n_obs: float, dist_target: float) -> float:
+    def _step_length(self, run: SolveState, n_obs: float, dist_target: float) -> float:
         """``S(x)`` of eq (10) with ``delta`` from eq (11) and ``rho`` from eq (12)."""
         if not self.adaptive_step:
-            return self._s0
+            return run.s0
         delta = math.exp(-n_obs / self.d_obs)  # eq (11)
-        rho = math.exp(-self._alpha * dist_target)
+        rho = math.exp(-run.counts.alpha * dist_target)
         if self.rho_form == "printed":
             rho = 1.0 - rho  # eq (12) as printed
-        return self._s0 * (1.0 + delta * rho)  # eq (10)
+        return run.s0 * (1.0 + delta * rho)  # eq (10)
 
-    def _try_step(self, x_from: np.ndarray, direction: np.ndarray, step: float, retry: bool):
+    def _try_step(self, run: SolveState, x_from: np.ndarray, direction: np.ndarray, step: float,
+                  retry: bool):
         """Move ``step`` along unit ``direction``; shrink and retry when blocked (§3.1.2).
 
         Returns the new point and its step length, or ``None`` when every try is blocked.
         """
-        floor = self.shrink_floor * self._s0
+        floor = self.shrink_floor * run.s0
         while True:
-            x_new = np.clip(x_from + step * direction, self._low, self._high)
-            if self._visible(x_from, x_new):
+            x_new = np.clip(x_from + step * direction, run.low, run.high)
+            if run.checks.visible(x_from, x_new):
                 d = x_new - x_from
                 return x_new, math.sqrt(float(d @ d))
             step *= self.shrink
             if not retry or step < floor - 1e-12:
-                self._n_blocked += 1
+                run.counts.blocked += 1
                 return None
-            self._n_retry += 1
+            run.counts.retries += 1
 
     # -- the search -----------------------------------------------------------------------
-    def _extend(self, tree: _GuidedTree, other: _GuidedTree) -> int | None:
+    def _extend(self, run: SolveState, tree: GuidedTree, other: GuidedTree) -> int | None:
         """One guided extension of ``tree`` (steps 1-5 of the module docstring)."""
         rng = self.rng
         if self.goal_bias > 0 and rng.uniform01() < self.goal_bias:
             x_rand = other.states[other.roots[int(rng.uniformInt(0, len(other.roots) - 1))]]
         else:
-            x_rand = self.uniform_state_values(self._low, self._high)
+            x_rand = self.uniform_state_values(run.low, run.high)
         i_near = tree.nearest(x_rand)
         x_near = tree.states[i_near]
         to_rand = x_rand - x_near
@@ -338,7 +271,7 @@ class ASDTRRT(PythonPlanner):
             target = other.nearest_root(x_near)
         to_target = target - x_near
         dist_target = math.sqrt(float(to_target @ to_target))
-        f_rep, n_obs = self._environment(x_near, guided)
+        f_rep, n_obs = self._environment(run, x_near, guided)
         if guided:
             if dist_target > 1e-12:
                 f = f + self.phi_att * to_target / dist_target  # F_att, eq (7)
@@ -348,17 +281,17 @@ class ASDTRRT(PythonPlanner):
                 f = f + (f_rep * (limit / rep) if rep > limit else f_rep)  # eq (8)
         norm = math.sqrt(float(f @ f))
         direction = f / norm if norm > 1e-12 else to_rand / dist_rand  # eq (9)
-        step = min(self._step_length(n_obs, dist_target), dist_rand)
-        moved = self._try_step(x_near, direction, step, retry=self.shrink_retry)
+        step = min(self._step_length(run, n_obs, dist_target), dist_rand)
+        moved = self._try_step(run, x_near, direction, step, retry=self.shrink_retry)
         if moved is None:
             if guided:
                 tree.guided[i_near] = False
-                self._n_unguided += 1
+                run.counts.unguided += 1
             return None
-        self.step_sizes.append(moved[1])
+        run.counts.steps.append(moved[1])
         return tree.add(moved[0], i_near)
 
-    def _connect(self, tree: _GuidedTree, x_target: np.ndarray, ptc) -> int | None:
+    def _connect(self, run: SolveState, tree: GuidedTree, x_target: np.ndarray, ptc) -> int | None:
         """Greedy connect of ``tree`` toward ``x_target``; index of the node reaching it."""
         i = tree.nearest(x_target)
         while True:
@@ -367,139 +300,119 @@ class ASDTRRT(PythonPlanner):
             dist = math.sqrt(float(to_target @ to_target))
             if dist < 1e-12:
                 return i
-            _, n_obs = self._environment(x, False)
-            step = self._step_length(n_obs, dist)
+            _, n_obs = self._environment(run, x, False)
+            step = self._step_length(run, n_obs, dist)
             if step >= dist:
-                if not self._visible(x, x_target):
-                    self._n_blocked += 1
+                if not run.checks.visible(x, x_target):
+                    run.counts.blocked += 1
                     return None
-                self.step_sizes.append(dist)
+                run.counts.steps.append(dist)
                 return tree.add(x_target, i)
-            moved = self._try_step(x, to_target / dist, step, retry=False)
+            moved = self._try_step(run, x, to_target / dist, step, retry=False)
             if moved is None:
                 return None
-            self.step_sizes.append(moved[1])
+            run.counts.steps.append(moved[1])
             i = tree.add(moved[0], i)
             if ptc():
                 return None
 
+    def _begin(self) -> SolveState:
+        """The state of a new solve (parameters resolved, motion checks wired)."""
+        s0, d0, radius = self._step_scales()
+        bounds = self._space.getBounds()
+        run = SolveState(
+            dim=self._space.getDimension(),
+            low=np.array(bounds.low, dtype=float), high=np.array(bounds.high, dtype=float),
+            s0=s0, d0=d0, radius=radius,
+            env=self.environment if self.environment is not None else NoEnvironment(),
+            scratch=self._si.allocState(),
+            checks=motion_visibility(self._si, self.lazy),
+            counts=SolveCounts(alpha=self.alpha if self.alpha > 0 else None),
+        )
+        self._last_counts = run.counts
+        self.step_sizes = run.counts.steps
+        return run
+
     def _solve(self, ptc) -> ob.PlannerStatus:
         self._reset_results()
-        space = self._space
-        self._dim = space.getDimension()
-        bounds = space.getBounds()
-        self._low = np.array(bounds.low, dtype=float)
-        self._high = np.array(bounds.high, dtype=float)
-        resolved = self._resolved_parameters()
-        self._alpha = self.alpha if self.alpha > 0 else None
-        self._s0, self._d0, self._radius = (
-            resolved["step_size"],
-            resolved["d0"],
-            resolved["radius"],
-        )
-        self._env = self.environment if self.environment is not None else NoEnvironment()
-        self._sa = self._si.allocState()
-        self._n_valid = self._n_retry = self._n_blocked = self._n_env = 0
-        self._n_unguided = self._n_repairs = 0
-        self._search_calls: int | None = None
-        # si.checkMotion: the installed validator checks the end state and the motion.
-        self._certified = MotionMemo(motion_checker(self._si))
-        validator = self._si.getMotionValidator()
-        precheck = getattr(validator, "precheck", None) if self.lazy else None
-        self._lazy = callable(precheck)
-        self._visible = (LazyMotionMemo(precheck, self._certified) if self._lazy
-                         else self._certified)
-        self._margin = sampling_margin(self._si)
-        self._fine = fine_check(self._si)
-
+        run = self._begin()
         pdef = self.getProblemDefinition()
         goal = pdef.getGoal()
         if goal is None or not goal.hasType(ob.GoalType.GOAL_SAMPLEABLE_REGION):
             ou.OMPL_ERROR(f"{self.getName()}: the goal must be a GoalSampleableRegion")
             return ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
-
         pis = self.getPlannerInputStates()
         pis.restart()  # a second solve without clear() starts from the same states
-        start_tree, goal_tree = _GuidedTree(self._dim), _GuidedTree(self._dim)
+        start_tree, goal_tree = GuidedTree(run.dim), GuidedTree(run.dim)
         while (s := pis.nextStart()) is not None:
-            x = state_values(s, self._dim)
-            if self._state_ok(x):
+            x = state_values(s, run.dim)
+            if self._state_ok(run, x):
                 start_tree.add(x, -1)
         if start_tree.n == 0:
             ou.OMPL_ERROR(f"{self.getName()}: no valid start state")
             return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
-
-        status = ob.PlannerStatus.TIMEOUT
-        iterations, n_goals = 0, 0
-        path: np.ndarray | None = None
-        trees = (start_tree, goal_tree)
+        status, path = ob.PlannerStatus.TIMEOUT, None
         try:
-            while not ptc():
-                # Goal states: block for the first, then keep pulling new ones while the
-                # goal tree outgrows them (as OMPL's RRTConnect does).
-                if goal_tree.n == 0 or (pis.haveMoreGoalStates() and n_goals < goal_tree.n // 2):
-                    g = pis.nextGoal(ptc) if goal_tree.n == 0 else pis.nextGoal()
-                    if g is not None:
-                        x = state_values(g, self._dim)
-                        n_goals += 1
-                        if self._state_ok(x):
-                            goal_tree.add(x, -1)
-                            if self._alpha is None:
-                                self._alpha = self._auto_alpha(start_tree.states[0], x)
-                    if goal_tree.n == 0:
-                        if not pis.haveMoreGoalStates() and n_goals > 0:
-                            ou.OMPL_ERROR(f"{self.getName()}: no valid goal state")
-                            status = ob.PlannerStatus.INVALID_GOAL
-                            break
-                        continue
-                if self.max_iterations and iterations >= self.max_iterations:
-                    self.counters["iteration limit"] = 1.0
-                    break
-                tree, other = trees[iterations % 2], trees[(iterations + 1) % 2]
-                iterations += 1
-                i_new = self._extend(tree, other)
-                if i_new is None:
-                    continue
-                j = self._connect(other, tree.states[i_new], ptc)
-                if j is None:
-                    continue
-                if self._search_calls is None:
-                    self._search_calls = self._visible.calls
-                pts, owners = self._raw_path(tree, tree.branch(i_new), other, other.branch(j),
-                                             start_tree)
-                path = self._finish(pts, owners, ptc)
-                if path is not None:
-                    break
+            status, path = self._search(run, pis, start_tree, goal_tree, ptc)
         finally:
-            self._record(iterations, n_goals, start_tree, goal_tree)
-
+            self._record(run, start_tree, goal_tree, path)
         if path is None:
             return ob.PlannerStatus(status)
         self.path = path
-        pdef.addSolutionPath(make_path(self._si, self.path), False, 0.0, self.getName())
-        search = self._search_calls if self._search_calls is not None else self._visible.calls
-        full = self._certified.calls if self._lazy else 0
-        self.counters.update(
-            {
-                "path states raw": float(len(self.raw_path)),
-                "path states": float(len(self.path)),
-                "path length raw": polyline_length(self.raw_path),
-                "path length": polyline_length(self.path),
-                "validity checks": float(self._n_valid),
-                "motion checks": float(self._visible.calls + full),
-                "collision checks": float(self._n_valid + self._visible.calls + full),
-                "search motion checks": float(search),
-                "shortcut motion checks": float(self._visible.calls - search),
-                "certified motions": float(self._certified.calls),
-                "lazy repairs": float(self._n_repairs),
-                "pruned nodes": float(start_tree.pruned + goal_tree.pruned),
-            }
-        )
+        pdef.addSolutionPath(make_path(self._si, path), False, 0.0, self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
 
+    def _search(self, run: SolveState, pis, start_tree: GuidedTree, goal_tree: GuidedTree, ptc):
+        """Grow, connect, cut corners and certify until a path is returned; (status, path)."""
+        counts = run.counts
+        trees = (start_tree, goal_tree)
+        while not ptc():
+            # Goal states: block for the first, then keep pulling new ones while the goal
+            # tree outgrows them (as OMPL's RRTConnect does).
+            if goal_tree.n == 0 or (pis.haveMoreGoalStates() and counts.goals < goal_tree.n // 2):
+                self._pull_goal(run, pis, start_tree, goal_tree, ptc)
+                if goal_tree.n == 0:
+                    if not pis.haveMoreGoalStates() and counts.goals > 0:
+                        ou.OMPL_ERROR(f"{self.getName()}: no valid goal state")
+                        return ob.PlannerStatus.INVALID_GOAL, None
+                    continue
+            if self.max_iterations and counts.iterations >= self.max_iterations:
+                counts.iteration_limit = True
+                break
+            tree, other = trees[counts.iterations % 2], trees[(counts.iterations + 1) % 2]
+            counts.iterations += 1
+            i_new = self._extend(run, tree, other)
+            if i_new is None:
+                continue
+            j = self._connect(run, other, tree.states[i_new], ptc)
+            if j is None:
+                continue
+            if counts.search_checks is None:
+                counts.search_checks = run.checks.visible.calls
+            pts, owners = self._raw_path(tree, tree.branch(i_new), other, other.branch(j),
+                                         start_tree)
+            path = self._cut_and_certify(run, pts, owners, ptc)
+            if path is not None:
+                return ob.PlannerStatus.EXACT_SOLUTION, path
+        return ob.PlannerStatus.TIMEOUT, None
+
+    def _pull_goal(self, run: SolveState, pis, start_tree: GuidedTree, goal_tree: GuidedTree,
+                   ptc) -> None:
+        """Add the next goal state to the goal tree if it is valid (blocking for the first);
+        the first valid one resolves ``alpha = 0`` (module docstring, step 4)."""
+        g = pis.nextGoal(ptc) if goal_tree.n == 0 else pis.nextGoal()
+        if g is None:
+            return
+        x = state_values(g, run.dim)
+        run.counts.goals += 1
+        if self._state_ok(run, x):
+            goal_tree.add(x, -1)
+            if run.counts.alpha is None:
+                run.counts.alpha = self._auto_alpha(run, start_tree.states[0], x)
+
     # -- the solution ---------------------------------------------------------------------
-    def _raw_path(self, tree_a: _GuidedTree, branch_a: list[int], tree_b: _GuidedTree,
-                  branch_b: list[int], start_tree: _GuidedTree):
+    def _raw_path(self, tree_a: GuidedTree, branch_a: list[int], tree_b: GuidedTree,
+                  branch_b: list[int], start_tree: GuidedTree):
         """The joined branches, start to goal, and who owns each of its edges.
 
         ``branch_a`` runs x_new → root of ``tree_a``, ``branch_b`` the meeting node → root of
@@ -514,48 +427,29 @@ class ASDTRRT(PythonPlanner):
         self.raw_path = pts
         return pts, owners
 
-    def _finish(self, pts: np.ndarray, owners: list, ptc) -> np.ndarray | None:
+    def _cut_and_certify(self, run: SolveState, pts: np.ndarray, owners: list, ptc
+                         ) -> np.ndarray | None:
         """The path to return, corner-cut, every motion fully checked (``si.checkMotion``).
 
-        See :func:`~asdtrrt_ompl.planners.shortcut.certified_cut`.  A raw edge that fails
-        its full check (lazy mode) means the tree was wrong there: that edge's subtree is
-        pruned and None is returned, so the search goes on.
+        See :func:`~asdtrrt_ompl.planners.corner_cutting.certified_cut`.  A raw edge that
+        fails its full check (lazy mode) means the tree was wrong there: that edge's subtree
+        is pruned and None is returned, so the search goes on.
         """
-        result = certified_cut(pts, self._visible, self._s0, ptc, rounds=self.shortcut_rounds,
-                               margin=self._margin, fine=self._fine, simplify=self.simplify)
-        self._n_repairs += result.repairs
+        result = certified_cut(pts, run.checks, run.s0, ptc, rounds=self.shortcut_rounds,
+                               cut=self.cut_corners)
+        run.counts.repairs += result.repairs
         if result.failed_edge is not None:
             tree, child = owners[result.failed_edge]
             tree.prune(child)
         return result.path
 
-    def _record(self, iterations: int, n_goals: int, start: _GuidedTree, goal: _GuidedTree) -> None:
-        """Fill :attr:`counters` and the tree snapshots (called on every exit of the search)."""
+    def _record(self, run: SolveState, start: GuidedTree, goal: GuidedTree,
+                path: np.ndarray | None) -> None:
+        """Fill :attr:`counters` and the tree snapshots (on every exit of the search)."""
         self.start_tree, self.goal_tree = start.snapshot(), goal.snapshot()
-        steps = np.asarray(self.step_sizes, dtype=float)
-        hist, _ = np.histogram(steps / self._s0, bins=STEP_HIST_EDGES)
-        self.counters.update(
-            {
-                "iterations": float(iterations),
-                "start tree size": float(start.n),
-                "goal tree size": float(goal.n),
-                "nodes": float(start.n + goal.n),
-                "validity checks": float(self._n_valid),
-                "motion checks": float(self._visible.calls),
-                "collision checks": float(self._n_valid + self._visible.calls),
-                "shrink retries": float(self._n_retry),
-                "blocked extensions": float(self._n_blocked),
-                "steps": float(len(steps)),
-                "step mean": float(steps.mean()) if len(steps) else 0.0,
-                "step min": float(steps.min()) if len(steps) else 0.0,
-                "step max": float(steps.max()) if len(steps) else 0.0,
-                "goal states": float(n_goals),
-                "environment queries": float(self._n_env),
-                "unguided nodes": float(self._n_unguided),
-                "S0": float(self._s0),
-                "alpha": float(self._alpha or 0.0),
-            }
-        )
-        self.counters.update({f"step hist {i}": float(c) for i, c in enumerate(hist)})
+        if run.counts.iteration_limit:
+            self.counters["iteration limit"] = 1.0
+        self.counters.update(search_counters(run, start, goal, path is not None))
         self.counters.setdefault("iteration limit", 0.0)
-
+        if path is not None:
+            self.counters.update(solution_counters(run, start, goal, self.raw_path, path))

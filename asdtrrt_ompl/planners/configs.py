@@ -86,7 +86,7 @@ class PlannerConfig:
     postprocess : str, optional
         A post-processor run on the planner's solution inside its solve
         (:class:`~asdtrrt_ompl.planners.pipeline.PostProcessed`: ``"simplify"`` = OMPL's
-        PathSimplifier, ``"cut"`` = :func:`~asdtrrt_ompl.planners.shortcut.shorten`), so
+        PathSimplifier, ``"cut"`` = :func:`~asdtrrt_ompl.planners.corner_cutting.shorten`), so
         the pipeline is timed and recorded as one planner.
     post_budget : float
         Seconds given to the post-processor.
@@ -162,10 +162,12 @@ def load_planner_config(path: str | Path) -> PlannerConfig:
             raise block.error(key, f"expected a number, true/false or a string, got {value!r}")
         if key == DISPLAY_NAME:
             raise block.error(key, "set the display name with the top-level 'name' field")
+        table = planner_table(planner)
+        if table is not None and key in table.renamed:
+            raise block.error(key, f"renamed to {table.renamed[key]}")
         if accepted is not None and key not in accepted:
             raise block.error(key, f"unknown parameter of {planner} (known: "
                               + (", ".join(sorted(accepted)) or "none") + ")")
-        table = planner_table(planner)
         if table is not None and key in table:
             try:
                 value = table[key].coerce(value)

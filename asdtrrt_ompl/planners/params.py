@@ -11,15 +11,23 @@ on the planner class (``PARAMS``), read by
   (unknown names and bad values are refused when a file is loaded, not at run time);
 * the benchmark, which records every value in the database's planner settings;
 * the class docstring (its parameter list is generated from the table).
+
+A parameter that was renamed stays in its table's :attr:`ParamTable.renamed` (old name ->
+new name): the constructor, :func:`~asdtrrt_ompl.planners.registry.make_planner` and the
+planner files refuse the old name with a one-line hint naming the new one, rather than
+silently treating it as unknown.
 """
 
 from __future__ import annotations
 
 import inspect
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
+
+from asdtrrt_ompl.errors import PlannerParamError
 
 
 @dataclass(frozen=True)
@@ -106,10 +114,16 @@ class Param:
 
 
 class ParamTable:
-    """The parameters of one planner class, in declaration order."""
+    """The parameters of one planner class, in declaration order (and former names)."""
 
-    def __init__(self, params: Iterable[Param]):
+    def __init__(self, params: Iterable[Param], renamed: Mapping[str, str] | None = None):
         self._params = {p.name: p for p in params}
+        self._renamed = dict(renamed or {})
+
+    @property
+    def renamed(self) -> Mapping[str, str]:
+        """Former parameter names -> their current names (refused with a hint)."""
+        return MappingProxyType(self._renamed)
 
     def __iter__(self):
         return iter(self._params.values())
@@ -126,11 +140,20 @@ class ParamTable:
     def defaults(self) -> dict[str, Any]:
         return {p.name: p.default for p in self}
 
+    def refuse_renamed(self, owner: str, names: Iterable[str]) -> None:
+        """PlannerParamError ``"<owner>: <old>: renamed to <new>"`` for a former name."""
+        for name in names:
+            if name in self.renamed:
+                raise PlannerParamError(f"{owner}: {name}: renamed to {self.renamed[name]}")
+
     def check(self, owner: str, values: dict[str, Any]) -> dict[str, Any]:
         """Every value of ``values`` coerced; ValueError ``"<owner>: <name> must be ..."``.
 
-        An unknown name is a TypeError, as for any unexpected keyword (listing the known ones).
+        A former name is a PlannerParamError naming the new one (:meth:`refuse_renamed`).
+        Any other unknown name is a TypeError, as for any unexpected keyword (listing the
+        known ones).
         """
+        self.refuse_renamed(owner, values)
         out = {}
         for key, value in values.items():
             if key not in self._params:
@@ -161,12 +184,20 @@ class ParamTable:
         return inspect.Signature(params)
 
 
-def declare(*params: Param) -> ParamTable:
-    """A :class:`ParamTable` of ``params`` (names must be unique)."""
+def declare(*params: Param, renamed: Mapping[str, str] | None = None) -> ParamTable:
+    """A :class:`ParamTable` of ``params`` (names must be unique).
+
+    ``renamed`` maps former names to current ones: each new name must be declared, and no
+    former name may be declared again.
+    """
     names = [p.name for p in params]
     if len(set(names)) != len(names):
         raise ValueError(f"duplicate parameter names in {names}")
-    return ParamTable(params)
+    for old, new in (renamed or {}).items():
+        if new not in names or old in names:
+            raise ValueError(f"rename {old!r} -> {new!r}: {new!r} must be declared and "
+                             f"{old!r} must not be")
+    return ParamTable(params, renamed)
 
 
 def numeric(name: str, default: float, doc: str, *, low: float | None = 0.0,

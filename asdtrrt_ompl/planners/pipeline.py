@@ -14,7 +14,7 @@ Post-processors (:data:`POSTPROCESSORS`):
   the budget only between passes, and with long swept motion checks a pass can take far
   longer than a small budget, so the real elapsed time is what the benchmark records (it
   times ``solve``), and what :attr:`PostProcessed.post_time` holds.
-* ``"cut"`` — :func:`asdtrrt_ompl.planners.shortcut.shorten`, AS-DTRRT's corner cutting
+* ``"cut"`` — :func:`asdtrrt_ompl.planners.corner_cutting.shorten`, AS-DTRRT's corner cutting
   applied to any path, stopping within the budget (a motion check in progress finishes).
 
 Both accept a change only where ``si.checkMotion`` (the problem's strongest validator, the
@@ -34,7 +34,7 @@ import ompl.geometric as og
 
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.planners.base import WrappingPlanner, crash_status, termination_condition
-from asdtrrt_ompl.planners.shortcut import shorten
+from asdtrrt_ompl.planners.corner_cutting import shorten
 
 
 def _simplify(si: ob.SpaceInformation, path: og.PathGeometric, budget: float, ptc

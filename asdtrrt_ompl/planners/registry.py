@@ -64,10 +64,6 @@ _NOT_PARAMS = {"setProjectionEvaluator", "setDefaultConnectionStrategy", "setNea
                "setName", "setProblemDefinition"}
 
 
-
-
-
-
 # -- discovery ----------------------------------------------------------------------------
 def stock_planner_classes() -> dict[str, type]:
     """``ompl.geometric``'s planner classes by OMPL name."""
@@ -261,6 +257,9 @@ def _make_stock(name: str, cls: type, si, params: dict) -> ob.Planner:
 
 
 def _make_python(name: str, factory: Callable, si, params: dict) -> ob.Planner:
+    table = getattr(factory, "PARAMS", None)
+    if isinstance(table, ParamTable):
+        table.refuse_renamed(name, params)
     known = _keyword_params(factory)
     if known is not None:
         for key in params:

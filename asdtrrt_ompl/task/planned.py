@@ -1,9 +1,9 @@
-"""Planned segments of the task: the OMPL setup, the planner's parameters, solve, simplify, densify.
+"""Planned segments of the task: the OMPL setup, planner parameters, solve, corner cutting, densify.
 
 Planned carried segments (a2→f, f→d): an ``og.SimpleSetup`` over the reduced space
 s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.collision.carry` (pipe level on every state and
 motion, eqs 15-18 made exact), solved by the chosen planner, corner-cut by
-:func:`asdtrrt_ompl.planners.shortcut.shorten` (the same post-processing for every planner,
+:func:`asdtrrt_ompl.planners.corner_cutting.shorten` (the same post-processing for every planner,
 fully checked by the segment's swept validator), mapped to joints and densified by bisection
 in s until every joint chord keeps the pipe within
 :data:`~asdtrrt_ompl.task.straight.DENSIFY_TILT` of level and within
@@ -51,7 +51,6 @@ from asdtrrt_ompl.task.straight import DENSIFY_TILT, bisect_curve, certify_chord
 
 #: Deviation [m, in the reach metric] of a joint chord's midpoint from the mapped curve.
 DENSIFY_DEVIATION = 0.01
-#: Time budget [s] of OMPL's path simplifier per planned segment.
 #: BiTRRT's frontier threshold per unit of range: OMPL's defaults are 0.01 and 0.035 × the
 #: space's maximum extent.  A range below the frontier threshold makes every extension a
 #: "non-frontier" one, which frontier_node_ratio then throttles: with range = S0 and the
@@ -153,16 +152,16 @@ def make_environment(world: World, attached: bool, seg: SegmentSetup | None):
     return ArmEnvironment(world.robot, world.scene, False, length_scale=world.lever_arm)
 
 
-def simplify_states(seg: SegmentSetup, S: np.ndarray, time_budget: float | None = None
-                    ) -> tuple[np.ndarray, bool]:
-    """The planner's path corner-cut by :func:`asdtrrt_ompl.planners.shortcut.shorten`.
+def corner_cut_states(seg: SegmentSetup, S: np.ndarray, time_budget: float | None = None
+                      ) -> tuple[np.ndarray, bool]:
+    """The planner's path corner-cut by :func:`asdtrrt_ompl.planners.corner_cutting.shorten`.
 
     The same post-processing for every planner's path, fully checked by the segment's
     motion validator (the swept certificate) and deterministic: OMPL's PathSimplifier
     draws from the process-wide RNG, so two runs with the same seeds in one process
-    would simplify differently.  Returns (states, simplified?).
+    would simplify differently.  Returns (states, whether the cutting changed the path).
     """
-    from asdtrrt_ompl.planners.shortcut import shorten
+    from asdtrrt_ompl.planners.corner_cutting import shorten
 
     si = seg.setup.getSpaceInformation()
     out = path_values(shorten(si, make_path(si, S), time_budget=time_budget), S.shape[1])
@@ -209,8 +208,11 @@ def densify_carried(world: World, name: str, carry: CarrySpace, S: np.ndarray,
 
 
 def plan_segment(world: World, name: str, q_start, q_goal, attached: bool, config,
-                 seed: int, time_limit: float, *, simplify: bool = True) -> SegmentResult:
+                 seed: int, time_limit: float, *, cut_corners: bool = True) -> SegmentResult:
     """Plan one segment with ``config`` (a PlannerConfig) and return its joint waypoints.
+
+    With ``cut_corners`` the planner's path is corner-cut (:func:`corner_cut_states`); the
+    summary's ``states_simplified`` and ``simplified`` say what that did.
 
     Raises SegmentError when the planner finds no exact solution within ``time_limit``.
     """
@@ -251,7 +253,7 @@ def plan_segment(world: World, name: str, q_start, q_goal, attached: bool, confi
             or np.max(np.abs(S_raw[-1] - seg.goal)) > ENDPOINT_TOL):
         raise SegmentError(name, f"{config.display_name} returned a path that does not run "
                                  f"from the segment's start to its goal (status: {status})")
-    S, simplified = simplify_states(seg, S_raw) if simplify else (S_raw, False)
+    S, was_cut = corner_cut_states(seg, S_raw) if cut_corners else (S_raw, False)
     if attached:
         W = densify_carried(world, name, seg.carry, S)
     else:
@@ -261,7 +263,7 @@ def plan_segment(world: World, name: str, q_start, q_goal, attached: bool, confi
     W[0], W[-1] = np.asarray(q_start), seg.to_q(seg.goal)[0]
     info = {"planner": config.display_name, "status": str(status),
             "states_raw": int(len(S_raw)), "states_simplified": int(len(S)),
-            "simplified": bool(simplified), "waypoints": int(len(W)),
+            "simplified": bool(was_cut), "waypoints": int(len(W)),
             "path_length_state_raw": _state_length(S_raw),
             "path_length_state": _state_length(S),
             "space": "reduced (theta1, theta2, d3, phi)" if attached else "joint space (6-D)"}
@@ -278,4 +280,4 @@ def _state_length(S: np.ndarray) -> float:
 
 __all__ = ["BITRRT_FRONTIER_PER_RANGE", "DENSIFY_DEVIATION", "PAPER_ALPHA_PER_MM", "paper_alpha",
            "SegmentSetup", "densify_carried", "make_environment",
-           "make_segment_setup", "plan_segment", "planner_params_for", "simplify_states"]
+           "make_segment_setup", "plan_segment", "planner_params_for", "corner_cut_states"]

@@ -39,7 +39,7 @@ def test_variants_cover_every_step_setting_raw_and_cut():
     assert fixed["adaptive_step"] is False and "rho_form" not in fixed
     paper = next(v for v in variants if v.name == "AS-prose-paper+cut")
     assert variant_params(paper, 123.0) == {"apf": True, "shrink_retry": True,
-                                            "adaptive_step": True, "simplify": True,
+                                            "adaptive_step": True, "cut_corners": True,
                                             "rho_form": "prose", "alpha": 123.0}
     query = next(v for v in variants if v.name == "AS-printed-query")
     assert variant_params(query, 123.0)["alpha"] == 0.0  # the planner's query-scaled default
@@ -61,7 +61,7 @@ def test_seeds_are_paired_and_raw_and_cut_variants_grow_the_same_trees(plane2d_p
     raw, cut = by_name["AS-printed-query"], by_name["AS-printed-query+cut"]
     assert raw.counters["nodes"] == cut.counters["nodes"]
     np.testing.assert_array_equal(raw.raw_path, cut.raw_path)
-    np.testing.assert_array_equal(raw.path, raw.raw_path)  # simplify off: the raw path
+    np.testing.assert_array_equal(raw.path, raw.raw_path)  # corner cutting off: the raw path
     assert cut.counters["path length"] <= cut.counters["path length raw"]
     # Same seed, another step rule: the fixed step's steps never exceed S0.
     fixed = by_name["AS-fixed"]

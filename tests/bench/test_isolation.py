@@ -119,7 +119,7 @@ def test_settings_tell_every_planner_setup_apart(tmp_path):
     assert asd["apf"] == "1" and noapf["apf"] == "0"
     assert {k: v for k, v in asd.items() if k != "apf"} == \
         {k: v for k, v in noapf.items() if k != "apf"}
-    for key in ("adaptive_step", "alpha", "d0", "lazy", "simplify", "step_size"):
+    for key in ("adaptive_step", "alpha", "cut_corners", "d0", "lazy", "step_size"):
         assert key in asd, key
     assert asd["implementation"] == "asdtrrt_ompl (Python)"
     pipe = settings["geometric_RRTConnect+simplify"]

@@ -12,6 +12,7 @@ import ompl.util as ou
 import pytest
 
 from asdtrrt_ompl import ASDTRRT
+from asdtrrt_ompl.errors import PlannerParamError
 from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
 from asdtrrt_ompl.planners.environment import (
     ClearanceEnvironment,
@@ -20,6 +21,8 @@ from asdtrrt_ompl.planners.environment import (
     repulsive_magnitude,
 )
 from asdtrrt_ompl.planners.environment import query as env_query
+from asdtrrt_ompl.planners.params import declare, switch
+from asdtrrt_ompl.planners.registry import make_planner
 
 ou.setLogLevel(ou.LOG_WARN)
 _ALIVE: list = []  # Python checkers handed to C++ must outlive their setups
@@ -482,6 +485,31 @@ def test_attract_to_root_solves_and_bad_choice_is_rejected():
     for bad in ({"attract_to": "goal"}, {"rep_limit": -1.0}, {"shortcut_rounds": -1}):
         with pytest.raises(ValueError):
             ASDTRRT(si, **bad)
+
+
+def test_cut_corners_false_returns_the_raw_path_and_the_old_name_is_refused():
+    ss, env = point_problem(2)
+    si = ss.getSpaceInformation()
+    raw = ASDTRRT(si, seed=4, environment=env, cut_corners=False)
+    ss.setPlanner(raw)
+    assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+    np.testing.assert_array_equal(raw.path, raw.raw_path)
+    assert raw.counters["shortcut motion checks"] == 0.0
+    # "simplify" now means only OMPL's PathSimplifier: the old keyword names the new one.
+    hint = r"^ASDTRRT: simplify: renamed to cut_corners$"
+    with pytest.raises(PlannerParamError, match=hint):
+        ASDTRRT(si, simplify=False)
+    with pytest.raises(PlannerParamError, match=hint):
+        make_planner("ASDTRRT", si, simplify=False)
+    assert ASDTRRT.PARAMS.renamed == {"simplify": "cut_corners"}
+    assert "simplify" not in ASDTRRT.PARAMS
+
+
+def test_a_rename_must_point_at_a_declared_parameter():
+    with pytest.raises(ValueError, match="must be declared"):
+        declare(switch("cut_corners", True, "doc"), renamed={"simplify": "cut"})
+    with pytest.raises(ValueError, match="must not be"):
+        declare(switch("a", True, "doc"), switch("b", True, "doc"), renamed={"a": "b"})
 
 
 def test_environment_query_matches_the_two_methods():

@@ -193,6 +193,7 @@ def test_the_repository_planner_files_load(si):
                             "BiTRRT+simplify", "AORRTC"}
     assert by_name["ASDTRRT-noAPF"].kwargs == {"apf": False}
     assert by_name["ASDTRRT-fixedStep"].kwargs == {"adaptive_step": False}
+    assert by_name["ASDTRRT-raw"].kwargs == {"cut_corners": False}
     assert by_name["DTRRT"].kwargs == {"apf": False, "adaptive_step": False,
                                        "shrink_retry": False}
     assert by_name["RRTConnect+simplify"].postprocess == "simplify"
@@ -214,6 +215,8 @@ def test_config_overrides_win_and_configs_are_frozen(si, tmp_path):
 
 @pytest.mark.parametrize("text, where, what", [
     ("planner: RRTConnect\nparms: {}\n", "parms", "unknown field"),
+    ("planner: ASDTRRT\nparams:\n  simplify: false\n", "params.simplify",
+     "renamed to cut_corners"),
     ("planner: RRTConect\n", "planner", "known planners: "),
     ("planner: RRTConnect\nparams:\n  rnage: 0.1\n", "params.rnage", "unknown parameter"),
     ("planner: BiTRRT\nparams:\n  range: [1, 2]\n", "params.range", "expected a number"),

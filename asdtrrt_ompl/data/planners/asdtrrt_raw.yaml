@@ -2,4 +2,4 @@
 planner: ASDTRRT
 name: ASDTRRT-raw
 params:
-  simplify: false
+  cut_corners: false

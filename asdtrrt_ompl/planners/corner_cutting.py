@@ -18,14 +18,16 @@ b. Up to ``rounds`` rounds of **cuts at the corners**: a vertex ``v`` between ``
    :data:`CUT_MIN_GAIN` × ``step`` are skipped, and rounds stop when one gains nothing.
    With a validator that samples motions (OMPL's discrete one), the deepest accepted cut is
    the one that slips between samples past a corner, so cuts are backed off by one sample
-   spacing (:func:`sampling_margin`); a validator that certifies whole motions needs none.
+   spacing (:func:`~asdtrrt_ompl.planners.visibility.sampling_margin`); a validator that
+   certifies whole motions needs none.
 c. The pieces a cut leaves of the old segments (``p -> a``, ``b -> n``) lie on checked
    motions but a discrete validator samples them at other points, so every final segment
    not checked exactly as it stands is checked once at the end; if one fails, the fully
    checked result of (a) is returned.
 
-Every motion goes through a :class:`MotionMemo`, so none is checked twice.  Every segment
-of the result has passed the motion check exactly as it stands.
+Every motion goes through a :class:`~asdtrrt_ompl.planners.visibility.MotionMemo`, so none
+is checked twice (:mod:`~asdtrrt_ompl.planners.visibility` holds the motion checks, lazy or
+eager).  Every segment of the result has passed the motion check exactly as it stands.
 """
 
 from __future__ import annotations
@@ -39,7 +41,14 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 
-from asdtrrt_ompl.ompl_bridge.convert import make_path, motion_checker, path_values, set_state
+from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
+from asdtrrt_ompl.planners.visibility import (
+    FineMemo,
+    LazyMotionMemo,
+    MotionMemo,
+    MotionVisibility,
+    motion_visibility,
+)
 
 #: Bisection steps of the cut depth ``t`` per vertex in one corner-cutting round.
 CUT_BISECTIONS = 4
@@ -47,103 +56,11 @@ CUT_BISECTIONS = 4
 #: A vertex is only cut when dropping it would shorten the path by this fraction of the step.
 CUT_MIN_GAIN = 0.025
 
-#: Most motions a memo remembers (then it starts afresh).
-SEEN_LIMIT = 200_000
-
-#: Step of :func:`shorten` when none is given: this fraction of the space's maximum extent
-#: (the default S0 of AS-DTRRT).
+#: AS-DTRRT's S0 when its ``step_size`` is 0, and the step of :func:`shorten` when none is
+#: given: this fraction of the space's maximum extent.  The paper's 10 mm on a ~100 mm map
+#: is about 0.07 of the map's diagonal; 0.05 keeps the largest adaptive step (2 S0) at 0.1
+#: of the extent, half of RRTConnect's default range.
 DEFAULT_STEP_FRACTION = 0.05
-
-
-class MotionMemo:
-    """A motion check remembered in both directions, keyed on the exact end points.
-
-    Parameters
-    ----------
-    check : callable
-        ``check(a, b) -> bool`` for two 1-D arrays (for example ``si.checkMotion``).
-    limit : int
-        Most motions kept (then the memory starts afresh).
-
-    Attributes
-    ----------
-    calls : int
-        How many times ``check`` was really called.
-    """
-
-    def __init__(self, check: Callable[[np.ndarray, np.ndarray], bool], limit: int = SEEN_LIMIT):
-        self._check = check
-        self._limit = int(limit)
-        self._seen: dict[bytes, bool] = {}
-        self.calls = 0
-
-    def remember(self, a: np.ndarray, b: np.ndarray, valid: bool = True) -> None:
-        """Record the answer for ``a -> b`` without checking (e.g. a tree edge)."""
-        self._seen[a.tobytes() + b.tobytes()] = bool(valid)
-
-    def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
-        ab = a.tobytes() + b.tobytes()
-        seen = self._seen.get(ab)
-        if seen is None:
-            seen = self._seen.get(b.tobytes() + a.tobytes())
-        if seen is None:
-            if len(self._seen) >= self._limit:
-                self._seen.clear()
-            self.calls += 1
-            seen = self._seen[ab] = bool(self._check(a, b))
-        return seen
-
-    def known(self, a: np.ndarray, b: np.ndarray) -> bool | None:
-        """The remembered answer for ``a -> b`` (either direction), or None."""
-        seen = self._seen.get(a.tobytes() + b.tobytes())
-        return self._seen.get(b.tobytes() + a.tobytes()) if seen is None else seen
-
-
-class LazyMotionMemo(MotionMemo):
-    """Visibility for a lazy planner: a cheap pre-check, backed by the full check.
-
-    Calling it answers with the full check's result where that is known and otherwise with
-    the pre-check (False: certainly invalid; True: probably valid).  :meth:`certify` runs
-    the full check (remembered); a motion that fails it is remembered as blocked, so the
-    search and the corner cutting never propose it again.
-
-    Parameters
-    ----------
-    precheck : callable
-        ``precheck(a, b) -> bool``, a necessary condition of the full check.
-    full : MotionMemo
-        The full check (``si.checkMotion``), remembered.
-    """
-
-    def __init__(self, precheck: Callable[[np.ndarray, np.ndarray], bool], full: MotionMemo,
-                 limit: int = SEEN_LIMIT):
-        super().__init__(precheck, limit)
-        self.full = full
-
-    def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
-        known = self.full.known(a, b)
-        return known if known is not None else super().__call__(a, b)
-
-    def certify(self, a: np.ndarray, b: np.ndarray) -> bool:
-        """The full check of ``a -> b``; a failure is also remembered here."""
-        ok = self.full(a, b)
-        if not ok:
-            self.remember(a, b, False)
-        return ok
-
-
-class FineMemo(MotionMemo):
-    """Visibility of shortcuts under a sampling validator: the validator's stricter check of
-    every new motion (:func:`fine_check`; it implies the ordinary one), and what the base
-    memo (shared with the search) already knows of the planner's own motions."""
-
-    def __init__(self, base: MotionMemo, fine: Callable[[np.ndarray, np.ndarray], bool]):
-        def check(a: np.ndarray, b: np.ndarray) -> bool:
-            known = base.known(a, b)
-            return fine(a, b) if known is None else (known and fine(a, b))
-
-        super().__init__(check)
-
 
 #: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
 #: before the raw path's own edges are certified and cut with full checks only.
@@ -169,30 +86,32 @@ class CutResult:
     repairs: int = 0
 
 
-def certified_cut(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callable[[], bool],
-                  *, rounds: int = 3, margin: float = 0.0, fine=None, simplify: bool = True,
+def certified_cut(pts: np.ndarray, checks: MotionVisibility, step: float,
+                  stop: Callable[[], bool], *, rounds: int = 3, cut: bool = True,
                   raw_certified: bool = False) -> CutResult:
     """Corner-cut ``pts`` and return a polyline whose every motion passed the full check.
 
-    Eager (``visible`` a plain :class:`MotionMemo`: every answer is a full check) this is
-    :func:`cut_corners`.  Lazy (``visible`` a :class:`LazyMotionMemo`): the cut path's
-    motions were only pre-checked, so they are certified now; one that fails is remembered
-    as blocked and the raw path is cut again (at most :data:`LAZY_REPAIRS` times); then
-    the raw path's own edges are certified (unless ``raw_certified``) and it is cut with
-    full checks only.  A raw edge that fails ends it: ``failed_edge`` says which, so a
-    planner can prune its tree there and search on.  ``stop()`` turning true before the
-    path is certified gives ``path=None``.
+    Eager (``checks.visible`` is the full check) this is :func:`cut_corners`.  Lazy
+    (``checks.visible`` a :class:`~asdtrrt_ompl.planners.visibility.LazyMotionMemo`): the
+    cut path's motions were only pre-checked, so they are certified now; one that fails is
+    remembered as blocked and the raw path is cut again (at most :data:`LAZY_REPAIRS`
+    times); then the raw path's own edges are certified (unless ``raw_certified``) and it is
+    cut with full checks only.  A raw edge that fails ends it: ``failed_edge`` says which,
+    so a planner can prune its tree there and search on.  ``stop()`` turning true before
+    the path is certified gives ``path=None``.  With ``cut=False`` the raw path is only
+    certified, not cut.
     """
     def cutter(memo: MotionMemo) -> np.ndarray:
-        if not simplify:
+        if not cut:
             return pts
-        memo = FineMemo(memo, fine) if fine is not None else memo
-        return cut_corners(pts, memo, step, stop, rounds, margin=margin)
+        memo = FineMemo(memo, checks.fine) if checks.fine is not None else memo
+        return cut_corners(pts, memo, step, stop, rounds, margin=checks.margin)
 
+    visible = checks.visible
     if not isinstance(visible, LazyMotionMemo):
         return CutResult(cutter(visible))
     repairs = 0
-    if simplify:
+    if cut:
         for _ in range(LAZY_REPAIRS):
             candidate = cutter(visible)
             if all(not stop() and visible.certify(a, b)
@@ -201,7 +120,7 @@ def certified_cut(pts: np.ndarray, visible: MotionMemo, step: float, stop: Calla
             repairs += 1
             if stop():
                 return CutResult(None, repairs=repairs)
-    full = visible.full
+    full = checks.certified
     for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
         if raw_certified:
             full.remember(a, b)
@@ -376,53 +295,7 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
             return True
         return bool(ptc()) if ptc is not None else False
 
-    validator = si.getMotionValidator()
-    full = MotionMemo(motion_checker(si))
-    precheck = getattr(validator, "precheck", None) if lazy else None
-    visible = LazyMotionMemo(precheck, full) if callable(precheck) else full
     scale = step if step is not None else DEFAULT_STEP_FRACTION * si.getMaximumExtent()
-    result = certified_cut(pts, visible, scale, stop, rounds=rounds,
-                           margin=sampling_margin(si), fine=fine_check(si), raw_certified=True)
+    result = certified_cut(pts, motion_visibility(si, lazy), scale, stop, rounds=rounds,
+                           raw_certified=True)
     return make_path(si, result.path if result.path is not None else pts)
-
-
-def fine_check(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray], bool] | None:
-    """An extra check for the motions a shortcut creates, or None when none is needed.
-
-    A validator that judges whole motions (``exact = True``) needs none.  A sampling one is
-    asked for its ``check_fine(a, b)`` if it has one (the 2-D map's: the exact segment
-    test); otherwise (OMPL's discrete validator) the motion's states are tested with
-    ``si.isValid`` four times as densely as the validator samples (which includes its own
-    samples and the end state).  Either way the fine check implies ``checkMotion``.
-    """
-    validator = si.getMotionValidator()
-    if getattr(validator, "exact", False):
-        return None
-    own = getattr(validator, "check_fine", None)
-    if callable(own):
-        return own
-    longest = si.getStateSpace().getLongestValidSegmentLength()
-    state = si.allocState()
-
-    def check(a: np.ndarray, b: np.ndarray) -> bool:
-        d = b - a
-        n = 4 * max(1, math.ceil(math.sqrt(float(d @ d)) / longest))
-        for k in range(1, n + 1):
-            set_state(state, a + d * (k / n))
-            if not si.isValid(state):
-                return False
-        return True
-
-    return check
-
-
-def sampling_margin(si: ob.SpaceInformation) -> float:
-    """How far corner cuts back off from the deepest accepted cut, in state units.
-
-    A validator that judges whole motions (``exact = True``, the swept certificate) leaves
-    nothing to exploit: 0.  Otherwise (OMPL's discrete validator, or a Python one that
-    samples) one longest valid segment, the distance between its samples.
-    """
-    if getattr(si.getMotionValidator(), "exact", False):
-        return 0.0
-    return float(si.getStateSpace().getLongestValidSegmentLength())

@@ -1,0 +1,73 @@
+"""AS-DTRRT's parameters, declared once (the paper's symbols in their docs).
+
+The table is :class:`~asdtrrt_ompl.planners.asdtrrt.ASDTRRT`'s ``PARAMS``: its constructor
+keywords, the attributes of the same names, the planner files' checks and the benchmark's
+recorded settings all come from it (:mod:`~asdtrrt_ompl.planners.params`).  The corner
+cutting switch was once called ``simplify``; that name now means only OMPL's
+PathSimplifier, so the old keyword is refused with a hint naming ``cut_corners``.
+"""
+
+from __future__ import annotations
+
+from asdtrrt_ompl.planners.params import anything, choice, declare, integer, numeric, switch
+
+#: Choices of ``rho_form``: eq (12) as printed, or as the paper's prose describes it.
+RHO_FORMS = ("printed", "prose")
+
+#: Choices of ``attract_to``: the target of eq (7)'s attraction for a tree's extension.
+ATTRACT_TO = ("nearest", "root")
+
+#: AS-DTRRT's parameters.
+PARAMS = declare(
+    switch("apf", True, "Artificial potential field guidance, eq (9) (False: F = F_rand)."),
+    switch("adaptive_step", True, "Adaptive step of eqs (10)-(12) (False: the fixed step S0)."),
+    switch("shrink_retry", True, "Shrink a blocked extension step and retry it (§3.1.2; "
+           "False: a blocked step is dropped)."),
+    numeric("step_size", 0.0, "S0 of eq (10), state units; 0 = DEFAULT_STEP_FRACTION x the "
+            "space's maximum extent."),
+    numeric("alpha", 0.0, "Distance sensitivity of eq (12), 1/(state unit); 0 = ln(10) / the "
+            "start-goal distance (rho spans 0.1-0.9 over the query); the paper's literal 0.8 "
+            "is per mm."),
+    choice("rho_form", "printed", RHO_FORMS, "Eq (12) as printed, rho = 1 - exp(-alpha d) "
+           "(the step grows away from the target), or as the paper's prose describes it, "
+           "rho = exp(-alpha d) (the step grows near the target)."),
+    numeric("phi_att", 0.5, "Magnitude of F_att relative to the unit F_rand (eq 7's "
+            "coefficient; not given in the paper: 0.5 makes the target direction a bias, "
+            "not a rule)."),
+    numeric("phi_rep", 0.25, "Dimensionless repulsive coefficient of eq (8) (see "
+            "environment.repulsive_magnitude): |F_rep| is 4 phi_rep at d0/2; capped by "
+            "rep_limit."),
+    numeric("d0", 0.0, "Distance threshold of eq (8), state units; 0 = S0/2 (repulsion acts "
+            "only in the last half step before an obstacle; d0 = S0 pushed the trees out of "
+            "the 10-20 mm gaps of problems/plane2d.yaml, measured)."),
+    numeric("d_obs", 10.0, "D_obs of eq (11), obstacle points (not given in the paper).",
+            low_open=True),
+    numeric("radius", 0.0, "Neighbourhood radius in which N_obs (eq 11) is counted, state "
+            "units; 0 = 2 S0 (the largest step)."),
+    numeric("shrink", 0.5, "Factor applied to a blocked step before retrying (§3.1.2).",
+            low_open=True, high=1.0, high_open=True),
+    numeric("shrink_floor", 0.5, "Smallest retried step as a fraction of S0 (a blocked step "
+            "of S0 to 2 S0 is retried once or twice; 0.2 added many short nodes against "
+            "walls, measured).", low_open=True, high=1.0),
+    numeric("goal_bias", 0.05, "Probability that x_rand is one of the other tree's roots.",
+            high=1.0),
+    switch("cut_corners", True, "Cut corners after the first solution "
+           "(planners.corner_cutting; False: return the raw path)."),
+    anything("environment", "Source of F_rep and N_obs (an environment.Environment); "
+             "None: NoEnvironment (F_rep = 0, N_obs = 0)."),
+    integer("max_iterations", 0, "Stop with TIMEOUT after this many extensions (0: "
+            "unlimited); the paper's protocol uses 5000."),
+    choice("attract_to", "nearest", ATTRACT_TO, "Target of the attraction (eq 7) and of rho "
+           "(eq 12): the other tree's node nearest x_near (§3.1.1's rapid connection of the "
+           "dual trees) or the other tree's nearest root (the goal for the start tree)."),
+    numeric("rep_limit", 1.0, "Cap on |F_rep| as a multiple of |F_rand + F_att| (inf: eq (8) "
+            "uncapped, which doubled nodes and motion checks on problems/plane2d.yaml).",
+            allow_inf=True),
+    integer("shortcut_rounds", 3, "Rounds of corner cuts after the far-visible-node pass "
+            "(each costs about one more check of the path's length)."),
+    switch("lazy", True, "Lazy certification: where the motion validator offers a cheap "
+           "pre-check (ours do), the search and the corner cutting use it, and only the "
+           "returned path's motions get the full check (si.checkMotion); failures are "
+           "remembered and repaired, so the returned path is always fully checked."),
+    renamed={"simplify": "cut_corners"},
+)

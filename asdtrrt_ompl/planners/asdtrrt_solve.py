@@ -1,0 +1,161 @@
+"""One AS-DTRRT solve: its fixed state, what it counts, and the counters it reports.
+
+As OMPL's RRTConnect passes a ``TreeGrowingInfo`` to ``growTree``, :class:`ASDTRRT
+<asdtrrt_ompl.planners.asdtrrt.ASDTRRT>` makes a :class:`SolveState` at the start of each
+solve and passes it through the search: what the solve fixes (bounds, S0, d0, the N_obs
+radius, the environment, the motion checks) is frozen; what it counts is a small mutable
+:class:`SolveCounts`.  :func:`search_counters` and :func:`solution_counters` turn them into
+the planner's counters once, when the solve ends.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import ompl.base as ob
+
+from asdtrrt_ompl.planners.corner_cutting import polyline_length
+from asdtrrt_ompl.planners.environment import Environment
+from asdtrrt_ompl.planners.tree import Tree
+from asdtrrt_ompl.planners.visibility import MotionVisibility
+
+#: Bin edges of the step-size histogram, in units of ``S0`` (counters "step hist 0" ...).
+#: S0 itself lies inside a bin ([0.95, 1.05)), so a fixed step is not split by rounding.
+STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 0.95, 1.05, 1.25, 1.5, 1.75, 2.0 + 1e-9)
+
+
+class GuidedTree(Tree):
+    """A tree whose nodes remember whether their APF-guided extension was blocked.
+
+    ``guided[i]`` is False once an APF-guided extension from node ``i`` was blocked: later
+    extensions from that node use ``F_rand`` alone (:mod:`~asdtrrt_ompl.planners.asdtrrt`,
+    step 3).
+    """
+
+    def __init__(self, dim: int, capacity: int = 256):
+        super().__init__(dim, capacity)
+        self.guided = np.ones(capacity, dtype=bool)
+
+    def _grow(self) -> None:
+        super()._grow()
+        self.guided = np.concatenate([self.guided, np.ones_like(self.guided)])
+
+
+@dataclass(eq=False)
+class SolveCounts:
+    """What one solve counts, and the ``alpha`` it resolves from its first goal state.
+
+    Attributes
+    ----------
+    alpha : float or None
+        ``alpha`` of eq (12): the parameter, or (None until then) ``ln(10) / D`` from the
+        first valid goal state.
+    valid, retries, blocked, env_queries, unguided, repairs, iterations, goals : int
+        Validity checks, shrink retries, blocked steps, environment queries, nodes marked
+        unguided, lazy repairs, extensions, goal states drawn.
+    search_checks : int or None
+        Motion checks made when the trees first joined (the rest are the corner cutting's).
+    iteration_limit : bool
+        Whether the search stopped at ``max_iterations``.
+    steps : list of float
+        Length of every accepted step (the planner's ``step_sizes``).
+    """
+
+    alpha: float | None
+    valid: int = 0
+    retries: int = 0
+    blocked: int = 0
+    env_queries: int = 0
+    unguided: int = 0
+    repairs: int = 0
+    iterations: int = 0
+    goals: int = 0
+    search_checks: int | None = None
+    iteration_limit: bool = False
+    steps: list[float] = field(default_factory=list)
+
+
+@dataclass(frozen=True, eq=False)
+class SolveState:
+    """One solve's fixed state and its :class:`SolveCounts`.
+
+    Attributes
+    ----------
+    dim : int
+        Dimension of the state space.
+    low, high : numpy.ndarray
+        The space's bounds.
+    s0, d0, radius : float
+        S0 of eq (10), d0 of eq (8) and the radius of eq (11)'s N_obs, resolved.
+    env : Environment
+        Source of F_rep and N_obs.
+    checks : MotionVisibility
+        The solve's motion checks, shared by the search and the corner cutting.
+    scratch : ompl.base.State
+        A state for validity checks.
+    counts : SolveCounts
+        What the solve counts.
+    """
+
+    dim: int
+    low: np.ndarray
+    high: np.ndarray
+    s0: float
+    d0: float
+    radius: float
+    env: Environment
+    checks: MotionVisibility
+    scratch: ob.State
+    counts: SolveCounts
+
+
+def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved: bool
+                    ) -> dict[str, float]:
+    """The counters of every solve's search (the planner's ``counters`` lists them).
+
+    A lazy solve's full checks count among its motion checks when it returns a path.
+    """
+    counts, checks = run.counts, run.checks
+    steps = np.asarray(counts.steps, dtype=float)
+    hist, _ = np.histogram(steps / run.s0, bins=STEP_HIST_EDGES)
+    motions = checks.visible.calls + (checks.certified.calls if solved and checks.lazy else 0)
+    out = {
+        "iterations": float(counts.iterations),
+        "start tree size": float(start.n),
+        "goal tree size": float(goal.n),
+        "nodes": float(start.n + goal.n),
+        "validity checks": float(counts.valid),
+        "motion checks": float(motions),
+        "collision checks": float(counts.valid + motions),
+        "shrink retries": float(counts.retries),
+        "blocked extensions": float(counts.blocked),
+        "steps": float(len(steps)),
+        "step mean": float(steps.mean()) if len(steps) else 0.0,
+        "step min": float(steps.min()) if len(steps) else 0.0,
+        "step max": float(steps.max()) if len(steps) else 0.0,
+        "goal states": float(counts.goals),
+        "environment queries": float(counts.env_queries),
+        "unguided nodes": float(counts.unguided),
+        "S0": float(run.s0),
+        "alpha": float(counts.alpha or 0.0),
+    }
+    out.update({f"step hist {i}": float(c) for i, c in enumerate(hist)})
+    return out
+
+
+def solution_counters(run: SolveState, start: GuidedTree, goal: GuidedTree,
+                      raw_path: np.ndarray, path: np.ndarray) -> dict[str, float]:
+    """The counters of a solve that returned ``path`` (corner-cut from ``raw_path``)."""
+    counts, checks = run.counts, run.checks
+    return {
+        "path states raw": float(len(raw_path)),
+        "path states": float(len(path)),
+        "path length raw": polyline_length(raw_path),
+        "path length": polyline_length(path),
+        "search motion checks": float(counts.search_checks),
+        "shortcut motion checks": float(checks.visible.calls - counts.search_checks),
+        "certified motions": float(checks.certified.calls),
+        "lazy repairs": float(counts.repairs),
+        "pruned nodes": float(start.pruned + goal.pruned),
+    }
