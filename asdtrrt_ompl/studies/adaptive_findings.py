@@ -185,7 +185,7 @@ def findings_markdown(runs: pd.DataFrame, rows: list[dict], variants: list[Varia
                      "shrunk, or the connect's last step reaches its target).")
     verdicts: dict[str, dict[str, str]] = {}
     for cut, title, metrics in (
-            (False, "raw search (simplify off): nodes, time, raw path",
+            (False, "raw search (cut_corners off): nodes, time, raw path",
              ("nodes", "time", "solution_length")),
             (True, "with AS-DTRRT's corner cutting: time (search + cutting), cut path",
              ("time", "solution_length"))):

@@ -118,7 +118,7 @@ def run_study(req: StudyRequest, plan: StudyPlan, outputs, stop: StopSignal) -> 
             f"limit, at most {protocol.max_iterations} iterations, S0 = {plan.initial_step:g} "
             f"(problem units), campaign seed {protocol.seed}; seeds paired: run r of every "
             "variant uses the seed the runner derives for ASDTRRT's run r. All variants: APF "
-            "guidance and shrink-retry on; no suffix = raw path (simplify: false), +cut = "
+            "guidance and shrink-retry on; no suffix = raw path (cut_corners: false), +cut = "
             "AS-DTRRT's corner cutting. The paper's alpha = 0.8 per mm = "
             f"{plan.paper_alpha:.6g} per state unit here; the query-scaled alpha is ln(10)/D, "
             "D the start-goal distance (column alpha: its value). Time, nodes and path over "
