@@ -2,8 +2,8 @@
 
 problem -> model -> collision -> ompl_bridge -> planners -> trajectory -> task -> outputs
 -> bench -> cli.  A module may import its own subpackage and the subpackages before it;
-``asdtrrt_ompl.errors`` (and the package root, for the version) are the base every layer
-may use.  Imports inside functions count: a lazy import is still a dependency.
+``asdtrrt_ompl.errors``, ``asdtrrt_ompl.files`` (and the package root, for the version) are
+the base every layer may use.  Imports inside functions count: a lazy import is still a dependency.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "asdtrrt_ompl"
 LAYERS = ("problem", "model", "collision", "ompl_bridge", "planners", "trajectory", "task",
           "outputs", "bench", "cli")
-BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors"}
+BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors", "asdtrrt_ompl.files"}
 
 
 def _module_name(path: Path) -> str:

@@ -81,7 +81,7 @@ def publish_dir(tmp: Path, out: Path) -> list[Path]:
 def export_command(args) -> int:
     """Write the files of the module docstring into ``args.out``."""
     from asdtrrt_ompl.collision.world import build_world
-    from asdtrrt_ompl.model.atomic_file import make_public_dir
+    from asdtrrt_ompl.files import make_public_dir
     from asdtrrt_ompl.model.moveit import export_joint_limits, export_srdf
     from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
     from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf

@@ -22,7 +22,7 @@ def workspace_command(args) -> int:
 
     from asdtrrt_ompl.cli.export import publish_dir
     from asdtrrt_ompl.collision.world import build_robot
-    from asdtrrt_ompl.model.atomic_file import make_public_dir
+    from asdtrrt_ompl.files import make_public_dir
     from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
     from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
     from asdtrrt_ompl.problem.roadway import load_problem

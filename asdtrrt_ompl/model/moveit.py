@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from asdtrrt_ompl.model.atomic_file import write_atomic
+from asdtrrt_ompl.files import write_atomic
 from asdtrrt_ompl.model.robot import Robot
 
 #: The planning group of the SRDF.

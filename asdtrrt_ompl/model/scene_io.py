@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.model.atomic_file import write_atomic
+from asdtrrt_ompl.files import write_atomic
 from asdtrrt_ompl.model.pointcloud import load_points
 from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
 

@@ -45,7 +45,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from asdtrrt_ompl.model.atomic_file import write_atomic
+from asdtrrt_ompl.files import write_atomic
 from asdtrrt_ompl.model.kinematics import dh_transform
 from asdtrrt_ompl.model.robot import EFFORT_NOT_MODELLED, Robot
 

@@ -116,7 +116,7 @@ def pipe_end_positions(robot, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def write_outputs(out_dir: Path, result: TaskResult, world: World, summary: dict) -> None:
     """All files of the module docstring into ``out_dir`` (must exist)."""
-    from asdtrrt_ompl.model.atomic_file import write_atomic
+    from asdtrrt_ompl.files import write_atomic
     from asdtrrt_ompl.outputs.plots import plot_ee_path_3d, plot_joint_curves
     from asdtrrt_ompl.outputs.replay import write_replay
     from asdtrrt_ompl.outputs.task_plots import plot_key_poses, scene_outline
@@ -205,7 +205,7 @@ def _segment_end_times(plan: TaskPlan) -> dict:
 
 def write_command(out_dir: Path, line: str) -> None:
     """command.txt: the command line that reproduces the outputs."""
-    from asdtrrt_ompl.model.atomic_file import write_atomic
+    from asdtrrt_ompl.files import write_atomic
 
     write_atomic(out_dir / "command.txt", line + "\n")
 

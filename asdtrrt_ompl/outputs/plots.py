@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.model.atomic_file import make_public_file
+from asdtrrt_ompl.files import make_public_file
 from asdtrrt_ompl.outputs.trajectory_csv import atomic_target
 
 

@@ -38,7 +38,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from asdtrrt_ompl.model.atomic_file import write_atomic
+from asdtrrt_ompl.files import write_atomic
 from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES, VEHICLE
 
 #: Root of everything this page draws in meshcat's tree.

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.model.atomic_file import make_public_file
+from asdtrrt_ompl.files import make_public_file
 
 
 def csv_columns(dof: int = 6) -> list[str]:

@@ -4,6 +4,9 @@ A reader never sees a half-written file under the final name, and an interrupted
 leaves at most a hidden ``.NAME.*.tmp`` file.  The file gets the permissions a plain
 ``open(path, "w")`` would give (``0o666`` less the umask), not ``mkstemp``'s private
 ``0o600``.
+
+A base module, like :mod:`asdtrrt_ompl.errors`: every layer that writes files may use it
+(the model's exports, the plan outputs, the commands' fresh directories).
 """
 
 from __future__ import annotations
