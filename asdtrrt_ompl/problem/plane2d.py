@@ -28,6 +28,12 @@ from pathlib import Path
 import numpy as np
 
 from asdtrrt_ompl.problem.fields import Fields, check_vector, read_yaml, require_kind, show
+from asdtrrt_ompl.problem.limits import (
+    MAX_CLOUD_POINTS,
+    MAX_ITERATIONS,
+    MAX_RUNS,
+    MAX_TIME_LIMIT,
+)
 
 #: Largest coordinate magnitude [mm] of the map (1000 km; squares stay far from overflow).
 MAX_COORDINATE = 1e9
@@ -35,15 +41,9 @@ MAX_COORDINATE = 1e9
 MAX_SAMPLES_ACROSS = 100_000
 #: Most initial steps across the whole map (diagonal / initial_step).
 MAX_STEPS_ACROSS = 1_000_000
-#: Most points of the obstacle-outline cloud (:func:`obstacle_cloud`).
-MAX_CLOUD_POINTS = 1_000_000
 #: Most obstacles (rectangles, circles and points together): every motion check tests
 #: each of them.
 MAX_OBSTACLES = 10_000
-#: Largest benchmark run count, time limit [s] and iteration cap.
-MAX_RUNS = 100_000
-MAX_TIME_LIMIT = 1e6
-MAX_ITERATIONS = 10**9
 
 
 @dataclass(frozen=True)

@@ -23,16 +23,18 @@ import numpy as np
 
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.fields import Fields, read_yaml, require_kind, show
-from asdtrrt_ompl.problem.roadway_rules import (
-    MAX_ANGLE_DEG,
+from asdtrrt_ompl.problem.limits import (
     MAX_CLOUD_POINTS,
     MAX_ITERATIONS,
+    MAX_RUNS,
+    MAX_TIME_LIMIT,
+)
+from asdtrrt_ompl.problem.roadway_rules import (
+    MAX_ANGLE_DEG,
     MAX_LENGTH_MM,
     MAX_MASS,
     MAX_OBSTACLES,
     MAX_RATE,
-    MAX_RUNS,
-    MAX_TIME_LIMIT,
     OCTREE_HALF_SPAN,
     centre_in_roadway,
     scanner_inside,

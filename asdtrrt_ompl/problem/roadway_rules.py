@@ -21,18 +21,12 @@ MAX_MASS = 1e6
 #: Most primitive obstacles (each costs collision-grid and checker time; 3000 take over a
 #: minute to check; dense clutter belongs in the point cloud).
 MAX_OBSTACLES = 500
-#: Most points of a generated point cloud (memory and generation time stay bounded).
-MAX_CLOUD_POINTS = 1_000_000
 #: Leaves either side of the origin that an OcTree (16 levels, as coal's) can hold.
 OCTREE_HALF_SPAN = 2**15
 #: Height [m] of the generated cloud's scanner above the middle of the vehicle deck (the
 #: sensor model is :mod:`asdtrrt_ompl.model.pointcloud`; the loader checks that the scanner
 #: is inside the roadway, which fails at once when sizes are given in metres).
 SENSOR_HEIGHT = 0.8
-#: Largest benchmark run count, time limit [s] and iteration cap.
-MAX_RUNS = 100_000
-MAX_TIME_LIMIT = 1e6
-MAX_ITERATIONS = 10**9
 
 
 def centre_in_roadway(f: Fields, key: str, xyz, box, roadway: str = "roadway") -> None:
