@@ -7,8 +7,8 @@ Usage::
         [--repeat R] [--out results/checker/bench.md]
 
 Prints and writes (Markdown), per measurement, calls per second of the package ("new") and
-of ``tests/collision/reference_checker.py`` ("old": the same answers, computed as before) and their
-ratio: state checks on uniform random configurations within the joint limits (what a
+of :mod:`asdtrrt_ompl.collision.reference` ("old": the same answers, computed as before) and
+their ratio: state checks on uniform random configurations within the joint limits (what a
 planner's sampler draws) and on valid ones only, clearances, swept joint-space motion checks
 with the joint steps a planner takes (and the joint-space pre-check, which ``checkMotion``
 does not run first: it would only add to the certificate), carried motion checks in the
@@ -32,22 +32,20 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests" / "collision"))
-
-import reference_checker as ref  # noqa: E402
-
-from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch  # noqa: E402
-from asdtrrt_ompl.collision.checker import CollisionChecker  # noqa: E402
-from asdtrrt_ompl.collision.world import build_world  # noqa: E402
-from asdtrrt_ompl.ompl_bridge.arm import (  # noqa: E402
+from asdtrrt_ompl.collision import reference as ref
+from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
+from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.collision.world import build_world
+from asdtrrt_ompl.ompl_bridge.arm import (
+    PRECHECK_STEP,
     bisection_order,
     joint_samples,
     precheck_configurations,
 )
-from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space  # noqa: E402
-from asdtrrt_ompl.problem.roadway import load_problem  # noqa: E402
+from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
+from asdtrrt_ompl.problem.roadway import load_problem
+
+ROOT = Path(__file__).resolve().parents[1]
 
 #: The protocol's step in the reduced space (initial step over the lever arm).
 CARRY_STEP = 0.0271
@@ -195,7 +193,8 @@ def main(argv=None) -> int:
             lambda st=states: [si.checkMotion(a, b) for a, b in st], R, cold_old, cold_carry))
     rows.append(_compare(
         f"carried motion pre-check, one step ({len(short)} motions)", len(short),
-        lambda: [ref.carry_precheck(old, old_carry, a, b) for a, b in short],
+        lambda: [ref.carry_precheck(old, old_carry, a, b, PRECHECK_STEP, bisection_order)
+                 for a, b in short],
         lambda: [mv.precheck(a, b) for a, b in short], R, _nothing, cold_carry))
     Sm = S[:2000]
     rows.append(_compare("state_to_q, one state at a time", len(Sm),
@@ -225,7 +224,7 @@ def main(argv=None) -> int:
         f"{len(new.env_pairs) + len(new.cloud_bodies)} robot-scene pairs, "
         f"{len(new.self_pairs)} self pairs; checker built in {build * 1e3:.0f} ms.",
         "",
-        "Old: `tests/collision/reference_checker.py` (the code before the speed-up, same "
+        "Old: `asdtrrt_ompl/collision/reference.py` (the code before the speed-up, same "
         "answers); new: "
         f"the package.  CPU time, best of {R} runs taking turns, each from a cold start.",
         "",

@@ -1,6 +1,6 @@
 """The sped-up checker gives the same answers as the frozen reference.
 
-The reference is ``tests/collision/reference_checker.py``, the code before the speed-up.
+The reference is :mod:`asdtrrt_ompl.collision.reference`, the code before the speed-up.
 
 States (``is_valid``, ``clearance``), swept joint-space motions (``check_motion``, with the
 same number of distance evaluations, i.e. the same computation), the carry map (batched
@@ -10,12 +10,16 @@ on random states and motions of the benchmark's step and of long shortcuts.
 
 from __future__ import annotations
 
+import ast
+from pathlib import Path
+
 import numpy as np
 import pytest
-import reference_checker as ref
 
+from asdtrrt_ompl.collision import reference as ref
 from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
 from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.ompl_bridge.arm import PRECHECK_STEP, bisection_order
 from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
 
 #: The protocol's step in the reduced space (benchmark initial step over the lever arm).
@@ -141,7 +145,8 @@ def test_carried_motions_match_the_reference(carried):
         if want is not None:
             np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
     pre = [mv.precheck(a, b) for a, b in motions]
-    assert pre == [ref.carry_precheck(old, old_carry, a, b) for a, b in motions]
+    assert pre == [ref.carry_precheck(old, old_carry, a, b, PRECHECK_STEP, bisection_order)
+                   for a, b in motions]
     new.certificate.clear_cache()
     got = [si.checkMotion(_state(si, a), _state(si, b)) for a, b in motions]
     want = [ref.carry_check_motion(cert, old_carry, a, b) for a, b in motions]
@@ -157,3 +162,23 @@ def test_carried_motions_match_the_reference(carried):
     assert [carry.check_motion(new, a, b) for a, b in motions[:120]] == \
         [old_carry.check_motion(cert, a, b) for a, b in motions[:120]]
     assert new.n_distance_calls == old.n_distance_calls
+
+
+def _imports_reference(path: Path) -> bool:
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            names = {node.module} | {f"{node.module}.{a.name}" for a in node.names}
+            if "asdtrrt_ompl.collision.reference" in names:
+                return True
+        elif isinstance(node, ast.Import):
+            if any(a.name == "asdtrrt_ompl.collision.reference" for a in node.names):
+                return True
+    return False
+
+
+def test_the_reference_is_not_used_by_planning():
+    """The reference is an oracle and a baseline: no module of the package imports it."""
+    package = Path(ref.__file__).resolve().parents[1]
+    users = [str(p.relative_to(package)) for p in package.rglob("*.py") if _imports_reference(p)]
+    assert not users, users
+    assert _imports_reference(Path(__file__))             # the test sees an import

@@ -1,21 +1,30 @@
 """Frozen reference: the arm checker's code paths as they were before the speed-up.
 
-What "the same answers" means for ``tests/test_checker_equivalence.py`` and what
-``benchmark/bench_checker.py`` times the package against, in one process.  These are verbatim
-copies (the loops, the operation order, the one-state wrist) of the functions the speed-up
-replaced: the state check, the self distances, a body's level-1 refinement, the swept-motion
-certificate (``MotionCertificate``), the carry map (``CarrySpace.state_to_q``,
-``motion_samples``, ``map_path``, ``check_motion``) and the carried motion validator's
-pre-check and ``checkMotion``.  They run on a live
+Why it exists: it is the straightforward implementation kept as an oracle and a baseline,
+not a part of planning (nothing in the package imports it).  It defines what "the same
+answers" means for ``tests/collision/test_checker_equivalence.py`` (the package's checks
+must equal these bit for bit, with the same number of distance evaluations), and it is what
+``benchmark/bench_checker.py`` times the package against ("old"), in one process.  It lives
+in the package, not in the tests, so that the benchmark does not import test code.
+
+These are verbatim copies (the loops, the operation order, the one-state wrist) of the
+functions the speed-up replaced: the state check, the self distances, a body's level-1
+refinement, the clearance, the swept-motion certificate (``MotionCertificate``), the carry
+map (``CarrySpace.state_to_q``, ``motion_samples``, ``map_path``, ``check_motion``) and the
+carried motion validator's pre-check and ``checkMotion``.  They run on a live
 :class:`~asdtrrt_ompl.collision.checker.CollisionChecker` (its geometry, pairs and cheap
-bounds, which the speed-up did not change).  Do not edit them except to follow a rename; a
-deliberate change of the checker's answers changes this file and says so.
+bounds, which the speed-up did not change).  The pre-check belongs to the OMPL bridge, a
+layer above this one: its sample spacing and order (``PRECHECK_STEP``,
+``bisection_order`` of :mod:`asdtrrt_ompl.ompl_bridge.arm`) are passed in.  Do not edit
+them except to follow a rename; a deliberate change of the checker's answers changes this
+file and says so.
 """
 
 from __future__ import annotations
 
 import math
 from collections import OrderedDict
+from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
@@ -24,7 +33,6 @@ from asdtrrt_ompl.collision.carry import CONTINUITY_STEP, MAX_JOINT_JUMP, WristB
 from asdtrrt_ompl.collision.certificate import RADIUS_CACHE_SIZE, REFINE_RATIO
 from asdtrrt_ompl.errors import CarryMapError
 from asdtrrt_ompl.model.kinematics import pipe_level_rotation
-from asdtrrt_ompl.ompl_bridge.arm import PRECHECK_STEP, bisection_order
 
 
 # -- the checker's state check and distances -------------------------------------------------
@@ -353,14 +361,16 @@ class ReferenceCarrySpace:
             return False
 
 
-def carry_precheck(checker, carry: ReferenceCarrySpace, a, b) -> bool:
-    """``CarryMotionValidator.precheck``."""
+def carry_precheck(checker, carry: ReferenceCarrySpace, a, b, precheck_step: float,
+                   bisection_order: Callable[[int], np.ndarray]) -> bool:
+    """``CarryMotionValidator.precheck`` (``precheck_step`` and ``bisection_order``: those
+    of :mod:`asdtrrt_ompl.ompl_bridge.arm`)."""
     Q = carry.motion_samples(a, b)
     if Q is None:
         return False
     keep, last = [0], Q[0]
     for k in range(1, len(Q) - 1):
-        if checker.reach_bound(Q[k] - last) >= PRECHECK_STEP:
+        if checker.reach_bound(Q[k] - last) >= precheck_step:
             keep.append(k)
             last = Q[k]
     keep.append(len(Q) - 1)
