@@ -17,6 +17,7 @@ import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import coal
 import numpy as np
@@ -222,20 +223,20 @@ class LeafCloud:
         Otherwise ``(value, witness)``, the witness (if wanted) the points on the nearest
         sphere and towards its leaf, else ``None``.
         """
-        hd = self.half_diag
-        ub = limit + float(radius.max()) + hd if math.isfinite(limit) else np.inf
-        d, j = self.kdtree.query(world, distance_upper_bound=ub)
-        lb = d - radius - hd
-        k = int(np.argmin(lb))
-        val = float(lb[k])
-        if not val < limit:
+        half_diag = self.half_diag
+        reach = limit + float(radius.max()) + half_diag if math.isfinite(limit) else np.inf
+        centre_distance, leaf = self.kdtree.query(world, distance_upper_bound=reach)
+        bounds = centre_distance - radius - half_diag
+        k = int(np.argmin(bounds))
+        value = float(bounds[k])
+        if not value < limit:
             return limit, None
-        wit = None
+        witness = None
         if want_witness:
-            v = self.voxels[j[k]]
-            u = (v - world[k]) / max(float(d[k]), 1e-12)
-            wit = (world[k] + u * radius[k], v - u * hd)
-        return val, wit
+            centre = self.voxels[leaf[k]]
+            towards = (centre - world[k]) / max(float(centre_distance[k]), 1e-12)
+            witness = (world[k] + towards * radius[k], centre - towards * half_diag)
+        return value, witness
 
 
 @dataclass(frozen=True, slots=True)
@@ -341,14 +342,14 @@ class LowerBounds:
 
     def evaluate(self, oMi) -> BoundState:
         """The cheap bounds at the joint placements ``oMi`` (``pin.Data.oMi``)."""
-        W = self.cover.centres(oMi)
-        if not len(W):
-            return BoundState(W, np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0))
-        V, dxn = self.grids.lookup(W)
-        V -= self.sphere_sub
-        L = np.minimum.reduceat(V, self.cover.starts, axis=0)
-        L += self.body_mask
-        return BoundState(W, V, L, dxn)
+        centres = self.cover.centres(oMi)
+        if not len(centres):
+            return BoundState(centres, np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0))
+        sphere_bounds, offsets = self.grids.lookup(centres)
+        sphere_bounds -= self.sphere_sub
+        body_bounds = np.minimum.reduceat(sphere_bounds, self.cover.starts, axis=0)
+        body_bounds += self.body_mask
+        return BoundState(centres, sphere_bounds, body_bounds, offsets)
 
     def evaluate_many(self, J: np.ndarray) -> list[BoundState]:
         """:meth:`evaluate` of many configurations at once, one :class:`BoundState` each.
@@ -359,21 +360,21 @@ class LowerBounds:
         (the centres by stacked products of the same shapes, the grid lookups element by
         element), so each state equals :meth:`evaluate`'s.
         """
-        K = len(J)
-        n = len(self.cover.rho)
-        if not n:
+        n_states = len(J)
+        n_spheres = len(self.cover.rho)
+        if not n_spheres:
             return [BoundState(np.zeros((0, 3)), np.zeros((0, 2)), np.zeros((0, 2)),
-                               np.zeros(0)) for _ in range(K)]
-        W = np.matmul(self.cover.A, J)
-        V, dxn = self.grids.lookup(W.reshape(K * n, 3))
-        V = V.reshape(K, n, 2)
-        V -= self.sphere_sub
-        L = np.minimum.reduceat(V, self.cover.starts, axis=1)
-        L += self.body_mask
-        dxn = dxn.reshape(K, n)
+                               np.zeros(0)) for _ in range(n_states)]
+        centres = np.matmul(self.cover.A, J)
+        sphere_bounds, offsets = self.grids.lookup(centres.reshape(n_states * n_spheres, 3))
+        sphere_bounds = sphere_bounds.reshape(n_states, n_spheres, 2)
+        sphere_bounds -= self.sphere_sub
+        body_bounds = np.minimum.reduceat(sphere_bounds, self.cover.starts, axis=1)
+        body_bounds += self.body_mask
+        offsets = offsets.reshape(n_states, n_spheres)
         # Each state owns its arrays (a remembered state must not hold the whole batch).
-        return [BoundState(W[k].copy(), V[k].copy(), L[k].copy(), dxn[k].copy())
-                for k in range(K)]
+        return [BoundState(centres[k].copy(), sphere_bounds[k].copy(), body_bounds[k].copy(),
+                           offsets[k].copy()) for k in range(n_states)]
 
     def sphere_obstacle_lb(self, P: np.ndarray, rho: np.ndarray) -> np.ndarray:
         """:meth:`ObstacleTable.sphere_lower_bounds` (columns: ``pair_col`` maps pairs)."""
@@ -387,56 +388,99 @@ class LowerBounds:
             return limit, None
         return self.cloud.query(W[sel], self.cover.rho[sel], limit, want_witness)
 
-    def upper_bound(self, st: BoundState) -> float:
+    def cloud_bound(self, state: BoundState, limit: float):
+        """Point-cloud lower bound of the whole robot at ``state``, or ``limit``: over the
+        spheres whose grid bound to the cloud is below ``limit`` (:meth:`cloud_query`)."""
+        near = np.flatnonzero((state.sphere[:, 1] + self.sphere_mask[:, 1]) < limit)
+        return self.cloud_query(state.centres, near, limit)
+
+    def env_pair_bounds(self, state: BoundState, limit: float) -> np.ndarray:
+        """Lower bounds on every env pair's distance at ``state``, capped at ``limit``.
+
+        Only the spheres whose grid bound to the primitives is below ``limit`` can bring a
+        pair below it: they get exact sphere-obstacle distances, and a pair's bound is the
+        smallest over its body's spheres; a pair none of whose spheres is below ``limit``
+        keeps ``limit`` (its distance is at least that).
+        """
+        near = np.flatnonzero((state.sphere[:, 0] + self.sphere_mask[:, 0]) < limit)
+        pair_bounds = np.full(len(self.pair_col), limit)
+        if len(near):
+            exact = self.obstacles.sphere_lower_bounds(state.centres[near], self.cover.rho[near])
+            rows = self.cover.row[near]
+            row_starts = np.flatnonzero(np.r_[True, rows[1:] != rows[:-1]])
+            per_row = np.minimum.reduceat(exact, row_starts, axis=0)
+            for row, row_bounds in zip(rows[row_starts].tolist(), per_row, strict=True):
+                pairs = self.act_env[row]
+                pair_bounds[pairs] = np.minimum(pair_bounds[pairs],
+                                                row_bounds[self.pair_col[pairs]])
+        return pair_bounds
+
+    def upper_bound(self, state: BoundState) -> float:
         """An upper bound on the smallest body-obstacle value (primitives or cloud bound).
 
         A cover sphere's centre lies inside its body, and a grid value is within twice its
         rasterisation slack (``hd`` for the primitives, ``off`` for the leaf centres) of the
         true distance at the grid point, which is within ``offset`` of the centre.
         """
-        V, dxn = st.sphere, st.offset
-        if not len(V):
+        sphere_bounds = state.sphere
+        if not len(sphere_bounds):
             return math.inf
-        slack = 2.0 * dxn + 1e-4
-        u = math.inf
+        slack = 2.0 * state.offset + 1e-4
+        upper = math.inf
         if self.grid_bounds_prims:
-            u = float(np.min(V[:, 0] + self.cover.rho + slack + 2.0 * self.grids.hd
-                             + self.sphere_mask[:, 0]))
+            upper = float(np.min(sphere_bounds[:, 0] + self.cover.rho + slack
+                                 + 2.0 * self.grids.hd + self.sphere_mask[:, 0]))
         if self.cloud.kdtree is not None:
-            u = min(u, float(np.min(V[:, 1] + slack + 2.0 * self.grids.off
-                                    + self.sphere_mask[:, 1])))
-        return u
+            upper = min(upper, float(np.min(sphere_bounds[:, 1] + slack + 2.0 * self.grids.off
+                                            + self.sphere_mask[:, 1])))
+        return upper
 
-    def refine(self, st: BoundState, a: int, limit: float):
+    def refine(self, state: BoundState, a: int, limit: float):
         """Tight bounds of active row ``a``: (value, env pair bounds, cloud value).
 
         Only the body's spheres whose grid bound is below ``limit`` can bring it below
         ``limit``; those get exact sphere-obstacle distances and the KD-tree.  Values at or
         above ``limit`` are only known to be there.
         """
-        W, V = st.centres, st.sphere
-        s0, s1, cols = self._rows[a]
-        env = np.full(len(cols), limit)
-        if len(cols):
-            sel = (V[s0:s1, 0] < limit).nonzero()[0]
-            if len(sel):
-                sel += s0
-                D = self.obstacles.sphere_lower_bounds(W[sel], self.cover.rho[sel])
-                np.minimum(env, D.min(axis=0)[cols], out=env)
+        centres, sphere_bounds = state.centres, state.sphere
+        first, end, columns = self._rows[a]
+        pair_bounds = np.full(len(columns), limit)
+        if len(columns):
+            near = (sphere_bounds[first:end, 0] < limit).nonzero()[0]
+            if len(near):
+                near += first
+                exact = self.obstacles.sphere_lower_bounds(centres[near], self.cover.rho[near])
+                np.minimum(pair_bounds, exact.min(axis=0)[columns], out=pair_bounds)
         cloud = math.inf
         if self.act_cloud[a]:
-            sel = (V[s0:s1, 1] < limit).nonzero()[0]
-            sel += s0
-            cloud, _ = self.cloud_query(W, sel, limit)
-        value = min(float(env.min()) if len(env) else math.inf, cloud)
-        return max(value, float(st.body[a].min())), env, cloud
+            near = (sphere_bounds[first:end, 1] < limit).nonzero()[0]
+            near += first
+            cloud, _ = self.cloud_query(centres, near, limit)
+        value = min(float(pair_bounds.min()) if len(pair_bounds) else math.inf, cloud)
+        return max(value, float(state.body[a].min())), pair_bounds, cloud
 
     @functools.cached_property
-    def _rows(self) -> tuple[tuple[int, int, np.ndarray], ...]:
+    def _rows(self) -> tuple[CoverRow, ...]:
         """Per active row: its spheres' slice and its env pairs' obstacle columns."""
-        return tuple((int(s0), int(s1), self.pair_col[items])
-                     for s0, s1, items in zip(self.cover.starts, self.cover.ends,
-                                              self.act_env, strict=True))
+        return tuple(CoverRow(int(first), int(end), self.pair_col[pairs])
+                     for first, end, pairs in zip(self.cover.starts, self.cover.ends,
+                                                  self.act_env, strict=True))
+
+
+class CoverRow(NamedTuple):
+    """One active row of a :class:`LowerBounds`, as :meth:`LowerBounds.refine` reads it.
+
+    Attributes
+    ----------
+    first, end : int
+        The row's spheres are ``first`` to ``end - 1``.
+    pair_columns : numpy.ndarray
+        The obstacle column (in ``obstacles``) of each of the row's env pairs.
+    """
+
+    first: int
+    end: int
+    pair_columns: np.ndarray
 
 
 __all__ = ["BoundState", "LeafCloud", "LowerBounds", "ObstacleTable", "SphereCover"]

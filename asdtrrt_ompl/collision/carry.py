@@ -43,6 +43,7 @@ import math
 from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -127,14 +128,22 @@ class WristBranch:
         return cls(sign=1 if s5 >= 0.0 else -1, q4_ref=float(q[3]), q6_ref=float(q[5]))
 
 
+class _LastMotion(NamedTuple):
+    """The motion :meth:`CarrySpace.motion_samples` mapped last: its key (the ends' and the
+    step's bytes) and its read-only samples (None: the motion failed the continuity test)."""
+
+    key: bytes
+    samples: np.ndarray | None
+
+
 class CarrySpace:
     """The map between the reduced carrying space and the joint space, for one segment.
 
     Parameters
     ----------
-    robot : asdtrrt_ompl.model.robot.Robot
-    carry_axis : sequence of 3 floats
-        Horizontal world direction of the pipe axis while carried.
+    robot, carry_axis
+        The robot and the pipe's horizontal axis while carried (as for
+        :class:`~asdtrrt_ompl.model.wrist_batch.PipeLevelWrist`, which solves the wrist).
     branch : WristBranch
         Wrist branch of the segment (usually ``WristBranch.of(q_start)``).
     phi_bounds : (float, float)
@@ -161,7 +170,7 @@ class CarrySpace:
         # state bytes -> joint values (None: no solution); read-only, callers get copies.
         self._memo: OrderedDict[bytes, np.ndarray | None] = OrderedDict()
         self.memo_size = MAP_MEMO_SIZE
-        self._last_motion: tuple[bytes, np.ndarray | None] | None = None
+        self._last_motion: _LastMotion | None = None
 
     # -- the map ------------------------------------------------------------------------
     def state_to_q(self, s: Sequence[float]) -> np.ndarray | None:
@@ -288,16 +297,16 @@ class CarrySpace:
         b = np.asarray(b, dtype=float)
         key = a.tobytes() + b.tobytes() + np.float64(step).tobytes()
         last = self._last_motion
-        if last is not None and last[0] == key:
-            self.n_maps += 0 if last[1] is None else len(last[1])
-            return None if last[1] is None else last[1].copy()
+        if last is not None and last.key == key:
+            self.n_maps += 0 if last.samples is None else len(last.samples)
+            return None if last.samples is None else last.samples.copy()
         t = continuity_parameters(a, b, step)
         Q, ok = self.states_to_q(a + t[:, None] * (b - a))
         if not ok.all() or np.any(np.abs(np.diff(Q[:, 3:], axis=0)) > MAX_JOINT_JUMP):
             Q = None
         else:
             Q.flags.writeable = False
-        self._last_motion = (key, Q)
+        self._last_motion = _LastMotion(key, Q)
         return None if Q is None else Q.copy()
 
     def _curve_points(self, a: np.ndarray, d: np.ndarray):

@@ -23,9 +23,11 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from collections.abc import Callable, Sequence
+from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
+
+from asdtrrt_ompl.collision.bounds import BoundState
 
 #: A motion check refines a body's cheap clearance bound (sphere chains vs exact obstacle
 #: shapes, the distance grid for the point cloud) with coal / the KD-tree when the radius it
@@ -34,6 +36,34 @@ REFINE_RATIO = 0.7
 
 #: Configurations whose group clearances are remembered (motions from one state share it).
 RADIUS_CACHE_SIZE = 256
+
+
+class GroupClearances(NamedTuple):
+    """What a :class:`MotionCertificate` remembers of one configuration.
+
+    Attributes
+    ----------
+    values : list of float
+        Per group (each body against the scene, then each self pair) a sound lower bound
+        on its clearance [m].
+    levels : list of int
+        How far each value is refined: 0 the distance grids, 1 exact sphere-obstacle
+        distances and the point cloud's KD-tree, 2 exact (coal).
+    limits : list of float
+        The limit each group was refined to: a value at or above it is only known to be
+        there.
+    state : asdtrrt_ompl.collision.bounds.BoundState
+        The configuration's cheap bounds.
+    unrefined : list of float
+        The values before refining (level 0, and the exact self distances): they depend on
+        the configuration alone, so a motion that needs more starts again from them.
+    """
+
+    values: list[float]
+    levels: list[int]
+    limits: list[float]
+    state: BoundState
+    unrefined: list[float]
 
 
 class MotionCertificate:
@@ -75,9 +105,8 @@ class MotionCertificate:
         for b in self.bounds.cover.active.tolist():
             self.level_slack[0][b] = slack[b] + grid_slack
             self.level_slack[1][b] = slack[b]
-        # Group clearances by configuration: (values, levels, limits refined to), and the
-        # cheap bounds and level-0 values they started from.
-        self._cache: OrderedDict[bytes, tuple] = OrderedDict()
+        # Group clearances by configuration.
+        self._cache: OrderedDict[bytes, GroupClearances] = OrderedDict()
         self.cache_size = RADIUS_CACHE_SIZE
         # Cheap bounds evaluated ahead for the configurations of the running check.
         self._ahead: dict[bytes, object] = {}
@@ -92,7 +121,7 @@ class MotionCertificate:
         """Forget the remembered group clearances (for timing from a cold start)."""
         self._cache.clear()
 
-    def _refine_flags(self, v, level, B, need, caps) -> list[tuple[int, float]]:
+    def _groups_to_refine(self, values, levels, reach, need, caps) -> list[tuple[int, float]]:
         """Groups whose bound should be refined (one level) before certifying with it, with
         the limit to refine each to.
 
@@ -100,137 +129,121 @@ class MotionCertificate:
         and those that bind the certified radius well below what refining every group
         could give (``REFINE_RATIO``), unless already at their cap.
         """
-        tol, slack = self.checker.tolerance, self.level_slack
-        r, rpot, rmax = [], math.inf, need
+        tolerance, slack = self.checker.tolerance, self.level_slack
+        radii, best_possible, exact_radius = [], math.inf, need
         for g in range(self.n_groups):
-            bg = B[g]
-            if bg > 0.0:
-                vg, lg = v[g], level[g]
-                rg = vg / bg
-                r.append(rg)
-                x = (vg + slack[lg][g]) / bg
-                if x < rpot:
-                    rpot = x
-                if lg == 2 and rg < rmax:
-                    rmax = rg
+            travel = reach[g]
+            if travel > 0.0:
+                value, level = values[g], levels[g]
+                radius = value / travel
+                radii.append(radius)
+                refined = (value + slack[level][g]) / travel
+                if refined < best_possible:
+                    best_possible = refined
+                if level == 2 and radius < exact_radius:
+                    exact_radius = radius
             else:
-                r.append(math.inf)
-        target = REFINE_RATIO * (rpot if rpot < need else need)
+                radii.append(math.inf)
+        target = REFINE_RATIO * (best_possible if best_possible < need else need)
         # An exact group's radius caps the certified one: refining any group beyond that
         # radius (or beyond the cap) changes nothing.
-        two_tol = 2.0 * tol
+        two_tolerances = 2.0 * tolerance
         out = []
         for g in self._active:                    # only body groups are ever below level 2
-            if level[g] < 2:
-                c = caps[g]
-                lim = B[g] * rmax + two_tol + 1e-9
-                if not lim < c:
-                    lim = c
-                vg = v[g]
-                if vg <= tol or (r[g] < target and vg < lim):
-                    out.append((g, lim))
+            if levels[g] < 2:
+                cap = caps[g]
+                limit = reach[g] * exact_radius + two_tolerances + 1e-9
+                if not limit < cap:
+                    limit = cap
+                value = values[g]
+                if value <= tolerance or (radii[g] < target and value < limit):
+                    out.append((g, limit))
         return out
-
-    def _exact(self, a: int, env: np.ndarray, cloud: float, limit: float) -> float:
-        """Exact primitives (coal, branch and bound over ``env``) and the cloud bound.
-
-        The checker's collision pairs are its self pairs, then its env pairs, so env pair k
-        is pair ``n_self + k`` of its geometry model.
-        """
-        best = cloud
-        items = self.bounds.act_env[a]
-        lbp = np.where(env > 0.0, env, -np.inf)
-        gm, gd = self.checker.geometry_model, self.checker.geometry_data
-        for o in np.argsort(lbp, kind="stable").tolist():
-            lo = float(lbp[o])
-            if lo >= best or lo >= limit:
-                return min(best, lo)
-            pid = self.n_self + int(items[o])
-            pin.computeDistance(gm, gd, pid)
-            d = gd.distanceResults[pid].min_distance
-            if d < best:
-                best = d
-        return best
 
     def radius(self, q: np.ndarray, B: np.ndarray, need: float) -> float:
         """Half-width in t of the interval around q(t) certified free; -1 if q fails.
 
-        ``need`` is the widest radius that helps the caller.  The group clearances are
-        sound lower bounds, refined only as far as the radius or a failure needs: level 0
-        the distance grids, level 1 exact sphere-obstacle distances of the few spheres
+        ``B`` holds each group's reach over the motion (how far it can move as t goes from
+        0 to 1); ``need`` is the widest radius that helps the caller.  The group clearances
+        are sound lower bounds, refined only as far as the radius or a failure needs: level
+        0 the distance grids, level 1 exact sphere-obstacle distances of the few spheres
         that matter and the point cloud's KD-tree bound, level 2 coal's exact distances
         (self pairs are always exact); clearances beyond ``B · need`` are not refined.
         """
         return self._radius(q, B.tolist(), need)
 
-    def _radius(self, q: np.ndarray, Bl: list[float], need: float) -> float:
-        """:meth:`radius` with ``B`` as a list."""
-        ch, bounds = self.checker, self.bounds
+    def _radius(self, q: np.ndarray, reach: list[float], need: float) -> float:
+        """:meth:`radius` with ``B`` as the list ``reach``."""
+        checker, bounds = self.checker, self.bounds
         key = q.tobytes()
         # Above the tolerance even for a group that does not move (B = 0): a capped value
         # must never read as a failure.
-        extra = 2.0 * ch.tolerance + 1e-9
-        caps = [b * need + extra for b in Bl]
-        hit = self._cache.get(key)
-        v = None
-        if hit is not None:
-            hv, hlevel, hlim = hit[:3]
-            if all(lg == 0 or hv[g] < hlim[g] or hlim[g] >= caps[g]
-                   for g, lg in enumerate(hlevel)) and \
-                    not self._refine_flags(hv, hlevel, Bl, need, caps):
-                v = hv
+        margin = 2.0 * checker.tolerance + 1e-9
+        caps = [travel * need + margin for travel in reach]
+        known = self._cache.get(key)
+        values = None
+        if known is not None:
+            # Enough for this motion if every refined value is exact (below its limit) or
+            # was refined at least as far as this motion's cap, and none needs refining.
+            known_values, known_levels, known_limits = known.values, known.levels, known.limits
+            if all(level == 0 or known_values[g] < known_limits[g] or known_limits[g] >= caps[g]
+                   for g, level in enumerate(known_levels)) and \
+                    not self._groups_to_refine(known_values, known_levels, reach, need, caps):
+                values = known_values
                 self._cache.move_to_end(key)
-        if v is None:
+        if values is None:
             # Limits only: a collision shows as a clearance <= 0 (signed distances).  The
             # segment's end states get a full state check in check_motion.
-            if not ch.in_limits(q):
+            if not checker.in_limits(q):
                 return -1.0
-            if hit is None:
-                st = ch.bound_state(q, self._ahead.pop(key, None))
-                v0 = [math.inf] * self.n_bodies
-                for b, x in zip(self._active, st.body.min(axis=1).tolist(), strict=True):
-                    v0[b] = x
-                v0 += ch.self_distances()[0]
+            if known is None:
+                state = checker.bound_state(q, self._ahead.pop(key, None))
+                unrefined = [math.inf] * self.n_bodies
+                for body, value in zip(self._active, state.body.min(axis=1).tolist(),
+                                       strict=True):
+                    unrefined[body] = value
+                unrefined += checker.self_distances()[0]
             else:
                 # Not enough for this motion: start again from level 0, whose values (the
                 # cheap bounds and the exact self distances) depend on q alone and are kept.
-                st, v0 = hit[3], hit[4]
-                ch.bound_state(q, st)
-            v = list(v0)
-            level = list(self._level0)
-            keep: dict[int, tuple] = {}
-            used = list(caps)                     # the limit each group was refined to
+                state, unrefined = known.state, known.unrefined
+                checker.bound_state(q, state)
+            values = list(unrefined)
+            levels = list(self._level0)
+            level1: dict[int, tuple[np.ndarray, float]] = {}   # env pair bounds, cloud value
+            limits = list(caps)                   # the limit each group was refined to
             while True:
-                todo = self._refine_flags(v, level, Bl, need, caps)
-                if not todo:
+                to_refine = self._groups_to_refine(values, levels, reach, need, caps)
+                if not to_refine:
                     break
-                for g, lim in todo:
-                    a = bounds.act_pos[g]
-                    if level[g] == 0:
-                        v[g], env, cloud = bounds.refine(st, a, lim)
-                        keep[g] = (env, cloud)
-                        level[g] = 1
+                for g, limit in to_refine:
+                    row = bounds.act_pos[g]
+                    if levels[g] == 0:
+                        values[g], pair_bounds, cloud = bounds.refine(state, row, limit)
+                        level1[g] = (pair_bounds, cloud)
+                        levels[g] = 1
                     else:
-                        u = used[g]
-                        if u < lim:
-                            lim = u
-                        env, cloud = keep[g]
-                        v[g] = max(v[g], self._exact(a, env, cloud, lim))
-                        level[g] = 2
-                    used[g] = lim
-            self._cache[key] = (v, level, used, st, v0)
+                        if limits[g] < limit:
+                            limit = limits[g]
+                        pair_bounds, cloud = level1[g]
+                        exact, _ = checker.nearest_env_pair(pair_bounds, bounds.act_env[row],
+                                                            cloud, limit)
+                        values[g] = max(values[g], exact)
+                        levels[g] = 2
+                    limits[g] = limit
+            self._cache[key] = GroupClearances(values, levels, limits, state, unrefined)
             if len(self._cache) > self.cache_size:
                 self._cache.popitem(last=False)
-        tol = ch.tolerance
-        r = math.inf
-        for vg, bg in zip(v, Bl, strict=True):
-            if vg <= tol:
+        tolerance = checker.tolerance
+        radius = math.inf
+        for value, travel in zip(values, reach, strict=True):
+            if value <= tolerance:
                 return -1.0
-            if bg > 0.0:
-                x = vg / bg
-                if x < r:
-                    r = x
-        return r
+            if travel > 0.0:
+                x = value / travel
+                if x < radius:
+                    radius = x
+        return radius
 
     def _look_ahead(self, Q) -> None:
         """Evaluate the cheap bounds of the configurations ``Q`` that :meth:`radius` will
@@ -263,42 +276,43 @@ class MotionCertificate:
 
     def _motion(self, qa: np.ndarray, qb: np.ndarray) -> bool:
         """:meth:`check_motion` without counting it."""
-        ch = self.checker
+        checker = self.checker
         dq = qb - qa
-        B = (self.group_reach @ np.abs(dq)).tolist()
-        if not ch.is_valid(qb):
+        reach = (self.group_reach @ np.abs(dq)).tolist()
+        if not checker.is_valid(qb):
             return False
-        ch.n_state_checks -= 1
+        checker.n_state_checks -= 1
         self._look_ahead((qa, qb))
         radius = self._radius
-        ra = radius(qa, B, 1.0)
-        if ra < 0:
+        r_a = radius(qa, reach, 1.0)
+        if r_a < 0:
             return False
-        if not any(b > 0 for b in B):
+        if not any(travel > 0 for travel in reach):
             return True
-        rb = radius(qb, B, 1.0)
-        if rb < 0:
+        r_b = radius(qb, reach, 1.0)
+        if r_b < 0:
             return False
-        queue = [(0.0, ra, 1.0, rb)]
+        # Intervals (t, its radius, t', its radius) whose gap is not covered yet.
+        queue = [(0.0, r_a, 1.0, r_b)]
         while queue:
             # The midpoints of this round depend only on the gaps: evaluate them together,
             # certify them in order.
             gaps = []
-            for a, ra_, b, rb_ in queue:
-                lo, hi = a + ra_, b - rb_
-                if lo >= hi:
+            for t_lo, r_lo, t_hi, r_hi in queue:
+                gap_lo, gap_hi = t_lo + r_lo, t_hi - r_hi
+                if gap_lo >= gap_hi:
                     continue
-                m = 0.5 * (lo + hi)
-                gaps.append((a, ra_, b, rb_, m, 0.5 * (hi - lo), qa + m * dq))
+                mid = 0.5 * (gap_lo + gap_hi)
+                gaps.append((t_lo, r_lo, t_hi, r_hi, mid, 0.5 * (gap_hi - gap_lo), qa + mid * dq))
             if len(gaps) > 1:
-                self._look_ahead([x[6] for x in gaps])
+                self._look_ahead([gap[-1] for gap in gaps])
             nxt = []
-            for a, ra_, b, rb_, m, need, qm in gaps:
-                rm = radius(qm, B, need)
-                if rm < 0:
+            for t_lo, r_lo, t_hi, r_hi, mid, need, q_mid in gaps:
+                r_mid = radius(q_mid, reach, need)
+                if r_mid < 0:
                     return False
-                nxt.append((a, ra_, m, rm))
-                nxt.append((m, rm, b, rb_))
+                nxt.append((t_lo, r_lo, mid, r_mid))
+                nxt.append((mid, r_mid, t_hi, r_hi))
             queue = nxt
         return True
 
@@ -417,4 +431,4 @@ class MotionCertificate:
         return False
 
 
-__all__ = ["REFINE_RATIO", "MotionCertificate"]
+__all__ = ["REFINE_RATIO", "GroupClearances", "MotionCertificate"]

@@ -57,7 +57,8 @@ STATE_MEMO_SIZE = 4096
 
 @dataclass(frozen=True)
 class BodyDistance:
-    """Nearest obstacle of one robot body.
+    """Nearest obstacle of one robot body: a value of the dict that
+    :meth:`CollisionChecker.distances` returns.
 
     Attributes
     ----------
@@ -164,6 +165,7 @@ class CollisionChecker:
         self.geometry_data = gm.createData()
         self._n_self = len(self.self_pairs)
         self._n_env = len(self.env_pairs)
+        self._env_pair_ids = np.arange(self._n_env)
         bidx = {n: i for i, n in enumerate(self.body_names)}
         self._self_idx = np.array([[bidx[a], bidx[b]] for a, b in self.self_pairs],
                                   dtype=int).reshape(-1, 2)
@@ -331,50 +333,65 @@ class CollisionChecker:
         :meth:`distances`).  Negative (or zero) when the configuration collides.
 
         The same minimum as measuring every pair, found by branch and bound: an upper
-        bound U from the distance grids selects the few cover spheres whose grid bound is
-        below U; their exact sphere-obstacle distances bound each pair from below, and coal
-        measures only the pairs whose bound is below the best distance found.
+        bound from the distance grids selects the few cover spheres whose grid bound is
+        below it; their exact sphere-obstacle distances bound each pair from below, and coal
+        measures only the pairs whose bound is below the nearest distance found
+        (:meth:`nearest_env_pair`).
         """
         q = np.asarray(q, dtype=float)
-        bd = self.bounds
-        st = self.bound_state(q)
-        sd, _ = self.self_distances()
-        best = min(sd) if sd else math.inf
-        W, V = st.centres, st.sphere
-        u = min(best, bd.upper_bound(st))
-        if not len(V) or not float(st.body.min()) < u:
-            return self._probe(q, best)
-        if bd.cloud.kdtree is not None:
-            sel = np.flatnonzero((V[:, 1] + bd.sphere_mask[:, 1]) < u)
-            c, _ = bd.cloud_query(W, sel, u)
-            best = min(best, c)
+        bounds = self.bounds
+        state = self.bound_state(q)
+        self_gaps, _ = self.self_distances()
+        nearest = min(self_gaps) if self_gaps else math.inf
+        upper = min(nearest, bounds.upper_bound(state))
+        if not len(state.sphere) or not float(state.body.min()) < upper:
+            return self._probe(q, nearest)
+        if bounds.cloud.kdtree is not None:
+            cloud, _ = bounds.cloud_bound(state, upper)
+            nearest = min(nearest, cloud)
         if self._n_env:
-            sel = np.flatnonzero((V[:, 0] + bd.sphere_mask[:, 0]) < u)
-            lb = np.full(self._n_env, u)
-            if len(sel):
-                D = bd.sphere_obstacle_lb(W[sel], bd.cover.rho[sel])
-                rows = bd.cover.row[sel]
-                starts = np.flatnonzero(np.r_[True, rows[1:] != rows[:-1]])
-                Dm = np.minimum.reduceat(D, starts, axis=0)
-                for r, dm in zip(rows[starts].tolist(), Dm, strict=True):
-                    items = bd.act_env[r]
-                    lb[items] = np.minimum(lb[items], dm[bd.pair_col[items]])
-            lbp = np.where(lb > 0.0, lb, -np.inf)
-            gm, gd = self.geometry_model, self.geometry_data
-            for k in np.argsort(lbp, kind="stable").tolist():
-                if lbp[k] >= best:
-                    break
-                pid = self._n_self + k
-                pin.computeDistance(gm, gd, pid)
-                best = min(best, gd.distanceResults[pid].min_distance)
-        return self._probe(q, min(best, u))
+            nearest, _ = self.nearest_env_pair(bounds.env_pair_bounds(state, upper),
+                                               self._env_pair_ids, nearest)
+        return self._probe(q, min(nearest, upper))
 
-    def _probe(self, q: np.ndarray, c: float) -> float:
-        c = float(c)
-        if 0.0 < c < PROBE_BELOW and self.in_collision(q):
+    def nearest_env_pair(self, pair_bounds: np.ndarray, pairs: np.ndarray, nearest: float,
+                         limit: float = math.inf) -> tuple[float, int]:
+        """Branch and bound over env pairs: the nearest exact distance below ``nearest``.
+
+        coal measures the env pairs ``pairs`` (indices into ``env_pairs``) in increasing
+        order of their lower bounds ``pair_bounds`` and stops at the first bound at or
+        above the nearest distance found so far (from ``nearest`` on): no pair after it can
+        be nearer.  A bound at or below 0 says the pair may collide: those pairs go first,
+        in their given order.  The placements must be up to date (:meth:`bound_state`).
+
+        Returns the nearest distance and the env pair that has it (-1 if none is below the
+        given ``nearest``; its witness points are in ``geometry_data.distanceResults``).  If
+        a bound at or above ``limit`` is met first, that bound is returned instead: a value
+        only known to be a lower bound, which is all a caller with that limit needs.
+        """
+        order_bounds = np.where(pair_bounds > 0.0, pair_bounds, -np.inf)
+        gm, gd, first = self.geometry_model, self.geometry_data, self._n_self
+        nearest_pair = -1
+        for o in np.argsort(order_bounds, kind="stable").tolist():
+            bound = float(order_bounds[o])
+            if bound >= nearest:
+                break
+            if bound >= limit:
+                return bound, nearest_pair
+            pair = int(pairs[o])
+            pin.computeDistance(gm, gd, first + pair)
+            distance = gd.distanceResults[first + pair].min_distance
+            if distance < nearest:
+                nearest, nearest_pair = distance, pair
+        return nearest, nearest_pair
+
+    def _probe(self, q: np.ndarray, clearance: float) -> float:
+        """``clearance``, or 0 where a tiny positive value hides a collision."""
+        clearance = float(clearance)
+        if 0.0 < clearance < PROBE_BELOW and self.in_collision(q):
             self.n_state_checks -= 1              # an internal consistency probe
             return 0.0
-        return c
+        return clearance
 
     def distances(self, q: Sequence[float]) -> dict[str, BodyDistance]:
         """Per robot body: distance to its nearest obstacle, with witness points.
@@ -383,49 +400,44 @@ class CollisionChecker:
         self-collision pair with (the more distal body of a pair reports it, and so does
         the proximal one).  Distances to the point cloud are lower bounds: the leaf centre
         nearest to the body's bounding spheres, less the leaf's half diagonal; the witness
-        points then lie on the bounding sphere and towards the leaf.
+        points then lie on the bounding sphere and towards the leaf.  The primitives are
+        measured by the branch and bound of :meth:`nearest_env_pair`.
         """
         q = np.asarray(q, dtype=float)
-        bd = self.bounds
-        st = self.bound_state(q)
-        W = st.centres
-        sd, swit = self.self_distances(want_witness=True)
-        best: dict[str, BodyDistance] = {}
-        gm, gd = self.geometry_model, self.geometry_data
-        for a, i in enumerate(bd.cover.active.tolist()):
-            name = self.body_names[i]
-            s0, s1 = bd.cover.starts[a], bd.cover.ends[a]
-            d, w = math.inf, None
-            if bd.act_cloud[a]:
-                d, w = bd.cloud_query(W, np.arange(s0, s1), math.inf, want_witness=True)
-                if w is not None:
-                    w = (POINT_CLOUD, *w)
-            items = bd.act_env[a]
-            if len(items):
-                lb = bd.sphere_obstacle_lb(W[s0:s1], bd.cover.rho[s0:s1]).min(axis=0)
-                lb = lb[bd.pair_col[items]]
-                lbp = np.where(lb > 0.0, lb, -np.inf)
-                for o in np.argsort(lbp, kind="stable").tolist():
-                    if lbp[o] >= d:
-                        break
-                    k = int(items[o])
-                    pid = self._n_self + k
-                    pin.computeDistance(gm, gd, pid)
-                    res = gd.distanceResults[pid]
-                    if res.min_distance < d:
-                        d = res.min_distance
-                        w = (self.env_pairs[k][1], np.array(res.getNearestPoint1()),
-                             np.array(res.getNearestPoint2()))
-            if w is not None:
-                best[name] = BodyDistance(name, float(d), w[0], w[1], w[2])
+        bounds, cover = self.bounds, self.bounds.cover
+        centres = self.bound_state(q).centres
+        self_gaps, self_witnesses = self.self_distances(want_witness=True)
+        nearest: dict[str, BodyDistance] = {}
+        for row, body in enumerate(cover.active.tolist()):
+            name = self.body_names[body]
+            first, end = cover.starts[row], cover.ends[row]
+            distance, witness = math.inf, None
+            if bounds.act_cloud[row]:
+                distance, points = bounds.cloud_query(centres, np.arange(first, end), math.inf,
+                                                      want_witness=True)
+                if points is not None:
+                    witness = (POINT_CLOUD, *points)
+            pairs = bounds.act_env[row]
+            if len(pairs):
+                sphere_bounds = bounds.sphere_obstacle_lb(centres[first:end],
+                                                          cover.rho[first:end]).min(axis=0)
+                distance, pair = self.nearest_env_pair(sphere_bounds[bounds.pair_col[pairs]],
+                                                       pairs, distance)
+                if pair >= 0:
+                    result = self.geometry_data.distanceResults[self._n_self + pair]
+                    witness = (self.env_pairs[pair][1], np.array(result.getNearestPoint1()),
+                               np.array(result.getNearestPoint2()))
+            if witness is not None:
+                nearest[name] = BodyDistance(name, float(distance), *witness)
         for s, (a, b) in enumerate(self._self_idx):
-            w = swit[s]
-            d = float(sd[s])
-            na, nbn = self.body_names[a], self.body_names[b]
-            for me, other, pm, po in ((na, nbn, w[1], w[2]), (nbn, na, w[2], w[1])):
-                if me not in best or d < best[me].distance:
-                    best[me] = BodyDistance(me, d, other, pm, po)
-        return best
+            _, point_a, point_b = self_witnesses[s]
+            distance = float(self_gaps[s])
+            name_a, name_b = self.body_names[a], self.body_names[b]
+            for me, other, on_me, on_other in ((name_a, name_b, point_a, point_b),
+                                               (name_b, name_a, point_b, point_a)):
+                if me not in nearest or distance < nearest[me].distance:
+                    nearest[me] = BodyDistance(me, distance, other, on_me, on_other)
+        return nearest
 
     # -- motions (see asdtrrt_ompl.collision.certificate) ----------------------------------
     def check_motion(self, q_a: Sequence[float], q_b: Sequence[float]) -> bool:

@@ -141,24 +141,25 @@ class DistanceGrids:
                    max_index=shape - 1,
                    strides=np.array([shape[1] * shape[2], shape[2], 1], dtype=np.intp))
 
-    def lookup(self, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Lower bounds at the points ``W`` (N×3): ``(V, dxn)``.
+    def lookup(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Lower bounds at the points (N×3): ``(bounds, offsets)``.
 
-        ``V`` (N×2) bounds each point's distance to the primitives and to the leaf centres;
-        ``dxn`` is each point's distance from the grid point whose values it used.
+        ``bounds`` (N×2) bounds each point's distance to the primitives and to the leaf
+        centres; ``offsets`` is each point's distance from the grid point whose values it
+        used.
         """
-        y = (W - self.lo) * self.inv                      # grid units
-        g = np.rint(y).astype(np.intp)
-        np.maximum(g, 0, out=g)
-        np.minimum(g, self.max_index, out=g)
-        y -= g
-        dxn = np.sqrt(np.einsum("ij,ij->i", y, y))
-        dxn *= self.cell
-        V = self.values[g @ self.strides] - dxn[:, None]
+        position = (points - self.lo) * self.inv          # in grid units
+        nearest = np.rint(position).astype(np.intp)
+        np.maximum(nearest, 0, out=nearest)
+        np.minimum(nearest, self.max_index, out=nearest)
+        position -= nearest                               # now from the grid point used
+        offsets = np.sqrt(np.einsum("ij,ij->i", position, position))
+        offsets *= self.cell
+        bounds = self.values[nearest @ self.strides] - offsets[:, None]
         # Beyond the grid (whose points span every obstacle and leaf plus a margin of
         # four cells) the distance is at least |c - x| - hd; inside that is <= 0.
-        np.maximum(V, (dxn - self.hd)[:, None], out=V)
-        return V, dxn
+        np.maximum(bounds, (offsets - self.hd)[:, None], out=bounds)
+        return bounds, offsets
 
 
 class GridCache:
