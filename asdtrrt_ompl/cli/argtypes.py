@@ -34,12 +34,17 @@ def _whole(text: str) -> int:
     return _int(text)
 
 
+def _in_range(value: int, low: int, high: int | None, allowed: str) -> int:
+    """``value`` if ``low <= value`` (and ``value <= high``), else argparse's one line
+    "must be ``allowed``, got ``value``"."""
+    if not low <= value or (high is not None and value > high):
+        raise argparse.ArgumentTypeError(f"must be {allowed}, got {value}")
+    return value
+
+
 def seed(text: str) -> int:
     """A seed in 0 .. :data:`MAX_SEED`."""
-    value = _whole(text)
-    if not 0 <= value <= MAX_SEED:
-        raise argparse.ArgumentTypeError(f"must be in 0..{MAX_SEED}, got {value}")
-    return value
+    return _in_range(_whole(text), 0, MAX_SEED, f"in 0..{MAX_SEED}")
 
 
 def seconds(text: str) -> float:
@@ -57,27 +62,18 @@ def seconds(text: str) -> float:
 
 def samples(text: str) -> int:
     """A sample count in 1 .. :data:`MAX_SAMPLES`."""
-    value = _whole(text)
-    if not 1 <= value <= MAX_SAMPLES:
-        raise argparse.ArgumentTypeError(f"must be in 1..{MAX_SAMPLES}, got {value}")
-    return value
+    return _in_range(_whole(text), 1, MAX_SAMPLES, f"in 1..{MAX_SAMPLES}")
 
 
 # -- the benchmark's options (asdtrrt bench, benchmark/run.py) ------------------------------
 def positive_int(text: str) -> int:
     """A whole number of at least 1 (runs, jobs)."""
-    value = _int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
+    return _in_range(_int(text), 1, None, "at least 1")
 
 
 def nonnegative_int(text: str) -> int:
     """A whole number of at least 0 (the campaign seed)."""
-    value = _int(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
-    return value
+    return _in_range(_int(text), 0, None, ">= 0")
 
 
 def positive_float(text: str) -> float:

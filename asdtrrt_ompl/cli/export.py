@@ -25,10 +25,29 @@ import tempfile
 from pathlib import Path
 
 from asdtrrt_ompl.errors import CommandError, UsageError
+from asdtrrt_ompl.files import make_public_dir
 
 FILES = ("robot.urdf", "robot.srdf", "pipe.urdf", "joint_limits.yaml",
          "joint_limits_pipe_attached.yaml", "scene.json", "scene_points.npy",
          "scene_points.pcd")
+
+
+def refuse_existing(out: Path, files, command: str) -> None:
+    """Stop before any work (:class:`UsageError`) if ``--out`` is not a directory or
+    already holds one of ``files``, naming it."""
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out}: not a directory")
+    clash = next((out / n for n in files if (out / n).exists()), None)
+    if clash is not None:
+        raise UsageError(f"{clash} exists: {command} never overwrites a file "
+                         "(choose a new --out directory)")
+
+
+def staging_dir(out: Path, command: str) -> Path:
+    """A new hidden directory beside ``out`` (its parent created) for the files that
+    :func:`publish_dir` moves into ``out`` at the end."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    return make_public_dir(tempfile.mkdtemp(prefix=f".{out.name}.{command}-", dir=out.parent))
 
 
 def publish_new(src: Path, dst: Path) -> None:
@@ -81,7 +100,6 @@ def publish_dir(tmp: Path, out: Path) -> list[Path]:
 def export_command(args) -> int:
     """Write the files of the module docstring into ``args.out``."""
     from asdtrrt_ompl.collision.world import build_world
-    from asdtrrt_ompl.files import make_public_dir
     from asdtrrt_ompl.model.moveit import export_joint_limits, export_srdf
     from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
     from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf
@@ -89,12 +107,7 @@ def export_command(args) -> int:
 
     problem = load_problem(args.problem)
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out}: not a directory")
-    clash = next((out / n for n in FILES if (out / n).exists()), None)
-    if clash is not None:
-        raise UsageError(f"{clash} exists: export never overwrites a file "
-                         "(choose a new --out directory)")
+    refuse_existing(out, FILES, "export")
     world = build_world(problem)
     robot, scene = world.robot, world.scene
     states = {}
@@ -104,8 +117,7 @@ def export_command(args) -> int:
                   "left out of robot.srdf", file=sys.stderr)
         else:
             states[kp.name] = kp.q
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = make_public_dir(tempfile.mkdtemp(prefix=f".{out.name}.export-", dir=out.parent))
+    tmp = staging_dir(out, "export")
     try:
         export_urdf(robot, tmp / "robot.urdf")
         export_srdf(robot, tmp / "robot.srdf", states)
@@ -121,4 +133,5 @@ def export_command(args) -> int:
     return 0
 
 
-__all__ = ["FILES", "export_command", "publish_dir", "publish_new"]
+__all__ = ["FILES", "export_command", "publish_dir", "publish_new", "refuse_existing",
+           "staging_dir"]

@@ -33,6 +33,7 @@ EPILOG = (
     "exit status: 0 success, 1 a failed check or plan, 2 bad input (one line on stderr "
     "naming the file and the field).  'asdtrrt COMMAND --help' describes each command.")
 PROBLEM_HELP = "roadway problem file (YAML, e.g. problems/roadway.yaml)"
+NEW_FILES_OUT_HELP = "output directory (created; an existing file is never replaced)"
 
 
 def _set_ompl_log_level(verbose: bool) -> None:
@@ -40,6 +41,17 @@ def _set_ompl_log_level(verbose: bool) -> None:
     import ompl.util as ou
 
     ou.setLogLevel(ou.LogLevel.LOG_INFO if verbose else ou.LogLevel.LOG_WARN)
+
+
+def _command(sub, name: str, func, help: str, description: str, *,
+             problem: bool = True) -> argparse.ArgumentParser:
+    """The subcommand ``name`` that runs ``func``; its first argument the problem file
+    unless ``problem`` is False."""
+    p = sub.add_parser(name, help=help, description=description)
+    if problem:
+        p.add_argument("problem", help=PROBLEM_HELP)
+    p.set_defaults(func=func)
+    return p
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -50,37 +62,27 @@ def build_parser() -> argparse.ArgumentParser:
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 title="commands", help="one of:")
-    p = sub.add_parser("check", help="validate a problem and check its key poses",
-                       description="Validate a problem file, summarise robot, pipe and scene, "
-                                   "and check that every key pose is reachable and "
-                                   "collision-free (exit 1 naming the first that is not).")
-    p.add_argument("problem", help=PROBLEM_HELP)
-    p.set_defaults(func=check_command)
-    p = sub.add_parser("workspace", help="Monte Carlo workspace picture (paper Fig 5)",
-                       description="Sample reachable TCP positions with and without the pipe "
-                                   "held level; write workspace.png and workspace.csv.")
-    p.add_argument("problem", help=PROBLEM_HELP)
+    _command(sub, "check", check_command, "validate a problem and check its key poses",
+             "Validate a problem file, summarise robot, pipe and scene, and check that every "
+             "key pose is reachable and collision-free (exit 1 naming the first that is not).")
+    p = _command(sub, "workspace", workspace_command,
+                 "Monte Carlo workspace picture (paper Fig 5)",
+                 "Sample reachable TCP positions with and without the pipe held level; write "
+                 "workspace.png and workspace.csv.")
     p.add_argument("--samples", type=argtypes.samples, default=10000,
                    help="samples of each set (default: %(default)s)")
     p.add_argument("--seed", type=argtypes.seed, default=0,
                    help="random seed of the sampling (default: %(default)s)")
-    p.add_argument("--out", required=True, metavar="DIR",
-                   help="output directory (created; an existing file is never replaced)")
-    p.set_defaults(func=workspace_command)
-    p = sub.add_parser("export", help="write the arm, pipe and scene for ROS / MoveIt",
-                       description="Write robot.urdf (no pipe), robot.srdf, pipe.urdf, "
-                                   "joint_limits.yaml, joint_limits_pipe_attached.yaml, "
-                                   "scene.json, scene_points.npy and scene_points.pcd.")
-    p.add_argument("problem", help=PROBLEM_HELP)
-    p.add_argument("--out", required=True, metavar="DIR",
-                   help="output directory (created; an existing file is never replaced)")
-    p.set_defaults(func=export_command)
-    p = sub.add_parser("plan", help="plan and retime the pipe-installation task",
-                       description="Plan every segment of the task, retime the whole path, "
-                                   "re-check it, and write trajectory.csv, "
-                                   "joint_trajectory.json, summary.json, the pictures and "
-                                   "replay.html.")
-    p.add_argument("problem", help=PROBLEM_HELP)
+    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
+    p = _command(sub, "export", export_command, "write the arm, pipe and scene for ROS / MoveIt",
+                 "Write robot.urdf (no pipe), robot.srdf, pipe.urdf, joint_limits.yaml, "
+                 "joint_limits_pipe_attached.yaml, scene.json, scene_points.npy and "
+                 "scene_points.pcd.")
+    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
+    p = _command(sub, "plan", plan_command, "plan and retime the pipe-installation task",
+                 "Plan every segment of the task, retime the whole path, re-check it, and "
+                 "write trajectory.csv, joint_trajectory.json, summary.json, the pictures and "
+                 "replay.html.")
     p.add_argument("--planner", default="ASDTRRT",
                    help="planner: a display name of the shipped planner files (planners/*.yaml) "
                         "or an OMPL planner name (default: %(default)s)")
@@ -97,25 +99,21 @@ def build_parser() -> argparse.ArgumentParser:
                         "files)")
     p.add_argument("--verbose", action="store_true",
                    help="also print OMPL's Info lines (one per planner run)")
-    p.set_defaults(func=plan_command)
-    p = sub.add_parser("view", help="re-create a plan directory's 3-D replay",
-                       description="Write replay.html (offline, self-contained) from a plan "
-                                   "directory's trajectory.csv and summary.json and the "
-                                   "problem file summary.json names.")
+    p = _command(sub, "view", view_command, "re-create a plan directory's 3-D replay",
+                 "Write replay.html (offline, self-contained) from a plan directory's "
+                 "trajectory.csv and summary.json and the problem file summary.json names.",
+                 problem=False)
     p.add_argument("directory", metavar="DIR", help="a directory written by 'plan'")
     p.add_argument("--problem", default=None, metavar="PROBLEM",
                    help="problem file (default: the one summary.json names)")
     p.add_argument("--out", default=None, metavar="FILE.html",
                    help="page to write (default: DIR/replay.html; never replaced)")
-    p.set_defaults(func=view_command)
-    p = sub.add_parser("bench", help="benchmark planners on a problem with OMPL "
-                       "(benchmark/run.py)",
-                       description="Run the problem's benchmark campaign (the paper's "
-                                   "protocol; --quick for its quick preset) through OMPL's "
-                                   "Benchmark (worker processes, a fresh planner per run) "
-                                   "and write the database, summaries and plots.")
+    p = _command(sub, "bench", bench_command,
+                 "benchmark planners on a problem with OMPL (benchmark/run.py)",
+                 "Run the problem's benchmark campaign (the paper's protocol; --quick for its "
+                 "quick preset) through OMPL's Benchmark (worker processes, a fresh planner "
+                 "per run) and write the database, summaries and plots.", problem=False)
     add_bench_arguments(p)
-    p.set_defaults(func=bench_command)
     return parser
 
 

@@ -8,10 +8,7 @@ replaced (the command stops before sampling, naming it).
 from __future__ import annotations
 
 import shutil
-import tempfile
 from pathlib import Path
-
-from asdtrrt_ompl.errors import UsageError
 
 FILES = ("workspace.png", "workspace.csv")
 
@@ -20,9 +17,8 @@ def workspace_command(args) -> int:
     """Sample the reachable TCP positions, free and pipe-level, and write them."""
     import numpy as np
 
-    from asdtrrt_ompl.cli.export import publish_dir
+    from asdtrrt_ompl.cli.export import publish_dir, refuse_existing, staging_dir
     from asdtrrt_ompl.collision.world import build_robot
-    from asdtrrt_ompl.files import make_public_dir
     from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
     from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
     from asdtrrt_ompl.problem.roadway import load_problem
@@ -30,18 +26,11 @@ def workspace_command(args) -> int:
     problem = load_problem(args.problem)
     robot = build_robot(problem)
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out}: not a directory")
-    clash = next((out / n for n in FILES if (out / n).exists()), None)
-    if clash is not None:
-        raise UsageError(f"{clash} exists: workspace never overwrites a file "
-                         "(choose a new --out directory)")
+    refuse_existing(out, FILES, "workspace")
     rng = np.random.default_rng(args.seed)
     free = sample_workspace(robot, args.samples, rng, pipe_constraint=False)
     level = sample_workspace(robot, args.samples, rng, pipe_constraint=True)
-    parent = out.parent
-    parent.mkdir(parents=True, exist_ok=True)
-    tmp = make_public_dir(tempfile.mkdtemp(prefix=f".{out.name}.workspace-", dir=parent))
+    tmp = staging_dir(out, "workspace")
     try:
         write_workspace_csv(tmp / "workspace.csv", free.points, level.points)
         # The green line of Fig 5: the pipe's axis at one pipe-level sample.
