@@ -183,8 +183,9 @@ class MotionCertificate:
         known = self._cache.get(key)
         values = None
         if known is not None:
-            # Enough for this motion if every refined value is exact (below its limit) or
-            # was refined at least as far as this motion's cap, and none needs refining.
+            # Enough for this motion if every refined value is below the limit it was
+            # refined to (so it is the value, not the limit) or that limit reaches this
+            # motion's cap, and no group asks for more.
             known_values, known_levels, known_limits = known.values, known.levels, known.limits
             if all(level == 0 or known_values[g] < known_limits[g] or known_limits[g] >= caps[g]
                    for g, level in enumerate(known_levels)) and \
