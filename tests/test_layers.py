@@ -2,8 +2,9 @@
 
 problem -> model -> collision -> ompl_bridge -> planners -> trajectory -> task -> outputs
 -> bench -> studies -> cli.  A module may import its own subpackage and the subpackages
-before it; ``asdtrrt_ompl.errors`` (and the package root, for the version) are the base every
-layer may use.  Imports inside functions count: a lazy import is still a dependency.
+before it; ``asdtrrt_ompl.errors``, ``asdtrrt_ompl.files`` (and the package root, for the
+version) are the base every layer may use.  Imports inside functions count: a lazy import is
+still a dependency.
 
 The paper's studies use the benchmark machinery through its public surface only (the names
 ``asdtrrt_ompl.bench`` exports), and the machinery never reaches up into the studies.
@@ -19,7 +20,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "asdtrrt_ompl"
 LAYERS = ("problem", "model", "collision", "ompl_bridge", "planners", "trajectory", "task",
           "outputs", "bench", "studies", "cli")
-BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors"}
+BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors", "asdtrrt_ompl.files"}
 
 
 def _module_name(path: Path) -> str:
