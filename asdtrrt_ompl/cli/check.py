@@ -79,7 +79,7 @@ def _check_roadway(path) -> int:
     p = problem.pipe
     print(f"pipe     {p.length * 1000:.0f} mm x OD {p.outer_diameter * 1000:.0f} mm, "
           f"wall {p.wall_thickness * 1000:.0f} mm, {p.mass:.0f} kg "
-          f"(limits derated x{1 - p.mass / rs.payload_capacity:.3f}, eq 22)")
+          f"(limits derated x{1 - p.mass / rs.payload_capacity:.3f}, eq (22))")
     sc = problem.scene
     print(f"scene    roadway {sc.roadway_length * 1000:.0f} x {sc.roadway_width * 1000:.0f} x "
           f"{sc.roadway_height * 1000:.0f} mm, "

@@ -1,8 +1,8 @@
 """The pipe-level carrying space: plan over s = (θ1, θ2, d3, φ), solve the wrist.
 
 While the pipe is carried it must stay horizontal and parallel to the roadway wall (paper
-§3.2.2, Figs 11-12).  The paper couples the joint rates, ω1 = ω4 (eq 16) and ω2 = ω4
-(eq 18), which holds the pipe level only to first order and only at the planned points.
+§3.2.2, Figs 11-12).  The paper couples the joint rates, ω1 = ω4 (eq (16)) and ω2 = ω4
+(eq (18)), which holds the pipe level only to first order and only at the planned points.
 Here the constraint is exact on every state and every motion: the carrying segments are
 planned in a reduced 4-D space
 
@@ -11,7 +11,7 @@ planned in a reduced 4-D space
 φ the gripper's roll about the pipe axis (φ = π gripper down, φ = 3π/2 ≡ −π/2 gripper
 facing the +y wall: the flip at the key pose f), and the map ``q = state_to_q(s)`` solves the
 spherical wrist (θ4, θ5, θ6) for the TCP orientation
-``robot.pipe_level_rotation(φ, carry_axis)`` (the closed form of eqs 4-6 as derived in
+``robot.pipe_level_rotation(φ, carry_axis)`` (the closed form of eqs (4)-(6) as derived in
 ``robot.py``).  The pipe axis (TCP x) is then exactly the horizontal carry axis wherever the
 map is defined, so the tilt is zero on every state, up to rounding.
 
@@ -176,8 +176,8 @@ class CarrySpace:
     def state_to_q(self, s: Sequence[float]) -> np.ndarray | None:
         """Joint values of reduced state ``s``, or None if the wrist has no solution.
 
-        The arm joints are ``s[:3]``; the wrist solves ``pipe_level_rotation(s[3])`` (eqs
-        4-6) on this segment's branch, nearest the branch's reference (θ4, θ6)
+        The arm joints are ``s[:3]``; the wrist solves ``pipe_level_rotation(s[3])`` (eqs (4)-(6))
+        on this segment's branch, nearest the branch's reference (θ4, θ6)
         (:meth:`~asdtrrt_ompl.model.wrist_batch.PipeLevelWrist.solve_one`).  A new array
         on every call.
         """

@@ -6,7 +6,7 @@ by :func:`check_structure`; :class:`ArmIK` solves for one arm, and ``Robot.ik``,
 those of :mod:`asdtrrt_ompl.model.robot`: modified DH, frame {0} at the mount, the wrist
 centre at the common origin of frames 3-5, the TCP ``d6 + tcp_offset`` beyond it along z6.
 
-Closed-form inverse kinematics (paper §2.5, eqs 1-6), derived from Table 1
+Closed-form inverse kinematics (paper §2.5, eqs (1)-(6)), derived from Table 1
 -----------------------------------------------------------------------
 With ``(x, y, z)`` the wrist centre in frame 0, ``p_wc = p_tcp - (d6 + tcp_offset) a``:
 
@@ -28,16 +28,16 @@ With ``(x, y, z)`` the wrist centre in frame 0, ``p_wc = p_tcp - (d6 + tcp_offse
 Where the printed equations differ from Table 1 (all checked against FK in
 ``tests/test_robot.py``):
 
-1. Eq (1) prints theta1 = atan2(p_x, p_y); with the table as written joint 1 at zero points
+1. eq (1) prints theta1 = atan2(p_x, p_y); with the table as written joint 1 at zero points
    the arm along x0, so theta1 = atan2(p_y, p_x), and ``p`` must be the wrist centre, not
    the flange or TCP (they are offset along the approach direction).  The second branch
    theta1 + pi (arm reaching back over the slewing axis) is not in the paper.
-2. Eq (2) does not name A, B, C; from the table they are A = u, B = w, C = a2 (above), and
-   its "-" sign yields d3 < 0 (outside any telescopic stroke).  Eq (3) divides by s2.
-3. Eqs (4)-(6) agree with the table up to quadrant: the paper writes arctan, the table needs
+2. eq (2) does not name A, B, C; from the table they are A = u, B = w, C = a2 (above), and
+   its "-" sign yields d3 < 0 (outside any telescopic stroke).  eq (3) divides by s2.
+3. eqs (4)-(6) agree with the table up to quadrant: the paper writes arctan, the table needs
    theta4 = atan2(-(a_x s1 - a_y c1)/s5, -(a_z s2 + a_x c1 c2 + a_y c2 s1)/s5) and
    theta6 = atan2((o_x c1 s2 - o_z c2 + o_y s1 s2)/s5, (-n_x c1 s2 + n_z c2 - n_y s1 s2)/s5),
-   with n, o, a the columns of R_0^6.  Eq (5), cos theta5 = a_z c2 - a_x c1 s2 - a_y s1 s2,
+   with n, o, a the columns of R_0^6.  eq (5), cos theta5 = a_z c2 - a_x c1 s2 - a_y s1 s2,
    matches exactly; it is evaluated here as an atan2 (accurate near theta5 = 0, where arccos
    loses half the digits).
 4. The paper's equations take all DH offsets theta_i as zero; the implementation below
@@ -129,7 +129,7 @@ def within_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray,
 
 @dataclass(frozen=True, eq=False)
 class ArmIK:
-    """Closed-form IK (eqs 1-6) and its numerical fallback for one arm.
+    """Closed-form IK (eqs (1)-(6)) and its numerical fallback for one arm.
 
     Attributes
     ----------
@@ -251,7 +251,7 @@ class ArmIK:
                               q4_ref: float = 0.0) -> list[tuple[float, float, float]]:
         """Wrist joints giving the TCP world orientation ``R_tcp`` with the arm at ``q123``.
 
-        The spherical wrist's part of the closed form (eqs 4-6): R_0^6 = R_mount^T R_tcp,
+        The spherical wrist's part of the closed form (eqs (4)-(6)): R_0^6 = R_mount^T R_tcp,
         R_3^6 = R_0^3(q1, q2)^T R_0^6, decomposed as in the module docstring.  This is what
         holds the pipe level while the big arm moves (see
         :func:`~asdtrrt_ompl.model.kinematics.pipe_level_rotation`).
@@ -279,7 +279,7 @@ class ArmIK:
 
     def ik(self, T_world_tcp: np.ndarray, *, q_ref: Sequence[float] | None = None,
            numerical_fallback: bool = True) -> list[np.ndarray]:
-        """Every closed-form IK solution (eqs 1-6, as derived from Table 1) within limits.
+        """Every closed-form IK solution (eqs (1)-(6), as derived from Table 1) within limits.
 
         Parameters
         ----------

@@ -21,7 +21,7 @@ The flange (frame 6's origin) is ``d6`` beyond the wrist centre along z6 and the
 centre = the pipe centre when grasped) ``tcp_offset`` beyond the flange along z6.  The TCP
 frame has the orientation of frame 6: x = pipe axis, z = approach.
 
-The closed-form inverse kinematics (eqs 1-6, and where the paper's printed equations differ
+The closed-form inverse kinematics (eqs (1)-(6), and where the paper's printed equations differ
 from Table 1) is in :mod:`asdtrrt_ompl.model.ik`; the kinematic helpers shared with it
 (rotations, the DH transform, poses) are in :mod:`asdtrrt_ompl.model.kinematics`.
 
@@ -216,7 +216,7 @@ class Robot:
 
     def ik(self, T_world_tcp: np.ndarray, *, q_ref: Sequence[float] | None = None,
            numerical_fallback: bool = True) -> list[np.ndarray]:
-        """Every closed-form IK solution (eqs 1-6) of a world TCP pose within limits.
+        """Every closed-form IK solution (eqs (1)-(6)) of a world TCP pose within limits.
 
         Sorted by distance to ``q_ref`` when given; if the closed form yields nothing and
         ``numerical_fallback`` is set, the converged :meth:`ik_numerical` solution.  See
@@ -234,12 +234,12 @@ class Robot:
         return self._ik.ik_numerical(T_world_tcp, q0, tol=tol, max_iter=max_iter,
                                      damping=damping)
 
-    # -- limits (eq 22) -------------------------------------------------------------------
+    # -- limits (eq (22)) -------------------------------------------------------------------
     def _derating(self, load_mass: float) -> float:
         m_max = self.spec.payload_capacity
         if not 0.0 <= load_mass < m_max:
             raise ValueError(f"load mass {load_mass} kg must be in [0, {m_max}) kg "
-                             "(payload capacity m_max of eq 22)")
+                             "(payload capacity m_max of eq (22))")
         return 1.0 - load_mass / m_max
 
     def velocity_limits(self, load_mass: float = 0.0) -> np.ndarray:

@@ -6,7 +6,7 @@ carried (red).  Here the pipe constraint is that of the task: the pipe axis (the
 is horizontal and parallel to the carry axis (the roadway axis, world x), at any roll phi
 about it.  Such configurations have measure zero among random joint vectors, so they are
 sampled directly: (q1, q2, q3) uniform within limits, phi uniform in [-pi, pi), and the
-spherical wrist solved in closed form (eqs 4-6) for the orientation
+spherical wrist solved in closed form (eqs (4)-(6)) for the orientation
 ``pipe_level_rotation(phi)``; samples whose wrist has no solution within limits are
 dropped.  Positions are in metres (world frame).  The CSV and the Fig 5 picture are
 written by :mod:`asdtrrt_ompl.outputs.workspace_plot`.

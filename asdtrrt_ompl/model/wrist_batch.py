@@ -167,7 +167,7 @@ class PipeLevelWrist:
         s5 = np.fromiter(map(math.hypot, M[:, 2].tolist(), M[:, 5].tolist()), float, n)
         # Both branches (sg = +1 first, as the closed form lists them) and the three wrist
         # joints at once: theta4 = atan2(sg M12, sg M02), theta5 = atan2(sg s5, M22),
-        # theta6 = -atan2(sg M21, -sg M20) (eqs 4-6), less the DH offsets.
+        # theta6 = -atan2(sg M21, -sg M20) (eqs (4)-(6)), less the DH offsets.
         M[:, 0] = s5                                 # (M00 is not needed)
         YX = M[:, _ATAN2_ENTRIES] * _BRANCH_SIGNS    # (2, n, 6): y of the three, x of the three
         W = np.fromiter(map(math.atan2, YX[:, :, :3].ravel().tolist(),

@@ -75,7 +75,7 @@ def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit:
                                      "a": plan.a_limits[1].tolist()},
                    "pipe_mass_kg": world.problem.pipe.mass,
                    "payload_capacity_kg": world.problem.robot.payload_capacity,
-                   "derating_eq22": 1 - world.problem.pipe.mass
+                   "load_derating_factor": 1 - world.problem.pipe.mass
                    / world.problem.robot.payload_capacity},
         "planner_step": {"initial_step_m": world.problem.benchmark.initial_step,
                          "lever_arm_m": world.lever_arm, "range_state_units": world.step},

@@ -1,7 +1,7 @@
 """AS-DTRRT's obstacle information for the arm: workspace forces mapped through Jᵀ F.
 
 AS-DTRRT (paper §3.1) asks an *environment* (``planners/environment.py``) for the repulsive
-force of eq (8) at a state and for ``N_obs``, the number of obstacle points near it (eq 11).
+force of eq (8) at a state and for ``N_obs``, the number of obstacle points near it (eq (11)).
 For the arm the state is a joint vector (6-D, free arm) or a reduced carrying state
 s = (θ1, θ2, d3, φ) (``carry.py``), and obstacles act on the bodies, so:
 
@@ -140,7 +140,7 @@ def obstacle_points(scene, pipe_attached: bool, spacing: float = SURFACE_SPACING
 
 
 class ArmEnvironment:
-    """Repulsion (eq 8) and obstacle density (eq 11) for AS-DTRRT on the arm.
+    """Repulsion (eq (8)) and obstacle density (eq (11)) for AS-DTRRT on the arm.
 
     Parameters
     ----------

@@ -20,7 +20,7 @@ Algorithm (one iteration grows one tree; the trees take turns, as in RRTConnect)
      nearest root, i.e. the goal for the start tree and the start for the goal tree);
    * ``F_rep`` — eq (8)'s repulsion within ``d0`` of obstacles, from the
      :mod:`~asdtrrt_ompl.planners.environment`, **capped** at ``rep_limit`` times
-     ``|F_rand + F_att|``.  Eq (8) grows without bound as ``d -> 0``; uncapped, it points
+     ``|F_rand + F_att|``.  eq (8) grows without bound as ``d -> 0``; uncapped, it points
      every node near a wall straight away from it, so the trees are pushed out of the
      10-20 mm gaps they must pass and the APF variant made twice the nodes of the
      ablations.  Capped, it can at most cancel the other two terms' component into the
@@ -34,8 +34,8 @@ Algorithm (one iteration grows one tree; the trees take turns, as in RRTConnect)
      The random term keeps the probabilistic completeness of the underlying RRT.
 
 4. Step length, eq (10): ``S(x) = S0 (1 + delta rho)`` at ``x_near`` with
-   ``delta = exp(-N_obs / D_obs)`` (eq 11; ``N_obs`` from the environment within
-   ``radius``) and ``rho = 1 - exp(-alpha |x - x_goal|)`` (eq 12), ``x_goal`` being the
+   ``delta = exp(-N_obs / D_obs)`` (eq (11); ``N_obs`` from the environment within
+   ``radius``) and ``rho = 1 - exp(-alpha |x - x_goal|)`` (eq (12)), ``x_goal`` being the
    attraction target of step 3.  **The paper's prose and eq (12) disagree**: the text says
    ``rho -> 1`` as the node approaches the goal, but eq (12) gives ``rho -> 0`` there (and
    ``rho -> 1`` far away).  Both are available (``rho_form``): ``"printed"`` (default)
@@ -61,7 +61,7 @@ Algorithm (one iteration grows one tree; the trees take turns, as in RRTConnect)
    directly abandoned" is the failure the adaptive step avoids).  The default floor is
    ``S0/2``: one or two retries, never a bunch of millimetre nodes along a wall.
 6. Greedy connect (RRTConnect's CONNECT): the other tree steps from its node nearest
-   ``x_new`` straight toward it (eq 7's direction only: repulsion would bend the steps away
+   ``x_new`` straight toward it (eq (7)'s direction only: repulsion would bend the steps away
    from a target that lies near an obstacle and stop them converging) with the adaptive
    step ``S(x)`` of eq (10), until it reaches ``x_new`` (solution) or a step is blocked.
    A blocked connect step is *not* shrunk and retried: a blocked connect is the normal
@@ -86,7 +86,7 @@ from it once, when the solve ends.
 
 Ablations (the paper's Fig 7 and Table 2), one switch each: ``apf=False`` uses
 ``F = F_rand`` (no attraction, no repulsion, no blocked-node marks); ``adaptive_step=False``
-uses the fixed step ``S0`` everywhere (extension and connect; eqs 10-12 off);
+uses the fixed step ``S0`` everywhere (extension and connect; eqs (10)-(12) off);
 ``shrink_retry=False`` drops a blocked step at once (§3.1.2 off).  All three off is the
 paper's D-RRT, a plain dual-tree RRT with greedy connect (the benchmark's ``DTRRT``).  All
 variants share the corner cutting; ``cut_corners=False`` returns the raw path.
@@ -126,7 +126,7 @@ __all__ = ["ASDTRRT", "PARAMS", "STEP_HIST_EDGES"]
 
 
 class ASDTRRT(PythonPlanner):
-    """AS-DTRRT (paper §3.1, eqs 7-12) as an ``ompl.base.Planner`` on a RealVectorStateSpace.
+    """AS-DTRRT (paper §3.1, eqs (7)-(12)) as an ``ompl.base.Planner`` on a RealVectorStateSpace.
 
     See the module docstring for the algorithm.  Every parameter is a constructor keyword
     and an attribute of the same name; change attributes between solves, not during one.

@@ -28,10 +28,10 @@ PARAMS = declare(
     numeric("alpha", 0.0, "Distance sensitivity of eq (12), 1/(state unit); 0 = ln(10) / the "
             "start-goal distance (rho spans 0.1-0.9 over the query); the paper's literal 0.8 "
             "is per mm."),
-    choice("rho_form", "printed", RHO_FORMS, "Eq (12) as printed, rho = 1 - exp(-alpha d) "
+    choice("rho_form", "printed", RHO_FORMS, "eq (12) as printed, rho = 1 - exp(-alpha d) "
            "(the step grows away from the target), or as the paper's prose describes it, "
            "rho = exp(-alpha d) (the step grows near the target)."),
-    numeric("phi_att", 0.5, "Magnitude of F_att relative to the unit F_rand (eq 7's "
+    numeric("phi_att", 0.5, "Magnitude of F_att relative to the unit F_rand (eq (7)'s "
             "coefficient; not given in the paper: 0.5 makes the target direction a bias, "
             "not a rule)."),
     numeric("phi_rep", 0.25, "Dimensionless repulsive coefficient of eq (8) (see "
@@ -42,7 +42,7 @@ PARAMS = declare(
             "the 10-20 mm gaps of problems/plane2d.yaml, measured)."),
     numeric("d_obs", 10.0, "D_obs of eq (11), obstacle points (not given in the paper).",
             low_open=True),
-    numeric("radius", 0.0, "Neighbourhood radius in which N_obs (eq 11) is counted, state "
+    numeric("radius", 0.0, "Neighbourhood radius in which N_obs (eq (11)) is counted, state "
             "units; 0 = 2 S0 (the largest step)."),
     numeric("shrink", 0.5, "Factor applied to a blocked step before retrying (§3.1.2).",
             low_open=True, high=1.0, high_open=True),
@@ -57,8 +57,8 @@ PARAMS = declare(
              "None: NoEnvironment (F_rep = 0, N_obs = 0)."),
     integer("max_iterations", 0, "Stop with TIMEOUT after this many extensions (0: "
             "unlimited); the paper's protocol uses 5000."),
-    choice("attract_to", "nearest", ATTRACT_TO, "Target of the attraction (eq 7) and of rho "
-           "(eq 12): the other tree's node nearest x_near (§3.1.1's rapid connection of the "
+    choice("attract_to", "nearest", ATTRACT_TO, "Target of the attraction (eq (7)) and of rho "
+           "(eq (12)): the other tree's node nearest x_near (§3.1.1's rapid connection of the "
            "dual trees) or the other tree's nearest root (the goal for the start tree)."),
     numeric("rep_limit", 1.0, "Cap on |F_rep| as a multiple of |F_rand + F_att| (inf: eq (8) "
             "uncapped, which doubled nodes and motion checks on problems/plane2d.yaml).",

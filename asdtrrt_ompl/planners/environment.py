@@ -1,4 +1,4 @@
-"""Obstacle information for AS-DTRRT's guidance: repulsion (eq 8) and density (eq 11).
+"""Obstacle information for AS-DTRRT's guidance: repulsion (eq (8)) and density (eq (11)).
 
 AS-DTRRT (paper §3.1) needs two things from the obstacles around a state ``x``:
 
@@ -66,7 +66,7 @@ def query(env, x: np.ndarray, phi_rep: float, d0: float, radius: float) -> tuple
 def repulsive_magnitude(d: np.ndarray, phi_rep: float, d0: float) -> np.ndarray:
     """Magnitude of ``-grad U_rep`` of eq (8) at obstacle distance ``d``.
 
-    Eq (8) gives ``U_rep = 1/2 phi (1/d - 1/d0)^2`` for ``d <= d0``, whose gradient has
+    eq (8) gives ``U_rep = 1/2 phi (1/d - 1/d0)^2`` for ``d <= d0``, whose gradient has
     magnitude ``phi (1/d - 1/d0) / d^2``.  Its value depends on the length unit, so the
     coefficient is written as ``phi = phi_rep * d0^3`` with ``phi_rep`` dimensionless:
 
@@ -82,7 +82,7 @@ def repulsive_magnitude(d: np.ndarray, phi_rep: float, d0: float) -> np.ndarray:
 
 
 class NoEnvironment:
-    """No obstacle information: ``F_rep = 0`` and ``N_obs = 0`` (``delta = 1`` in eq 11)."""
+    """No obstacle information: ``F_rep = 0`` and ``N_obs = 0`` (``delta = 1`` in eq (11))."""
 
     def repulsion(self, x: np.ndarray, phi_rep: float, d0: float) -> np.ndarray:
         return np.zeros(len(x))
@@ -102,7 +102,7 @@ class PointCloudEnvironment:
     Taking the mean rather than the sum keeps the force independent of how densely the
     obstacle surfaces were sampled, and lets opposite walls of a corridor cancel so the
     guidance does not block narrow passages.  ``N_obs`` counts the points within the
-    neighbourhood radius (eq 11).
+    neighbourhood radius (eq (11)).
 
     Points are bucketed in a uniform grid whose cell is ``cell`` wide; a query inspects the
     ``3^D`` cells around ``x`` (more if a radius exceeds the cell), so queries cost

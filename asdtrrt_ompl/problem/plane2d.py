@@ -7,7 +7,7 @@ obstacle".  The OMPL setup is :func:`asdtrrt_ompl.ompl_bridge.plane2d.make_setup
 experiment and AS-DTRRT's environment :mod:`asdtrrt_ompl.task.plane2d`.
 
 Units: the state space is in **mm** (not SI), as the paper's map is: its ``alpha = 0.8``
-(eq 12) is per mm and its 10 mm initial step is a tenth of the map, and path lengths are
+(eq (12)) is per mm and its 10 mm initial step is a tenth of the map, and path lengths are
 compared with Table 2 in mm.  Times are in s.
 
 Besides types and signs, the loader refuses maps that cannot work: coordinates beyond

@@ -4,7 +4,7 @@ The file is written in the paper's units (mm, degrees); everything returned here
 (m, rad, s, kg).  Each error is one line naming the file, the field and what was wrong.
 
 Besides types and signs, the loader refuses values that cannot work: lengths beyond
-:data:`MAX_LENGTH_MM`, a pipe at least as heavy as the arm's rated payload (eq 22 would
+:data:`MAX_LENGTH_MM`, a pipe at least as heavy as the arm's rated payload (eq (22) would
 derate the limits to zero or below), a vehicle that does not fit in the roadway, an
 obstacle, the grasp pipe or the arm's mount centred outside it (in the rock), more than
 :data:`MAX_OBSTACLES` obstacles or :data:`MAX_CLOUD_POINTS` generated points (the time of a
@@ -231,7 +231,7 @@ def load_problem(path: str | Path) -> Problem:
     if pipe.mass >= robot.payload_capacity:
         raise top.error("pipe.mass", f"{pipe.mass:g} kg is not below the arm's "
                                      f"robot.payload_capacity {robot.payload_capacity:g} kg "
-                                     "(eq 22 derates the limits by 1 - mass/capacity)")
+                                     "(eq (22) derates the limits by 1 - mass/capacity)")
     scene = _scene(top.sub("scene"), base_dir)
     centre_in_roadway(top, "robot.mount.xyz", robot.mount_xyz,
                        (scene.roadway_length, scene.roadway_width, scene.roadway_height,

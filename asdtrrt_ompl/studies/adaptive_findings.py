@@ -119,7 +119,7 @@ def _control(runs: pd.DataFrame, v: Variant, same: int, pairs: int) -> str:
     trees = ("the very trees of the fixed step" if same == pairs else
              f"the fixed step's very trees in {same}/{pairs} runs")
     return (f" Growing {trees}, its time ratio {_r(t.ratio)} (p {_p(t.p_value)}) is what "
-            "timing noise and its extra N_obs queries (eq 11) alone make of a time "
+            "timing noise and its extra N_obs queries (eq (11)) alone make of a time "
             "comparison here.")
 
 

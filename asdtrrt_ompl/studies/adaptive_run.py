@@ -41,7 +41,7 @@ from asdtrrt_ompl.studies.tables import write_tables
 ROADWAY_DEFAULT = "roadway-transport"
 #: Prefix of the study's shard logs (``logs/adaptive-step-<experiment>.s<k>.log``).
 LOG_PREFIX = "adaptive-step-"
-#: Fig 7 compares these variants (fixed, and eq 12 as printed with either alpha); all with
+#: Fig 7 compares these variants (fixed, and eq (12) as printed with either alpha); all with
 #: corner cutting, so both the raw and the cut path exist.
 FIG7_VARIANTS = ("AS-fixed+cut", "AS-printed-paper+cut", "AS-printed-query+cut")
 #: Where the study writes (for the output directory's checks).

@@ -1,4 +1,4 @@
-"""Does AS-DTRRT's adaptive step (paper eqs 10-12) act? The variants, their table and findings.
+"""Does AS-DTRRT's adaptive step (paper eqs (10)-(12)) act? The variants, their table and findings.
 
 The paper's Fig 7 claims the adaptive step cuts nodes (85 -> 14) and time (0.6 -> 0.2 s).
 This study runs AS-DTRRT (APF guidance and the shrink-retry of §3.1.2 on) with five step
@@ -65,7 +65,7 @@ class StepSetting:
 
     def describe(self, paper_alpha: float) -> str:
         if not self.adaptive:
-            return "fixed step S0 (eqs 10-12 off)"
+            return "fixed step S0 (eqs (10)-(12) off)"
         alpha = ("query-scaled alpha = ln(10)/D" if self.alpha == "query"
                  else f"paper's alpha = {paper_alpha:.6g} per state unit")
         form = ("eq (12) as printed, rho = 1 - exp(-alpha d)" if self.rho_form == "printed"

@@ -44,7 +44,7 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
                    first_trial: int = 0) -> pd.DataFrame:
     """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
     ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
-    retiming, eqs 19-20, of the same joint path), planning_time [s].
+    retiming, eqs (19)-(20), of the same joint path), planning_time [s].
 
     ``configs`` are :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is
     polled before every trial, ``report`` gets one line per finished trial.  Trials are
@@ -102,7 +102,7 @@ PAPER_TABLE3_CHANGE = {"RRTstar": ("RRT*", -20.22, -21.17), "DTRRT": ("D-RRT", -
 #: Retimings of the whole-task table: (title, time column, path column).
 TASK_RETIMINGS = (("TOPP-RA (time-optimal under the joint limits)", "operation_time",
                    "ee_path_mm"),
-                  ("quintic segments, the paper's retiming (eqs 19-20), same joint path",
+                  ("quintic segments, the paper's retiming (eqs (19)-(20)), same joint path",
                    "quintic_operation_time", "quintic_ee_path_mm"))
 
 

@@ -2,7 +2,7 @@
 
 Planned carried segments (a2→f, f→d): an ``og.SimpleSetup`` over the reduced space
 s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.collision.carry` (pipe level on every state and
-motion, eqs 15-18 made exact), solved by the chosen planner, corner-cut by
+motion, eqs (15)-(18) made exact), solved by the chosen planner, corner-cut by
 :func:`asdtrrt_ompl.planners.corner_cutting.shorten` (the same post-processing for every planner,
 fully checked by the segment's swept validator), mapped to joints and densified by bisection
 in s until every joint chord keeps the pipe within
@@ -23,7 +23,7 @@ paper's literal 0.8 per mm converts the same way as the step, α = 0.8 mm⁻¹ �
 state unit (:func:`paper_alpha`), which makes ρ ≈ 1 except within a millimetre of the
 target, as in the paper's units.  AS-DTRRT gets an
 :class:`~asdtrrt_ompl.planners.arm_environment.ArmEnvironment` (Jᵀ F repulsion at control
-points on links and pipe, N_obs of eq 11).
+points on links and pipe, N_obs of eq (11)).
 
 The suite's planners get the per-segment seed the caller derives; stock planners draw from
 OMPL's global RNG, which the caller seeds once per process.

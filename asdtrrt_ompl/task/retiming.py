@@ -1,13 +1,13 @@
 """Retiming of the task's joint path: two rest-to-rest phases, the carried one derated.
 
-Retiming (§3.3, §4.2, eq 22)
+Retiming (§3.3, §4.2, eq (22))
 ----------------------------
 Two phases, each rest to rest (zero velocity at grasp and release): the free phase a1→c1
 with the unloaded limits (20 °/s, 20 °/s², 250 mm/s, 250 mm/s²) and the carried phase
 c2→…→e with the limits derated by eq (22), (1 − m/m_max) with m = 200 kg and m_max the
 file's payload capacity.  TOPP-RA (``retime.retime_toppra``) re-checks its spline every
 10 ms with the phase's checker plus, carried, the pipe tilt ≤ :data:`RETIME_TILT` and
-repairs it; the quintic alternative (eqs 19-20, ``retime.retime_quintic``) stops at every
+repairs it; the quintic alternative (eqs (19)-(20), ``retime.retime_quintic``) stops at every
 waypoint of the same joint path.  Both are sampled at the 100 ms control cycle for the CSV
 (:mod:`asdtrrt_ompl.outputs.plan_outputs`).
 """

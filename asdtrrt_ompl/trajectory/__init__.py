@@ -6,7 +6,7 @@ starts and ends at rest:
 * :func:`retime_toppra` — time-optimal path parametrisation by reachability analysis
   (TOPP-RA) of a cubic spline through the waypoints, re-checked against the caller's
   validity test and repaired where the spline leaves checked space;
-* :func:`retime_quintic` — the paper's method (§3.3.1, eqs 19-20): one rest-to-rest quintic
+* :func:`retime_quintic` — the paper's method (§3.3.1, eqs (19)-(20)): one rest-to-rest quintic
   polynomial per segment, each as short as the limits allow.
 
 Limits are those of the paper's §4.2, derated for the carried load by eq (22) with
@@ -18,7 +18,7 @@ Modules:
   preparation and sampling helpers;
 * ``limits`` — limit validation and the eq (22) derating;
 * ``toppra_retime`` — :func:`retime_toppra` and its limit and validity repair;
-* ``quintic`` — :func:`retime_quintic` and ``quintic_segment_duration`` (eqs 19-20).
+* ``quintic`` — :func:`retime_quintic` and ``quintic_segment_duration`` (eqs (19)-(20)).
 """
 
 from asdtrrt_ompl.trajectory.limits import derated_limits

@@ -2,7 +2,7 @@
 
 The unloaded limits are the paper's §4.2 (revolute 20 °/s, 20 °/s²; prismatic 250 mm/s,
 250 mm/s², in SI in the problem file); while the pipe is carried they are scaled by
-``1 - m/m_max`` (eq 22).
+``1 - m/m_max`` (eq (22)).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The paper's retimer (Liu, Hu, Xie 2026, §3.3.1, eqs 19-20): a quintic per segment.
+"""The paper's retimer (Liu, Hu, Xie 2026, §3.3.1, eqs (19)-(20)): a quintic per segment.
 
 Every segment between consecutive waypoints is one rest-to-rest quintic polynomial, as
 short as the joint velocity and acceleration limits allow.  The durations are closed-form
@@ -27,8 +27,8 @@ QUINTIC_PEAK_ACCELERATION = 10.0 / math.sqrt(3.0)
 def quintic_segment_duration(displacement, v_max, a_max) -> float:
     """Shortest duration of a rest-to-rest quintic within the limits.
 
-    For ``q(t) = q0 + D h(t/T)``, ``h(x) = 10x³ - 15x⁴ + 6x⁵`` (eq 19 with v = a = 0 at both
-    ends), ``max |q̇| = 1.875 |D|/T`` and ``max |q̈| = (10/√3) |D|/T²`` (eq 20), so
+    For ``q(t) = q0 + D h(t/T)``, ``h(x) = 10x³ - 15x⁴ + 6x⁵`` (eq (19) with v = a = 0 at both
+    ends), ``max |q̇| = 1.875 |D|/T`` and ``max |q̈| = (10/√3) |D|/T²`` (eq (20)), so
 
         T = max_j max(1.875 |D_j| / v_max_j, sqrt(5.7735 |D_j| / a_max_j)).
     """
@@ -39,7 +39,7 @@ def quintic_segment_duration(displacement, v_max, a_max) -> float:
 
 
 def retime_quintic(waypoints, v_max, a_max) -> Trajectory:
-    """The paper's retimer (§3.3.1, eqs 19-20): one rest-to-rest quintic per segment.
+    """The paper's retimer (§3.3.1, eqs (19)-(20)): one rest-to-rest quintic per segment.
 
     Between consecutive waypoints every joint follows
     ``q(t) = q_k + (q_{k+1} - q_k)(10x³ - 15x⁴ + 6x⁵)``, ``x = t/T_k``: eq (19) with the

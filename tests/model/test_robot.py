@@ -1,4 +1,5 @@
-"""The arm: DH model, FK, closed-form IK (eqs 1-6), limits (eq 22), Jacobians, bounds, pairs."""
+"""The arm: DH model, FK, closed-form IK (eqs (1)-(6)), limits (eq (22)), Jacobians, bounds,
+pairs."""
 
 from __future__ import annotations
 
@@ -155,21 +156,21 @@ def test_ik_round_trips_fk_on_1000_random_poses(robot):
     assert n_branches >= 2000         # the wrist flip (+-theta5) is always returned
 
 
-def test_ik_matches_paper_eqs_1_to_6_as_corrected(robot, problem):
-    """Eqs (1)-(6) evaluated as documented in robot.py agree with the table's FK; the
+def test_ik_matches_the_corrected_closed_form(robot, problem):
+    """eqs (1)-(6) evaluated as documented in robot.py agree with the table's FK; the
     printed eq (1) (atan2(p_x, p_y)) does not."""
     dh = problem.robot.dh
     a1, a2, d1 = dh[1].a, dh[2].a, dh[0].d
     M_inv = np.linalg.inv(robot.mount)
     rng = np.random.default_rng(5)
-    printed_eq1_wrong = 0
+    printed_atan2_order_wrong = 0
     for q in robot.random_configuration(rng, 200):
         T0 = M_inv @ robot.fk(q)
         n, o, a = T0[:3, 0], T0[:3, 1], T0[:3, 2]
         px, py, pz = T0[:3, 3] - (dh[5].d + robot.tcp_offset) * a      # wrist centre
         c1, s1, c2, s2 = math.cos(q[0]), math.sin(q[0]), math.cos(q[1]), math.sin(q[1])
         assert abs(_wrap(math.atan2(py, px) - q[0])) < 1e-9                           # (1)
-        printed_eq1_wrong += abs(_wrap(math.atan2(px, py) - q[0])) > 1e-3
+        printed_atan2_order_wrong += abs(_wrap(math.atan2(px, py) - q[0])) > 1e-3
         A, B, C = math.hypot(px, py) - a1, pz - d1, a2
         theta2 = math.atan2(B, A) + math.acos(C / math.hypot(A, B))                    # (2)
         assert abs(theta2 - q[1]) < 1e-7
@@ -182,7 +183,7 @@ def test_ik_matches_paper_eqs_1_to_6_as_corrected(robot, problem):
         theta6 = math.atan2((o[0] * c1 * s2 - o[2] * c2 + o[1] * s1 * s2) / s5,
                             (-n[0] * c1 * s2 + n[2] * c2 - n[1] * s1 * s2) / s5)       # (6)
         assert abs(_wrap(theta4 - q[3])) < 1e-8 and abs(_wrap(theta6 - q[5])) < 1e-8
-    assert printed_eq1_wrong > 190
+    assert printed_atan2_order_wrong > 190
 
 
 def test_ik_singular_wrist(robot):
@@ -251,7 +252,7 @@ def test_key_pose_has_ik_solution_within_limits(robot, problem, name):
 
 
 # -- limits, orientation helpers ----------------------------------------------------------
-def test_derating_eq22(robot, problem):
+def test_load_derating(robot, problem):
     v0, a0 = problem.robot.max_velocity, problem.robot.max_acceleration
     np.testing.assert_allclose(robot.velocity_limits(0.0), v0)
     m, m_max = problem.pipe.mass, problem.robot.payload_capacity
@@ -259,7 +260,7 @@ def test_derating_eq22(robot, problem):
     np.testing.assert_allclose(robot.acceleration_limits(m), a0 * (1 - m / m_max))
     np.testing.assert_allclose(robot.velocity_limits(200.0), 0.75 * v0)   # 200 of 800 kg
     for bad in (m_max, m_max + 1.0, -1.0):
-        with pytest.raises(ValueError, match="eq 22"):
+        with pytest.raises(ValueError, match="eq (22)"):
             robot.velocity_limits(bad)
 
 

@@ -252,7 +252,7 @@ def test_ablation_all_off_is_a_plain_dual_tree_rrt():
 
 
 def test_fixed_step_and_shrink_retry_are_separate_switches():
-    """adaptive_step=False fixes the step (eqs 10-12 off) but keeps §3.1.2's retry."""
+    """adaptive_step=False fixes the step (eqs (10)-(12) off) but keeps §3.1.2's retry."""
     ss, env = point_problem(2)
     fixed = ASDTRRT(ss.getSpaceInformation(), seed=9, adaptive_step=False, environment=env)
     ss.setPlanner(fixed)
@@ -288,7 +288,7 @@ def test_rho_forms_and_the_query_scaled_alpha():
         ASDTRRT(point_problem(2)[0].getSpaceInformation(), rho_form="both")
 
 
-def test_adaptive_step_uses_eq10_range_and_shrinks():
+def test_adaptive_step_range_and_shrinks():
     ss, env = point_problem(2)
     planner = ASDTRRT(ss.getSpaceInformation(), seed=9, environment=env)
     ss.setPlanner(planner)
@@ -450,7 +450,7 @@ def test_corner_cuts_shorten_beyond_vertex_shortcuts():
 
 
 class ConstantPushEnvironment(NoEnvironment):
-    """Eq (8) gone wild: an enormous repulsion straight back toward the start everywhere."""
+    """eq (8) gone wild: an enormous repulsion straight back toward the start everywhere."""
 
     def repulsion(self, x, phi_rep, d0):
         return -1e6 * np.ones(len(x))

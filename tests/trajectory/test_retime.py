@@ -52,7 +52,7 @@ def time_scaled(traj: Trajectory, c: float) -> Trajectory:
     )
 
 
-def test_derated_limits_eq22():
+def test_derated_limits_for_the_load():
     v, a = derated_limits(V_MAX, A_MAX, load_mass=200.0, payload_capacity=800.0)
     np.testing.assert_allclose(v, 0.75 * V_MAX)
     np.testing.assert_allclose(a, 0.75 * A_MAX)
