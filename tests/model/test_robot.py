@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from pathlib import Path
 
 import coal
@@ -260,7 +261,7 @@ def test_load_derating(robot, problem):
     np.testing.assert_allclose(robot.acceleration_limits(m), a0 * (1 - m / m_max))
     np.testing.assert_allclose(robot.velocity_limits(200.0), 0.75 * v0)   # 200 of 800 kg
     for bad in (m_max, m_max + 1.0, -1.0):
-        with pytest.raises(ValueError, match=r"eq \(22\)"):
+        with pytest.raises(ValueError, match=re.escape("eq (22)")):
             robot.velocity_limits(bad)
 
 
