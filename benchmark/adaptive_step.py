@@ -37,6 +37,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.errors import AsdtrrtError, UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -49,17 +50,21 @@ def parse_args(argv=None):
     ap.add_argument("--experiment", default=None,
                     help="experiment to study (default: the 2-D map's one; roadway-transport)"
                     "; with --trend: the experiment to draw (default: every one)")
-    ap.add_argument("--runs", type=int, default=None, help="default: the problem's")
-    ap.add_argument("--time", type=float, default=None, help="s per run; default: problem's")
-    ap.add_argument("--seed", type=int, default=1, help="campaign seed (default 1)")
-    ap.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
-    ap.add_argument("--fig-run", type=int, default=0, help="run drawn in fig7_trees.png")
+    ap.add_argument("--runs", type=argtypes.positive_int, default=None,
+                    help="default: the problem's")
+    ap.add_argument("--time", type=argtypes.positive_float, default=None,
+                    help="s per run; default: problem's")
+    ap.add_argument("--seed", type=argtypes.seed, default=1, help="campaign seed (default 1)")
+    ap.add_argument("--jobs", type=argtypes.positive_int, default=1,
+                    help="worker processes (default 1)")
+    ap.add_argument("--fig-run", type=argtypes.nonnegative_int, default=0,
+                    help="run drawn in fig7_trees.png")
     ap.add_argument("--out", required=True, help="output directory (new or empty)")
     ap.add_argument("--force", action="store_true",
                     help="replace this tool's own earlier outputs in --out")
     ap.add_argument("--trend", metavar="DB", default=None,
                     help="draw the Fig 9 trend chart of this benchmark database instead")
-    ap.add_argument("--planners", default=None,
+    ap.add_argument("--planners", default=None, type=argtypes.name_list,
                     help="with --trend: comma-separated planners, in this order")
     return ap.parse_args(argv)
 

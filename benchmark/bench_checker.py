@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.collision import reference as ref
 from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
 from asdtrrt_ompl.collision.checker import CollisionChecker
@@ -92,10 +93,10 @@ def _state(si, x):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("problem", nargs="?", default=str(ROOT / "problems" / "roadway.yaml"))
-    ap.add_argument("--states", type=int, default=20000)
-    ap.add_argument("--motions", type=int, default=300)
-    ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--states", type=argtypes.positive_int, default=20000)
+    ap.add_argument("--motions", type=argtypes.positive_int, default=300)
+    ap.add_argument("--repeat", type=argtypes.positive_int, default=3)
+    ap.add_argument("--seed", type=argtypes.seed, default=1)
     ap.add_argument("--out", default=str(ROOT / "results" / "checker" / "bench.md"))
     args = ap.parse_args(argv)
     R = args.repeat

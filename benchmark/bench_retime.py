@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.trajectory import derated_limits, limit_ratios, retime_quintic, retime_toppra
 from asdtrrt_ompl.trajectory.trajectory import polyline_distance
 
@@ -33,13 +34,16 @@ def random_polyline(rng: np.random.Generator, n: int, step: float) -> np.ndarray
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--paths", type=int, default=10)
-    ap.add_argument("--waypoints", type=int, default=12)
-    ap.add_argument("--step", type=float, default=0.5, help="max per-joint step [rad or m]")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--load", type=float, default=0.0, help="carried mass m [kg], eq (22)")
-    ap.add_argument("--capacity", type=float, default=800.0, help="m_max [kg], eq (22)")
-    ap.add_argument("--tube", type=float, default=None,
+    ap.add_argument("--paths", type=argtypes.positive_int, default=10)
+    ap.add_argument("--waypoints", type=argtypes.positive_int, default=12)
+    ap.add_argument("--step", type=argtypes.positive_float, default=0.5,
+                    help="max per-joint step [rad or m]")
+    ap.add_argument("--seed", type=argtypes.seed, default=1)
+    ap.add_argument("--load", type=argtypes.nonnegative_float, default=0.0,
+                    help="carried mass m [kg], eq (22)")
+    ap.add_argument("--capacity", type=argtypes.positive_float, default=800.0,
+                    help="m_max [kg], eq (22)")
+    ap.add_argument("--tube", type=argtypes.positive_float, default=None,
                     help="also run the repair loop with this tube radius [joint units]")
     args = ap.parse_args(argv)
 

@@ -21,6 +21,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
+
 ROOT = Path(__file__).resolve().parents[1]
 PLANNERS = ("BiTRRT", "RRTConnect")
 
@@ -28,9 +30,12 @@ PLANNERS = ("BiTRRT", "RRTConnect")
 def parse_args(argv):
     ap = argparse.ArgumentParser(prog="benchmark/bitrrt_vs_rrtconnect.py",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=20, help="runs per planner (default 20)")
-    ap.add_argument("--time", type=float, default=10.0, help="time limit per run [s]")
-    ap.add_argument("--seed", type=int, default=1, help="scene and campaign seed (default 1)")
+    ap.add_argument("--runs", type=argtypes.positive_int, default=20,
+                    help="runs per planner (default 20)")
+    ap.add_argument("--time", type=argtypes.positive_float, default=10.0,
+                    help="time limit per run [s]")
+    ap.add_argument("--seed", type=argtypes.seed, default=1,
+                    help="scene and campaign seed (default 1)")
     ap.add_argument("--out", default=str(ROOT / "results" / "bitrrt"),
                     help="output directory (default: results/bitrrt)")
     ap.add_argument("--force", action="store_true",

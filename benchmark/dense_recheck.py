@@ -22,6 +22,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
+
 ROOT = Path(__file__).resolve().parents[1]
 PLANNERS = ("ASDTRRT", "ASDTRRT-raw", "RRTConnect", "RRTConnect+cut", "RRTConnect+simplify",
             "BiTRRT")
@@ -46,9 +48,11 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     ap = argparse.ArgumentParser(prog="benchmark/dense_recheck.py",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=20, help="solves per planner (default 20)")
-    ap.add_argument("--seed", type=int, default=1, help="seed (default 1)")
-    ap.add_argument("--time", type=float, default=5.0, help="time limit per solve [s]")
+    ap.add_argument("--runs", type=argtypes.positive_int, default=20,
+                    help="solves per planner (default 20)")
+    ap.add_argument("--seed", type=argtypes.seed, default=1, help="seed (default 1)")
+    ap.add_argument("--time", type=argtypes.positive_float, default=5.0,
+                    help="time limit per solve [s]")
     ap.add_argument("--out", default=str(ROOT / "results" / "dense-recheck"))
     ap.add_argument("--force", action="store_true",
                     help="replace this script's earlier outputs in --out (never other files)")

@@ -39,6 +39,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.errors import UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,14 +52,16 @@ def parse_args(argv=None):
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--problem", default=str(ROOT / "problems" / "plane2d.yaml"),
                     help="the 2-D map (default: problems/plane2d.yaml)")
-    ap.add_argument("--runs", type=int, default=None, help="default: the problem's (50)")
-    ap.add_argument("--time", type=float, default=None, help="s per run; default: problem's")
-    ap.add_argument("--seed", type=int, default=1, help="campaign seed (default 1)")
+    ap.add_argument("--runs", type=argtypes.positive_int, default=None,
+                    help="default: the problem's (50)")
+    ap.add_argument("--time", type=argtypes.positive_float, default=None,
+                    help="s per run; default: problem's")
+    ap.add_argument("--seed", type=argtypes.seed, default=1, help="campaign seed (default 1)")
     ap.add_argument("--out", default=None, help="output directory (default: results/plane2d "
                     "of this repository, replacing this script's earlier outputs there)")
     ap.add_argument("--force", action="store_true", help="write into a non-empty --out, "
                     "replacing this script's earlier outputs there (never other files)")
-    ap.add_argument("--planners", default=",".join(TABLE2_PLANNERS),
+    ap.add_argument("--planners", default=",".join(TABLE2_PLANNERS), type=argtypes.name_list,
                     help="comma-separated display names of packaged planner files "
                     f"(default: {','.join(TABLE2_PLANNERS)})")
     return ap.parse_args(argv)

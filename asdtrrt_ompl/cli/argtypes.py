@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 
 #: Largest seed (seeds are 32-bit, as most generators take them).
 MAX_SEED = 2**32 - 1
@@ -68,12 +69,12 @@ def samples(text: str) -> int:
 # -- the benchmark's options (asdtrrt bench, benchmark/run.py) ------------------------------
 def positive_int(text: str) -> int:
     """A whole number of at least 1 (runs, jobs)."""
-    return _in_range(_int(text), 1, None, "at least 1")
+    return _in_range(_whole(text), 1, None, "at least 1")
 
 
 def nonnegative_int(text: str) -> int:
-    """A whole number of at least 0 (the campaign seed)."""
-    return _in_range(_int(text), 0, None, ">= 0")
+    """A whole number of at least 0 (a run index)."""
+    return _in_range(_whole(text), 0, None, ">= 0")
 
 
 def positive_float(text: str) -> float:
@@ -83,8 +84,43 @@ def positive_float(text: str) -> float:
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
     if not value > 0 or value != value or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text[:30]}")
     return value
 
-__all__ = ["MAX_SAMPLES", "MAX_SECONDS", "MAX_SEED", "nonnegative_int", "positive_float",
-           "positive_int", "samples", "seconds", "seed"]
+
+def nonnegative_float(text: str) -> float:
+    """A finite number of at least 0 (a carried mass [kg])."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text[:30]!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text[:30]}")
+    return value
+
+
+def name_list(text: str) -> str:
+    """A comma-separated list of names (``--planners``): no empty name, none twice."""
+    names = [n.strip() for n in text.split(",")]
+    if not any(names):
+        raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text[:30]!r}")
+    if not all(names):
+        raise argparse.ArgumentTypeError(f"an empty name in {text[:60]!r} (a stray comma?)")
+    if len(set(names)) != len(names):
+        raise argparse.ArgumentTypeError(f"a name given twice in {text[:60]!r}")
+    return ",".join(names)
+
+
+def directory(text: str) -> str:
+    """An existing directory (``--planner-dir``)."""
+    if not text:
+        raise argparse.ArgumentTypeError("expected a directory, got ''")
+    if not os.path.exists(text):
+        raise argparse.ArgumentTypeError(f"{text[:80]}: no such directory")
+    if not os.path.isdir(text):
+        raise argparse.ArgumentTypeError(f"{text[:80]}: not a directory")
+    return text
+
+__all__ = ["MAX_SAMPLES", "MAX_SECONDS", "MAX_SEED", "directory", "name_list",
+           "nonnegative_float", "nonnegative_int", "positive_float", "positive_int", "samples",
+           "seconds", "seed"]

@@ -55,17 +55,17 @@ SWITCHES = (
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The options of ``benchmark/run.py`` and ``asdtrrt bench`` (one list for both)."""
     p.add_argument("problem", help="problem file (problems/roadway.yaml, problems/plane2d.yaml)")
-    p.add_argument("--planners", help="comma-separated display names (default: every file in "
-                   "--planner-dir)")
-    p.add_argument("--planner-dir", default=None,
+    p.add_argument("--planners", type=argtypes.name_list,
+                   help="comma-separated display names (default: every file in --planner-dir)")
+    p.add_argument("--planner-dir", default=None, type=argtypes.directory,
                    help="directory of planner YAML files (default: the package's, also at "
                    "planners/)")
     p.add_argument("--runs", type=argtypes.positive_int, help="runs per planner and experiment "
                    "(default: the problem's; with --resume: runs to add)")
     p.add_argument("--time", type=argtypes.positive_float, help="time limit per run [s] (default: "
                    "the problem's)")
-    p.add_argument("--seed", type=argtypes.nonnegative_int, default=None,
-                   help="campaign seed (default 0)")
+    p.add_argument("--seed", type=argtypes.seed, default=None,
+                   help=f"campaign seed in 0..{argtypes.MAX_SEED} (default 0)")
     p.add_argument("--jobs", type=argtypes.positive_int, default=1,
                    help="shards run at once, each in its own worker process (with "
                    "--scheduler: shards per experiment)")
@@ -80,8 +80,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     mode.add_argument("--resume", action="store_true",
                       help="add runs to the campaign in --out (same protocol; run numbers "
                       "continue; earlier runs are kept)")
+    talk = p.add_mutually_exclusive_group()
     for flag, text in SWITCHES:
-        p.add_argument(flag, action="store_true", help=text)
+        (talk if flag in ("--quiet", "--verbose") else p).add_argument(
+            flag, action="store_true", help=text)
 
 
 def build_parser(prog: str = "run.py") -> argparse.ArgumentParser:
