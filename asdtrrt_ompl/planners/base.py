@@ -10,12 +10,18 @@ here the same behaviour instead:
 * exceptions raised while solving become a ``CRASH`` status with the message logged,
   because an exception escaping ``solve`` aborts OMPL's whole Benchmark;
 * counters (``self.counters``) readable after a run, which the benchmark records as run
-  properties.
+  properties;
+* the problem checked before any search, as OMPL's RRTConnect does: a goal that is not a
+  ``GoalSampleableRegion`` is ``UNRECOGNIZED_GOAL_TYPE``, a goal whose states are all out of
+  bounds or invalid is ``INVALID_GOAL`` and starts that all are ``INVALID_START``, at once
+  instead of after the whole time limit; a new problem definition (``setProblemDefinition``
+  without ``clear()``) drops the old problem's search data.
 """
 
 from __future__ import annotations
 
 import inspect
+import math
 import traceback
 from typing import ClassVar
 
@@ -25,6 +31,61 @@ import ompl.util as ou
 
 from asdtrrt_ompl.planners.params import ParamTable, declare
 from asdtrrt_ompl.planners.seeding import check_seed, draw_global_seed
+
+
+def check_bounds(name: str, space: ob.RealVectorStateSpace, *, set_up: bool = False) -> None:
+    """Refuse (ValueError, one line) bounds a sampler cannot draw from: a NaN or infinite
+    bound, and once the space is in use (``set_up``) a dimension with low >= high."""
+    bounds = space.getBounds()
+    for k, (lo, hi) in enumerate(zip(bounds.low, bounds.high, strict=True)):
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise ValueError(f"{name} plans in a bounded space: dimension {k} has bounds "
+                             f"[{lo:g}, {hi:g}] (set finite bounds on the state space)")
+        if set_up and not lo < hi:
+            raise ValueError(f"{name}: dimension {k} has bounds [{lo:g}, {hi:g}] (lower "
+                             "bound not below upper bound)")
+
+
+def _finite(state, dim: int) -> bool:
+    return all(math.isfinite(state[k]) for k in range(dim))
+
+
+def problem_status(planner: ob.Planner, si: ob.SpaceInformation) -> ob.PlannerStatus | None:
+    """The status a solve must return at once for ``planner``'s problem, or None.
+
+    What OMPL's RRTConnect finds before it searches (a goal of an unknown type, no start or
+    no goal state within bounds and valid), and one thing it misses (a NaN state passes
+    OMPL's bound and validity checks), so that every Python planner answers alike whatever
+    it does with its states.  The problem is read through a :class:`ob.PlannerInputStates`
+    of its own (the planner's stays untouched; never ``getStartState(i)``, see
+    ``docs/ompl-2.0.1-notes.md``); goal states are drawn only from a goal made of a fixed
+    set of them (``GoalState``, ``GoalStates``), so a region sampled on demand is left to
+    the planner.
+    """
+    pdef = planner.getProblemDefinition()
+    name = planner.getName()
+    goal = pdef.getGoal() if pdef is not None else None
+    if goal is None or not goal.hasType(ob.GoalType.GOAL_SAMPLEABLE_REGION):
+        ou.OMPL_ERROR(f"{name}: the goal must be a GoalSampleableRegion")
+        return ob.PlannerStatus(ob.PlannerStatus.UNRECOGNIZED_GOAL_TYPE)
+    dim = si.getStateDimension()
+    states = ob.PlannerInputStates()
+    states.use(pdef)
+    starts = []
+    while (state := states.nextStart()) is not None:
+        starts.append(_finite(state, dim))
+    if not any(starts):
+        ou.OMPL_ERROR(f"{name}: no start state is within bounds, finite and valid")
+        return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
+    if isinstance(goal, ob.GoalState | ob.GoalStates):
+        # Bounded by the goal's state count: every one is tried once.
+        ptc = ob.timedPlannerTerminationCondition(1.0)
+        while (state := states.nextGoal(ptc)) is not None:
+            if _finite(state, dim):
+                return None
+        ou.OMPL_ERROR(f"{name}: no goal state is within bounds, finite and valid")
+        return ob.PlannerStatus(ob.PlannerStatus.INVALID_GOAL)
+    return None
 
 
 def termination_condition(ptc):
@@ -127,11 +188,13 @@ class PythonPlanner(ob.Planner):
         if not isinstance(space, ob.RealVectorStateSpace):
             raise TypeError(f"{name} plans in a RealVectorStateSpace, got "
                             f"{type(space).__name__}")
+        check_bounds(name, space)
         values = {**self.PARAMS.defaults(), **self.PARAMS.check(name, params)}
         super().__init__(si, name)
         self._si = si
         self._space = space
         self._is_setup = False
+        self._problem = None  # the problem definition the search data belongs to
         self.counters: dict[str, float] = {}
         self.last_error: str | None = None
         for key, value in values.items():
@@ -180,9 +243,16 @@ class PythonPlanner(ob.Planner):
         """
         try:
             ptc = termination_condition(ptc)
+            pdef = self.getProblemDefinition()
+            if self._problem is not None and pdef is not self._problem:
+                self.clear()  # a new problem: the old one's trees must not answer it
             if not self._is_setup:
                 self.setup()
             self.check_parameters()
+            self._problem = pdef
+            status = problem_status(self, self._si)
+            if status is not None:
+                return status
             return self._solve(ptc)
         except Exception as exc:  # noqa: BLE001 - must never escape into OMPL's Benchmark
             self.counters["crashed"] = 1.0
@@ -196,6 +266,7 @@ class PythonPlanner(ob.Planner):
 
     def setup(self):
         super().setup()
+        check_bounds(self.getName(), self._space, set_up=True)
         self.check_parameters()
         self._setup()
         self._is_setup = True
