@@ -38,6 +38,7 @@ from asdtrrt_ompl.problem.roadway_rules import (
     OCTREE_HALF_SPAN,
     centre_in_roadway,
     scanner_inside,
+    usable_limits,
     vehicle_fits,
 )
 from asdtrrt_ompl.problem.units import DEG, MM
@@ -228,10 +229,7 @@ def load_problem(path: str | Path) -> Problem:
     name = top.string("name")
     robot = _robot(top.sub("robot"))
     pipe = _pipe(top.sub("pipe"))
-    if pipe.mass >= robot.payload_capacity:
-        raise top.error("pipe.mass", f"{pipe.mass:g} kg is not below the arm's "
-                                     f"robot.payload_capacity {robot.payload_capacity:g} kg "
-                                     "(eq (22) derates the limits by 1 - mass/capacity)")
+    usable_limits(top, robot.joints, robot.payload_capacity, pipe.mass)
     scene = _scene(top.sub("scene"), base_dir)
     centre_in_roadway(top, "robot.mount.xyz", robot.mount_xyz,
                        (scene.roadway_length, scene.roadway_width, scene.roadway_height,

@@ -8,7 +8,7 @@ floor and roof (their thickness included); along x the section is open.
 from __future__ import annotations
 
 from asdtrrt_ompl.problem.fields import Fields
-from asdtrrt_ompl.problem.units import MM
+from asdtrrt_ompl.problem.units import DEG, MM
 
 #: Largest length or coordinate [mm] of the file (100 m: a roadway section, not a mine).
 MAX_LENGTH_MM = 1e5
@@ -18,6 +18,15 @@ MAX_ANGLE_DEG = 3600.0
 MAX_RATE = 1e6
 #: Largest mass or payload [kg].
 MAX_MASS = 1e6
+#: The least usable joint speed [deg/s, mm/s] and acceleration [deg/s^2, mm/s^2] of a
+#: revolute and a prismatic joint, unloaded and derated by eq (22) while the pipe is carried
+#: (``v_max (1 - m/m_max)``).  Below it the task is impractically slow and costly to
+#: compute: the retimed trajectory and its dense re-check scale with 1/speed (760 of 800 kg
+#: leaves the shipped arm 1 deg/s: a 180 s task retimed in 17 s; 799.9 kg leaves
+#: 0.0025 deg/s: hours of motion, and no output for many minutes while it is retimed).  Such
+#: a file is refused rather than warned about: no use of such a plan is known, and the user
+#: would only wait for it.
+MIN_SPEED = {"revolute": 0.5, "prismatic": 5.0}
 #: Most primitive obstacles (each costs collision-grid and checker time; 3000 take over a
 #: minute to check; dense clutter belongs in the point cloud).
 MAX_OBSTACLES = 500
@@ -27,6 +36,36 @@ OCTREE_HALF_SPAN = 2**15
 #: sensor model is :mod:`asdtrrt_ompl.model.pointcloud`; the loader checks that the scanner
 #: is inside the roadway, which fails at once when sizes are given in metres).
 SENSOR_HEIGHT = 0.8
+
+
+def usable_limits(f: Fields, joints, capacity: float, mass: float) -> None:
+    """Every joint's speed and acceleration, unloaded and derated by eq (22) for the pipe,
+    is at least :data:`MIN_SPEED`; the pipe is lighter than the payload capacity.
+
+    ``joints`` are :class:`~asdtrrt_ompl.problem.roadway.JointSpec` (SI).
+    """
+    if mass >= capacity:
+        raise f.error("pipe.mass", f"{mass:g} kg is not below the arm's "
+                                   f"robot.payload_capacity {capacity:g} kg "
+                                   "(eq (22) derates the limits by 1 - mass/capacity)")
+    share = 1.0 - mass / capacity
+    for i, joint in enumerate(joints):
+        unit, scale = ("deg", DEG) if joint.joint_type == "revolute" else ("mm", MM)
+        least = MIN_SPEED[joint.joint_type]
+        for key, value, per in (("max_velocity", joint.max_velocity, "/s"),
+                                ("max_acceleration", joint.max_acceleration, "/s^2")):
+            given = value / scale
+            if given < least:
+                raise f.error(f"robot.joints[{i}].{key}", f"{given:g} {unit}{per} is below "
+                              f"the least usable {least:g} {unit}{per} (slower, the task "
+                              "takes hours and its retiming as long)")
+            if given * share < least:
+                raise f.error("pipe.mass", f"{mass:g} kg of robot.payload_capacity "
+                              f"{capacity:g} kg leaves joint {joint.name} {given * share:.3g} "
+                              f"{unit}{per} of its {given:g} {unit}{per} while carrying "
+                              f"(eq (22): {key} x (1 - mass/capacity)), below the least "
+                              f"usable {least:g} {unit}{per}: lighten the pipe or raise the "
+                              "capacity")
 
 
 def centre_in_roadway(f: Fields, key: str, xyz, box, roadway: str = "roadway") -> None:
