@@ -1,7 +1,9 @@
 """Command line: ``python -m asdtrrt_ompl {check,workspace,export,plan,view} ...``.
 
 Also installed as the console script ``asdtrrt``.  Bad input ends in one line on stderr
-naming the file and the field, with exit status 2; a failed check or plan exits 1.
+naming the file and the field, with exit status 2; a failed check or plan exits 1; Ctrl-C
+or SIGTERM one line too, after the command's cleanup, with exit status 130 or 143
+(:mod:`asdtrrt_ompl.cli.signals`).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from asdtrrt_ompl.cli.bench import bench_command
 from asdtrrt_ompl.cli.check import check_command
 from asdtrrt_ompl.cli.export import export_command
 from asdtrrt_ompl.cli.plan import plan_command
+from asdtrrt_ompl.cli.signals import Stopped, stop_on_signals
 from asdtrrt_ompl.cli.view import view_command
 from asdtrrt_ompl.cli.workspace import workspace_command
 from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
@@ -127,7 +130,15 @@ def main(argv: list[str] | None = None) -> int:
         # bench sets the level of its own worker processes.
         _set_ompl_log_level(args.verbose)
     try:
-        return args.func(args)
+        with stop_on_signals():
+            return args.func(args)
+    except Stopped as exc:
+        print(f"asdtrrt {args.command}: stopped by {exc.name}"
+              + (f"; {exc.note}" if exc.note else ""), file=sys.stderr)
+        return exc.exit_status
+    except KeyboardInterrupt:  # before the handlers were in place
+        print(f"asdtrrt {args.command}: stopped by SIGINT", file=sys.stderr)
+        return 130
     except AsdtrrtError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2 if isinstance(exc, BAD_INPUT) else 1

@@ -7,8 +7,9 @@ import shutil
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli.signals import Stopped
 from asdtrrt_ompl.errors import CommandError
-from asdtrrt_ompl.outputs.safe_dir import STAGING_PREFIX, Layout, OutputDir
+from asdtrrt_ompl.outputs.safe_dir import STAGING_PREFIX, Layout, OutputDir, read_manifest
 
 #: Who writes a plan's directory (its manifest says so).
 TOOL = "asdtrrt plan"
@@ -17,16 +18,17 @@ TOOL = "asdtrrt plan"
 def plan_command(args) -> int:
     """``python -m asdtrrt_ompl plan PROBLEM [--planner] [--retime] [--seed] [--time] --out``.
 
-    ``--out`` is checked before planning (:mod:`asdtrrt_ompl.outputs.safe_dir`): it must be
-    a new or empty directory (with ``--force``, where the parser offers it: one holding only
-    an earlier plan's outputs, which are replaced); no other file is ever deleted or
-    replaced.  The outputs are written into a staging directory inside ``--out`` and moved
-    into place when all are written, so a failure leaves no output (and no directory, if
-    this run would have created it).  Exit 0 on success, 1 when a segment fails (the message
-    names it) or the final trajectory fails its re-check.
+    ``--out`` is checked and locked before planning (:mod:`asdtrrt_ompl.outputs.safe_dir`):
+    it must be a new or empty directory (with ``--force``, where the parser offers it: one
+    holding only an earlier plan's outputs, which are replaced once the new ones are
+    ready), and no other run may be writing into it (a second ``plan`` into the same
+    ``--out`` is refused at once); no other file is ever deleted or replaced.  The outputs
+    are written into a staging directory inside ``--out`` and moved into place when all are
+    written, so a failure or a signal leaves no output (and no directory, if this run
+    created it).  Exit 0 on success, 1 when a segment fails (the message names it) or the
+    final trajectory fails its re-check, 130/143 on Ctrl-C/SIGTERM.
     """
     from asdtrrt_ompl.collision.world import build_world
-    from asdtrrt_ompl.outputs.plan_outputs import summary_dict, write_command, write_outputs
     from asdtrrt_ompl.problem.roadway import load_problem
     from asdtrrt_ompl.task.plan import find_planner_config, run_task
 
@@ -39,7 +41,32 @@ def plan_command(args) -> int:
     out = Path(args.out)
     outputs = OutputDir(out, TOOL, Layout(exclusive=True),
                         "force" if getattr(args, "force", False) else "new",
-                        hint="give a new or empty directory").check()
+                        hint="give a new or empty directory").check().lock()
+    try:
+        return _plan(args, problem, config, retime, seed, limit, outputs, run_task,
+                     build_world)
+    except Stopped as exc:
+        outputs.unlock()
+        exc.note = _left(outputs)
+        raise
+    finally:
+        outputs.unlock()
+
+
+def _left(outputs: OutputDir) -> str:
+    """What a stopped run leaves in ``outputs`` (for the one line)."""
+    if not outputs.root.exists():
+        return f"nothing written (the new directory {outputs.root} removed again)"
+    manifest = read_manifest(outputs.root) or {}
+    if manifest.get("status") == "stopped" and manifest.get("files"):
+        return f"{outputs.root} holds this run's incomplete outputs (--force replaces them)"
+    return f"nothing written to {outputs.root}"
+
+
+def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_world) -> int:
+    from asdtrrt_ompl.outputs.plan_outputs import summary_dict, write_command, write_outputs
+
+    out = Path(args.out)
 
     def report(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
@@ -66,10 +93,10 @@ def plan_command(args) -> int:
 def _write(outputs: OutputDir, write) -> None:
     """Run ``write(directory)`` in a staging directory, then move every file it made into
     ``outputs`` (each claimed first); a failure removes what this run made."""
-    outputs.open()
     staging = outputs.root / f"{STAGING_PREFIX}{os.getpid()}"
-    staging.mkdir()
     try:
+        outputs.open()
+        staging.mkdir()
         write(staging)
         mask = os.umask(0)
         os.umask(mask)
@@ -77,12 +104,12 @@ def _write(outputs: OutputDir, write) -> None:
             # Normal modes for every output (a writer using mkstemp leaves 0600).
             os.chmod(made, 0o666 & ~mask)
             os.replace(made, outputs.claim(made.relative_to(staging)))
-    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)  # this run's own, now empty, directory
+        outputs.set_status("complete")
+    except BaseException:  # a signal too: the staging directory never stays
         shutil.rmtree(staging, ignore_errors=True)
         outputs.discard()
         raise
-    shutil.rmtree(staging, ignore_errors=True)  # this run's own, now empty, directory
-    outputs.set_status("complete")
 
 
 __all__ = ["plan_command"]

@@ -14,6 +14,11 @@ The rules every command that writes a directory follows (``benchmark/run.py`` an
   a file it did not write sits where an output would go (:class:`Layout`); every other file
   in the directory is left alone.  A manifest in a parent directory counts too, so
   ``plot.py --force`` may redraw the ``plots/`` of a benchmark directory;
+* one writer at a time: a run takes the directory's lock (:data:`LOCK`, created with
+  ``O_EXCL`` and naming the writing process) before it writes or deletes anything there
+  (:meth:`OutputDir.lock`, done by :meth:`OutputDir.open` at the latest); a second run into
+  the same directory is refused in one line while the first one lives, and a lock left by a
+  killed process is taken over;
 * files and directories get the normal modes (0666/0777 less the umask), never the private
   0600/0700 that ``tempfile.mkstemp``/``mkdtemp`` give.
 """
@@ -32,6 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.outputs.dir_lock import LOCK, acquire, alive, holder
 
 #: The manifest's file name, in every directory a tool of this package writes.
 MANIFEST = ".asdtrrt-manifest.json"
@@ -98,22 +104,6 @@ def _probe(directory: Path) -> str | None:
     return None
 
 
-def _alive(writer: object) -> int | None:
-    """The pid of a live process on this host that the manifest says is writing, or None."""
-    if not isinstance(writer, dict) or writer.get("host") != socket.gethostname():
-        return None
-    pid = writer.get("pid")
-    if not isinstance(pid, int) or pid == os.getpid() or pid <= 0:
-        return None
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return None
-    except PermissionError:
-        return pid
-    return pid
-
-
 def scratch_dir(name: str) -> Path:
     """A new directory path under the system temp directory (not created yet).
 
@@ -169,6 +159,7 @@ class OutputDir:
         self._lock = threading.Lock()
         self._ancestors: dict[Path, dict | None] = {}
         self.checked = False
+        self.locked = False
 
     # -- before any work ------------------------------------------------------------------
     def _error(self, what: str) -> UsageError:
@@ -189,6 +180,7 @@ class OutputDir:
         if root.exists() or root.is_symlink():
             if not root.is_dir():
                 raise self._error("not a directory")
+            self._refuse_live_writer()
             why = _probe(root)
             if why:
                 raise self._error(f"not writable ({why})")
@@ -214,6 +206,11 @@ class OutputDir:
         self.checked = True
         return self
 
+    def _refuse_live_writer(self) -> None:
+        pid = holder(self.root)
+        if pid is not None:
+            raise self._error(f"another process (pid {pid}) is writing into it")
+
     def _check_nonempty(self, entries: list[str]) -> None:
         shown = ", ".join(entries[:3]) + (", ..." if len(entries) > 3 else "")
         if self.mode == "new":
@@ -221,7 +218,7 @@ class OutputDir:
         if self.previous is not None and self.previous.get("tool") != self.tool:
             raise self._error(f"holds the outputs of {self.previous.get('tool')}; choose "
                               f"another {self.flag}")
-        pid = _alive((self.previous or {}).get("writer")) \
+        pid = alive((self.previous or {}).get("writer")) \
             if (self.previous or {}).get("status") == "running" else None
         if pid is not None:
             raise self._error(f"another process (pid {pid}) is writing into it")
@@ -261,7 +258,8 @@ class OutputDir:
     def owned(self, path: str | Path) -> bool:
         """Whether ``path`` is listed by a manifest of its directory or of a parent."""
         path = Path(os.path.abspath(path))
-        if path.name in (MANIFEST, _MANIFEST_TMP) or any(
+        if path.name in (MANIFEST, _MANIFEST_TMP, LOCK) or path.name.startswith(
+                LOCK + ".") or any(
                 part.startswith(STAGING_PREFIX) for part in path.parent.parts):
             return True
         if self._manifest is not None:
@@ -288,16 +286,15 @@ class OutputDir:
 
         Runs :meth:`check` first if the caller did not.
         """
-        if not self.checked:
-            self.check()
-        self.created = not self.root.exists()
-        self.root.mkdir(parents=True, exist_ok=True)
+        if not self.locked:
+            self.lock()
         if self.mode == "force":
             self._remove_own(self.root)
             if self.layout.exclusive:
                 for p in sorted(self.root.rglob("*"), reverse=True):
-                    if (p.is_file() or p.is_symlink()) and self.owned(p):
+                    if (p.is_file() or p.is_symlink()) and self.owned(p) and p.name != LOCK:
                         p.unlink()
+            self._remove_stale_staging()
         base = self.previous if (self.mode == "resume" and self.previous) else None
         self._manifest = {
             "format": _FORMAT, "tool": self.tool,
@@ -310,6 +307,49 @@ class OutputDir:
             self._manifest["meta"].update(meta)
         self.set_status("running")
         return self
+
+    def lock(self) -> OutputDir:
+        """Create the directory if needed and take its lock (:data:`LOCK`); change nothing
+        else.  Runs :meth:`check` first if the caller did not.
+
+        Raises
+        ------
+        UsageError
+            Another live process holds the lock.
+        """
+        if not self.checked:
+            self.check()
+        try:
+            self.root.mkdir(parents=True)
+            self.created = True
+        except FileExistsError:
+            self.created = False
+        pid = acquire(self.root)
+        if pid is not None:
+            raise self._error(f"another process (pid {pid}) is writing into it")
+        self.locked = True
+        return self
+
+    def unlock(self) -> None:
+        """Give the lock up; a directory :meth:`lock` created and nothing was written into
+        goes again."""
+        if not self.locked:
+            return
+        (self.root / LOCK).unlink(missing_ok=True)
+        self.locked = False
+        if self.created and self._manifest is None:
+            try:
+                self.root.rmdir()
+            except OSError:
+                pass  # something is in it: leave it
+
+    def _remove_stale_staging(self) -> None:
+        """Delete staging directories (ours by name) that a killed run left behind."""
+        import shutil
+
+        for p in self.root.iterdir():
+            if p.name.startswith(STAGING_PREFIX) and p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p, ignore_errors=True)
 
     def _remove_own(self, directory: Path) -> None:
         """Delete the files the manifests of ``directory`` (and of its listed directories)
@@ -416,13 +456,20 @@ class OutputDir:
 
     def discard(self) -> None:
         """Undo :meth:`open` when nothing was written: a directory this run created goes
-        again (with its manifest); an existing one gets its earlier manifest back."""
+        again (with its manifest); an existing one gets its earlier manifest back.  The lock
+        is given up in any case."""
         if self._manifest is None or self._manifest["files"] != (
                 (self.previous or {}).get("files", []) if self.mode == "resume" else []):
+            if self._manifest is not None:
+                self.set_status("stopped")
+            self.unlock()
             return
         manifest = self.root / MANIFEST
         if self.created:
             manifest.unlink(missing_ok=True)
+            (self.root / _MANIFEST_TMP).unlink(missing_ok=True)
+            (self.root / LOCK).unlink(missing_ok=True)
+            self.locked = False
             try:
                 self.root.rmdir()
             except OSError:
@@ -430,6 +477,7 @@ class OutputDir:
         elif self.previous is None:
             manifest.unlink(missing_ok=True)
         self._manifest = None
+        self.unlock()
 
     def set_status(self, status: str) -> None:
         """``running`` (with this process as the writer), ``complete`` or ``stopped``."""
@@ -438,6 +486,8 @@ class OutputDir:
             self._manifest["writer"] = ({"host": socket.gethostname(), "pid": os.getpid()}
                                         if status == "running" else None)
             self._write_manifest()
+        if status != "running":
+            self.unlock()
 
 
-__all__ = ["MANIFEST", "Layout", "OutputDir", "read_manifest", "scratch_dir"]
+__all__ = ["LOCK", "MANIFEST", "Layout", "OutputDir", "read_manifest", "scratch_dir"]

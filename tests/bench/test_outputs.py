@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from asdtrrt_ompl.errors import UsageError
-from asdtrrt_ompl.outputs.safe_dir import MANIFEST, Layout, OutputDir
+from asdtrrt_ompl.outputs.safe_dir import LOCK, MANIFEST, Layout, OutputDir
 
 ROOT = Path(__file__).resolve().parents[2]
 PLANE2D = str(ROOT / "problems" / "plane2d.yaml")
@@ -74,7 +74,7 @@ def test_output_dir_modes_ownership_and_force(tmp_path):
         OutputDir(root, "tool", Layout(files=("x.txt",))).check()
     again = OutputDir(root, "tool", Layout(files=("x.txt",), dirs=("d",)), "force").check()
     again.open()
-    assert sorted(p.name for p in root.iterdir()) == [MANIFEST, "thesis.tex"]
+    assert sorted(p.name for p in root.iterdir()) == [LOCK, MANIFEST, "thesis.tex"]  # open: locked
     assert (root / "thesis.tex").read_text() == "mine"
     # A file of the user's where an output goes: refused, and nothing is touched.
     (root / "x.txt").write_text("user's")
