@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 import sys
@@ -53,6 +54,11 @@ def plan_command(args) -> int:
         outputs.unlock()
 
 
+def problem_sha256(path) -> str:
+    """SHA-256 of a problem file's bytes (recorded in summary.json)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 def _left(outputs: OutputDir) -> str:
     """What a stopped run leaves in ``outputs`` (for the one line)."""
     if not outputs.root.exists():
@@ -78,6 +84,8 @@ def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_w
         raise CommandError(result.message)
     world = build_world(problem)
     summary = summary_dict(result, config, retime, seed, limit, world)
+    # What view compares a --problem with (the file's bytes as planned).
+    summary["problem_sha256"] = problem_sha256(args.problem)
     command = (f"python -m asdtrrt_ompl plan {args.problem} --planner {args.planner} "
                f"--retime {retime} --seed {seed}"
                + (f" --time {args.time:g}" if getattr(args, "time", None) is not None else "")
@@ -112,4 +120,4 @@ def _write(outputs: OutputDir, write) -> None:
         raise
 
 
-__all__ = ["plan_command"]
+__all__ = ["plan_command", "problem_sha256"]

@@ -4,13 +4,17 @@ Reads the directory's ``trajectory.csv`` and ``summary.json`` and the problem fi
 ``summary.json`` names (``problem_path``; ``--problem`` overrides it, e.g. for a directory
 copied from another machine), and writes the page of
 :mod:`asdtrrt_ompl.outputs.replay`: to ``DIR/replay.html`` when that file does not exist,
-else to ``--out``.  An existing file is never replaced.
+else to ``--out``.  An existing file is never replaced.  A damaged ``trajectory.csv`` (cut
+short, edited) is one line naming the file and its first bad row; a problem file whose
+content differs from the one planned (``summary.json``'s ``problem_sha256``) is a warning.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
+import sys
 import tempfile
 from pathlib import Path
 
@@ -54,6 +58,57 @@ def _problem_path(args, directory: Path, summary: dict) -> Path:
                      "--problem PATH")
 
 
+def _check_rows(path: Path) -> None:
+    """Refuse a damaged table in one line: a row of the wrong width, a field that is not
+    a finite number, times that go back (a file cut short or edited by hand)."""
+    try:
+        with path.open(newline="") as fh:
+            header = fh.readline().rstrip("\r\n").split(",")
+            width, last = len(header), -math.inf
+            for number, line in enumerate(fh, start=2):
+                fields = line.rstrip("\r\n").split(",")
+                if len(fields) != width:
+                    raise UsageError(f"{path}: damaged at line {number}: {len(fields)} "
+                                     f"fields, the header has {width} (cut short or edited? "
+                                     "re-run plan)")
+                try:
+                    values = [float(v) for v in fields]
+                except ValueError:
+                    bad = next(v for v in fields if not _is_number(v))
+                    raise UsageError(f"{path}: damaged at line {number}: {bad[:30]!r} is "
+                                     "not a number (re-run plan)") from None
+                if not all(math.isfinite(v) for v in values) or values[0] < last:
+                    raise UsageError(f"{path}: damaged at line {number}: a value that is "
+                                     "not finite, or a time before the previous row's "
+                                     "(re-run plan)")
+                last = values[0]
+    except UnicodeDecodeError:
+        raise UsageError(f"{path}: damaged: not a text file (re-run plan)") from None
+    except OSError as exc:
+        raise UsageError(f"{path}: cannot be read ({exc.strerror or exc})") from None
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _warn_if_changed(problem_path: Path, summary: dict, directory: Path) -> None:
+    """One warning line when the problem file is not the one planned (content hash)."""
+    import hashlib
+
+    planned = summary.get("problem_sha256")
+    if not isinstance(planned, str):
+        return
+    if hashlib.sha256(problem_path.read_bytes()).hexdigest() != planned:
+        print(f"warning: {problem_path} differs from the problem {directory / 'trajectory.csv'}"
+              " was planned for (summary.json's problem_sha256): the replay shows that plan "
+              "in this problem's scene", file=sys.stderr)
+
+
 def view_command(args) -> int:
     """Write the replay page of the plan directory ``args.directory``."""
     from asdtrrt_ompl.cli.export import publish_new
@@ -76,12 +131,15 @@ def view_command(args) -> int:
     if out.suffix.lower() not in (".html", ".htm"):
         raise UsageError(f"--out {out}: the replay is a web page; name it *.html")
     summary = _summary(directory)
-    problem = load_problem(_problem_path(args, directory, summary))
+    problem_path = _problem_path(args, directory, summary)
+    problem = load_problem(problem_path)
+    _warn_if_changed(problem_path, summary, directory)
     robot, scene = build_robot(problem), build_scene(problem)
 
     csv_path = directory / "trajectory.csv"
     if not csv_path.is_file():
         raise UsageError(f"{csv_path}: not found (view needs a directory written by plan)")
+    _check_rows(csv_path)
     try:
         table = read_trajectory_csv(csv_path)
     except (OSError, ValueError) as exc:
