@@ -90,12 +90,13 @@ def _run(args, argv, stop) -> int:
     from asdtrrt_ompl.bench import (
         Campaign,
         ExperimentSource,
+        check_experiments,
         load_experiments,
         problem_kind,
         quiet_ompl,
         select_planners,
     )
-    from asdtrrt_ompl.errors import PlannerError, ProblemError
+    from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
     from asdtrrt_ompl.problem.plane2d import load_plane2d
@@ -103,12 +104,6 @@ def _run(args, argv, stop) -> int:
     problem_path = Path(args.problem)
     if not problem_path.is_file():
         raise UsageError(f"{problem_path}: file not found")
-    if args.runs is not None and args.runs < 1:
-        raise UsageError(f"--runs must be at least 1, got {args.runs}")
-    if args.time is not None and not 0 < args.time < float("inf"):
-        raise UsageError(f"--time must be a positive finite number, got {args.time}")
-    if args.seed < 0:
-        raise UsageError(f"--seed must be >= 0, got {args.seed}")
     try:
         if problem_kind(problem_path) != "plane2d":
             raise UsageError(f"{problem_path}: not a 2-D map (benchmark/run.py runs the others)")
@@ -126,21 +121,27 @@ def _run(args, argv, stop) -> int:
     outputs = OutputDir(out, "plane2d.py", layout, "force" if args.force or not args.out
                         else "new", hint="give a new or empty directory, or --force to "
                         "replace this script's earlier outputs there").check()
+    check_experiments([experiment])  # a query that cannot be set up: before any file
     outputs.open()
-    print(f"plane2d.py: writing into {out}/", file=sys.stderr)
-    command = "python benchmark/plane2d.py " + shlex.join(argv)
-    outputs.write_text("command.txt", command + "\n")
-    outputs.claim_all(["table.md", "table.csv", "targets.md", "trees.png"])
-
-    quiet_ompl()
-    base = Campaign(source=ExperimentSource(argument=str(problem_path.resolve())),
-                    experiments=(experiment.name,), planners=tuple(configs),
-                    protocol=protocol, out_dir=str(out))
     try:
+        print(f"plane2d.py: writing into {out}/", file=sys.stderr)
+        command = "python benchmark/plane2d.py " + shlex.join(argv)
+        outputs.write_text("command.txt", command + "\n")
+        outputs.claim_all(["table.md", "table.csv", "targets.md", "trees.png"])
+        quiet_ompl()
+        base = Campaign(source=ExperimentSource(argument=str(problem_path.resolve())),
+                        experiments=(experiment.name,), planners=tuple(configs),
+                        protocol=protocol, out_dir=str(out))
         return _campaign(outputs, base, configs, names, experiment, problem,
                          defaults.initial_step, command, stop)
+    except AsdtrrtError:
+        logs = out / "logs"
+        if not (logs.is_dir() and any(p.stat().st_size for p in logs.glob("*.log"))):
+            outputs.rollback()  # bad input found late: leave nothing behind
+        raise
     finally:
-        outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+        if outputs.locked:
+            outputs.set_status("stopped" if stop.flag.is_set() else "complete")
 
 
 def _campaign(outputs, base, configs, names, experiment, problem, initial_step, command,

@@ -266,6 +266,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     from asdtrrt_ompl.bench.equal_time import run_equal_time
     from asdtrrt_ompl.bench.problem_file import load_experiments
     from asdtrrt_ompl.bench.spec import ExperimentSource, select_planners
+    from asdtrrt_ompl.bench.summary import ASDTRRT
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
     defaults, experiments = load_experiments(req.problem)
@@ -285,6 +286,8 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     if seeds:
         seed_global_rng(seeds[0])
     check_experiments(experiments)
+    if req.equal_time and not any(c.display_name == ASDTRRT for c in job.configs):
+        raise UsageError(f"--equal-time needs the planner {ASDTRRT} in --planners")
     if req.scheduler:
         connect(req.scheduler).close()
     outputs.open(meta={
@@ -314,8 +317,22 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
             result = run_campaign(base, show_progress=show, stop=stop, outputs=outputs)
         done = FinishedJob(req, job, outputs, meta, stop.flag.is_set, say)
         return _finish(done, defaults, stop, result, command, follow_ups)
+    except AsdtrrtError:
+        if not _recorded_runs(outputs):
+            # Bad input found late, before any run: leave nothing behind, so the corrected
+            # command is not refused as "not empty".
+            outputs.rollback()
+        raise
     finally:
-        outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+        if outputs.locked:
+            outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+
+
+def _recorded_runs(outputs: OutputDir) -> bool:
+    """Whether a log of this campaign (any part) holds a run."""
+    logs = outputs.root / "logs"
+    return logs.is_dir() and any(p.stat().st_size for p in logs.glob("*.log")
+                                 if outputs.owned(p))
 
 
 def write_csv(outputs: OutputDir, rel: str, table) -> None:

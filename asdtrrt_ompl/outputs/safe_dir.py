@@ -25,11 +25,9 @@ The rules every command that writes a directory follows (``benchmark/run.py`` an
 
 from __future__ import annotations
 
-import getpass
 import json
 import os
 import socket
-import tempfile
 import threading
 import time
 from collections.abc import Iterable
@@ -38,6 +36,7 @@ from pathlib import Path, PurePosixPath
 
 from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.outputs.dir_lock import LOCK, acquire, alive, holder
+from asdtrrt_ompl.outputs.scratch import scratch_dir
 
 #: The manifest's file name, in every directory a tool of this package writes.
 MANIFEST = ".asdtrrt-manifest.json"
@@ -102,24 +101,6 @@ def _probe(directory: Path) -> str | None:
     os.close(fd)
     os.unlink(name)
     return None
-
-
-def scratch_dir(name: str) -> Path:
-    """A new directory path under the system temp directory (not created yet).
-
-    ``<tmp>/asdtrrt-<user>/<name>-<YYYYmmdd-HHMMSS>-<pid>``: for runs whose outputs are not
-    meant to be kept (``--quick``), so they never land in the committed ``results/``.
-    """
-    try:
-        user = getpass.getuser()
-    except (KeyError, OSError):
-        user = str(os.getuid()) if hasattr(os, "getuid") else "user"
-    base = Path(tempfile.gettempdir()) / f"asdtrrt-{user}"
-    stem = f"{name}-{time.strftime('%Y%m%d-%H%M%S')}-{os.getpid()}"
-    path, k = base / stem, 1
-    while path.exists():
-        path, k = base / f"{stem}-{k}", k + 1
-    return path
 
 
 class OutputDir:
@@ -478,6 +459,30 @@ class OutputDir:
             manifest.unlink(missing_ok=True)
         self._manifest = None
         self.unlock()
+
+    def rollback(self) -> None:
+        """Undo this run when it failed before any result (bad input found late): delete
+        the files it claimed (never an earlier run's), then :meth:`discard`."""
+        if self._manifest is None:
+            self.unlock()
+            return
+        before = set((self.previous or {}).get("files", [])) if self.mode == "resume" else set()
+        for rel in sorted(set(self._manifest["files"]) - before, reverse=True):
+            path = self.root / rel
+            if path.is_file() or path.is_symlink():
+                path.unlink()
+            for parent in path.relative_to(self.root).parents:
+                if str(parent) != "." and parent.as_posix() not in before:
+                    try:
+                        (self.root / parent).rmdir()
+                    except OSError:
+                        pass
+        with self._lock:
+            self._manifest["files"] = sorted(before)
+            if self.mode == "resume" and self.previous is not None:
+                self._manifest = dict(self.previous)
+                self._write_manifest()
+        self.discard()
 
     def set_status(self, status: str) -> None:
         """``running`` (with this process as the writer), ``complete`` or ``stopped``."""
