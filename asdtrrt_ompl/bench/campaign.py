@@ -38,7 +38,7 @@ from asdtrrt_ompl.bench.database import build_database
 from asdtrrt_ompl.bench.progress import Progress
 from asdtrrt_ompl.bench.records import RunEvent
 from asdtrrt_ompl.bench.spec import ExperimentSource, RunProtocol, ShardTask
-from asdtrrt_ompl.bench.supervisor import ShardResult, Watchdog, run_shard
+from asdtrrt_ompl.bench.supervisor import ShardResult, Watchdog, run_shard, shard_items
 from asdtrrt_ompl.bench.worker import quiet_ompl
 from asdtrrt_ompl.errors import CommandError, UsageError
 from asdtrrt_ompl.planners.configs import PlannerConfig
@@ -74,6 +74,8 @@ class Campaign:
         Prefix of the log file names (a phase or a resumed part).
     first_run : int
         Global index of the first run (a resumed campaign continues the numbering).
+    missing : tuple of (experiment, ((run, planner index), ...))
+        Runs of earlier parts that a stop left out, run before the new ones (``--resume``).
     watchdog : Watchdog
         When a run that ignores its time limit is killed.
     quiet : bool
@@ -90,6 +92,7 @@ class Campaign:
     time_limits: tuple[tuple[str, str, float], ...] = ()
     log_prefix: str = ""
     first_run: int = 0
+    missing: tuple[tuple[str, tuple[tuple[int, int], ...]], ...] = ()
     watchdog: Watchdog = Watchdog()
     quiet: bool = True
 
@@ -113,8 +116,14 @@ def plan_shards(c: Campaign) -> list[ShardTask]:
     tasks = []
     chunks = max(1, min(c.jobs, c.protocol.runs))
     logs = Path(os.path.abspath(c.out_dir)) / "logs"
+    missing = dict(c.missing)
     for experiment in c.experiments:
         limits = tuple((p, t) for e, p, t in c.time_limits if e == experiment)
+        if missing.get(experiment):
+            tasks += _fill_shards(c, experiment, missing[experiment], limits, logs)
+            continue
+        if c.protocol.runs == 0:
+            continue
         base, extra = divmod(c.protocol.runs, chunks)
         first = c.first_run
         for k in range(chunks):
@@ -125,6 +134,25 @@ def plan_shards(c: Campaign) -> list[ShardTask]:
                 protocol=c.protocol, first_run=first, run_count=n, shard=k,
                 log_path=str(log), time_limits=limits))
             first += n
+    return tasks
+
+
+def _fill_shards(c: Campaign, experiment: str, missing, limits, logs: Path) -> list[ShardTask]:
+    """Shards of the runs a stop left out, then the new runs, split evenly over ``jobs``."""
+    items = [*missing, *((run, i) for run in range(c.first_run, c.first_run + c.protocol.runs)
+                         for i in range(len(c.planners)))]
+    chunks = max(1, min(c.jobs, len(items)))
+    base, extra = divmod(len(items), chunks)
+    tasks, start = [], 0
+    for k in range(chunks):
+        chunk = tuple(items[start:start + base + (1 if k < extra else 0)])
+        start += len(chunk)
+        runs = sorted({run for run, _ in chunk})
+        tasks.append(ShardTask(
+            source=c.source, experiment=experiment, planners=c.planners, protocol=c.protocol,
+            first_run=runs[0], run_count=len(runs), shard=k,
+            log_path=str(logs / f"{c.log_prefix}{_slug(experiment)}.s{k}.log"),
+            time_limits=limits, items=chunk))
     return tasks
 
 
@@ -201,12 +229,14 @@ def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | Non
         Called with every :class:`RunEvent` (besides the progress display).
     """
     tasks = plan_shards(c)
+    if not tasks:
+        return CampaignResult(None, [], [], bool(stop and stop.flag.is_set()))
     claim = outputs.claim if outputs is not None else (lambda p: Path(p))
     for task in tasks:
         claim(task.log_path)
         claim(task.log_path + ".tmp")
     Path(tasks[0].log_path).parent.mkdir(parents=True, exist_ok=True)
-    progress = Progress(sum(t.run_count for t in tasks) * len(c.planners), enabled=show_progress)
+    progress = Progress(sum(len(shard_items(t)) for t in tasks), enabled=show_progress)
 
     def report(event: RunEvent) -> None:
         progress.update(event)

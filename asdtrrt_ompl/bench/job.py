@@ -243,6 +243,32 @@ def resolve(req: JobRequest, defaults: ProtocolDefaults, previous: dict | None,
                runs_done=tuple(previous["runs"]), commands=tuple(previous["commands"]))
 
 
+def left_out_runs(outputs: OutputDir, job: Job, experiments: Sequence[str]
+                  ) -> tuple[tuple[str, tuple[tuple[int, int], ...]], ...]:
+    """The runs ``0 … job.first_run - 1`` of every experiment and planner that no log of the
+    campaign in ``outputs`` holds (a stop left them out), as ``(experiment, ((run, planner
+    index), ...))`` in run order."""
+    import tempfile
+
+    from asdtrrt_ompl.bench.database import build_database, read_runs
+
+    logs = sorted(p for p in (outputs.root / "logs").glob("*.log") if outputs.owned(p))
+    done: set[tuple[str, str, int]] = set()
+    if logs:
+        with tempfile.TemporaryDirectory(prefix="asdtrrt-resume-") as tmp:
+            runs = read_runs(build_database(Path(tmp) / "done.db", logs))
+        done = {(str(e), str(p), int(r)) for e, p, r in
+                zip(runs["experiment"], runs["planner"], runs["run"], strict=True)}
+    names = [c.display_name for c in job.configs]
+    out = []
+    for experiment in experiments:
+        items = tuple((run, i) for run in range(job.first_run) for i, name in enumerate(names)
+                      if (experiment, name, run) not in done)
+        if items:
+            out.append((experiment, items))
+    return tuple(out)
+
+
 def check_experiments(experiments) -> None:
     """Build every experiment's setup once, so that a problem whose query cannot be set up
     (an unreachable key pose: a SegmentError naming it) fails now, in one line."""
@@ -276,6 +302,10 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     outputs.check()
     previous = (outputs.previous or {}).get("meta") if req.resume else None
     job = resolve(req, defaults, previous, sha256(req.problem), available, str(outputs.root))
+    left_out = left_out_runs(outputs, job, [e.name for e in experiments]) if previous else ()
+    if left_out and "runs" not in dict(req.protocol):
+        # Resuming a stopped campaign: fill what the stop left out, add no new runs.
+        job = replace(job, protocol=replace(job.protocol, runs=0))
     meta = dict(previous or {})
     # OMPL's global seed can be set once per process, before anything draws from it: the
     # one a follow-up needs (the whole task's first trial), fixed now because checking the
@@ -300,6 +330,9 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     if note:
         say(note)
     say(f"writing into {outputs.root}/")
+    if left_out:
+        say(f"resuming: {sum(len(items) for _, items in left_out)} runs the earlier stop left "
+            f"out, then {job.protocol.runs} new runs per planner")
     try:
         outputs.write_text("command.txt", "\n".join([*job.commands, command]) + "\n")
         if not req.verbose:
@@ -308,7 +341,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
             source=ExperimentSource(argument=str(req.problem.resolve())),
             experiments=tuple(e.name for e in experiments), planners=job.configs,
             protocol=job.protocol, out_dir=str(outputs.root), jobs=req.jobs,
-            scheduler=req.scheduler, first_run=job.first_run,
+            scheduler=req.scheduler, first_run=job.first_run, missing=left_out,
             log_prefix=f"part{job.part}-" if job.part else "", quiet=not req.verbose)
         show = not req.quiet
         if req.equal_time:
@@ -333,6 +366,12 @@ def _recorded_runs(outputs: OutputDir) -> bool:
     logs = outputs.root / "logs"
     return logs.is_dir() and any(p.stat().st_size for p in logs.glob("*.log")
                                  if outputs.owned(p))
+
+
+def run_counts(runs_df, names: Sequence[str]) -> tuple[tuple[str, int], ...]:
+    """Finished runs of each planner in ``names`` (over every experiment) in the database."""
+    have = runs_df["planner"].value_counts() if len(runs_df) else {}
+    return tuple((name, int(have.get(name, 0))) for name in names)
 
 
 def write_csv(outputs: OutputDir, rel: str, table) -> None:
@@ -364,11 +403,16 @@ def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command
     runs_df = read_runs(db)
     summary = planner_summary(runs_df)
     write_csv(outputs, "summary.csv", summary)
+    counts = run_counts(runs_df, [c.display_name for c in job.configs])
+    expected = job.total_runs * max(1, runs_df["experiment"].nunique())
+    short = any(n < expected for _, n in counts)
     info = CampaignInfo(problem_name=req.problem.name, command=command,
                         equal_time=req.equal_time, protocol=job.protocol,
                         total_runs=job.total_runs, initial_step=defaults.initial_step,
-                        jobs=req.jobs, scheduler=req.scheduler, stopped=stopped,
-                        earlier=job.commands)
+                        jobs=req.jobs, scheduler=req.scheduler, stopped=stopped or short,
+                        earlier=job.commands,
+                        run_counts=counts if (stopped or short) else (),
+                        expected_runs=expected)
     failures = list(result.failures)
     outputs.write_text("summary.md", summary_document(info, summary, runs_df, failures))
     outputs.remove_own_in("plots")  # plots of the database before this part are stale
@@ -391,5 +435,5 @@ def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command
 
 
 __all__ = ["DIRS", "FILES", "TOOL", "FinishedJob", "FollowUp", "Job", "JobRequest",
-           "check_experiments", "config_record", "layout", "output_dir", "resolve", "run_job",
-           "write_csv"]
+           "check_experiments", "config_record", "layout", "left_out_runs", "output_dir",
+           "resolve", "run_counts", "run_job", "write_csv"]

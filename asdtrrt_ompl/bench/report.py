@@ -43,6 +43,11 @@ class CampaignInfo:
         Stopped early by a signal (only finished runs are counted).
     earlier : tuple of str
         Commands of the campaign's earlier parts (``--resume`` adds runs to them).
+    run_counts : tuple of (planner, finished runs)
+        Given when the campaign is short of runs (stopped, or resumed without filling
+        them): what each planner really has, over every experiment.
+    expected_runs : int
+        Runs each planner should have over every experiment.
     """
 
     problem_name: str
@@ -55,6 +60,8 @@ class CampaignInfo:
     scheduler: str | None = None
     stopped: bool = False
     earlier: tuple[str, ...] = ()
+    run_counts: tuple[tuple[str, int], ...] = ()
+    expected_runs: int = 0
 
 
 def protocol_line(info: CampaignInfo) -> str:
@@ -64,7 +71,10 @@ def protocol_line(info: CampaignInfo) -> str:
             f"{info.initial_step:g}, max iterations {p.max_iterations}, seed {p.seed}, "
             f"jobs {info.jobs}"
             + (f", scheduler {info.scheduler}" if info.scheduler else "")
-            + (" — STOPPED EARLY: only finished runs are counted" if info.stopped else ""))
+            + (" — STOPPED EARLY: only finished runs are counted" if info.stopped else "")
+            + (" (finished runs per planner: " + ", ".join(f"{name} {n}" for name, n in
+                                                         info.run_counts)
+               + f", of {info.expected_runs} each)" if info.run_counts else ""))
 
 
 def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFrame,

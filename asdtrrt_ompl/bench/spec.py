@@ -169,6 +169,9 @@ class ShardTask:
         The shard's OMPL log, rewritten after every run so a killed process keeps its runs.
     time_limits : tuple of (display name, limit)
         Per-planner limits overriding ``protocol.time_limit`` (the equal-time phase).
+    items : tuple of (run, planner index)
+        The shard's runs when they are not every planner's runs ``first_run`` … (a resumed
+        campaign filling the runs a stop left out); empty for those.
     """
 
     source: ExperimentSource
@@ -180,6 +183,7 @@ class ShardTask:
     shard: int = 0
     log_path: str | None = None
     time_limits: tuple[tuple[str, float], ...] = field(default=())
+    items: tuple[tuple[int, int], ...] = field(default=())
 
     def limit_for(self, display_name: str) -> float:
         """The time limit of the planner named ``display_name``."""

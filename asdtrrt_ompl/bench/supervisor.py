@@ -161,12 +161,17 @@ class _Worker:
 
 def shard_items(task: ShardTask) -> list[tuple[int, int]]:
     """``(run, planner index)`` of every run of the shard, run by run."""
+    if task.items:
+        return list(task.items)
     return [(run, i) for run in range(task.first_run, task.first_run + task.run_count)
             for i in range(len(task.planners))]
 
 
 def global_seed(task: ShardTask, restarts: int) -> int:
     """OMPL's global seed of the shard's worker process after ``restarts`` restarts."""
+    if task.items:  # a resumed part filling left-out runs: its own seeds
+        return derive_seed(task.protocol.seed, "global", task.experiment, task.shard, "fill",
+                           task.first_run, restarts)
     if task.first_run == 0 and restarts == 0:
         return derive_seed(task.protocol.seed, "global", task.experiment, task.shard)
     return derive_seed(task.protocol.seed, "global", task.experiment, task.shard,

@@ -202,8 +202,11 @@ class WholeTask(FollowUp):
         previous = None
         if first and (outputs.root / TASK_RUNS).is_file():
             previous = pd.read_csv(outputs.root / TASK_RUNS)
+        # As many trials as the campaign has runs per planner: a resumed campaign that
+        # filled a stopped part's runs catches up on that part's trials too.
+        trials = max(0, done.job.total_runs - first)
         table, text = whole_task_markdown(
-            done.request.problem, task_planners(done.job.configs), protocol.runs,
+            done.request.problem, task_planners(done.job.configs), trials,
             protocol.seed, protocol.time_limit, should_stop=done.should_stop,
             report=done.say, first_trial=first, previous=previous)
         write_csv(outputs, TASK_RUNS, table)
