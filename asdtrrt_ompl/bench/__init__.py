@@ -36,6 +36,7 @@ _EXPORTS = {
              "select_planners"),
     "problem_file": ("load_experiments", "problem_kind"),
     "runner": ("replay_run", "run_seed"),
+    "supervisor": ("Isolated", "run_isolated"),
     "campaign": ("Campaign", "CampaignResult", "StopSignal", "quiet_ompl", "run_campaign"),
     "equal_time": ("equal_time_phase", "median_times", "run_equal_time"),
     "job": ("FinishedJob", "FollowUp", "Job", "JobRequest", "check_experiments", "run_job",

@@ -350,4 +350,62 @@ def _supervise(state: _Shard, job: WorkerJob, should_stop, stop_now, watchdog: W
         worker.close()
 
 
-__all__ = ["ShardResult", "Watchdog", "run_shard", "shard_items"]
+@dataclass(frozen=True)
+class Isolated:
+    """How an isolated job ended (:func:`run_isolated`).
+
+    ``ended`` is ``done``, ``stopped``, ``error``, ``died`` or ``overrun``; ``reason`` says
+    why in a few words for anything but ``done``; ``results`` are what the job emitted.
+    """
+
+    ended: str
+    results: tuple
+    reason: str = ""
+
+
+def run_isolated(job, deadline: float, should_stop: Callable[[], bool] = lambda: False,
+                 stop_now: Callable[[], bool] = lambda: False) -> Isolated:
+    """Run ``job`` in a worker process of its own, so that a native crash or a hang there
+    costs this job only.
+
+    ``job`` is picklable and has ``global_seed`` (OMPL's global seed of the process),
+    ``quiet`` and ``execute(emit, should_stop)`` (see :mod:`asdtrrt_ompl.bench.worker`).
+    It is killed after ``deadline`` seconds, or at once when ``stop_now()``;
+    ``should_stop()`` is passed on (the job decides when to stop).
+    """
+    worker = _Worker(job)
+    results: list = []
+    t0 = time.monotonic()
+    stop_sent = False
+    try:
+        while True:
+            for kind, payload in worker.messages(0.2):
+                if kind == "result":
+                    results.append(payload)
+                elif kind == "done":
+                    return Isolated("stopped" if stop_sent else "done", tuple(results))
+                elif kind == "error":
+                    return Isolated("error", tuple(results), f"{payload[0]}: {payload[1]}")
+            if stop_now():
+                worker.kill()
+                return Isolated("stopped", tuple(results), "stopped at once")
+            if should_stop() and not stop_sent:
+                worker.request_stop()
+                stop_sent = True
+            elapsed = time.monotonic() - t0
+            if elapsed > deadline:
+                worker.kill()
+                return Isolated("overrun", tuple(results),
+                                f"killed after {elapsed:.0f} s (limit {deadline:g} s)")
+            if worker.eof:
+                code = worker.close_code()
+                return Isolated("died", tuple(results), f"worker process died "
+                                f"({_describe(code)})")
+    except BaseException:  # a second signal: the job goes with us
+        worker.kill()
+        raise
+    finally:
+        worker.close()
+
+
+__all__ = ["Isolated", "ShardResult", "Watchdog", "run_isolated", "run_shard", "shard_items"]

@@ -7,8 +7,12 @@ The supervisor (:mod:`asdtrrt_ompl.bench.supervisor`) starts it, writes a pickle
 file descriptor ``FD``: ``("start", (run, planner index))`` before each run,
 ``("made", seed or None)`` once its planner is made, ``("record", (RunRecord, LogHeader |
 None))`` after it, then ``("done", None)`` or
-``("error", (class name, message, bad input?))``.  Any byte on standard input, or its end
-(the supervisor is gone), asks the worker to stop after the run in progress.  The process
+``("error", (class name, message, bad input?))``.  Instead of a :class:`WorkerJob` it may
+get any picklable job with ``global_seed``, ``quiet`` and ``execute(emit, should_stop)``
+(:func:`~asdtrrt_ompl.bench.supervisor.run_isolated`: work of the layers above, such as a
+whole-task trial); what it emits comes back as ``("result", object)`` messages.  Any byte
+on standard input, or its end (the supervisor is gone), asks the worker to stop after the
+run in progress.  The process
 ignores SIGINT (a terminal sends it to the whole process group; the supervisor decides),
 fixes OMPL's global seed before anything draws from it, and leaves with ``os._exit`` so
 nanobind's "leaked instances" report at interpreter exit never reaches the console.
@@ -115,10 +119,13 @@ def main(argv: list[str]) -> int:
 
         bad_input = (PlannerError, ProblemError, UsageError)
         try:
-            run_items(job.task, list(job.items), job.global_seed, stop.is_set,
-                      on_start=lambda run, index: emit("start", (run, index)),
-                      on_record=lambda record, header: emit("record", (record, header)),
-                      on_made=lambda seed: emit("made", seed))
+            if isinstance(job, WorkerJob):
+                run_items(job.task, list(job.items), job.global_seed, stop.is_set,
+                          on_start=lambda run, index: emit("start", (run, index)),
+                          on_record=lambda record, header: emit("record", (record, header)),
+                          on_made=lambda seed: emit("made", seed))
+            else:  # an isolated job (supervisor.run_isolated): its own work, its results
+                job.execute(lambda result: emit("result", result), stop.is_set)
             emit("done", None)
         except Exception as exc:  # noqa: BLE001 - reported to the supervisor as one line
             text = str(exc).splitlines()[0] if str(exc) else ""

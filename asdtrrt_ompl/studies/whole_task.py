@@ -1,8 +1,10 @@
 """The whole roadway task per planner (paper Table 3), through ``task.plan.run_task``.
 
 * :func:`run_whole_task` — every segment planned and retimed by ``run_task``, per planner
-  and trial; each planner gets the same seeds (derived from the campaign seed and the
+  and trial, each trial in a supervised worker process of its own (a native crash costs
+  one trial); each planner gets the same seeds (derived from the campaign seed and the
   trial index, not the planner), so the trials differ only by the planner;
+* :func:`failure_table` — why each failed trial failed, by stage and planner status;
 * :func:`task_table` — the trials in the paper's Table 3 layout, with AS-DTRRT's change
   against each peer in percent beside the paper's;
 * :class:`WholeTask` — the whole task as a follow-up of the main benchmark job
@@ -15,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,10 +27,11 @@ from asdtrrt_ompl.bench import (
     ASDTRRT,
     FinishedJob,
     FollowUp,
-    Job,
+    Isolated,
     JobRequest,
     markdown_table,
     plus_minus,
+    run_isolated,
     write_csv,
 )
 from asdtrrt_ompl.planners.seeding import derive_seed
@@ -38,42 +42,130 @@ TRIALS_KEY = "task trials"
 TASK_RUNS = "task_runs.csv"
 
 
+def trial_deadline(time_limit: float) -> float:
+    """Seconds a trial may take in its worker before it is killed: every planned segment at
+    its limit with room to spare, plus retiming and the dense re-check."""
+    return 10.0 * time_limit + 300.0
+
+
+@dataclass(frozen=True)
+class TaskTrial:
+    """One whole-task trial, run in a worker process of its own
+    (:func:`~asdtrrt_ompl.bench.run_isolated`): a native crash or a hang costs this trial.
+
+    Its process gets the global seed :func:`~asdtrrt_ompl.task.plan.run_task` sets first,
+    so every trial is repeated exactly, the first or the hundredth.
+    """
+
+    problem_path: str
+    config: object
+    trial: int
+    seed: int
+    time_limit: float
+    quiet: bool = True
+
+    @property
+    def global_seed(self) -> int:
+        # What run_task sets (OMPL takes 1..2**31-2).
+        return int(self.seed) % (2**31 - 2) + 1
+
+    def execute(self, emit, should_stop) -> None:
+        from asdtrrt_ompl.problem.roadway import load_problem
+
+        emit(trial_row(load_problem(self.problem_path), self.config, self.trial, self.seed,
+                       self.time_limit))
+
+
+def trial_row(problem, config, trial: int, seed: int, time_limit: float) -> dict:
+    """The ``task_runs.csv`` row of one trial, run here."""
+    from asdtrrt_ompl.task.plan import run_task
+
+    result = run_task(problem, config, seed, time_limit, retime="toppra")
+    success = bool(result.success)
+    return {
+        "planner": config.display_name, "trial": trial, "seed": seed, "success": success,
+        "operation_time": float(result.operation_time) if success else math.nan,
+        "ee_path_mm": float(result.ee_path_length_mm) if success else math.nan,
+        **_quintic(result, success),
+        "planning_time": float(result.planning_time),
+        "failure_stage": "" if success else _stage(result.failed_segment),
+        "failure_status": "" if success else result.failed_status,
+        "failure": "" if success else result.message,
+    }
+
+
+def _stage(failed: str) -> str:
+    """``failed_segment`` as a stage: a segment's name gets its kind."""
+    return failed if failed in ("retiming", "re-check") or failed.startswith("key pose") \
+        else f"segment {failed}"
+
+
+def _lost_row(config, trial: int, seed: int, ended: Isolated) -> dict:
+    return {"planner": config.display_name, "trial": trial, "seed": seed, "success": False,
+            "operation_time": math.nan, "ee_path_mm": math.nan,
+            "quintic_operation_time": math.nan, "quintic_ee_path_mm": math.nan,
+            "planning_time": math.nan, "failure_stage": "worker process",
+            "failure_status": ended.ended, "failure": ended.reason}
+
+
 def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limit: float,
                    should_stop: Callable[[], bool] = lambda: False,
                    report: Callable[[str], None] | None = None,
                    first_trial: int = 0) -> pd.DataFrame:
     """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
     ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
-    retiming, eqs (19)-(20), of the same joint path), planning_time [s].
+    retiming, eqs (19)-(20), of the same joint path), planning_time [s], and for a failure
+    its stage (``failure_stage``: the segment, ``retiming``, ``re-check`` or ``worker
+    process``), the planner's status (``failure_status``) and the message (``failure``).
 
-    ``configs`` are :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is
-    polled before every trial, ``report`` gets one line per finished trial.  Trials are
-    numbered from ``first_trial`` (a resumed campaign continues the numbering and seeds).
+    Every trial runs in a worker process of its own (:class:`TaskTrial`); ``configs`` are
+    :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is polled before
+    every trial, ``report`` gets one line per finished trial.  Trials are numbered from
+    ``first_trial`` (a resumed campaign continues the numbering and seeds).
     """
-    from asdtrrt_ompl.problem.roadway import load_problem
-    from asdtrrt_ompl.task.plan import run_task
-
-    problem = load_problem(problem_path)
     rows = []
+    path = str(Path(problem_path).resolve())
     for trial in range(first_trial, first_trial + trials):
         trial_seed = derive_seed(seed, "whole task", trial)
         for config in configs:
             if should_stop():
                 return pd.DataFrame(rows)
-            result = run_task(problem, config, trial_seed, time_limit, retime="toppra")
-            success = bool(result.success)
-            rows.append({
-                "planner": config.display_name, "trial": trial, "seed": trial_seed,
-                "success": success,
-                "operation_time": float(result.operation_time) if success else math.nan,
-                "ee_path_mm": float(result.ee_path_length_mm) if success else math.nan,
-                **_quintic(result, success),
-                "planning_time": float(result.planning_time),
-            })
+            ended = run_isolated(TaskTrial(path, config, trial, trial_seed, time_limit),
+                                 trial_deadline(time_limit), should_stop)
+            row = ended.results[0] if ended.results else _lost_row(config, trial, trial_seed,
+                                                                   ended)
+            rows.append(row)
             if report is not None:
+                why = "" if row["success"] else \
+                    f" ({_reason(row['failure_stage'], row['failure_status'])})"
                 report(f"whole task: {config.display_name} trial {trial}: "
-                       f"{'success' if success else 'failure'}")
+                       f"{'success' if row['success'] else 'failure'}{why}")
     return pd.DataFrame(rows)
+
+
+def _reason(stage: str, status: str) -> str:
+    return f"{stage}: {status}" if status else str(stage)
+
+
+def failure_table(results: pd.DataFrame) -> str:
+    """Why each failed trial failed, for every planner: Markdown, one row per planner and
+    (stage, status, message), with the count."""
+    if not len(results):
+        return ""
+    failed = results[~results["success"].astype(bool)].copy()
+    if not len(failed):
+        return "Every trial succeeded."
+    for column in ("failure_stage", "failure_status", "failure"):
+        failed[column] = (failed[column].fillna("").astype(str) if column in failed
+                          else "(not recorded)")
+    rows = []
+    totals = results.groupby("planner", sort=False).size()
+    for (planner, stage, status, message), group in failed.groupby(
+            ["planner", "failure_stage", "failure_status", "failure"], sort=False):
+        rows.append([planner, f"{len(group)}/{totals[planner]}", stage or "—", status or "—",
+                     message[:200] or "—"])
+    return ("**Why trials failed** (stage, planner status, message)\n\n"
+            + markdown_table(["planner", "failed trials", "stage", "status", "message"], rows))
 
 
 def _quintic(result, success: bool) -> dict[str, float]:
@@ -172,7 +264,9 @@ def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
                            should_stop=should_stop, report=report, first_trial=first_trial)
     if previous is not None and len(previous):
         table = pd.concat([previous, table], ignore_index=True)
-    return table, (task_table(table) if len(table) else "(no whole-task trial finished)")
+    if not len(table):
+        return table, "(no whole-task trial finished)"
+    return table, task_table(table) + "\n\n" + failure_table(table)
 
 
 class WholeTask(FollowUp):
@@ -187,11 +281,6 @@ class WholeTask(FollowUp):
 
     def __init__(self, enabled: bool = True):
         self.enabled = enabled
-
-    def process_seed(self, job: Job, meta: dict) -> int:
-        # The global seed run_task sets for the first trial (OMPL takes 1..2**31-2).
-        first = int(meta.get(TRIALS_KEY, 0))
-        return derive_seed(job.protocol.seed, "whole task", first) % (2**31 - 2) + 1
 
     def wanted(self, request: JobRequest, kind: str) -> bool:
         return self.enabled and kind == "roadway" and not request.equal_time
@@ -215,5 +304,6 @@ class WholeTask(FollowUp):
         return "## Whole task (paper Table 3 layout)\n\n" + text
 
 
-__all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "TASK_RUNS", "TRIALS_KEY", "WholeTask",
-           "run_whole_task", "task_planners", "task_table", "whole_task_markdown"]
+__all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "TASK_RUNS", "TRIALS_KEY", "TaskTrial",
+           "WholeTask", "failure_table", "run_whole_task", "task_planners", "task_table",
+           "trial_deadline", "whole_task_markdown"]

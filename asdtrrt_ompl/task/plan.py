@@ -17,6 +17,7 @@ a per-segment seed derived from the seed.
 from __future__ import annotations
 
 import math
+import re
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -73,6 +74,11 @@ class TaskResult:
     message : str
         Empty on success, else names the failed segment.
     failed_segment : str
+        The stage that failed: a segment's name, ``key pose …``, ``retiming`` or
+        ``re-check``.
+    failed_status : str
+        The planner's status when a planned segment failed (``Timeout``; ``Exact solution``
+        for a path that does not join the segment's ends), else empty.
     wall_time : float
         Everything, retiming and checks included [s].
     plan : TaskPlan or None
@@ -86,6 +92,7 @@ class TaskResult:
     failed_segment: str = ""
     wall_time: float = 0.0
     plan: TaskPlan | None = field(default=None, repr=False, compare=False)
+    failed_status: str = ""
 
 
 def plan_task(world: World, config, seed: int, time_limit: float, retime: str = "toppra",
@@ -151,8 +158,9 @@ def run_task(problem: Problem, config, seed: int, time_limit: float | None = Non
         world = build_world(problem).require_key_poses()
         plan = plan_task(world, config, seed, limit, retime, report)
     except SegmentError as exc:
+        status = re.search(r"\(status: ([^)]*)\)", str(exc))
         return TaskResult(False, math.nan, math.nan, 0.0, str(exc), exc.segment,
-                          time.perf_counter() - t0)
+                          time.perf_counter() - t0, failed_status=status[1] if status else "")
     planning = sum(s.planning_time for s in plan.segments)
     ok = plan.checks["collision_free"] and plan.checks["max_pipe_tilt_deg"] <= math.degrees(
         MAX_TILT) + 1e-9

@@ -8,7 +8,14 @@ import pandas as pd
 
 from asdtrrt_ompl.bench import Job, JobRequest, RunProtocol
 from asdtrrt_ompl.planners.configs import PlannerConfig
-from asdtrrt_ompl.studies.whole_task import TRIALS_KEY, WholeTask, task_planners, task_table
+from asdtrrt_ompl.planners.seeding import derive_seed
+from asdtrrt_ompl.studies.whole_task import (
+    TRIALS_KEY,
+    TaskTrial,
+    WholeTask,
+    task_planners,
+    task_table,
+)
 
 
 def test_task_table_counts_successes_and_compares_with_the_peers():
@@ -37,6 +44,9 @@ def test_the_follow_up_runs_for_roadway_campaigns_and_continues_its_seeds(tmp_pa
     assert not follow_up.wanted(JobRequest(problem=request.problem, equal_time=True),
                                 "roadway")
     job = Job((), RunProtocol(runs=2, time_limit=1.0, max_iterations=0, seed=3))
-    first, later = follow_up.process_seed(job, {}), follow_up.process_seed(job, {TRIALS_KEY: 2})
-    assert 1 <= first < 2**31 - 1 and first != later  # a resumed campaign's next trial
+    # Every trial runs in a process of its own, seeded there: the job's process needs none.
+    assert follow_up.process_seed(job, {TRIALS_KEY: 2}) is None
+    first, later = (TaskTrial("p.yaml", None, k, derive_seed(3, "whole task", k), 1.0)
+                    for k in (0, 2))
+    assert 1 <= first.global_seed < 2**31 - 1 and first.global_seed != later.global_seed
     assert follow_up.files == ("task_runs.csv",)
