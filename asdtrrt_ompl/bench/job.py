@@ -421,6 +421,10 @@ def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command
     if not stopped:
         kind = problem_kind(req.problem)
         sections = [text for f in follow_ups if f.wanted(req, kind) and (text := f.run(done))]
+        if stop.flag.is_set():  # stopped during the follow-ups: their sections are partial
+            info = replace(info, stopped=True)
+            sections.append("(stopped by a signal during this work: the sections above hold "
+                            "what finished)")
         if sections:
             outputs.write_text("summary.md", summary_document(info, summary, runs_df,
                                                               failures, sections))

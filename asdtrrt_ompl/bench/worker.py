@@ -119,13 +119,15 @@ def main(argv: list[str]) -> int:
 
         bad_input = (PlannerError, ProblemError, UsageError)
         try:
-            if isinstance(job, WorkerJob):
+            # (Not isinstance: run as ``-m``, this module is __main__, the job's class is
+            # the imported module's.)
+            if hasattr(job, "execute"):  # an isolated job (supervisor.run_isolated)
+                job.execute(lambda result: emit("result", result), stop.is_set)
+            else:
                 run_items(job.task, list(job.items), job.global_seed, stop.is_set,
                           on_start=lambda run, index: emit("start", (run, index)),
                           on_record=lambda record, header: emit("record", (record, header)),
                           on_made=lambda seed: emit("made", seed))
-            else:  # an isolated job (supervisor.run_isolated): its own work, its results
-                job.execute(lambda result: emit("result", result), stop.is_set)
             emit("done", None)
         except Exception as exc:  # noqa: BLE001 - reported to the supervisor as one line
             text = str(exc).splitlines()[0] if str(exc) else ""
