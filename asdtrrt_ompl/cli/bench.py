@@ -163,6 +163,11 @@ def run(args: argparse.Namespace, prog: str, command_prog: str,
 
 
 # -- the campaign -------------------------------------------------------------------------
+def local_job_limit() -> int:
+    """Most shards run at once without a scheduler (each is a worker process)."""
+    return 4 * (os.cpu_count() or 1)
+
+
 def request_of(args: argparse.Namespace) -> JobRequest:
     """The parsed command line as a :class:`~asdtrrt_ompl.bench.JobRequest`: the protocol
     fields it sets (``--simplify`` only when given: off is the default, not a request)."""
@@ -180,6 +185,10 @@ def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
     request = request_of(args)
     if not request.problem.is_file():
         raise UsageError(f"{request.problem}: file not found")
+    most = local_job_limit()
+    if not request.scheduler and request.jobs > most:
+        raise UsageError(f"--jobs {request.jobs}: at most {most} worker processes at once on "
+                         "this machine (4 per CPU); use --scheduler for more")
     if request.scheduler and "://" not in request.scheduler:
         raise UsageError(f"--scheduler {request.scheduler!r}: expected an address like "
                          "tcp://host:8786")

@@ -34,8 +34,12 @@ from asdtrrt_ompl.planners.seeding import check_seed, draw_global_seed
 
 
 def check_bounds(name: str, space: ob.RealVectorStateSpace, *, set_up: bool = False) -> None:
-    """Refuse (ValueError, one line) bounds a sampler cannot draw from: a NaN or infinite
-    bound, and once the space is in use (``set_up``) a dimension with low >= high."""
+    """Refuse (ValueError, one line) a space a sampler cannot draw from: no dimension, a NaN
+    or infinite bound, and once the space is in use (``set_up``) a dimension with
+    low >= high."""
+    if space.getDimension() < 1:
+        raise ValueError(f"{name} plans in a space of at least one dimension, got "
+                         f"{space.getDimension()}")
     bounds = space.getBounds()
     for k, (lo, hi) in enumerate(zip(bounds.low, bounds.high, strict=True)):
         if not (math.isfinite(lo) and math.isfinite(hi)):

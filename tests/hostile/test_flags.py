@@ -127,3 +127,11 @@ def test_the_largest_seed_is_accepted_everywhere():
     assert args.seed == argtypes.MAX_SEED
     assert _script_parser("plane2d")(["--seed", str(argtypes.MAX_SEED)]).seed == \
         argtypes.MAX_SEED
+
+
+def test_bench_refuses_more_local_worker_processes_than_the_machine_takes(tmp_path, capsys):
+    jobs = cli_bench.local_job_limit() + 1
+    code = cli_bench.main([str(REPO / "problems" / "plane2d.yaml"), "--jobs", str(jobs),
+                           "--runs", str(jobs), "--out", str(tmp_path / "o")])
+    assert code == 2 and "at most" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

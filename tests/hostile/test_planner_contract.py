@@ -253,3 +253,10 @@ def test_bounds_made_infinite_after_construction_are_a_crash_with_the_reason(nam
     status = planner.solve(1.0)
     assert str(status) == CRASH
     assert "dimension 0" in planner.last_error
+
+
+@pytest.mark.parametrize("name", PLANNERS)
+def test_a_space_without_dimensions_is_refused_at_construction(name):
+    si = ob.SpaceInformation(ob.RealVectorStateSpace(0))
+    with pytest.raises(PlannerParamError, match="at least one dimension"):
+        make_planner(name, si)

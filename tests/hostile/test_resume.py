@@ -70,3 +70,27 @@ def test_resume_after_sigterm_fills_every_run_with_no_gap(tmp_path):
     assert done.returncode in (0, 1), done.stderr[-2000:]
     assert _runs(out / "benchmark.db") == {name: list(range(RUNS + 2)) for name in PLANNERS}
     assert f"{RUNS + 2} runs" in (out / "summary.md").read_text()
+
+
+def test_a_second_bench_into_a_running_campaign_is_refused(tmp_path):
+    out = tmp_path / "out"
+    first = subprocess.Popen(_bench("--planners", ",".join(PLANNERS), "--runs", "400",
+                                    out=out), cwd=ROOT, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        log = out / "logs" / "plane2d.s0.log"
+        deadline = time.monotonic() + 240
+        while not log.exists() and first.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        for extra in ((), ("--resume",), ("--force",)):
+            second = subprocess.run(_bench("--planners", "RRTConnect", "--runs", "1", *extra,
+                                           out=out), cwd=ROOT, capture_output=True,
+                                    text=True, timeout=240)
+            lines = second.stderr.strip().splitlines()
+            assert second.returncode == 2, (extra, second.stderr[-1000:])
+            assert lines[-1].endswith(f"another process (pid {first.pid}) is writing into "
+                                      "it"), (extra, lines)
+    finally:
+        first.send_signal(signal.SIGTERM)
+        first.communicate(timeout=240)
+    assert first.returncode == 143
