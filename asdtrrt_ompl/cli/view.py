@@ -133,7 +133,6 @@ def view_command(args) -> int:
     summary = _summary(directory)
     problem_path = _problem_path(args, directory, summary)
     problem = load_problem(problem_path)
-    _warn_if_changed(problem_path, summary, directory)
     robot, scene = build_robot(problem), build_scene(problem)
 
     csv_path = directory / "trajectory.csv"
@@ -156,6 +155,7 @@ def view_command(args) -> int:
         raise UsageError(f"{csv_path}: ee_x/ee_y/ee_z differ from problem {problem.file}'s "
                          f"kinematics by up to {gap * 1e3:.1f} mm: not a plan of this problem "
                          "(pass --problem PATH)")
+    _warn_if_changed(problem_path, summary, directory)  # a plan that fits, of another file
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
     os.close(fd)

@@ -397,7 +397,8 @@ def _scene(f: Fields, base_dir: Path) -> SceneSpec:
             cloud = PointCloudSpec(resolution=resolution,
                                    count=pc.number("count", minimum=1, maximum=MAX_CLOUD_POINTS,
                                                    integer=True),
-                                   seed=pc.number("seed", minimum=0, integer=True),
+                                   seed=pc.number("seed", minimum=0, maximum=2**32 - 1,
+                                                  integer=True),
                                    roughness=pc.number("roughness", 0.0, minimum=0,
                                                        maximum=MAX_LENGTH_MM) * MM,
                                    bulge_xyz=bulge_xyz, bulge_radius=bulge_r)

@@ -113,3 +113,11 @@ def test_the_rule_is_about_the_slowest_derated_joint():
     slowest = min(j["max_velocity"] for j in DATA["robot"]["joints"])
     heaviest = 800 * (1 - MIN_SPEED["revolute"] / slowest)
     assert math.isclose(heaviest, 780.0)
+
+
+def test_a_point_cloud_seed_beyond_32_bits_is_refused(tmp_path):
+    data = copy.deepcopy(DATA)
+    assert "seed" in data["scene"]["point_cloud"]
+    data["scene"]["point_cloud"]["seed"] = 2**32
+    with pytest.raises(ProblemError, match=r"point_cloud\.seed"):
+        load_problem(_write(tmp_path, data))
