@@ -178,7 +178,9 @@ def test_script_refuses_a_used_directory_and_bad_input_in_one_line(study_dir, tm
     assert done.returncode == 2 and "not empty" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
     done = _script("--runs", 0, "--out", tmp_path / "x")
-    assert done.returncode == 2 and "--runs must be at least 1" in done.stderr
+    # Refused by the shared argument type, as every command refuses it (argparse's line).
+    assert done.returncode == 2 and "argument --runs: must be at least 1" in done.stderr
+    assert not (tmp_path / "x").exists()
     done = _script("--experiment", "nowhere", "--out", tmp_path / "y")
     assert done.returncode == 2 and "not an experiment of" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
