@@ -37,7 +37,7 @@ def _listing(path: Path):
 
 
 def test_equal_time_without_asdtrrt_writes_nothing_and_the_fix_runs(tmp_path):
-    out = tmp_path / "eq"
+    out = tmp_path / "equal_time"
     code, err = _run([str(PLANE2D), "--equal-time", "--planners", "RRTConnect", "--quick",
                       "--out", str(out)])
     assert code == 2 and "--equal-time needs the planner ASDTRRT" in err[-1]
