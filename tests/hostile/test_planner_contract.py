@@ -10,6 +10,7 @@ wrongly" fail here.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 
@@ -149,10 +150,16 @@ def test_the_registry_offers_our_planners():
     assert {"ASDTRRT", "BiTRRT"} <= set(PLANNERS)
 
 
+@functools.cache
+def _rrtconnect(case: str) -> str:
+    # RRTConnect itself may take its whole limit to say so: a short one is enough here.
+    return _solve("RRTConnect", BAD_PROBLEMS[case], limit=1.0)[0]
+
+
 @pytest.mark.parametrize("case", sorted(BAD_PROBLEMS))
 @pytest.mark.parametrize("name", PLANNERS)
 def test_bad_problems_answered_as_rrtconnect_at_once(name, case):
-    expected, _, _ = _solve("RRTConnect", BAD_PROBLEMS[case])
+    expected = _rrtconnect(case)
     status, elapsed, pdef = _solve(name, BAD_PROBLEMS[case])
     assert status == expected, f"{name} on {case}: {status}, RRTConnect {expected}"
     assert elapsed < AT_ONCE, f"{name} on {case}: {elapsed:.2f} s for {status}"
