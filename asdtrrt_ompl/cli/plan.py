@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli.signals import Stopped
-from asdtrrt_ompl.errors import CommandError
+from asdtrrt_ompl.errors import CommandError, UnknownPlannerError
 from asdtrrt_ompl.outputs.safe_dir import STAGING_PREFIX, Layout, OutputDir, read_manifest
 
 #: Who writes a plan's directory (its manifest says so).
@@ -31,14 +31,14 @@ def plan_command(args) -> int:
     """
     from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.problem.roadway import load_problem
-    from asdtrrt_ompl.task.plan import find_planner_config, run_task
+    from asdtrrt_ompl.task.plan import run_task
 
+    config = planner_config_or_refuse(args.planner)
     problem = load_problem(args.problem)
     retime = getattr(args, "retime", "toppra")
     seed = int(getattr(args, "seed", 1))
     limit = problem.benchmark.time_limit if getattr(args, "time", None) is None else \
         float(args.time)
-    config = find_planner_config(args.planner)
     out = Path(args.out)
     outputs = OutputDir(out, TOOL, Layout(exclusive=True),
                         "force" if getattr(args, "force", False) else "new",
@@ -98,6 +98,33 @@ def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_w
     return 0
 
 
+def planner_config_or_refuse(name: str):
+    """The planner setup ``plan --planner NAME`` runs, or :class:`UnknownPlannerError` at once.
+
+    Checked before the problem is loaded, so a wrong name costs no planning; the message
+    lists the display names of the shipped planner files (``DTRRT``, ``RRTConnect+cut``,
+    ...) and the registry's planner names.
+    """
+    import difflib
+
+    from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
+    from asdtrrt_ompl.planners.registry import planner_names
+    from asdtrrt_ompl.task.plan import find_planner_config
+
+    config = find_planner_config(name)
+    registry = planner_names()
+    if config.source or config.planner in registry:
+        return config
+    directory = default_planner_dir()
+    shipped = [c.display_name for c in load_planner_configs(directory)] \
+        if directory.is_dir() else []
+    known = sorted(set(shipped) | set(registry), key=str.lower)
+    close = difflib.get_close_matches(name, known, n=1)
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    raise UnknownPlannerError(f"--planner: unknown planner {name!r}{hint}; known: "
+                              + ", ".join(known))
+
+
 def _write(outputs: OutputDir, write) -> None:
     """Run ``write(directory)`` in a staging directory, then move every file it made into
     ``outputs`` (each claimed first); a failure removes what this run made."""
@@ -120,4 +147,4 @@ def _write(outputs: OutputDir, write) -> None:
         raise
 
 
-__all__ = ["plan_command", "problem_sha256"]
+__all__ = ["plan_command", "planner_config_or_refuse", "problem_sha256"]

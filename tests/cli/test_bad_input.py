@@ -158,3 +158,28 @@ def test_impossible_2d_maps_through_check(tmp_path, capsys):
         assert main(["check", str(path)]) == 2
         line = _one_error_line(capsys)
         assert line.startswith(f"error: {path}: ") and words in line, line
+
+
+def test_plan_refuses_a_wrong_planner_name_before_any_work(tmp_path, capsys, monkeypatch):
+    # The problem is never loaded: a wrong name costs no straight-line or planning work.
+    import asdtrrt_ompl.problem.roadway as roadway
+
+    def fail(*args, **kwargs):
+        raise AssertionError("the problem was loaded before the planner name was checked")
+
+    monkeypatch.setattr(roadway, "load_problem", fail)
+    out = tmp_path / "plan"
+    assert main(["plan", str(ROADWAY), "--planner", "DTRR", "--out", str(out)]) == 2
+    line = _one_error_line(capsys)
+    assert "unknown planner 'DTRR' (did you mean DTRRT?)" in line
+    # Display names of the planner files and registry names are both listed.
+    for name in ("DTRRT", "RRTConnect+cut", "ASDTRRT-raw", "RRTConnect", "AORRTC"):
+        assert f" {name}," in line or line.endswith(f" {name}")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("name", ["DTRRT", "RRTConnect"])
+def test_plan_accepts_display_and_registry_names(name):
+    from asdtrrt_ompl.cli.plan import planner_config_or_refuse
+
+    assert planner_config_or_refuse(name).display_name == name
