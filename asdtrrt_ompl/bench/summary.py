@@ -20,6 +20,7 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+import numpy as np
 import pandas as pd
 
 STATUS_EXACT = 6
@@ -40,16 +41,32 @@ def successful(runs: pd.DataFrame) -> pd.Series:
     return solved & ~approx
 
 
+def repeats(runs: pd.DataFrame, column: str, other: str) -> bool:
+    """True when ``column`` holds ``other``'s values on every run having both (to the six
+    significant digits OMPL's log keeps): e.g. the 2-D map's ee path, its path length."""
+    if column not in runs or other not in runs:
+        return column not in runs
+    a = pd.to_numeric(runs[column], errors="coerce")
+    b = pd.to_numeric(runs[other], errors="coerce")
+    both = a.notna() & b.notna()
+    return bool(np.allclose(a[both], b[both], rtol=1e-5, atol=0.0)) and not (
+        a.notna() & ~b.notna()).any()
+
+
 def planner_summary(runs: pd.DataFrame) -> pd.DataFrame:
-    """One row per (experiment, planner); see the module docstring."""
+    """One row per (experiment, planner); see the module docstring.  The ee path is left
+    out where it :func:`repeats` the path length."""
     rows = []
     ok_all = successful(runs)
+    skip = {e for e, g in runs.groupby("experiment")
+            if repeats(g, "ee_path_length_mm", "solution_length")}
     for (experiment, planner), group in runs.groupby(["experiment", "planner"], sort=True):
         ok = group[ok_all.loc[group.index]]
         row = {"experiment": experiment, "planner": planner, "runs": len(group),
                "successes": len(ok)}
         for column, label in _METRICS:
-            if column not in group or group[column].isna().all():
+            repeated = column == "ee_path_length_mm" and experiment in skip
+            if repeated or column not in group or group[column].isna().all():
                 continue
             values = pd.to_numeric(ok[column], errors="coerce").dropna()
             row[f"{label} mean"] = values.mean() if len(values) else math.nan
@@ -241,5 +258,5 @@ def _target_line(runs: pd.DataFrame, t: Target) -> str:
 
 __all__ = ["APPROACH_TARGETS", "ASDTRRT", "EQUAL_TIME_TARGETS", "PLANE2D_TARGETS",
            "RAW_VARIANTS", "STATUS_EXACT", "TRANSPORT_TARGETS", "Target", "check_targets",
-           "is_pipeline", "markdown_table", "planner_summary", "plus_minus", "successful",
-           "summary_markdown", "targets_for"]
+           "is_pipeline", "markdown_table", "planner_summary", "plus_minus", "repeats",
+           "successful", "summary_markdown", "targets_for"]

@@ -205,6 +205,9 @@ def variant_rows(runs: pd.DataFrame, variants: list[Variant], experiment: str) -
         }
         row.update({f"step hist {i}": int(c) for i, c in enumerate(hist)})
         rows.append(row)
+    if _ee_repeats_path(rows):       # table.csv and table.md without the repeated column
+        for row in rows:
+            row.pop("median ee path mm")
     return rows
 
 
@@ -220,25 +223,38 @@ def bin_labels() -> list[str]:
             for i in range(N_BINS)]
 
 
+def _ee_repeats_path(rows: list[dict]) -> bool:
+    """True when the ee path column says nothing new: missing, or the path length itself
+    (on the 2-D map the state is the point, in mm, so its path is the "end-effector" path)."""
+    for r in rows:
+        ee, path = r.get("median ee path mm", math.nan), r["median path"]
+        # OMPL's log keeps 6 significant digits of the solution length.
+        if math.isfinite(ee) and not (math.isfinite(path) and math.isclose(ee, path,
+                                                                            rel_tol=1e-5)):
+            return False
+    return True
+
+
 def table_lines(rows: list[dict]) -> list[str]:
     """``table.md`` below its command and note (:func:`~asdtrrt_ompl.studies.tables.write_tables`):
-    the variants' table, their step histograms, the paper's Fig 7 numbers."""
-    lines = ["",
-             "| variant | rho form | alpha | successes | median nodes | mean nodes | "
-             "median time s | median path | median ee path mm | median env queries | "
-             "mean lazy repairs | mean pruned nodes | mean step / S0 | max step / S0 | "
-             "steps > 1.25 S0 |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    the variants' table, their step histograms, the paper's Fig 7 numbers.  The column
+    ``median ee path mm`` is left out where it repeats ``median path`` (the 2-D map)."""
+    ee = not _ee_repeats_path(rows)
+    heads = ["variant", "rho form", "alpha", "successes", "median nodes", "mean nodes",
+             "median time s", "median path", *(["median ee path mm"] if ee else []),
+             "median env queries", "mean lazy repairs", "mean pruned nodes",
+             "mean step / S0", "max step / S0", "steps > 1.25 S0"]
+    lines = ["", "| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
     for r in rows:
         alpha = r["alpha"] if r["alpha"] == "-" else f"{r['alpha']} ({r['alpha value']:.4g})"
-        lines.append(
-            f"| {r['variant']} | {r['rho form']} | {alpha} | {r['successes']}/{r['runs']} | "
-            f"{_fmt(r['median nodes'], 0)} | {_fmt(r['mean nodes'], 1)} | "
-            f"{_fmt(r['median time s'], 4)} | {_fmt(r['median path'], 4)} | "
-            f"{_fmt(r['median ee path mm'], 1)} | {_fmt(r['median environment queries'], 0)} | "
-            f"{_fmt(r['mean lazy repairs'], 2)} | {_fmt(r['mean pruned nodes'], 1)} | "
-            f"{_fmt(r['mean step / S0'], 3)} | {_fmt(r['max step / S0'], 3)} | "
-            f"{_fmt(100 * r['share of steps > 1.25 S0'], 1)} % |")
+        cells = [r["variant"], r["rho form"], alpha, f"{r['successes']}/{r['runs']}",
+                 _fmt(r["median nodes"], 0), _fmt(r["mean nodes"], 1),
+                 _fmt(r["median time s"], 4), _fmt(r["median path"], 4),
+                 *([_fmt(r["median ee path mm"], 1)] if ee else []),
+                 _fmt(r["median environment queries"], 0), _fmt(r["mean lazy repairs"], 2),
+                 _fmt(r["mean pruned nodes"], 1), _fmt(r["mean step / S0"], 3),
+                 _fmt(r["max step / S0"], 3), f"{_fmt(100 * r['share of steps > 1.25 S0'], 1)} %"]
+        lines.append("| " + " | ".join(cells) + " |")
     labels = bin_labels()
     lines += ["", f"Accepted steps per bin of step / S0, all runs (counters "
               f"`step hist 0..{N_BINS - 1}`).",

@@ -60,3 +60,13 @@ def test_every_target_is_reported_met_missed_or_not_applicable():
     assert "N/A   ASDTRRT median time < BiTRRT+simplify" in text and "not run" in text
     approach = text.split("roadway-approach:")[1].split("roadway-transport:")[0]
     assert "MISS  ASDTRRT median time <= RRTConnect" in approach        # 0.21 > 0.11
+
+
+def test_an_ee_path_that_is_the_path_length_gets_no_column_of_its_own():
+    # The 2-D map: the state is the point (mm), so its "ee path" is the solution length.
+    df = runs("plane2d", {"ASDTRRT": (0.01, 1.0), "RRTConnect": (0.005, 1.0)})
+    df["solution_length"] = df["ee_path_length_mm"] * (1 + 1e-7)   # OMPL keeps 6 digits
+    md = summary_markdown(planner_summary(df))
+    assert "path length (μ ± σ)" in md and "ee path mm" not in md
+    arm = runs("roadway-transport", {"ASDTRRT": (0.3, 2000.0)})
+    assert "ee path mm (μ ± σ)" in summary_markdown(planner_summary(arm))

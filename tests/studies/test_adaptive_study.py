@@ -193,3 +193,25 @@ def test_trend_cli_draws_every_experiment_of_a_database(study_dir, tmp_path):
     done = _script("--trend", study_dir / "benchmark.db", "--experiment", "nope",
                    "--out", tmp_path / "trend2")
     assert done.returncode == 2 and "it holds: plane2d" in done.stderr
+
+
+@pytest.mark.parametrize("ee_of", [lambda length: length * (1 + 1e-7), lambda length: None])
+def test_the_ee_path_column_is_left_out_where_it_repeats_the_path(ee_of):
+    from asdtrrt_ompl.studies.adaptive_study import table_lines
+
+    runs = _runs("AS-fixed", [20, 21, 22], [100.0, 101.0, 102.0])
+    for r in runs:
+        ee = ee_of(r["solution_length"])
+        if ee is not None:   # the 2-D map: the state is the point, its path the ee path
+            r["ee_path_length_mm"] = ee
+    variants = [v for v in study_variants() if not v.cut and v.setting.label == "AS-fixed"]
+    rows = variant_rows(pd.DataFrame(runs), variants, "map")
+    assert "median ee path mm" not in rows[0]
+    assert "ee path" not in "\n".join(table_lines(rows))
+    # On the arm the ee path (mm) is another quantity than the joint-space path: kept.
+    for r in runs:
+        r["ee_path_length_mm"] = 2000.0 + r["solution_length"]
+    rows = variant_rows(pd.DataFrame(runs), variants, "map")
+    assert rows[0]["median ee path mm"] == 2101.0
+    header = table_lines(rows)[1]
+    assert "| median path | median ee path mm |" in header
