@@ -4,13 +4,17 @@ Written into ``--out`` (created if missing; a file already there is never replac
 
 ==================================  ======================================================
 ``robot.urdf``                      the arm without the pipe, with nominal inertials
-``robot.srdf``                      group ``arm``, key poses as group states, the body
-                                    pairs not to check (:mod:`asdtrrt_ompl.model.moveit`)
+``robot.srdf``                      virtual joint, group ``arm``, end effector ``gripper``,
+                                    distinct key poses as group states, the body pairs not
+                                    to check (:mod:`asdtrrt_ompl.model.moveit`)
+``kinematics.yaml``                 MoveIt's IK solver (KDL) of the group ``arm``
+``ompl_planning.yaml``              MoveIt 2's OMPL pipeline for the group ``arm``
 ``pipe.urdf``                       the pipe alone (its mass and inertia)
 ``joint_limits.yaml``               MoveIt joint limits of the free arm
 ``joint_limits_pipe_attached.yaml`` the same derated by eq (22) while the pipe is held
 ``scene.json``                      obstacles, point cloud, and which object attaches to
                                     the gripper at the grasp (with its grasp transform)
+``scene.scene``                     every obstacle as a MoveIt ``.scene`` file (metres)
 ``scene_points.npy``                the point cloud [m], float64 (exact)
 ``scene_points.pcd``                the same cloud as ASCII PCD (float32) for PCL / ROS
 ==================================  ======================================================
@@ -27,9 +31,9 @@ from pathlib import Path
 from asdtrrt_ompl.errors import CommandError, UsageError
 from asdtrrt_ompl.files import make_public_dir
 
-FILES = ("robot.urdf", "robot.srdf", "pipe.urdf", "joint_limits.yaml",
-         "joint_limits_pipe_attached.yaml", "scene.json", "scene_points.npy",
-         "scene_points.pcd")
+FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml", "pipe.urdf",
+         "joint_limits.yaml", "joint_limits_pipe_attached.yaml", "scene.json", "scene.scene",
+         "scene_points.npy", "scene_points.pcd")
 
 
 def refuse_existing(out: Path, files, command: str) -> None:
@@ -100,7 +104,13 @@ def publish_dir(tmp: Path, out: Path) -> list[Path]:
 def export_command(args) -> int:
     """Write the files of the module docstring into ``args.out``."""
     from asdtrrt_ompl.collision.world import build_world
-    from asdtrrt_ompl.model.moveit import export_joint_limits, export_srdf
+    from asdtrrt_ompl.files import write_atomic
+    from asdtrrt_ompl.model.moveit import (
+        export_joint_limits,
+        export_srdf,
+        kinematics_yaml,
+        ompl_planning_yaml,
+    )
     from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
     from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf
     from asdtrrt_ompl.problem.roadway import load_problem
@@ -121,6 +131,8 @@ def export_command(args) -> int:
     try:
         export_urdf(robot, tmp / "robot.urdf")
         export_srdf(robot, tmp / "robot.srdf", states)
+        write_atomic(tmp / "kinematics.yaml", kinematics_yaml(robot))
+        write_atomic(tmp / "ompl_planning.yaml", ompl_planning_yaml(robot))
         export_pipe_urdf(robot, tmp / "pipe.urdf")
         export_joint_limits(robot, tmp / "joint_limits.yaml")
         export_joint_limits(robot, tmp / "joint_limits_pipe_attached.yaml",

@@ -1,8 +1,9 @@
 """Export of the collision world to files, and its reconstruction from them alone.
 
 :func:`export_scene` writes ``scene.json`` (the primitives), ``scene_points.npy`` (the
-cloud, metres, float64: the exact points) and ``scene_points.pcd`` (the same cloud for
-ROS / PCL, float32) so that a third party can rebuild the same coal world;
+cloud, metres, float64: the exact points), ``scene_points.pcd`` (the same cloud for
+ROS / PCL, float32) and ``scene.scene`` (every primitive as a MoveIt ``.scene`` file,
+:func:`moveit_scene_text`) so that a third party can rebuild the same coal world;
 :func:`load_exported_scene` does that rebuild.  Given the robot, ``scene.json`` also says
 which object attaches to the gripper at the grasp (:func:`attach_entry`).
 """
@@ -19,10 +20,12 @@ from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.files import write_atomic
 from asdtrrt_ompl.model.pointcloud import load_points
 from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
+from asdtrrt_ompl.model.scene_classes import class_rgba
 
 SCENE_JSON = "scene.json"
 SCENE_POINTS = "scene_points.npy"
 SCENE_PCD = "scene_points.pcd"
+SCENE_MOVEIT = "scene.scene"
 PIPE_URDF = "pipe.urdf"
 
 
@@ -36,6 +39,46 @@ def pcd_text(points: np.ndarray) -> str:
     # %.9g writes every float32 so that it reads back to the same float32.
     body = "".join(f"{x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in pts.tolist())
     return header + body
+
+
+def _f(x: float) -> str:
+    # repr round-trips a double exactly (+ 0.0 turns -0.0 into 0.0).
+    return repr(float(x) + 0.0)
+
+
+def _pose_lines(xyz, rotation) -> list[str]:
+    import pinocchio as pin
+
+    q = pin.Quaternion(np.asarray(rotation, dtype=float))
+    q.normalize()
+    return [" ".join(_f(v) for v in xyz), " ".join(_f(v) for v in (q.x, q.y, q.z, q.w))]
+
+
+def moveit_scene_text(scene: Scene, name: str = "roadway") -> str:
+    """Every primitive of ``scene`` as a MoveIt ``.scene`` file (metres), current format.
+
+    One object per primitive, named as in ``scene.json``, its pose the primitive's and its
+    shapes posed in it; the colour is its class's (:mod:`asdtrrt_ompl.model.scene_classes`).
+    MoveIt has no capsule: a capsule is written as its cylinder and a sphere at each end (the
+    same point set; :func:`asdtrrt_ompl.problem.moveit_scene.read_moveit_scene` reads the
+    three back as one capsule).  The point cloud is not in it (MoveIt keeps an OcTree apart:
+    ``scene_points.pcd``).  The format is described in :mod:`asdtrrt_ompl.problem.moveit_scene`.
+    """
+    identity = _pose_lines((0.0, 0.0, 0.0), np.eye(3))
+    lines = [name]
+    for o in scene.objects:
+        colour = " ".join(_f(c) for c in class_rgba(o.name))
+        lines += [f"* {o.name}", *_pose_lines(o.xyz, o.placement.rotation)]
+        if o.shape == "capsule":
+            r, length = o.size
+            lines += ["3", "cylinder", f"{_f(r)} {_f(length)}", *identity, colour]
+            for z in (-0.5 * length, 0.5 * length):
+                lines += ["sphere", _f(r), *_pose_lines((0.0, 0.0, z), np.eye(3)), colour]
+        else:
+            lines += ["1", o.shape, " ".join(_f(v) for v in o.size), *identity, colour]
+        lines.append("0")                       # no subframes
+    lines.append(".")
+    return "\n".join(lines) + "\n"
 
 
 def attach_entry(robot, *, attach_at: str = "c1", detach_at: str = "e") -> dict:
@@ -65,7 +108,8 @@ def attach_entry(robot, *, attach_at: str = "c1", detach_at: str = "e") -> dict:
 
 
 def export_scene(scene: Scene, out_dir: str | Path, *, attach: dict | None = None) -> Path:
-    """Write ``scene.json``, ``scene_points.npy`` and ``scene_points.pcd`` into ``out_dir``.
+    """Write ``scene.json``, ``scene.scene``, ``scene_points.npy`` and ``scene_points.pcd``
+    into ``out_dir``.
 
     ``scene.json`` is ``{"units": "m", "frame": "world", "obstacles": [{"name", "type",
     "size", "xyz", "rpy"}], "point_cloud": {"file": "scene_points.npy", "resolution": R},
@@ -101,6 +145,7 @@ def export_scene(scene: Scene, out_dir: str | Path, *, attach: dict | None = Non
                                   "frame": "world"}
     if attach is not None:
         doc["attach"] = attach
+    write_atomic(out / SCENE_MOVEIT, moveit_scene_text(scene))
     target = out / SCENE_JSON
     write_atomic(target, json.dumps(doc, indent=1) + "\n")
     return target

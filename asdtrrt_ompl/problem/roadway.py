@@ -29,6 +29,7 @@ from asdtrrt_ompl.problem.limits import (
     MAX_RUNS,
     MAX_TIME_LIMIT,
 )
+from asdtrrt_ompl.problem.moveit_scene import import_obstacles
 from asdtrrt_ompl.problem.roadway_rules import (
     MAX_ANGLE_DEG,
     MAX_LENGTH_MM,
@@ -360,6 +361,11 @@ def _scene(f: Fields, base_dir: Path) -> SceneSpec:
         raise f.error("obstacles", f"{len(items)} obstacles (at most {MAX_OBSTACLES}; give dense "
                                    "clutter as scene.point_cloud)")
     obstacles = tuple(_obstacle(o) for o in items)
+    if f.has("moveit_scene"):
+        obstacles = import_obstacles(f, base_dir, obstacles, box, Obstacle)
+        if len(obstacles) > MAX_OBSTACLES:
+            raise f.error("moveit_scene", f"{len(obstacles)} obstacles with the imported ones "
+                                          f"(at most {MAX_OBSTACLES})")
     seen: set[str] = set()
     for i, o in enumerate(obstacles):
         if o.name in seen:

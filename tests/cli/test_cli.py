@@ -21,9 +21,9 @@ from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[2]
 ROADWAY = ROOT / "problems" / "roadway.yaml"
-EXPORT_FILES = ("robot.urdf", "robot.srdf", "pipe.urdf", "joint_limits.yaml",
-                "joint_limits_pipe_attached.yaml", "scene.json", "scene_points.npy",
-                "scene_points.pcd")
+EXPORT_FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml",
+                "pipe.urdf", "joint_limits.yaml", "joint_limits_pipe_attached.yaml",
+                "scene.json", "scene.scene", "scene_points.npy", "scene_points.pcd")
 
 
 def test_check_passes_on_the_shipped_problem(capsys):

@@ -227,12 +227,16 @@ def test_srdf_group_states_are_the_key_poses(urdf, srdf, key_states):
     _, model, _ = urdf
     pin.loadReferenceConfigurations(model, str(srdf), False)
     refs = {item.key(): np.array(item.data()) for item in model.referenceConfigurations}
-    assert set(refs) == set(key_states) and {"a1", "c1", "e"} <= set(refs)
+    assert set(refs) <= set(key_states) and {"home", "a1", "c1", "d", "e"} <= set(refs)
     for name, q in key_states.items():
-        np.testing.assert_array_equal(refs[name], q)        # repr: exact round trip
+        # repr: exact round trip; a key pose repeating another's joints (a2 = a1, c2 = c1:
+        # the grasp moves no joint) has no group state of its own.
+        assert any(np.array_equal(r, q) for r in refs.values()), name
+    values = [tuple(r) for r in refs.values()]
+    assert len(set(values)) == len(values)                  # no duplicate group states
+    assert {"a2", "c2"} <= set(key_states) - set(refs)
     root = ET.parse(srdf).getroot()
-    (group,) = root.findall("group")
-    assert group.get("name") == "arm"
+    (group,) = [g for g in root.findall("group") if g.get("name") == "arm"]
     assert group.find("chain").attrib == {"base_link": "base_link", "tip_link": "tcp"}
 
 
@@ -309,3 +313,45 @@ def test_point_cloud_as_pcd(roadway_scene, tmp_path):
     assert header["POINTS"] == str(n) and header["WIDTH"] == str(n) and header["DATA"] == "ascii"
     pts = np.loadtxt(lines[11:], dtype=np.float32)
     np.testing.assert_array_equal(pts, roadway_scene.points.astype(np.float32))
+
+
+def test_srdf_is_moveit_complete(urdf, srdf):
+    """What MoveIt's SRDF reader wants: a virtual joint to the URDF's root, an end effector
+    naming an existing group, its parent link and group; every named link in the URDF."""
+    path, model, _ = urdf
+    links = {el.get("name") for el in ET.parse(path).getroot().findall("link")}
+    root = ET.parse(srdf).getroot()
+    (vj,) = root.findall("virtual_joint")
+    assert vj.attrib == {"name": "virtual_joint", "type": "fixed", "parent_frame": "world",
+                         "child_link": "world"}
+    assert vj.get("child_link") in links      # the URDF's root link
+    groups = {g.get("name"): g for g in root.findall("group")}
+    assert set(groups) == {"arm", "gripper"}
+    assert {el.get("name") for el in groups["gripper"].findall("link")} == {"gripper", "tcp"}
+    (ee,) = root.findall("end_effector")
+    assert ee.attrib == {"name": "gripper", "parent_link": "link6", "group": "gripper",
+                         "parent_group": "arm"}
+    named = {el.get(k) for el in root.iter() for k in ("link1", "link2", "parent_link",
+                                                       "child_link", "base_link", "tip_link")
+             if el.get(k)}
+    named |= {el.get("name") for g in groups.values() for el in g.findall("link")}
+    assert named <= links
+    joints = {el.get("name") for el in ET.parse(path).getroot().findall("joint")}
+    for state in root.findall("group_state"):
+        assert {j.get("name") for j in state.findall("joint")} == {f"j{i}" for i in range(1, 7)}
+        assert {j.get("name") for j in state.findall("joint")} <= joints
+
+
+def test_kinematics_and_ompl_planning_yaml_name_the_group(robot):
+    yaml = pytest.importorskip("yaml")
+    from asdtrrt_ompl.model.moveit import kinematics_yaml, ompl_planning_yaml
+
+    kin = yaml.safe_load(kinematics_yaml(robot))
+    assert kin["arm"]["kinematics_solver"] == "kdl_kinematics_plugin/KDLKinematicsPlugin"
+    ompl = yaml.safe_load(ompl_planning_yaml(robot))
+    assert ompl["planning_plugins"] == ["ompl_interface/OMPLPlanner"]
+    configs = ompl["arm"]["planner_configs"]
+    assert ompl["arm"]["default_planner_config"] in configs
+    assert set(configs) == set(ompl["planner_configs"])
+    assert all(ompl["planner_configs"][c]["type"].startswith("geometric::") for c in configs)
+    assert ompl["arm"]["projection_evaluator"] == "joints(j1,j2)"
