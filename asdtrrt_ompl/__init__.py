@@ -1,5 +1,10 @@
 """asdtrrt-ompl: AS-DTRRT and friends as OMPL planners, for a pipe-carrying mining arm.
 
+The task API (:mod:`asdtrrt_ompl.api`)::
+
+    from asdtrrt_ompl import load_problem, plan_task, export_scene, replay
+
+and the planners (``ASDTRRT``, ``BiTRRT``, ``make_planner``, ``PostProcessed``, ``shorten``).
 The public names are imported lazily so that ``import asdtrrt_ompl`` stays cheap and a
 module's import cost is paid only by who uses it.
 """
@@ -21,6 +26,11 @@ _PUBLIC = {
     "PostProcessed": "asdtrrt_ompl.planners.pipeline",
     "shorten": "asdtrrt_ompl.planners.corner_cutting",
     "load_problem": "asdtrrt_ompl.problem.roadway",
+    "plan_task": "asdtrrt_ompl.api",
+    "replay": "asdtrrt_ompl.api",
+    "export_scene": "asdtrrt_ompl.api",
+    "PlanResult": "asdtrrt_ompl.api",
+    "Replay": "asdtrrt_ompl.api",
     "ProblemError": "asdtrrt_ompl.errors",
     "AsdtrrtError": "asdtrrt_ompl.errors",
 }

@@ -1,7 +1,8 @@
 """The package's layer contract: every import points down the data flow, and none is cyclic.
 
 problem -> model -> collision -> ompl_bridge -> planners -> trajectory -> task -> outputs
--> bench -> studies -> cli.  A module may import its own subpackage and the subpackages
+-> bench -> studies -> cli -> api (the Python API, which uses the commands' checks).  A
+module may import its own subpackage and the subpackages
 before it; ``asdtrrt_ompl.errors``, ``asdtrrt_ompl.files`` (and the package root, for the
 version) are the base every layer may use.  Imports inside functions count: a lazy import is
 still a dependency.
@@ -19,7 +20,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "asdtrrt_ompl"
 LAYERS = ("problem", "model", "collision", "ompl_bridge", "planners", "trajectory", "task",
-          "outputs", "bench", "studies", "cli")
+          "outputs", "bench", "studies", "cli", "api")
 BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors", "asdtrrt_ompl.files"}
 
 

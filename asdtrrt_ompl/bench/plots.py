@@ -4,8 +4,14 @@ Works on databases written by ``ompl_benchmark_statistics`` / ``ompl.tools.readB
 (ours, C++ OMPL's, MoveIt's): the schema (experiments, plannerConfigs, runs, progress) is read
 generically, column names are looked up from a list of known spellings, and whatever is
 missing is skipped.  Per experiment: box plots of planning time, solution length and
-end-effector path length per planner, success bars, and progress over time (mean over runs)
-for every progress property that has data.
+end-effector path length per planner, raw planners and pipelines in separate panels as in
+``summary.md`` (:func:`~asdtrrt_ompl.bench.summary.is_pipeline`), success bars, and progress
+over time (mean over runs) for every progress property that has data.  An end-effector path
+that only repeats the path length (the 2-D map's) gets no plot of its own.
+
+Every planner keeps one colour in every plot of a database (:func:`planner_colours`: up to
+20 distinct colours of a qualitative map, by the planner's place in the sorted names), and
+legends sit outside the axes, so no curve is hidden.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from asdtrrt_ompl.bench.summary import is_pipeline, repeats
 from asdtrrt_ompl.outputs.plots import agg_pyplot
 
 # Known spellings (OMPL first, then MoveIt's) of what the box plots show.
@@ -29,6 +36,19 @@ BOX_METRICS = (
     ("duration", "trajectory duration [s]", ("trajectory_duration",)),
 )
 _PREFIXES = ("geometric_", "control_", "multilevel_")
+
+#: 20 qualitative colours: matplotlib's tab20, its ten strong hues first, then their light
+#: companions, so up to ten planners get clearly different hues and twenty stay distinct.
+PALETTE = (
+    "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf", "#aec7e8", "#ffbb78", "#98df8a", "#ff9896", "#c5b0d5", "#c49c94",
+    "#f7b6d2", "#c7c7c7", "#dbdb8d", "#9edae5")
+
+
+def planner_colours(planners) -> dict[str, str]:
+    """A colour per planner name, by its place among the sorted names (the same name gets
+    the same colour in every plot of a database); beyond 20 planners colours repeat."""
+    return {p: PALETTE[i % len(PALETTE)] for i, p in enumerate(sorted(set(map(str, planners))))}
 
 
 def _columns(conn: sqlite3.Connection, table: str) -> list[str]:
@@ -102,14 +122,32 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", str(text)).strip("_") or "x"
 
 
-def _box(ax, groups: dict[str, np.ndarray], ylabel: str, title: str) -> None:
+def _box(ax, groups: dict[str, np.ndarray], ylabel: str, title: str,
+         colours: dict[str, str]) -> None:
     names = list(groups)
     data = [groups[n] if len(groups[n]) else np.array([np.nan]) for n in names]
-    ax.boxplot(data, showmeans=True)
+    parts = ax.boxplot(data, showmeans=True, patch_artist=True)
+    for name, patch in zip(names, parts["boxes"], strict=True):
+        patch.set_facecolor(colours[name])
+        patch.set_alpha(0.75)
     ax.set_xticks(range(1, len(names) + 1), names, rotation=30, ha="right")
     ax.set_ylabel(ylabel)
-    ax.set_title(title)
+    ax.set_title(title, fontsize=10)
     ax.grid(axis="y", alpha=0.3)
+
+
+def _box_figure(plt, groups: dict[str, np.ndarray], label: str, experiment: str,
+                colours: dict[str, str]):
+    """Raw planners and pipelines side by side (one panel where only one kind ran)."""
+    kinds = [(title, {p: v for p, v in groups.items() if is_pipeline(p) == pipe})
+             for title, pipe in (("raw paths", False), ("pipelines", True))]
+    kinds = [(t, g) for t, g in kinds if g]
+    widths = [len(g) for _, g in kinds]
+    fig, axes = plt.subplots(1, len(kinds), figsize=(1.0 * sum(widths) + 2.5 * len(kinds), 4.8),
+                             squeeze=False, gridspec_kw={"width_ratios": widths})
+    for ax, (title, g) in zip(axes[0], kinds, strict=True):
+        _box(ax, g, label, f"{experiment}: {label}, {title}", colours)
+    return fig
 
 
 def make_plots(db: str | Path, out_dir: str | Path,
@@ -127,6 +165,7 @@ def make_plots(db: str | Path, out_dir: str | Path,
     claim = claim or (lambda path: path)
     written: list[Path] = []
     ok = success_mask(runs)
+    colours = planner_colours(runs["planner"])
     for experiment, sub in runs.groupby("experiment", sort=True):
         planners = sorted(sub["planner"].unique())
         tag = _slug(experiment)
@@ -134,33 +173,36 @@ def make_plots(db: str | Path, out_dir: str | Path,
             column = next((c for c in spellings if c in sub and sub[c].notna().any()), None)
             if column is None:
                 continue
+            if key == "ee_path" and any(repeats(sub, column, c) for c in BOX_METRICS[1][2]
+                                        if c in sub):
+                continue            # the path length again (the 2-D map's point paths)
             # Time over every run (a timeout's time is its limit); path metrics over solutions.
             rows = sub if key == "time" else sub[ok.loc[sub.index]]
             groups = {p: pd.to_numeric(rows.loc[rows["planner"] == p, column],
                                        errors="coerce").dropna().to_numpy() for p in planners}
             if not any(len(v) for v in groups.values()):
                 continue
-            fig, ax = plt.subplots(figsize=(1.2 * len(planners) + 3, 4.5))
-            _box(ax, groups, label, f"{experiment}: {label}")
+            fig = _box_figure(plt, groups, label, experiment, colours)
             written.append(_save(fig, out / f"{tag}_{key}.png", claim))
-        fig, ax = plt.subplots(figsize=(1.2 * len(planners) + 3, 4.0))
+        fig, ax = plt.subplots(figsize=(0.9 * len(planners) + 3, 4.0))
         counts = [int(ok.loc[sub.index][sub["planner"] == p].sum()) for p in planners]
         totals = [int((sub["planner"] == p).sum()) for p in planners]
         ax.bar(planners, totals, color="0.85", label="runs")
-        ax.bar(planners, counts, color="tab:green", label="exact solutions")
+        ax.bar(planners, counts, color=[colours[p] for p in planners], label="exact solutions")
         for i, (k, n) in enumerate(zip(counts, totals, strict=True)):
-            ax.text(i, k, f"{k}/{n}", ha="center", va="bottom")
+            ax.text(i, k, f"{k}/{n}", ha="center", va="bottom", fontsize=8)
         ax.set_ylabel("runs")
-        ax.set_title(f"{experiment}: successes")
-        ax.tick_params(axis="x", rotation=30)
-        ax.legend(loc="lower right")
+        ax.set_title(f"{experiment}: successes (coloured: exact solutions, grey: all runs)")
+        ax.set_xticks(range(len(planners)), planners, rotation=30, ha="right")
         written.append(_save(fig, out / f"{tag}_success.png", claim))
-        written += _progress_plots(sub, progress, experiment, out / f"{tag}_progress", claim)
+        written += _progress_plots(sub, progress, experiment, out / f"{tag}_progress", claim,
+                                   colours)
     return written
 
 
 def _progress_plots(sub: pd.DataFrame, progress: pd.DataFrame, experiment: str,
-                    stem: Path, claim: Callable[[Path], Path]) -> list[Path]:
+                    stem: Path, claim: Callable[[Path], Path],
+                    colours: dict[str, str]) -> list[Path]:
     if progress.empty or "id" not in sub or "time" not in progress:
         return []
     rows = progress[progress["runid"].isin(sub["id"])]
@@ -175,7 +217,7 @@ def _progress_plots(sub: pd.DataFrame, progress: pd.DataFrame, experiment: str,
         data = data.dropna(subset=[prop])
         if data.empty:
             continue
-        fig, ax = plt.subplots(figsize=(6.5, 4.5))
+        fig, ax = plt.subplots(figsize=(9.5, 4.8))
         grid = np.linspace(0.0, float(data["time"].max()), 200)
         for planner, pdata in data.groupby("planner", sort=True):
             curves = []
@@ -188,12 +230,16 @@ def _progress_plots(sub: pd.DataFrame, progress: pd.DataFrame, experiment: str,
             with np.errstate(all="ignore"), warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN before 1st sample
                 mean = np.nanmean(np.array(curves), axis=0)
-            ax.plot(grid, mean, label=f"{planner} ({len(curves)} runs)")
+            dashed = "--" if is_pipeline(planner) else "-"
+            ax.plot(grid, mean, dashed, color=colours[planner],
+                    label=f"{planner} ({len(curves)} runs)")
         ax.set_xlabel("time [s]")
         ax.set_ylabel(prop.replace("_", " "))
         ax.set_title(f"{experiment}: {prop.replace('_', ' ')} over time (mean)")
         ax.grid(alpha=0.3)
-        ax.legend()
+        # Outside the axes, so no curve is hidden; dashed: pipelines.
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
+                  title="solid: raw, dashed: pipeline", title_fontsize=8)
         written.append(_save(fig, Path(f"{stem}_{_slug(prop)}.png"), claim))
     return written
 
@@ -202,7 +248,7 @@ def _save(fig, path: Path, claim: Callable[[Path], Path]) -> Path:
     fig.tight_layout()
     try:
         path = claim(path)
-        fig.savefig(path, dpi=120)
+        fig.savefig(path, dpi=120, bbox_inches="tight")
     finally:
         agg_pyplot().close(fig)
     return path

@@ -16,10 +16,11 @@ process (:mod:`asdtrrt_ompl.bench.supervisor`) writes the log.  Per run:
   validators, so its ``valid segment fraction`` would read 0): the run records
   ``validator motion checks``, ``validator valid motions`` and the correct
   ``valid segment fraction``;
-* a planner for which OMPL records no progress (every Python planner, and any planner
-  behind a wrapper) gets progress samples: time 0, the validator's counts every
-  ``timeBetweenUpdates`` while it solves, and a last sample with its ``iterations`` counter
-  and the ``best cost`` (the solution's length);
+* every planner gets dense progress rows of the validator's counts
+  (:mod:`asdtrrt_ompl.bench.progress_rows`), every planner the same; a stock optimizing
+  planner running to its time limit keeps OMPL's own progress too (sampled every
+  ``timeBetweenUpdates``: 1/20000 of the limit, within 1 ms .. 0.5 s), both thinned to at
+  most 80 rows spread over the run; ``progress interval REAL`` is our rows' mean spacing;
 * what OMPL cannot record for Python planners is added to the recorded run before it is
   sent (see ``docs/ompl-2.0.1-notes.md``): counters (a pipeline's include ``post time``),
   the seeds, the innermost planner's graph size, the experiment's path metrics; and the
@@ -30,7 +31,6 @@ from __future__ import annotations
 
 import inspect
 import math
-import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -41,6 +41,7 @@ import ompl.tools as ot
 import ompl.util as ou
 
 from asdtrrt_ompl.bench.logfile import MAX_MEM_MB, LogHeader
+from asdtrrt_ompl.bench.progress_rows import ProgressRecorder, with_native
 from asdtrrt_ompl.bench.records import (
     STATUS_CRASH,
     RunRecord,
@@ -187,11 +188,20 @@ class CountingMotionValidator(ob.MotionValidator):
         self.calls = 0
         self.valid = 0
         self.armed = False
+        #: Called after every check and pre-check (the progress recorder's ``tick``).
+        self.on_check: Callable[[], None] = lambda: None
         direct = getattr(inner, "check_values", None)
         if callable(direct):
             def check_values(a, b):
                 return self._count(direct(a, b))
             self.check_values = check_values
+        cheap = getattr(inner, "precheck", None)
+        if callable(cheap):
+            def precheck(a, b):
+                ok = cheap(a, b)
+                self.on_check()
+                return ok
+            self.precheck = precheck
 
     def __getattr__(self, name):
         if name.startswith("__") or name == "_inner":
@@ -203,6 +213,7 @@ class CountingMotionValidator(ob.MotionValidator):
         if self.armed:
             self.calls += 1
             self.valid += ok
+        self.on_check()
         return ok
 
     def checkMotion(self, s1, s2) -> bool:  # noqa: N802 - OMPL's name
@@ -211,6 +222,7 @@ class CountingMotionValidator(ob.MotionValidator):
     def reset(self) -> None:
         self.calls = self.valid = 0
         self.armed = False
+        self.on_check = lambda: None
 
 
 def install_counter(ss: og.SimpleSetup) -> CountingMotionValidator | None:
@@ -226,38 +238,6 @@ def install_counter(ss: og.SimpleSetup) -> CountingMotionValidator | None:
     return counter
 
 
-class _Sampler:
-    """Samples a counter every ``interval`` seconds of a solve (a Python thread: it gets the
-    interpreter whenever the planner or the validator runs Python code)."""
-
-    def __init__(self, counter: CountingMotionValidator | None, interval: float):
-        self.counter = counter
-        self.interval = interval
-        self.samples: list[tuple[float, int, int]] = []
-        self.t0 = 0.0
-        self._stop = threading.Event()
-        self._thread: threading.Thread | None = None
-
-    def start(self) -> None:
-        self.t0 = time.perf_counter()
-        if self.counter is not None:
-            self.counter.armed = True
-            self._thread = threading.Thread(target=self._loop, daemon=True)
-            self._thread.start()
-
-    def _loop(self) -> None:
-        while not self._stop.wait(self.interval):
-            c = self.counter
-            self.samples.append((time.perf_counter() - self.t0, c.calls, c.valid))
-
-    def stop(self) -> None:
-        if self.counter is not None:
-            self.counter.armed = False
-        self._stop.set()
-        if self._thread is not None:
-            self._thread.join()
-
-
 # -- one run ------------------------------------------------------------------------------
 @dataclass
 class _Setup:
@@ -270,7 +250,10 @@ def _request(limit: float, simplify: bool) -> ot.Request:
 
 
 def _update_interval(limit: float) -> float:
-    return min(0.5, max(0.05, limit / 400.0))
+    """OMPL's progress interval for planners that declare progress properties: fine enough
+    for a run that stops at its first solution long before the limit (the rows are thinned
+    afterwards), at most 20000 rows for a run to the limit; within 1 ms .. 0.5 s."""
+    return min(0.5, max(0.001, limit / 20000.0))
 
 
 def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
@@ -294,7 +277,9 @@ def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
     counter = setup.counter
     if counter is not None:
         counter.reset()
-    sampler = _Sampler(counter, _update_interval(limit))
+    sampler = ProgressRecorder(counter)
+    if counter is not None:
+        counter.on_check = sampler.tick
     captured: list = []
     bench = ot.Benchmark(setup.ss, experiment.name)
     bench.addPlanner(planner)
@@ -335,8 +320,11 @@ def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
         props["validator valid motions INTEGER"] = str(counter.valid)
         props["valid segment fraction REAL"] = (log_value(counter.valid / counter.calls)
                                                 if counter.calls else "nan")
-    if not progress_names:
-        progress_names, progress = _our_progress(sampler, props, counters, counter)
+    native_names, native = progress_names, progress
+    progress_names, progress, spacing = sampler.rows(float(props.get("time REAL") or 0.0))
+    if native_names and mode == "full-time":
+        progress_names, progress = with_native(native_names, native, progress_names, progress)
+    props["progress interval REAL"] = log_value(spacing)
     record = RunRecord(planner=index, run=run, name=name, common=common, props=props,
                        progress_names=progress_names, progress=progress)
     return record, header
@@ -358,7 +346,8 @@ def _last_error(chain: list[ob.Planner]) -> str | None:
     return None
 
 
-def _capture(ss: og.SimpleSetup, chain: list[ob.Planner], sampler: _Sampler, captured: list):
+def _capture(ss: og.SimpleSetup, chain: list[ob.Planner], sampler: ProgressRecorder,
+             captured: list):
     """Post-run event: copy the solution path while the planner's pdef still holds it.
 
     Properties added here are dropped by OMPL (the callback gets a copy), so the values are
@@ -411,37 +400,6 @@ def _extras(ss: og.SimpleSetup, experiment, run: int, seed: int | None, global_s
         for key, value in metrics.items():
             out[key] = log_value(float(value))
     return out
-
-
-def _our_progress(sampler: _Sampler, props: dict, counters: dict,
-                  counter: CountingMotionValidator | None
-                  ) -> tuple[list[str], list[dict[str, str]]]:
-    """Progress samples of a planner OMPL records none for (see the module docstring)."""
-    end = float(props.get("time REAL") or 0.0)
-    solved = props.get("status ENUM") == "6"
-    cost = props.get("solution length REAL") if solved else None
-    iterations = counters.get("iterations")
-    names = ["best cost REAL", "iterations INTEGER", "time REAL"]
-    if counter is not None:
-        names += ["validator motion checks INTEGER", "validator valid motions INTEGER"]
-    # Iterations are known only from a planner's counter (at the end); 0 at the start then.
-    start_iterations = "0" if iterations is not None else "nan"
-    rows = [{"time REAL": "0.0", "iterations INTEGER": start_iterations, "best cost REAL": "inf",
-             "validator motion checks INTEGER": "0", "validator valid motions INTEGER": "0"}]
-    for t, calls, valid in sampler.samples:
-        if 0.0 < t < end:  # a sample taken after the solve ended (a starved thread) is dropped
-            rows.append({"time REAL": log_value(t), "iterations INTEGER": "nan",
-                         "best cost REAL": "inf",
-                         "validator motion checks INTEGER": str(calls),
-                         "validator valid motions INTEGER": str(valid)})
-    if end > 0.0:
-        rows.append({"time REAL": log_value(end),
-                     "iterations INTEGER": (str(int(iterations)) if iterations is not None
-                                            else "nan"),
-                     "best cost REAL": cost if cost else "inf",
-                     "validator motion checks INTEGER": str(counter.calls if counter else 0),
-                     "validator valid motions INTEGER": str(counter.valid if counter else 0)})
-    return names, [{k: v for k, v in row.items() if k in names} for row in rows]
 
 
 # -- a worker's share of a shard ----------------------------------------------------------

@@ -101,8 +101,10 @@ def publish_dir(tmp: Path, out: Path) -> list[Path]:
     return [out / n for n in names]
 
 
-def export_command(args) -> int:
-    """Write the files of the module docstring into ``args.out``."""
+def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stderr)
+                 ) -> list[Path]:
+    """Write the files of the module docstring for ``problem`` into ``out``; the files
+    written.  ``out`` must hold none of them (:func:`refuse_existing`, checked here too)."""
     from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.files import write_atomic
     from asdtrrt_ompl.model.moveit import (
@@ -113,18 +115,16 @@ def export_command(args) -> int:
     )
     from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
     from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf
-    from asdtrrt_ompl.problem.roadway import load_problem
 
-    problem = load_problem(args.problem)
-    out = Path(args.out)
+    out = Path(out)
     refuse_existing(out, FILES, "export")
     world = build_world(problem)
     robot, scene = world.robot, world.scene
     states = {}
     for kp in world.key.values():
         if kp.q is None:
-            print(f"export: key pose {kp.name} has no configuration ({kp.reason}); "
-                  "left out of robot.srdf", file=sys.stderr)
+            warn(f"export: key pose {kp.name} has no configuration ({kp.reason}); "
+                 "left out of robot.srdf")
         else:
             states[kp.name] = kp.q
     tmp = staging_dir(out, "export")
@@ -138,12 +138,22 @@ def export_command(args) -> int:
         export_joint_limits(robot, tmp / "joint_limits_pipe_attached.yaml",
                             load_mass=problem.pipe.mass)
         export_scene(scene, tmp, attach=attach_entry(robot))
-        written = publish_dir(tmp, out)
+        return publish_dir(tmp, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def export_command(args) -> int:
+    """Write the files of the module docstring into ``args.out``."""
+    from asdtrrt_ompl.problem.roadway import load_problem
+
+    problem = load_problem(args.problem)
+    out = Path(args.out)
+    refuse_existing(out, FILES, "export")
+    written = write_export(problem, out)
     print(f"wrote {out}: " + ", ".join(p.name for p in written))
     return 0
 
 
 __all__ = ["FILES", "export_command", "publish_dir", "publish_new", "refuse_existing",
-           "staging_dir"]
+           "staging_dir", "write_export"]

@@ -109,28 +109,34 @@ def _warn_if_changed(problem_path: Path, summary: dict, directory: Path) -> None
               "in this problem's scene", file=sys.stderr)
 
 
-def view_command(args) -> int:
-    """Write the replay page of the plan directory ``args.directory``."""
-    from asdtrrt_ompl.cli.export import publish_new
+def replay_of_directory(directory: str | Path, problem: str | Path | None = None) -> str:
+    """The replay page (HTML) of a plan directory written by ``plan``.
+
+    Reads ``trajectory.csv`` and ``summary.json`` and the problem file that ``summary.json``
+    names (``problem`` overrides it), checks that the trajectory is that problem's (a
+    warning when the file's content differs from the one planned), and marks the least
+    clearance where ``summary.json`` records it.
+
+    Raises
+    ------
+    UsageError
+        One line naming the file and what is wrong (missing, damaged, another problem's).
+    """
     from asdtrrt_ompl.collision.world import build_robot, build_scene
     from asdtrrt_ompl.outputs.plan_outputs import (
         replay_inputs,
         replay_key_points,
         replay_title,
     )
-    from asdtrrt_ompl.outputs.replay import write_replay
+    from asdtrrt_ompl.outputs.replay import clearance_from_summary, replay_page_html
     from asdtrrt_ompl.outputs.trajectory_csv import read_trajectory_csv
     from asdtrrt_ompl.problem.roadway import load_problem
 
-    directory = Path(args.directory)
+    directory = Path(directory)
     if not directory.is_dir():
         raise UsageError(f"{directory}: not a directory")
-    out = Path(args.out) if getattr(args, "out", None) else directory / "replay.html"
-    if out.exists() or out.is_symlink():
-        raise UsageError(f"{out} exists: view never overwrites a file (pass --out NEW.html)")
-    if out.suffix.lower() not in (".html", ".htm"):
-        raise UsageError(f"--out {out}: the replay is a web page; name it *.html")
     summary = _summary(directory)
+    args = type("Args", (), {"problem": problem})()
     problem_path = _problem_path(args, directory, summary)
     problem = load_problem(problem_path)
     robot, scene = build_robot(problem), build_scene(problem)
@@ -156,19 +162,36 @@ def view_command(args) -> int:
                          f"kinematics by up to {gap * 1e3:.1f} mm: not a plan of this problem "
                          "(pass --problem PATH)")
     _warn_if_changed(problem_path, summary, directory)  # a plan that fits, of another file
+    return replay_page_html(robot, scene, *replay_inputs(table), title=replay_title(summary),
+                            key_points=replay_key_points(problem, robot),
+                            clearance=clearance_from_summary(summary))
+
+
+def view_command(args) -> int:
+    """Write the replay page of the plan directory ``args.directory``."""
+    from asdtrrt_ompl.cli.export import publish_new
+    from asdtrrt_ompl.files import write_atomic
+
+    directory = Path(args.directory)
+    if not directory.is_dir():
+        raise UsageError(f"{directory}: not a directory")
+    out = Path(args.out) if getattr(args, "out", None) else directory / "replay.html"
+    if out.exists() or out.is_symlink():
+        raise UsageError(f"{out} exists: view never overwrites a file (pass --out NEW.html)")
+    if out.suffix.lower() not in (".html", ".htm"):
+        raise UsageError(f"--out {out}: the replay is a web page; name it *.html")
+    page = replay_of_directory(directory, getattr(args, "problem", None))
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
     os.close(fd)
     tmp = Path(tmp)
     try:
-        write_replay(tmp, robot, scene, *replay_inputs(table), title=replay_title(summary),
-                     key_points=replay_key_points(problem, robot))
+        write_atomic(tmp, page)
         publish_new(tmp, out)
     finally:
         tmp.unlink(missing_ok=True)
-    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB, {len(table.times)} frames): open "
-          "it in a browser")
+    print(f"wrote {out} ({out.stat().st_size / 1e6:.1f} MB): open it in a browser")
     return 0
 
 
-__all__ = ["view_command"]
+__all__ = ["replay_of_directory", "view_command"]

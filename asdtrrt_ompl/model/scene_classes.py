@@ -20,7 +20,7 @@ CLASS_RGBA: dict[str, tuple[float, float, float, float]] = {
     "bracket": (0.10, 0.70, 0.65, 0.9),
     "pipe to install": (1.00, 0.50, 0.05, 0.9),
     "pipes": (0.60, 0.35, 0.75, 0.8),
-    "clutter": (0.85, 0.25, 0.30, 0.7),
+    "clutter": (0.50, 0.52, 0.60, 0.8),
 }
 
 

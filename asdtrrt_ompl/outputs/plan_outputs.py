@@ -118,7 +118,7 @@ def write_outputs(out_dir: Path, result: TaskResult, world: World, summary: dict
     """All files of the module docstring into ``out_dir`` (must exist)."""
     from asdtrrt_ompl.files import write_atomic
     from asdtrrt_ompl.outputs.plots import plot_ee_path_3d, plot_joint_curves
-    from asdtrrt_ompl.outputs.replay import write_replay
+    from asdtrrt_ompl.outputs.replay import clearance_from_summary, write_replay
     from asdtrrt_ompl.outputs.task_plots import plot_key_poses, scene_outline
     from asdtrrt_ompl.outputs.trajectory_csv import read_trajectory_csv, write_trajectory_csv
 
@@ -138,7 +138,8 @@ def write_outputs(out_dir: Path, result: TaskResult, world: World, summary: dict
     write_replay(out_dir / "replay.html", robot, world.scene,
                  *replay_inputs(read_trajectory_csv(out_dir / "trajectory.csv")),
                  title=replay_title(summary), key_points=replay_key_points(world.problem,
-                                                                           robot))
+                                                                           robot),
+                 clearance=clearance_from_summary(summary))
     tf = np.append(np.arange(0.0, traj.duration, 0.02), traj.duration)
     qf, qdf, qddf = traj.sample(tf)
     att_f = tf >= plan.grasp_time - 1e-9

@@ -6,6 +6,11 @@ bodies, placed by Pinocchio's ``MeshcatVisualizer``), the pipe, the scene's prim
 point cloud, the TCP path and the traces of the pipe's two ends while it is carried (the
 paper's Fig 13), and one animation key per trajectory row.  The viewer's control panel
 (top right, *Animations > default*) plays, pauses and scrubs (*time*, in seconds).
+Obstacles are coloured by class (:mod:`asdtrrt_ompl.model.scene_classes`); the page
+(:mod:`asdtrrt_ompl.outputs.replay_page`) adds a legend, the clock with the task phase
+(:func:`task_phases`), obstacle names under the pointer, and, where the plan's
+``summary.json`` records it (``min_clearance_at``), the moment of least clearance: a red
+segment between the two closest points of that body and obstacle, and a flag on the clock.
 
 No meshcat server is started: :class:`_Recorder` stands in for meshcat's ZMQ window and
 keeps the commands, which the page decodes and runs in order at load time (the server's
@@ -24,13 +29,11 @@ Layout of the viewer tree (the tests rely on it)::
       point_cloud
       traces/tcp, traces/pipe_end_a, traces/pipe_end_b
       key_poses/<name>              a small ball at each key pose's TCP
+      least_clearance               the closest points at the least-clearance moment
 """
 
 from __future__ import annotations
 
-import base64
-import html
-import json
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -39,16 +42,24 @@ import numpy as np
 import pinocchio as pin
 
 from asdtrrt_ompl.files import write_atomic
-from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES, VEHICLE
+from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES
+from asdtrrt_ompl.model.scene_classes import CLASS_RGBA, obstacle_class
+from asdtrrt_ompl.outputs import replay_page
 
 #: Root of everything this page draws in meshcat's tree.
 ROOT = "replay"
 
 #: Colours (0xRRGGBB) of the bodies; the pipe is orange as in the pictures.
 COLORS = {"column": 0x4D4D4D, "outer_boom": 0x2CA02C, "inner_boom": 0x5BC85B,
-          "wrist": 0x1F6F1F, "gripper": 0xD62728, "pipe": 0xFF7F0E, "vehicle": 0x777777,
-          "shell": 0xA89F91, "obstacle": 0x1F77B4, "tcp": 0x111111, "pipe_end_a": 0x9467BD,
-          "pipe_end_b": 0xE377C2, "key_pose": 0x111111}
+          "wrist": 0x1F6F1F, "gripper": 0xD62728, "pipe": 0xFF7F0E, "tcp": 0x111111,
+          "pipe_end_a": 0x9467BD, "pipe_end_b": 0xE377C2, "key_pose": 0x111111,
+          "least_clearance": 0xFF0000}
+
+#: Task phases the clock shows: before the grasp, carried to the placing pose d, placing.
+PHASES = ("free", "carried", "placing")
+#: Largest distance [m] between a carried sample's TCP and key pose d's for the placing
+#: phase to start there (the trajectory passes through d at one of its knots).
+PLACING_TOLERANCE = 0.05
 
 #: Opacity of the roadway's floor, roof and walls: they must not hide the arm from any side.
 SHELL_OPACITY = 0.12
@@ -107,6 +118,71 @@ def _primitive(geometry: coal.CollisionGeometry):
     return loadPrimitive(pin.GeometryObject("shape", 0, pin.SE3.Identity(), geometry))
 
 
+def _class_color(cls: str) -> int:
+    r, g, b, _ = CLASS_RGBA[cls]
+    return (round(255 * r) << 16) | (round(255 * g) << 8) | round(255 * b)
+
+
+def task_phases(times, pipe_attached, tcp, key_points) -> list[tuple[float, float, str]]:
+    """``[(t0, t1, phase), ...]`` over the samples: ``free`` before the grasp, ``carried``
+    after it, ``placing`` from the carried sample nearest key pose ``d``'s TCP (within
+    :data:`PLACING_TOLERANCE`; the last straight segment d -> e lays the pipe on the
+    bracket) to the end."""
+    times = np.asarray(times, dtype=float)
+    attached = np.asarray(pipe_attached, dtype=bool)
+    phase = np.where(attached, 1, 0)
+    d = (key_points or {}).get("d")
+    if d is not None and attached.any():
+        gap = np.linalg.norm(np.asarray(tcp)[attached] - np.asarray(d), axis=1)
+        if gap.min() <= PLACING_TOLERANCE:
+            first = np.flatnonzero(attached)[int(np.argmin(gap))]
+            phase[first:] = np.where(attached[first:], 2, phase[first:])
+    out = []
+    start = 0
+    for i in range(1, len(times) + 1):
+        if i == len(times) or phase[i] != phase[start]:
+            out.append((float(times[start]), float(times[i - 1] if i == len(times)
+                                                     else times[i]), PHASES[phase[start]]))
+            start = i
+    return out
+
+
+def clearance_from_summary(summary: Mapping | None) -> dict | None:
+    """``{"time_s", "body", "obstacle", "value_m"}`` of a plan's least clearance, from its
+    ``summary.json`` (``min_clearance_m`` and ``min_clearance_at``), or None where the plan
+    does not record it (older plans) or records it malformed."""
+    at = (summary or {}).get("min_clearance_at")
+    if not isinstance(at, Mapping):
+        return None
+    try:
+        out = {"time_s": float(at["time_s"]), "body": str(at["body"]),
+               "obstacle": str(at["obstacle"]),
+               "value_m": float(summary.get("min_clearance_m", float("nan")))}
+    except (KeyError, TypeError, ValueError):
+        return None
+    return out if np.isfinite(out["time_s"]) else None
+
+
+def _closest_points(robot, scene, q, body: str, obstacle: str):
+    """World points (a, b) of ``body`` and ``obstacle`` closest at ``q`` (None if either is
+    unknown to the robot or the scene)."""
+    cm = robot.collision_model
+    if body not in [g.name for g in cm.geometryObjects]:
+        return None
+    try:
+        other = scene.object(obstacle)
+    except KeyError:
+        return None
+    data, gdata = robot.model.createData(), cm.createData()
+    pin.forwardKinematics(robot.model, data, q)
+    pin.updateGeometryPlacements(robot.model, data, cm, gdata)
+    gid = cm.getGeometryId(body)
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    coal.distance(cm.geometryObjects[gid].geometry, gdata.oMg[gid], other.geometry,
+                  other.placement, req, res)
+    return np.array(res.getNearestPoint1()), np.array(res.getNearestPoint2())
+
+
 def _material(color: int, opacity: float = 1.0):
     import meshcat.geometry as mg
 
@@ -158,7 +234,8 @@ def _camera(viewer, centre: np.ndarray, eye: np.ndarray) -> None:
 
 
 def replay_commands(robot, scene, times, q, pipe_attached, *,
-                    key_points: Mapping[str, np.ndarray] | None = None) -> list[bytes]:
+                    key_points: Mapping[str, np.ndarray] | None = None,
+                    clearance: Mapping | None = None) -> list[bytes]:
     """The meshcat commands (msgpack) of the replay, in the order the page runs them.
 
     Parameters
@@ -174,6 +251,8 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
         Whether the pipe is held at each sample.
     key_points : mapping name -> xyz, optional
         TCP positions [m] of the key poses, each marked by a ball.
+    clearance : mapping, optional
+        The least clearance (:func:`clearance_from_summary`): its closest points are drawn.
     """
     meshcat = _import_meshcat()
     import meshcat.geometry as mg
@@ -209,12 +288,8 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
     for o in scene.objects:
         if o.name == GRASP_PIPE:
             continue            # it is the pipe, drawn below
-        if o.name in SHELL_NAMES:
-            material = _material(COLORS["shell"], SHELL_OPACITY)
-        elif o.name == VEHICLE:
-            material = _material(COLORS["vehicle"])
-        else:
-            material = _material(COLORS["obstacle"])
+        color = _class_color(obstacle_class(o.name))
+        material = _material(color, SHELL_OPACITY if o.name in SHELL_NAMES else 1.0)
         node = viewer[f"{ROOT}/scene/{o.name}"]
         node.set_object(_primitive(o.geometry), material)
         node.set_transform(o.placement.homogeneous)
@@ -247,6 +322,17 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
         node.set_object(mg.Sphere(0.05), _material(COLORS["key_pose"]))
         node.set_transform(pin.SE3(np.eye(3), np.asarray(xyz, dtype=float)).homogeneous)
 
+    if clearance is not None and len(times):
+        i = int(np.argmin(np.abs(times - clearance["time_s"])))
+        pts = _closest_points(robot, scene, q[i], clearance["body"], clearance["obstacle"])
+        if pts is not None:
+            node = viewer[f"{ROOT}/least_clearance"]
+            node["segment"].set_object(_line(np.array(pts), COLORS["least_clearance"]))
+            for k, p in enumerate(pts):
+                ball = node[f"point_{k}"]
+                ball.set_object(mg.Sphere(0.05), _material(COLORS["least_clearance"]))
+                ball.set_transform(pin.SE3(np.eye(3), p).homogeneous)
+
     # One key per sample, at its time in seconds (clip rate 1 frame/s).
     anim = Animation(default_framerate=1)
     for t, qi, Ti in zip(times, q, pipe_T, strict=True):
@@ -266,82 +352,67 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
     return recorder.commands
 
 
-_PAGE = """<!DOCTYPE html>
-<html>
-<head>
-<meta charset="utf-8">
-<title>{title}</title>
-<style>
-body {{ margin: 0; }}
-#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
-#replay-caption {{ position: absolute; left: 10px; top: 8px; max-width: 55vw;
-  font: 13px/1.35 sans-serif; color: #222; background: rgba(255,255,255,0.75);
-  padding: 6px 9px; border-radius: 4px; pointer-events: none; }}
-#replay-caption span {{ display: inline-block; width: 10px; height: 10px;
-  margin: 0 3px 0 8px; vertical-align: -1px; }}
-</style>
-</head>
-<body>
-<div id="meshcat-pane"></div>
-<div id="replay-caption"><b>{title}</b><br>{legend}<br>
-Controls (top right): Animations &rsaquo; default &rsaquo; play / pause / <i>time</i> [s] to
-scrub (or open <i>replay.html#t=8.5</i>); drag to orbit, scroll to zoom, right-drag to
-pan.</div>
-<script>
-{viewer_js}
-</script>
-<script type="application/json" id="replay-commands">{commands}</script>
-<script>
-var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-var replayCommands = JSON.parse(document.getElementById("replay-commands").textContent);
-for (var i = 0; i < replayCommands.length; i++) {{
-  var raw = atob(replayCommands[i]);
-  var bytes = new Uint8Array(raw.length);
-  for (var k = 0; k < raw.length; k++) bytes[k] = raw.charCodeAt(k);
-  viewer.handle_command_bytearray(bytes);
-}}
-// The control panel open, so that Animations > default (play, time) is in sight.
-viewer.gui.open();
-// replay.html#t=SECONDS opens the replay at that time (paused there).
-var replayAt = /[#&]t=([0-9.]+)/.exec(window.location.hash);
-if (replayAt) {{
-  viewer.animator.play();
-  viewer.animator.pause();
-  viewer.animator.seek(parseFloat(replayAt[1]));
-  viewer.animator.display_progress(parseFloat(replayAt[1]));
-}}
-</script>
-</body>
-</html>
-"""
-
-
-def _legend() -> str:
-    items = (("arm", COLORS["outer_boom"]), ("gripper", COLORS["gripper"]),
+def _legend(clearance: Mapping | None) -> list[tuple[str, int]]:
+    items = [("arm", COLORS["outer_boom"]), ("gripper", COLORS["gripper"]),
              ("pipe", COLORS["pipe"]), ("TCP path", COLORS["tcp"]),
-             ("pipe end A", COLORS["pipe_end_a"]), ("pipe end B", COLORS["pipe_end_b"]),
-             ("obstacles", COLORS["obstacle"]))
-    return "".join(f'<span style="background:#{c:06x}"></span>{html.escape(name)}'
-                   for name, c in items)
+             ("pipe end A", COLORS["pipe_end_a"]), ("pipe end B", COLORS["pipe_end_b"])]
+    if clearance is not None:
+        items.append(("least clearance", COLORS["least_clearance"]))
+    return items
 
 
-def replay_html(commands: list[bytes], title: str) -> str:
+def replay_info(scene, times, pipe_attached, tcp, key_points, clearance) -> dict:
+    """What the page's clock and labels need (:func:`replay_page.replay_html`'s ``info``)."""
+    times = np.asarray(times, dtype=float)
+    drawn = [o.name for o in scene.objects if o.name != GRASP_PIPE]
+    classes = {obstacle_class(n) for n in drawn}
+    labels = {n: {"text": f"{n} ({obstacle_class(n)})", "shell": n in SHELL_NAMES}
+              for n in drawn}
+    text = None
+    if clearance is not None:
+        value = clearance["value_m"]
+        shown = f"{value * 1e3:.2f} mm" if np.isfinite(value) else "(value not recorded)"
+        text = f"{shown} ({clearance['body']} &ndash; {clearance['obstacle']})"
+    return {"duration": float(times[-1]) if len(times) else 0.0,
+            "phases": [list(p) for p in task_phases(times, pipe_attached, tcp, key_points)],
+            "labels": labels, "classes": [c for c in CLASS_RGBA if c in classes],
+            "clearance": None if clearance is None else {"time_s": clearance["time_s"],
+                                                         "text": text}}
+
+
+def replay_html(commands: list[bytes], title: str, info: dict | None = None,
+                clearance: Mapping | None = None) -> str:
     """The self-contained page running ``commands`` (from :func:`replay_commands`)."""
-    encoded = json.dumps([base64.b64encode(c).decode("ascii") for c in commands])
-    return _PAGE.format(title=html.escape(title), legend=_legend(), viewer_js=_viewer_js(),
-                        commands=encoded)
+    info = info or {"duration": 0.0, "phases": [], "labels": {}, "classes": [],
+                    "clearance": None}
+    return replay_page.replay_html(commands, title, viewer_js=_viewer_js(),
+                                   legend=_legend(clearance), info=info, root=ROOT)
+
+
+def replay_page_html(robot, scene, times, q, pipe_attached, *, title: str,
+                     key_points: Mapping[str, np.ndarray] | None = None,
+                     clearance: Mapping | None = None) -> str:
+    """The whole replay page as a string (see :func:`write_replay`)."""
+    commands = replay_commands(robot, scene, times, q, pipe_attached, key_points=key_points,
+                               clearance=clearance)
+    tcp = robot.fk_batch(np.asarray(q, dtype=float))[:, :3, 3]
+    info = replay_info(scene, times, pipe_attached, tcp, key_points, clearance)
+    return replay_html(commands, title, info, clearance)
 
 
 def write_replay(path, robot, scene, times, q, pipe_attached, *, title: str,
-                 key_points: Mapping[str, np.ndarray] | None = None) -> Path:
+                 key_points: Mapping[str, np.ndarray] | None = None,
+                 clearance: Mapping | None = None) -> Path:
     """Write the replay page to ``path`` atomically (a temporary name, then a rename).
 
     The caller makes sure ``path`` is a file this run may write (see the ``view``
-    command, which never replaces an existing file).
+    command, which never replaces an existing file).  ``clearance``
+    (:func:`clearance_from_summary`) marks the least-clearance moment.
     """
-    page = replay_html(replay_commands(robot, scene, times, q, pipe_attached,
-                                       key_points=key_points), title)
-    return write_atomic(path, page)
+    return write_atomic(path, replay_page_html(robot, scene, times, q, pipe_attached,
+                                               title=title, key_points=key_points,
+                                               clearance=clearance))
 
 
-__all__ = ["COLORS", "ROOT", "replay_commands", "replay_html", "write_replay"]
+__all__ = ["COLORS", "PHASES", "ROOT", "clearance_from_summary", "replay_commands",
+           "replay_html", "replay_info", "replay_page_html", "task_phases", "write_replay"]

@@ -205,3 +205,116 @@ def test_headless_chromium_renders_the_arm_and_moves_the_pipe(tmp_path, roadway_
     ca = np.argwhere(a).mean(axis=0)
     cb = np.argwhere(b).mean(axis=0)
     assert np.linalg.norm(ca - cb) > 20
+
+
+# -- classes, clock, phases, least clearance ------------------------------------------------
+def _info(page: str) -> dict:
+    parser = _Scripts()
+    parser.feed(page)
+    (payload,) = [text for attrs, text in parser.scripts if attrs.get("id") == "replay-info"]
+    return json.loads(payload)
+
+
+def test_task_phases_free_carried_placing():
+    from asdtrrt_ompl.outputs.replay import task_phases
+
+    times = np.arange(10) * 0.5
+    attached = np.array([0, 0, 0, 1, 1, 1, 1, 1, 1, 1], dtype=bool)
+    tcp = np.zeros((10, 3))
+    tcp[:, 0] = np.arange(10)
+    d = np.array([6.0, 0.0, 0.0])
+    assert task_phases(times, attached, tcp, {"d": d}) == [
+        (0.0, 1.5, "free"), (1.5, 3.0, "carried"), (3.0, 4.5, "placing")]
+    # No key pose d (or never near it): no placing phase.
+    assert [p[2] for p in task_phases(times, attached, tcp, {})] == ["free", "carried"]
+    assert [p[2] for p in task_phases(times, attached, tcp, {"d": d + 5})] == ["free",
+                                                                              "carried"]
+
+
+def test_least_clearance_comes_from_summary_json_when_recorded():
+    from asdtrrt_ompl.outputs.replay import clearance_from_summary
+
+    assert clearance_from_summary({"min_clearance_m": 0.001}) is None      # an older plan
+    assert clearance_from_summary(None) is None
+    assert clearance_from_summary({"min_clearance_at": {"time_s": "x", "body": "pipe"}}) is None
+    got = clearance_from_summary({"min_clearance_m": 2e-5, "min_clearance_at": {
+        "time_s": 1.25, "body": "pipe", "obstacle": "drill_mast"}})
+    assert got == {"time_s": 1.25, "body": "pipe", "obstacle": "drill_mast", "value_m": 2e-5}
+
+
+@pytest.fixture(scope="module")
+def marked_page(roadway_world, samples):
+    from asdtrrt_ompl.outputs.replay import replay_page_html
+
+    times, q, att = samples
+    w = roadway_world
+    keys = {n: w.robot.fk(w.q(n))[:3, 3] for n in ("a1", "c1", "f")}
+    clearance = {"time_s": 1.3, "body": "pipe", "obstacle": "drill_mast", "value_m": 0.012}
+    return replay_page_html(w.robot, w.scene, times, q, att, title="marked", key_points=keys,
+                            clearance=clearance)
+
+
+def test_obstacles_are_coloured_and_labelled_by_class(marked_page, roadway_world):
+    from asdtrrt_ompl.model.scene_classes import CLASS_RGBA, obstacle_class
+
+    commands, _ = _decode(marked_page)
+    objects = {c["path"]: c for c in commands if c["type"] == "set_object"}
+
+    def color(name):
+        (mat,) = objects[f"/meshcat/replay/scene/{name}"]["object"]["materials"]
+        return mat["color"]
+
+    def class_color(cls):
+        r, g, b, _ = CLASS_RGBA[cls]
+        return (round(255 * r) << 16) | (round(255 * g) << 8) | round(255 * b)
+
+    names = [o.name for o in roadway_world.scene.objects if o.name != GRASP_PIPE]
+    for name in names:
+        assert color(name) == class_color(obstacle_class(name)), name
+    assert len({color(n) for n in ("drill_mast", "bin_floor", "vehicle", "bracket_arm_1",
+                                   "installed_pipe_near", "roof")}) == 6
+    info = _info(marked_page)
+    assert set(info["labels"]) == set(names)
+    assert info["labels"]["drill_mast"] == {"text": "drill_mast (clutter)", "shell": False}
+    assert info["labels"]["roof"]["shell"] is True
+    for cls in ("roadway", "vehicle", "pipe bin", "bracket", "pipes", "clutter"):
+        assert f"</span>{cls}" in marked_page            # the legend by class
+
+
+def test_the_least_clearance_moment_is_marked_and_absent_without_it(marked_page, page,
+                                                                  samples):
+    times, _, _ = samples
+    info = _info(marked_page)
+    assert info["duration"] == pytest.approx(times[-1])
+    assert [p[2] for p in info["phases"]] == ["free", "carried"]
+    assert info["clearance"]["time_s"] == 1.3 and "12.00 mm" in info["clearance"]["text"]
+    assert "pipe &ndash; drill_mast" in info["clearance"]["text"]
+    commands, _ = _decode(marked_page)
+    paths = {c["path"] for c in commands if c["type"] == "set_object"}
+    assert {"/meshcat/replay/least_clearance/segment",
+            "/meshcat/replay/least_clearance/point_0"} <= paths
+    # A plan without the keys (the default page): no marker, no clearance line.
+    plain, _ = _decode(page)
+    assert not any("least_clearance" in c.get("path", "") for c in plain)
+    assert _info(page)["clearance"] is None
+
+
+@pytest.mark.skipif(_chromium() is None, reason="no chromium on this machine")
+@pytest.mark.parametrize(("fragment", "shown"), [("#t=100", "t = 3.00 s of 3.00 s"),
+                                                 ("#t=1.3", "t = 1.30 s of 3.00 s")])
+def test_the_clock_shows_time_and_phase_and_clamps_the_requested_time(
+        tmp_path, marked_page, fragment, shown):
+    page = tmp_path / "replay.html"
+    page.write_text(marked_page)
+    done = subprocess.run([_chromium(), "--headless", "--no-sandbox",
+                           "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+                           "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}",
+                           "--virtual-time-budget=5000", "--dump-dom",
+                           page.as_uri() + fragment],
+                          capture_output=True, text=True, timeout=120, check=False)
+    dom = done.stdout
+    start = dom.index('id="replay-clock"')
+    clock = dom[start:dom.index("</div>", start)]
+    assert shown in clock and "<b>carried</b>" in clock
+    near = fragment == "#t=1.3"
+    assert ('class="near"' in clock) == near and "least clearance 12.00 mm" in clock
