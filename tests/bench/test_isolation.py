@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 from bench_boxes import CRASH_SEED, SEED, SLEEP_SEED, source, spec
@@ -153,17 +154,20 @@ def test_python_validators_get_a_true_valid_segment_fraction_and_progress(tmp_pa
     assert (plain["valid_segment_fraction"] > 0).all()
     with sqlite3.connect(result.database) as conn:
         progress = pd.read_sql_query("SELECT * FROM progress", conn)
-    progress = progress.merge(runs[["id", "planner_name", "iterations"]],
-                              left_on="runid", right_on="id")
-    # Planners OMPL records no progress for (Python ones, stock ones without progress
-    # properties) get samples of their own.
-    assert {"geometric_ViaPoint", "geometric_RRTConnect"} <= set(progress["planner_name"])
-    via = progress[progress["planner_name"] == "geometric_ViaPoint"]
-    for _, samples in via.groupby("runid"):
+    progress = progress.merge(runs[["id", "planner_name", "experiment_name", "time",
+                                    "validator_motion_checks"]],
+                              left_on="runid", right_on="id", suffixes=("", "_run"))
+    # Every planner gets samples of the validator's counts, taken during its solve.
+    mine = progress[progress["experiment_name"] == "boxes-pymv"]
+    assert set(mine["planner_name"]) == {"geometric_ViaPoint", "geometric_RRTConnect",
+                                         "geometric_RRTstar"}
+    for _, samples in mine.groupby("runid"):
         samples = samples.sort_values("time")
-        assert samples["time"].iloc[0] == 0 and samples["iterations_x"].iloc[0] == 0
-        assert samples["iterations_x"].iloc[-1] == samples["iterations_y"].iloc[-1]
-        assert samples["best_cost"].iloc[-1] > 0
+        assert len(samples) >= 5
+        assert (samples["time"] > 0).all() and (samples["time"] < samples["time_run"]).all()
+        checks = samples["validator_motion_checks"].to_numpy()
+        assert (np.diff(checks) >= 0).all() and checks[0] >= 1
+        assert checks[-1] <= samples["validator_motion_checks_run"].iloc[0]
 
 
 def test_jobs_record_true_seeds_and_one_settings_row_per_planner(tmp_path):
