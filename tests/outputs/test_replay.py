@@ -318,3 +318,37 @@ def test_the_clock_shows_time_and_phase_and_clamps_the_requested_time(
     assert shown in clock and "<b>carried</b>" in clock
     near = fragment == "#t=1.3"
     assert ('class="near"' in clock) == near and "least clearance 12.00 mm" in clock
+
+
+_PROBE = """<script>
+setTimeout(function () {
+  var n = viewer.scene_tree.find(["meshcat", "replay", "scene", "drill_mast"]).object;
+  var p = new MeshCat.THREE.Vector3();
+  n.getWorldPosition(p);
+  viewer.camera.updateMatrixWorld();
+  p.project(viewer.camera);
+  var pane = document.getElementById("meshcat-pane");
+  var r = pane.getBoundingClientRect();
+  pane.dispatchEvent(new MouseEvent("mousemove", {
+    clientX: r.left + (p.x + 1) / 2 * r.width, clientY: r.top + (1 - p.y) / 2 * r.height}));
+  var box = document.getElementById("replay-label");
+  document.body.setAttribute("data-probe", box.style.display + "|" + box.textContent);
+}, 1500);
+</script>
+</body>"""
+
+
+@pytest.mark.skipif(_chromium() is None, reason="no chromium on this machine")
+def test_pointing_at_an_obstacle_shows_its_name_and_class(tmp_path, marked_page):
+    page = tmp_path / "probe.html"
+    page.write_text(marked_page.replace("</body>", _PROBE))
+    done = subprocess.run([_chromium(), "--headless", "--no-sandbox",
+                           "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+                           "--no-first-run", f"--user-data-dir={tmp_path / 'profile'}",
+                           "--window-size=1200,800", "--virtual-time-budget=5000",
+                           "--dump-dom", page.as_uri()],
+                          capture_output=True, text=True, timeout=120, check=False)
+    probe = done.stdout.split('data-probe="', 1)[1].split('"', 1)[0]
+    shown, text = probe.split("|", 1)
+    labels = {v["text"] for v in _info(marked_page)["labels"].values()}
+    assert shown == "block" and text in labels, probe
