@@ -102,6 +102,11 @@ def test_export_rebuilds_the_same_collision_world_with_pinocchio_and_coal_alone(
     assert sorted(p.name for p in out.iterdir()) == sorted(EXPORT_FILES)
     for name in EXPORT_FILES:
         assert (out / name).stat().st_size > 0
+    # MoveIt's .scene: every obstacle of scene.json, one object each, closed by '.'.
+    scene_text = (out / "scene.scene").read_text()
+    names = [o["name"] for o in json.loads((out / "scene.json").read_text())["obstacles"]]
+    assert [line[2:] for line in scene_text.splitlines() if line.startswith("* ")] == names
+    assert scene_text.splitlines()[-1] == "."
     model, gmodel = _third_party_world(out)
     assert model.nq == 6
     data, gdata = model.createData(), pin.GeometryData(gmodel)
