@@ -164,22 +164,26 @@ def clearance_from_summary(summary: Mapping | None) -> dict | None:
 
 
 def _closest_points(robot, scene, q, body: str, obstacle: str):
-    """World points (a, b) of ``body`` and ``obstacle`` closest at ``q`` (None if either is
-    unknown to the robot or the scene)."""
+    """World points (a, b) of ``body`` and ``obstacle`` (a primitive, or ``point_cloud``)
+    closest at ``q`` (None if either is unknown to the robot or the scene)."""
     cm = robot.collision_model
     if body not in [g.name for g in cm.geometryObjects]:
         return None
-    try:
-        other = scene.object(obstacle)
-    except KeyError:
-        return None
+    if obstacle == "point_cloud" and scene.octree is not None:
+        geometry, placement = scene.octree, pin.SE3.Identity()
+    else:
+        try:
+            other = scene.object(obstacle)
+        except KeyError:
+            return None
+        geometry, placement = other.geometry, other.placement
     data, gdata = robot.model.createData(), cm.createData()
     pin.forwardKinematics(robot.model, data, q)
     pin.updateGeometryPlacements(robot.model, data, cm, gdata)
     gid = cm.getGeometryId(body)
     req, res = coal.DistanceRequest(), coal.DistanceResult()
-    coal.distance(cm.geometryObjects[gid].geometry, gdata.oMg[gid], other.geometry,
-                  other.placement, req, res)
+    coal.distance(cm.geometryObjects[gid].geometry, gdata.oMg[gid], geometry, placement,
+                  req, res)
     return np.array(res.getNearestPoint1()), np.array(res.getNearestPoint2())
 
 

@@ -352,3 +352,16 @@ def test_pointing_at_an_obstacle_shows_its_name_and_class(tmp_path, marked_page)
     shown, text = probe.split("|", 1)
     labels = {v["text"] for v in _info(marked_page)["labels"].values()}
     assert shown == "block" and text in labels, probe
+
+
+@pytest.mark.parametrize(("obstacle", "marked"), [("point_cloud", True), ("no_such", False)])
+def test_the_closest_points_are_drawn_for_the_cloud_and_skipped_for_an_unknown_obstacle(
+        roadway_world, samples, obstacle, marked):
+    import umsgpack
+
+    times, q, att = samples
+    w = roadway_world
+    clearance = {"time_s": 0.5, "body": "gripper", "obstacle": obstacle, "value_m": 0.1}
+    commands = replay_commands(w.robot, w.scene, times, q, att, clearance=clearance)
+    paths = {umsgpack.unpackb(b).get("path", "") for b in commands}
+    assert ("/meshcat/replay/least_clearance/segment" in paths) == marked
