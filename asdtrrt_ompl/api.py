@@ -135,7 +135,7 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
         A segment failed, or the final trajectory failed its re-check (the message says
         which).
     """
-    from asdtrrt_ompl.cli.plan import planner_config_or_refuse
+    from asdtrrt_ompl.cli.plan import planner_config_or_refuse, problem_sha256
     from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.outputs.plan_outputs import summary_dict
     from asdtrrt_ompl.task.plan import run_task
@@ -160,6 +160,7 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
         raise CommandError(result.message)
     world = build_world(problem)
     summary = summary_dict(result, config, retime, int(seed), limit, world)
+    summary["problem_sha256"] = problem_sha256(problem.file)    # as plan writes it
     return PlanResult(problem=problem, planner=config.display_name, summary=summary,
                       task=result, world=world)
 

@@ -31,6 +31,21 @@ def test_the_readme_example_runs(tmp_path):
     assert "'robot.srdf'" in lines[1] and "'scene.scene'" in lines[1]
 
 
+def test_plan_task_gives_what_plan_writes_and_a_replay_of_it():
+    from asdtrrt_ompl import Replay, load_problem, plan_task, replay
+    from asdtrrt_ompl.cli.plan import problem_sha256
+
+    problem = load_problem(ROOT / "problems" / "roadway.yaml")
+    plan = plan_task(problem, planner="ASDTRRT", seed=1)
+    assert plan.planner == "ASDTRRT" and plan.summary["collision_free"] is True
+    assert plan.summary["problem_sha256"] == problem_sha256(problem.file)
+    assert plan.duration_s == pytest.approx(plan.trajectory.duration)
+    times, q, attached = plan.samples(0.1)
+    assert q.shape == (len(times), 6) and attached.any() and not attached.all()
+    page = replay(plan)
+    assert isinstance(page, Replay) and "replay-info" in page.html
+
+
 def test_the_api_names_are_exported():
     import asdtrrt_ompl
     from asdtrrt_ompl import api
