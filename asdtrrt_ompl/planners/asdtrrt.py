@@ -74,15 +74,23 @@ far visible node per kept node by bisection, then rounds of cuts at the corners;
 :mod:`~asdtrrt_ompl.planners.corner_cutting` module says how).  The same post-processing is
 offered to any planner's path as :func:`asdtrrt_ompl.shorten`.
 
-No motion is checked twice in a solve: every check goes through one
-:class:`~asdtrrt_ompl.planners.visibility.MotionMemo` keyed on the end points (either
-direction), which the corner cutting shares with the search.  In the search it catches the
-goal-biased sample that meets the same blocked node again.
+Guidance without configuration.  With no ``environment`` given (and ``auto_environment``
+on), the validity checker's ``clearance()`` is probed at a few states
+(:mod:`~asdtrrt_ompl.planners.clearance`); where it is meaningful (finite, positive
+somewhere, not constant: OMPL's default returns 0) it is the environment of eq (8) and eq (11)
+(a :class:`~asdtrrt_ompl.planners.environment.ClearanceEnvironment`), else there is none
+(``environment_source`` says which).  An explicit ``environment`` always wins.
 
-One solve's state is a :class:`~asdtrrt_ompl.planners.asdtrrt_solve.SolveState`, made at
-its start and passed through the search as OMPL's RRTConnect passes its
-``TreeGrowingInfo`` (:mod:`~asdtrrt_ompl.planners.asdtrrt_solve`); the counters are computed
-from it once, when the solve ends.
+Motion checks (:func:`~asdtrrt_ompl.planners.visibility.motion_visibility`): lazy where the
+validator offers a cheap check (the arm's pre-check; a sampling validator's own samples),
+with the returned path's motions held to the strongest check; with OMPL's discrete
+validator and a distance-like clearance (``clearance_checks``), motions are judged by
+covering them with the clearance's free balls (exact for a signed distance, and a few
+calls where the validator samples dozens of states).  No motion is checked twice in a
+solve: every check goes through one memo keyed on the end points (either direction), shared
+by the search and the corner cutting.  One solve's state is a
+:class:`~asdtrrt_ompl.planners.asdtrrt_solve.SolveState`, passed through the search as
+OMPL's RRTConnect passes its ``TreeGrowingInfo``.
 
 Ablations (the paper's Fig 7 and Table 2), one switch each: ``apf=False`` uses
 ``F = F_rand`` (no attraction, no repulsion, no blocked-node marks); ``adaptive_step=False``
@@ -106,7 +114,7 @@ import ompl.base as ob
 import ompl.util as ou
 
 from asdtrrt_ompl.ompl_bridge.convert import make_path, set_state, state_values
-from asdtrrt_ompl.planners.asdtrrt_params import PARAMS
+from asdtrrt_ompl.planners.asdtrrt_params import DEFAULT_S0_FRACTION, PARAMS
 from asdtrrt_ompl.planners.asdtrrt_solve import (
     STEP_HIST_EDGES,
     GuidedTree,
@@ -116,14 +124,19 @@ from asdtrrt_ompl.planners.asdtrrt_solve import (
     solution_counters,
 )
 from asdtrrt_ompl.planners.base import PythonPlanner
-from asdtrrt_ompl.planners.corner_cutting import DEFAULT_STEP_FRACTION, certified_cut
-from asdtrrt_ompl.planners.environment import NoEnvironment
+from asdtrrt_ompl.planners.clearance import ClearanceField, LazyProbe
+from asdtrrt_ompl.planners.corner_cutting import certified_cut
+from asdtrrt_ompl.planners.environment import (
+    ENVIRONMENT_SOURCES,
+    Environment,
+    choose_environment,
+)
 from asdtrrt_ompl.planners.environment import query as env_query
+from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.planners.tree import TreeSnapshot
 from asdtrrt_ompl.planners.visibility import motion_visibility
 
-__all__ = ["ASDTRRT", "PARAMS", "STEP_HIST_EDGES"]
-
+__all__ = ["ASDTRRT", "ENVIRONMENT_SOURCES", "PARAMS", "STEP_HIST_EDGES"]
 
 class ASDTRRT(PythonPlanner):
     """AS-DTRRT (paper §3.1, eqs (7)-(12)) as an ``ompl.base.Planner`` on a RealVectorStateSpace.
@@ -152,7 +165,12 @@ class ASDTRRT(PythonPlanner):
         ``path length raw``, ``path length``, ``iteration limit``, ``search motion
         checks`` and ``shortcut motion checks`` (the motion checks before and after the
         trees joined), ``unguided nodes`` (nodes whose APF-guided step was blocked, which
-        now extend along ``F_rand``).
+        now extend along ``F_rand``), ``clearance guidance`` (1: the environment was the
+        checker's clearance, chosen automatically), ``clearance certificate`` (1: motions
+        were judged on it; its ``calls`` and ``refusals``, motions that hug an obstacle).
+    environment_source : str or None
+        The last solve's environment (:data:`ENVIRONMENT_SOURCES`): ``"given"``,
+        ``"clearance"`` (chosen automatically) or ``"none"``.
     step_sizes : list of float
         Length of every accepted step of the last run, state units.
     start_tree, goal_tree : TreeSnapshot or None
@@ -168,12 +186,13 @@ class ASDTRRT(PythonPlanner):
                  name: str | None = None, **params):
         super().__init__(si, seed=seed, name=name, **params)
         self._last_counts: SolveCounts | None = None  # the last solve's, with its alpha
+        self.environment_source: str | None = None
         self._reset_results()
 
     # -- parameters -----------------------------------------------------------------------
     def _step_scales(self) -> tuple[float, float, float]:
         """S0, d0 and the N_obs radius with their 0 = default choices resolved."""
-        s0 = self.step_size or DEFAULT_STEP_FRACTION * self._space.getMaximumExtent()
+        s0 = self.step_size or DEFAULT_S0_FRACTION * self._space.getMaximumExtent()
         return s0, self.d0 or 0.5 * s0, self.radius or 2.0 * s0
 
     def _resolved_parameters(self) -> dict[str, float]:
@@ -201,19 +220,28 @@ class ASDTRRT(PythonPlanner):
         run.counts.valid += 1
         return bool(self._si.isValid(run.scratch))
 
-    def _environment(self, run: SolveState, x: np.ndarray, repulsion: bool
+    def _environment(self, run: SolveState, tree: GuidedTree, i: int, repulsion: bool
                      ) -> tuple[np.ndarray | None, float]:
-        """``(F_rep, N_obs)`` at ``x`` from one environment query (what the settings need)."""
+        """``(F_rep, N_obs)`` at node ``i`` of ``tree`` (what the settings need), from one
+        environment query per node: the answer is kept with the node, which the search
+        picks again and again."""
         count = self.adaptive_step
         if not (repulsion or count):
             return None, 0.0
+        known = tree.env.get(i)
+        if known is not None and (known[0] is not None or not repulsion):
+            return known
+        x = tree.states[i]
         run.counts.env_queries += 1
         if repulsion and count:
             f_rep, n_obs = env_query(run.env, x, self.phi_rep, run.d0, run.radius)
-            return np.asarray(f_rep, dtype=float), float(n_obs)
-        if repulsion:
-            return np.asarray(run.env.repulsion(x, self.phi_rep, run.d0), dtype=float), 0.0
-        return None, float(run.env.obstacle_count(x, run.radius))
+            answer = np.asarray(f_rep, dtype=float), float(n_obs)
+        elif repulsion:
+            answer = np.asarray(run.env.repulsion(x, self.phi_rep, run.d0), dtype=float), 0.0
+        else:
+            answer = None, float(run.env.obstacle_count(x, run.radius))
+        tree.env[i] = answer
+        return answer
 
     @staticmethod
     def _auto_alpha(run: SolveState, start: np.ndarray, goal: np.ndarray) -> float:
@@ -271,7 +299,7 @@ class ASDTRRT(PythonPlanner):
             target = other.nearest_root(x_near)
         to_target = target - x_near
         dist_target = math.sqrt(float(to_target @ to_target))
-        f_rep, n_obs = self._environment(run, x_near, guided)
+        f_rep, n_obs = self._environment(run, tree, i_near, guided)
         if guided:
             if dist_target > 1e-12:
                 f = f + self.phi_att * to_target / dist_target  # F_att, eq (7)
@@ -300,7 +328,7 @@ class ASDTRRT(PythonPlanner):
             dist = math.sqrt(float(to_target @ to_target))
             if dist < 1e-12:
                 return i
-            _, n_obs = self._environment(run, x, False)
+            _, n_obs = self._environment(run, tree, i, False)
             step = self._step_length(run, n_obs, dist)
             if step >= dist:
                 if not run.checks.visible(x, x_target):
@@ -317,21 +345,32 @@ class ASDTRRT(PythonPlanner):
                 return None
 
     def _begin(self) -> SolveState:
-        """The state of a new solve (parameters resolved, motion checks wired)."""
+        """The state of a new solve (parameters resolved, environment chosen, motion
+        checks wired)."""
         s0, d0, radius = self._step_scales()
         bounds = self._space.getBounds()
+        probe = LazyProbe(self._si, derive_seed(self.seed, "clearance probe"))
+        field = ClearanceField(self._si)  # one memory of clearances per solve, shared
+        env, source = self._choose_environment(probe, field)
         run = SolveState(
             dim=self._space.getDimension(),
             low=np.array(bounds.low, dtype=float), high=np.array(bounds.high, dtype=float),
-            s0=s0, d0=d0, radius=radius,
-            env=self.environment if self.environment is not None else NoEnvironment(),
+            s0=s0, d0=d0, radius=radius, env=env, env_source=source,
             scratch=self._si.allocState(),
-            checks=motion_visibility(self._si, self.lazy),
+            checks=motion_visibility(self._si, self.lazy, probe, field=field,
+                                     clearance_checks=self.clearance_checks),
             counts=SolveCounts(alpha=self.alpha if self.alpha > 0 else None),
         )
         self._last_counts = run.counts
         self.step_sizes = run.counts.steps
+        self.environment_source = source
         return run
+
+    def _choose_environment(self, probe: LazyProbe, field: ClearanceField
+                            ) -> tuple[Environment, str]:
+        """The solve's environment and where it came from (:func:`choose_environment`)."""
+        return choose_environment(self._si, self.environment, self.auto_environment, probe,
+                                  field)
 
     def _solve(self, ptc) -> ob.PlannerStatus:
         self._reset_results()

@@ -17,14 +17,21 @@ RHO_FORMS = ("printed", "prose")
 #: Choices of ``attract_to``: the target of eq (7)'s attraction for a tree's extension.
 ATTRACT_TO = ("nearest", "root")
 
+#: S0 when ``step_size`` is 0: this fraction of the space's maximum extent, so that the
+#: largest adaptive step (2 S0) is RRTConnect's default range (0.2 of the extent).  (The
+#: paper's 10 mm on a ~100 mm map is about 0.07 of the map's diagonal; 0.05 made twice the
+#: iterations and 1.3-1.6x the time on the generic benchmark's box worlds, measured.)
+DEFAULT_S0_FRACTION = 0.1
+
+
 #: AS-DTRRT's parameters.
 PARAMS = declare(
     switch("apf", True, "Artificial potential field guidance, eq (9) (False: F = F_rand)."),
     switch("adaptive_step", True, "Adaptive step of eqs (10)-(12) (False: the fixed step S0)."),
     switch("shrink_retry", True, "Shrink a blocked extension step and retry it (§3.1.2; "
            "False: a blocked step is dropped)."),
-    numeric("step_size", 0.0, "S0 of eq (10), state units; 0 = DEFAULT_STEP_FRACTION x the "
-            "space's maximum extent."),
+    numeric("step_size", 0.0, "S0 of eq (10), state units; 0 = 0.1 x the space's maximum "
+            "extent (DEFAULT_S0_FRACTION: the largest step 2 S0 is RRTConnect's range)."),
     numeric("alpha", 0.0, "Distance sensitivity of eq (12), 1/(state unit); 0 = ln(10) / the "
             "start-goal distance (rho spans 0.1-0.9 over the query); the paper's literal 0.8 "
             "is per mm."),
@@ -54,7 +61,17 @@ PARAMS = declare(
     switch("cut_corners", True, "Cut corners after the first solution "
            "(planners.corner_cutting; False: return the raw path)."),
     anything("environment", "Source of F_rep and N_obs (an environment.Environment); "
-             "None: NoEnvironment (F_rep = 0, N_obs = 0)."),
+             "None: the validity checker's clearance() where it is meaningful and "
+             "auto_environment is on (ClearanceEnvironment), else NoEnvironment (F_rep = 0, "
+             "N_obs = 0)."),
+    switch("auto_environment", True, "With no environment given, probe the validity "
+           "checker's clearance() and guide by it where it is meaningful (finite, positive "
+           "somewhere, not constant; OMPL's default returns 0); False: NoEnvironment."),
+    switch("clearance_checks", True, "With a sampling motion validator (OMPL's discrete "
+           "one) and no exact segment test, where the validity checker's clearance() is "
+           "distance-like (probed), judge motions by conservative advancement on it "
+           "(exact for a signed distance); returned motions also pass si.checkMotion. "
+           "False: the validator's samples, and a dense check of the returned motions."),
     integer("max_iterations", 0, "Stop with TIMEOUT after this many extensions (0: "
             "unlimited); the paper's protocol uses 5000."),
     choice("attract_to", "nearest", ATTRACT_TO, "Target of the attraction (eq (7)) and of rho "

@@ -26,16 +26,18 @@ STEP_HIST_EDGES = (0.0, 0.25, 0.5, 0.75, 0.95, 1.05, 1.25, 1.5, 1.75, 2.0 + 1e-9
 
 
 class GuidedTree(Tree):
-    """A tree whose nodes remember whether their APF-guided extension was blocked.
+    """A tree whose nodes remember whether their APF-guided extension was blocked, and
+    what the environment said about them.
 
     ``guided[i]`` is False once an APF-guided extension from node ``i`` was blocked: later
     extensions from that node use ``F_rand`` alone (:mod:`~asdtrrt_ompl.planners.asdtrrt`,
-    step 3).
+    step 3).  ``env[i]`` is ``(F_rep or None, N_obs)`` at node ``i`` once asked.
     """
 
     def __init__(self, dim: int, capacity: int = 256):
         super().__init__(dim, capacity)
         self.guided = np.ones(capacity, dtype=bool)
+        self.env: dict[int, tuple[np.ndarray | None, float]] = {}
 
     def _grow(self) -> None:
         super()._grow()
@@ -90,6 +92,9 @@ class SolveState:
         S0 of eq (10), d0 of eq (8) and the radius of eq (11)'s N_obs, resolved.
     env : Environment
         Source of F_rep and N_obs.
+    env_source : str
+        Where it came from: ``"given"``, ``"clearance"`` (the validity checker's, chosen
+        automatically) or ``"none"``.
     checks : MotionVisibility
         The solve's motion checks, shared by the search and the corner cutting.
     scratch : ompl.base.State
@@ -105,6 +110,7 @@ class SolveState:
     d0: float
     radius: float
     env: Environment
+    env_source: str
     checks: MotionVisibility
     scratch: ob.State
     counts: SolveCounts
@@ -139,7 +145,12 @@ def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved
         "unguided nodes": float(counts.unguided),
         "S0": float(run.s0),
         "alpha": float(counts.alpha or 0.0),
+        "clearance guidance": float(run.env_source == "clearance"),
+        "clearance certificate": float(checks.advancement is not None),
     }
+    if checks.advancement is not None:
+        out["clearance certificate calls"] = float(checks.advancement.calls)
+        out["clearance certificate refusals"] = float(checks.advancement.exhausted)
     out.update({f"step hist {i}": float(c) for i, c in enumerate(hist)})
     return out
 

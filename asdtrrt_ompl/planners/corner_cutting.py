@@ -42,6 +42,7 @@ import ompl.base as ob
 import ompl.geometric as og
 
 from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
+from asdtrrt_ompl.planners.clearance import probe_clearance
 from asdtrrt_ompl.planners.visibility import (
     FineMemo,
     LazyMotionMemo,
@@ -56,11 +57,12 @@ CUT_BISECTIONS = 4
 #: A vertex is only cut when dropping it would shorten the path by this fraction of the step.
 CUT_MIN_GAIN = 0.025
 
-#: AS-DTRRT's S0 when its ``step_size`` is 0, and the step of :func:`shorten` when none is
-#: given: this fraction of the space's maximum extent.  The paper's 10 mm on a ~100 mm map
-#: is about 0.07 of the map's diagonal; 0.05 keeps the largest adaptive step (2 S0) at 0.1
-#: of the extent, half of RRTConnect's default range.
+#: The step of :func:`shorten` when none is given (its cuts skip vertices gaining less
+#: than :data:`CUT_MIN_GAIN` of it): this fraction of the space's maximum extent.
 DEFAULT_STEP_FRACTION = 0.05
+
+#: Seed of the clearance probe of :func:`shorten` (a fixed one: shortening is deterministic).
+PROBE_SEED = 1
 
 #: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
 #: before the raw path's own edges are certified and cut with full checks only.
@@ -93,11 +95,12 @@ def certified_cut(pts: np.ndarray, checks: MotionVisibility, step: float,
 
     Eager (``checks.visible`` is the full check) this is :func:`cut_corners`.  Lazy
     (``checks.visible`` a :class:`~asdtrrt_ompl.planners.visibility.LazyMotionMemo`): the
-    cut path's motions were only pre-checked, so they are certified now; one that fails is
-    remembered as blocked and the raw path is cut again (at most :data:`LAZY_REPAIRS`
-    times); then the raw path's own edges are certified (unless ``raw_certified``) and it is
-    cut with full checks only.  A raw edge that fails ends it: ``failed_edge`` says which,
-    so a planner can prune its tree there and search on.  ``stop()`` turning true before
+    cut path's motions were only checked cheaply, so they are certified now; one that fails
+    is remembered as blocked and the raw path is cut again (at most :data:`LAZY_REPAIRS`
+    times); then the raw path's own edges are certified and it is cut with full checks
+    only.  A raw edge that fails ends it: ``failed_edge`` says which, so a planner can
+    prune its tree there and search on.  With ``raw_certified`` the raw edges count as
+    certified (another planner's path, already checked).  ``stop()`` turning true before
     the path is certified gives ``path=None``.  With ``cut=False`` the raw path is only
     certified, not cut.
     """
@@ -110,25 +113,42 @@ def certified_cut(pts: np.ndarray, checks: MotionVisibility, step: float,
     visible = checks.visible
     if not isinstance(visible, LazyMotionMemo):
         return CutResult(cutter(visible))
+    full = checks.certified
+    raw_edges = {a.tobytes() + b.tobytes(): k
+                 for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True))}
+    if raw_certified:
+        for a, b in zip(pts[:-1], pts[1:], strict=True):
+            full.remember(a, b)
     repairs = 0
     if cut:
         for _ in range(LAZY_REPAIRS):
             candidate = cutter(visible)
-            if all(not stop() and visible.certify(a, b)
-                   for a, b in zip(candidate[:-1], candidate[1:], strict=True)):
+            failed = _first_uncertified(candidate, visible, stop)
+            if failed is None:
                 return CutResult(candidate, repairs=repairs)
             repairs += 1
             if stop():
                 return CutResult(None, repairs=repairs)
-    full = checks.certified
+            edge = raw_edges.get(failed)
+            if edge is not None:  # a raw edge failed: no cut of this raw path can do
+                return CutResult(None, failed_edge=edge, repairs=repairs)
     for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
-        if raw_certified:
-            full.remember(a, b)
-        elif stop():
+        if stop():
             return CutResult(None, repairs=repairs)
-        elif not visible.certify(a, b):
+        if not visible.certify(a, b):
             return CutResult(None, failed_edge=k, repairs=repairs + 1)
     return CutResult(cutter(full), repairs=repairs)
+
+
+def _first_uncertified(path: np.ndarray, visible: LazyMotionMemo, stop: Callable[[], bool]
+                       ) -> bytes | None:
+    """The key (``a.tobytes() + b.tobytes()``) of the first motion of ``path`` that fails
+    its full check, or None when all pass (also the key of the motion where ``stop()``
+    turned true)."""
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        if stop() or not visible.certify(a, b):
+            return a.tobytes() + b.tobytes()
+    return None
 
 
 def polyline_length(pts: np.ndarray) -> float:
@@ -296,6 +316,6 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
         return bool(ptc()) if ptc is not None else False
 
     scale = step if step is not None else DEFAULT_STEP_FRACTION * si.getMaximumExtent()
-    result = certified_cut(pts, motion_visibility(si, lazy), scale, stop, rounds=rounds,
-                           raw_certified=True)
+    checks = motion_visibility(si, lazy, lambda: probe_clearance(si, PROBE_SEED))
+    result = certified_cut(pts, checks, scale, stop, rounds=rounds, raw_certified=True)
     return make_path(si, result.path if result.path is not None else pts)

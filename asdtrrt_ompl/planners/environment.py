@@ -15,7 +15,8 @@ Implementations here:
 * :class:`PointCloudEnvironment` — the state *is* a workspace point (2-D/3-D problems);
   obstacles are given as points, found with a uniform grid of buckets;
 * :class:`ClearanceEnvironment` — any OMPL problem: the validity checker's ``clearance()``
-  and its numerically estimated gradient;
+  and its numerically estimated gradient (AS-DTRRT's choice when no environment is given
+  and the clearance is meaningful, :mod:`~asdtrrt_ompl.planners.clearance`);
 * :class:`NoEnvironment` — no obstacle information: ``F_rep = 0`` and ``N_obs = 0``
   (so ``delta = 1``).
 
@@ -28,9 +29,12 @@ Units: everything is in the units of the state space (mm for ``problems/plane2d.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Protocol, runtime_checkable
 
 import numpy as np
+
+from asdtrrt_ompl.planners.clearance import ClearanceField, ClearanceProbe
 
 
 @runtime_checkable
@@ -229,9 +233,11 @@ class ClearanceEnvironment:
     """Obstacle information from an OMPL validity checker's ``clearance()``, any state space.
 
     The distance of eq (8) is ``c(x) = si.getStateValidityChecker().clearance(state)``; the
-    repulsion is ``|F_rep(c)| * grad c / |grad c|`` with the gradient estimated by central
-    differences of step ``h`` along each coordinate (``2 D`` clearance calls, made only when
-    ``c(x) <= d0`` so open space costs one call).
+    repulsion is ``|F_rep(c)| * grad c / |grad c|`` with the gradient estimated by forward
+    differences of step ``h`` along each coordinate (``D`` more clearance calls, made only
+    when ``c(x) <= d0``, so open space costs one call).  The clearance at ``x`` itself is
+    remembered (a :class:`~asdtrrt_ompl.planners.clearance.ClearanceField`, which the
+    planner's clearance certificate may share): tree nodes are asked again and again.
 
     A clearance has no points to count, so ``N_obs`` of eq (11) is modelled as the share of
     the neighbourhood ball that obstacles may reach: ``N_obs = points_per_ball *
@@ -247,45 +253,49 @@ class ClearanceEnvironment:
         Finite-difference step, in state units.
     points_per_ball : float
         ``N_obs`` reported when the clearance is zero.
+    field : ClearanceField, optional
+        Where the clearance is asked (default: a field of its own over ``si``).
     """
 
-    def __init__(self, si, h: float, points_per_ball: float = 10.0):
+    def __init__(self, si, h: float, points_per_ball: float = 10.0,
+                 field: ClearanceField | None = None):
         if not h > 0:
             raise ValueError(f"h must be positive, got {h}")
         self.si = si
         self.h = float(h)
         self.points_per_ball = float(points_per_ball)
-        self._space = si.getStateSpace()
-        self._dim = self._space.getDimension()
-        self._state = si.allocState()
-        self.calls = 0
+        self.field = field if field is not None else ClearanceField(si)
+        self._dim = si.getStateSpace().getDimension()
+
+    @property
+    def calls(self) -> int:
+        """``clearance()`` calls of its field."""
+        return self.field.calls
 
     def clearance(self, x: np.ndarray) -> float:
-        """``clearance()`` of the validity checker at ``x``."""
-        for i in range(self._dim):
-            self._state[i] = float(x[i])
-        self.calls += 1
-        return float(self.si.getStateValidityChecker().clearance(self._state))
+        """``clearance()`` of the validity checker at ``x`` (remembered)."""
+        return self.field.at(np.asarray(x, dtype=float))
 
     def _repulsion_at(self, x: np.ndarray, c: float, phi_rep: float, d0: float) -> np.ndarray:
         if c > d0:
             return np.zeros(self._dim)
         grad = np.empty(self._dim)
+        base = x.tolist()
         for i in range(self._dim):
-            e = np.zeros(self._dim)
-            e[i] = self.h
-            grad[i] = (self.clearance(x + e) - self.clearance(x - e)) / (2 * self.h)
-        norm = float(np.linalg.norm(grad))
+            moved = list(base)
+            moved[i] += self.h
+            grad[i] = (self.field.raw(moved) - c) / self.h
+        norm = math.sqrt(float(grad @ grad))
         if norm < 1e-12:
             return np.zeros(self._dim)
-        return grad / norm * float(repulsive_magnitude(c, phi_rep, d0))
+        return grad * (float(repulsive_magnitude(c, phi_rep, d0)) / norm)
 
     def repulsion(self, x: np.ndarray, phi_rep: float, d0: float) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         return self._repulsion_at(x, self.clearance(x), phi_rep, d0)
 
     def obstacle_count(self, x: np.ndarray, radius: float) -> float:
-        c = self.clearance(np.asarray(x, dtype=float))
+        c = self.clearance(x)
         return self.points_per_ball * max(0.0, 1.0 - c / radius)
 
     def query(
@@ -300,3 +310,28 @@ class ClearanceEnvironment:
 
     def __repr__(self) -> str:
         return f"ClearanceEnvironment(h={self.h:g}, points_per_ball={self.points_per_ball:g})"
+
+
+#: Where a planner's environment came from: the caller's, the validity checker's clearance
+#: (chosen automatically), or none.
+ENVIRONMENT_SOURCES = ("given", "clearance", "none")
+
+#: Finite-difference step of the automatic clearance environment, x the maximum extent.
+CLEARANCE_GRADIENT_STEP = 1e-4
+
+
+def choose_environment(si, given, auto: bool, probe: Callable[[], ClearanceProbe],
+                       field: ClearanceField | None = None) -> tuple[object, str]:
+    """The environment a planner uses and where it came from (:data:`ENVIRONMENT_SOURCES`).
+
+    An environment ``given`` explicitly wins.  Else, with ``auto``, the validity checker's
+    ``clearance()`` where ``probe()`` (:func:`~asdtrrt_ompl.planners.clearance.
+    probe_clearance`) finds it meaningful: a :class:`ClearanceEnvironment` over ``field``.
+    Else :class:`NoEnvironment` (``probe`` is then not called when ``auto`` is off).
+    """
+    if given is not None:
+        return given, "given"
+    if auto and probe().meaningful:
+        h = CLEARANCE_GRADIENT_STEP * si.getStateSpace().getMaximumExtent()
+        return ClearanceEnvironment(si, h=h, field=field), "clearance"
+    return NoEnvironment(), "none"

@@ -6,17 +6,24 @@ A planner that cuts corners asks the same question many times: is the straight m
 
 * :class:`MotionMemo` remembers every answer, in both directions, so no motion is checked
   twice (the corner cutting shares the search's memo);
-* :class:`LazyMotionMemo` answers with the validator's cheap ``precheck`` and keeps the full
-  check (``si.checkMotion``) for the motions of the returned path (lazy certification);
-* :class:`FineMemo` and :func:`fine_check` hold the shortcuts a planner creates to a
-  stricter test than a sampling validator's, so they do not slip between its samples past
-  an obstacle's corner, and :func:`sampling_margin` says how far cuts back off for it;
+* :class:`LazyMotionMemo` answers with a cheap check and keeps the full one for the motions
+  of the returned path (lazy certification): the validator's ``precheck`` backed by
+  ``si.checkMotion`` (the arm), or a sampling validator's ``checkMotion`` backed by
+  ``checkMotion`` plus the fine check;
+* with a sampling validator, returned motions are held to a stricter test than its samples,
+  so shortcuts do not slip between them past an obstacle's corner: the validator's exact
+  segment test where it has one, conservative advancement on the validity checker's
+  ``clearance()`` where that is distance-like (:mod:`~asdtrrt_ompl.planners.clearance`;
+  it then judges every motion), else a dense check in bisection order (:func:`dense_check`);
+  :class:`FineMemo` asks the stricter test for every shortcut (eager), and
+  :func:`sampling_margin` says how far cuts back off;
 * :func:`motion_visibility` wires these for a space once: the eager or lazy memo, the
   margin and the fine check.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -24,7 +31,13 @@ from dataclasses import dataclass
 import numpy as np
 import ompl.base as ob
 
-from asdtrrt_ompl.ompl_bridge.convert import motion_checker, set_state
+from asdtrrt_ompl.ompl_bridge.convert import motion_checker
+from asdtrrt_ompl.planners.clearance import (
+    NOT_PROBED,
+    AdvancementCheck,
+    ClearanceField,
+    ClearanceProbe,
+)
 
 #: Most motions a memo remembers (then it starts afresh).
 SEEN_LIMIT = 200_000
@@ -109,7 +122,7 @@ class LazyMotionMemo(MotionMemo):
 
 class FineMemo(MotionMemo):
     """Visibility of shortcuts under a sampling validator: the validator's stricter check of
-    every new motion (:func:`fine_check`; it implies the ordinary one), and what the base
+    every new motion (it implies the ordinary one: see :func:`motion_visibility`), and what the base
     memo (shared with the search) already knows of the planner's own motions."""
 
     def __init__(self, base: MotionMemo, fine: Callable[[np.ndarray, np.ndarray], bool]):
@@ -127,61 +140,136 @@ class MotionVisibility:
     Attributes
     ----------
     certified : MotionMemo
-        The full check, ``si.checkMotion`` (the installed validator checks the end state
-        and the motion), remembered.
+        The strongest check, which every returned motion passes, remembered: the validator's
+        ``si.checkMotion`` (it checks the end state and the motion), and with a validator
+        that samples motions a stricter check too (:func:`motion_visibility`).
     visible : MotionMemo
         What the search and the corner cutting ask: :attr:`certified` itself (eager), or a
         :class:`LazyMotionMemo` over it (lazy).
     margin : float
-        How far corner cuts back off from the deepest accepted cut (:func:`sampling_margin`).
+        How far corner cuts back off from the deepest accepted cut (:func:`sampling_margin`;
+        0 when :attr:`visible` judges whole motions).
     fine : callable or None
-        The stricter check of the motions a shortcut creates (:func:`fine_check`).
+        Eager only: the stricter check of the motions a shortcut creates, which the corner
+        cutting asks instead of :attr:`visible` (:class:`FineMemo`).
+    clearance : ClearanceProbe
+        What the validity checker's ``clearance()`` was found to be (or :data:`NOT_PROBED`).
+    advancement : AdvancementCheck or None
+        The clearance certificate, when motions are judged by it.
     """
 
     certified: MotionMemo
     visible: MotionMemo
     margin: float
     fine: Callable[[np.ndarray, np.ndarray], bool] | None
+    clearance: ClearanceProbe = NOT_PROBED
+    advancement: AdvancementCheck | None = None
 
     @property
     def lazy(self) -> bool:
-        """Whether :attr:`visible` answers with the validator's pre-check."""
+        """Whether :attr:`visible` answers with a cheaper check than :attr:`certified`."""
         return self.visible is not self.certified
 
 
-def motion_visibility(si: ob.SpaceInformation, lazy: bool = True) -> MotionVisibility:
-    """The motion checks for ``si``: lazy where asked and the validator offers a ``precheck``
-    (this package's validators do), eager otherwise."""
-    certified = MotionMemo(motion_checker(si))
-    precheck = getattr(si.getMotionValidator(), "precheck", None) if lazy else None
-    visible = LazyMotionMemo(precheck, certified) if callable(precheck) else certified
-    return MotionVisibility(certified, visible, sampling_margin(si), fine_check(si))
+def motion_visibility(si: ob.SpaceInformation, lazy: bool = True,
+                      clearance: ClearanceProbe | Callable[[], ClearanceProbe] = NOT_PROBED,
+                      *, field: ClearanceField | None = None, clearance_checks: bool = True
+                      ) -> MotionVisibility:
+    """The motion checks for ``si``, eager or (``lazy``) certifying only returned motions.
 
-
-def fine_check(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray], bool] | None:
-    """An extra check for the motions a shortcut creates, or None when none is needed.
-
-    A validator that judges whole motions (``exact = True``) needs none.  A sampling one is
-    asked for its ``check_fine(a, b)`` if it has one (the 2-D map's: the exact segment
-    test); otherwise (OMPL's discrete validator) the motion's states are tested with
-    ``si.isValid`` four times as densely as the validator samples (which includes its own
-    samples and the end state).  Either way the fine check implies ``checkMotion``.
+    * A validator that judges whole motions (``exact = True``, the arm's swept
+      certificate): lazy where the validator offers a ``precheck`` (this package's do),
+      which the search and the cutting ask, backed by ``checkMotion``; else eager.
+    * A sampling validator with an exact segment test (``check_fine``, the 2-D map's):
+      shortcuts back off by one sample spacing and must pass the exact test too.  Lazy: the
+      search and the cutting ask ``checkMotion``, the motions to be returned get the exact
+      test (each once; a cut that fails is remembered as blocked and cut again).  Eager:
+      the cutting asks the exact test for every shortcut.
+    * Any other sampling validator (OMPL's discrete one) whose checker's ``clearance()``
+      is distance-like (``clearance``, a :class:`ClearanceProbe` or a callable that makes
+      it, called only here), with ``clearance_checks``: motions are judged by conservative
+      advancement on the clearance (:class:`~asdtrrt_ompl.planners.clearance.
+      AdvancementCheck`: exact for a signed distance, so no back-off), and the motions to
+      be returned by ``checkMotion`` too (lazy), or every motion by both (eager).
+      ``field`` is the clearance's memory, shared with a clearance environment.
+    * Otherwise: like the exact segment test, with a dense check in its place (``si.isValid``
+      :data:`FINE_DENSITY` times as densely as the validator samples, in bisection order).
     """
     validator = si.getMotionValidator()
+    sampled = MotionMemo(motion_checker(si))
     if getattr(validator, "exact", False):
-        return None
+        precheck = getattr(validator, "precheck", None) if lazy else None
+        visible = LazyMotionMemo(precheck, sampled) if callable(precheck) else sampled
+        return MotionVisibility(sampled, visible, 0.0, None)
     own = getattr(validator, "check_fine", None)
-    if callable(own):
-        return own
+    probe = NOT_PROBED
+    if not callable(own):
+        probe = clearance if isinstance(clearance, ClearanceProbe) else clearance()
+    if probe.distance_like and clearance_checks:
+        longest = si.getStateSpace().getLongestValidSegmentLength()
+        advance = AdvancementCheck(field or ClearanceField(si), longest, FINE_DENSITY)
+        if not lazy:
+            both = MotionMemo(lambda a, b: advance(a, b) and sampled(a, b))
+            return MotionVisibility(both, both, 0.0, None, probe, advance)
+        decided = MotionMemo(advance)
+        full = MotionMemo(lambda a, b: decided(a, b) and sampled(a, b))
+        return MotionVisibility(full, LazyMotionMemo(decided, full), 0.0, None, probe, advance)
+    margin = sampling_margin(si)
+    if not lazy:
+        fine = own if callable(own) else dense_check(si, FINE_DENSITY)
+        return MotionVisibility(sampled, sampled, margin, fine, probe)
+    stricter = own if callable(own) else dense_check(si, FINE_DENSITY,
+                                                     skip_validator_samples=True)
+    full = MotionMemo(lambda a, b: sampled(a, b) and stricter(a, b))
+    return MotionVisibility(full, LazyMotionMemo(sampled, full), margin, None, probe)
+
+
+#: How many times as densely as the validator the dense fine check samples a motion.
+FINE_DENSITY = 4
+
+
+@functools.lru_cache(maxsize=256)
+def _dense_fractions(n: int, skip_every: int) -> np.ndarray:
+    """``k / n`` for ``k = 1 .. n`` in bisection order (column), without multiples of
+    ``skip_every`` (0: none skipped)."""
+    order = [k + 1 for k in _bisection(n)]
+    if skip_every:
+        order = [k for k in order if k % skip_every]
+    return (np.array(order, dtype=float) / n)[:, None]
+
+
+def _bisection(n: int) -> list[int]:
+    """0 .. n-1 breadth-first by bisection: the middle, then the quarters, ..."""
+    out, queue = [], [(0, n - 1)]
+    while queue:
+        nxt = []
+        for lo, hi in queue:
+            if lo <= hi:
+                mid = (lo + hi) // 2
+                out.append(mid)
+                nxt += [(lo, mid - 1), (mid + 1, hi)]
+        queue = nxt
+    return out
+
+
+def dense_check(si: ob.SpaceInformation, density: int, *, skip_validator_samples: bool = False
+                ) -> Callable[[np.ndarray, np.ndarray], bool]:
+    """``check(a, b)``: ``si.isValid`` at ``density`` times the validator's samples of
+    ``a -> b`` (its end included), in bisection order; ``skip_validator_samples`` leaves out
+    the validator's own (every ``density``-th)."""
     longest = si.getStateSpace().getLongestValidSegmentLength()
+    dim = si.getStateDimension()
     state = si.allocState()
+    is_valid = si.isValid
+    skip = density if skip_validator_samples else 0
 
     def check(a: np.ndarray, b: np.ndarray) -> bool:
         d = b - a
-        n = 4 * max(1, math.ceil(math.sqrt(float(d @ d)) / longest))
-        for k in range(1, n + 1):
-            set_state(state, a + d * (k / n))
-            if not si.isValid(state):
+        n = density * max(1, math.ceil(math.sqrt(float(d @ d)) / longest))
+        for row in (a + d * _dense_fractions(n, skip)).tolist():
+            for i in range(dim):
+                state[i] = row[i]
+            if not is_valid(state):
                 return False
         return True
 

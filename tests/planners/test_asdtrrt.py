@@ -337,7 +337,7 @@ def test_keyword_parameters_are_attributes_and_checked():
     si = ss.getSpaceInformation()
     p = ASDTRRT(si, seed=1, alpha=0.5, phi_att=0.3, goal_bias=0.1, name="X")
     assert (p.alpha, p.phi_att, p.goal_bias, p.getName()) == (0.5, 0.3, 0.1, "X")
-    assert p.parameter_values()["step_size"] == pytest.approx(0.05 * np.sqrt(2))
+    assert p.parameter_values()["step_size"] == pytest.approx(0.1 * np.sqrt(2))
     assert ASDTRRT(si).alpha == 0.0  # 0: scaled to the query at solve
     for bad in ({"shrink": 1.0}, {"goal_bias": 2.0}, {"d_obs": 0.0}, {"step_size": -1.0},
                 {"step_size": float("nan")}, {"alpha": float("nan")}, {"alpha": float("inf")},
@@ -373,7 +373,8 @@ def test_clearance_environment_gradient_direction():
     ss, _ = make_problem(2, [[0.5, 0.5]], [0.2], [0.1, 0.1], [0.9, 0.9])
     env = ClearanceEnvironment(ss.getSpaceInformation(), h=1e-4)
     f = env.repulsion(np.array([0.75, 0.5]), 1.0, 0.1)
-    assert f[0] > 0 and abs(f[1]) < 1e-6 * abs(f[0])
+    # forward differences: the sideways error is about h / (2 r) of the push
+    assert f[0] > 0 and abs(f[1]) < 1e-3 * abs(f[0])
     assert np.all(env.repulsion(np.array([0.1, 0.1]), 1.0, 0.05) == 0)
     assert env.obstacle_count(np.array([0.1, 0.1]), 0.05) == 0
 
@@ -418,10 +419,16 @@ def test_no_motion_is_checked_twice_and_path_is_valid_under_a_python_validator()
     ss.setPlanner(planner)
     assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
     assert_valid_path(ss, planner)
-    unordered = [frozenset(c) for c in mv.calls[: int(planner.counters["motion checks"])]]
-    assert len(unordered) == len(set(unordered)), "a motion was checked twice"
     c = planner.counters
-    assert c["search motion checks"] + c["shortcut motion checks"] == c["motion checks"]
+    # lazy: the search and the cutting decided by the clearance certificate (the checker's
+    # clearance is a signed distance), the returned motions were certified by the validator
+    # (the calls after those are assert_valid_path's)
+    assert c["clearance certificate"] == 1.0
+    planner_calls = mv.calls[: int(c["certified motions"])]
+    unordered = [frozenset(m) for m in planner_calls]
+    assert len(unordered) == len(set(unordered)) > 0, "a motion was checked twice"
+    assert (c["search motion checks"] + c["shortcut motion checks"] + c["certified motions"]
+            == c["motion checks"])
 
 
 def _length(pts):

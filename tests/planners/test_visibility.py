@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import ompl.base as ob
 
+from asdtrrt_ompl.planners.clearance import probe_clearance
 from asdtrrt_ompl.planners.visibility import LazyMotionMemo, motion_visibility
 
 _ALIVE: list = []  # Python validators handed to C++ must outlive their setups
@@ -63,10 +64,23 @@ def test_eager_visibility_is_the_full_check():
     a, b = np.array([0.1, 0.1]), np.array([0.7, 0.1])
     assert not checks.visible(a, b) and not checks.visible(b, a)  # remembered both ways
     assert (mv.pre, mv.full) == (0, 1)
-    # OMPL's discrete validator offers no pre-check: eager even when lazy is asked for, and
-    # shortcuts back off by one sample spacing and get the denser check.
+    # OMPL's discrete validator, eager: shortcuts back off by one sample spacing and get the
+    # denser check.
     si, _ = space_information(validator=False)
-    checks = motion_visibility(si, lazy=True)
+    checks = motion_visibility(si, lazy=False)
     assert not checks.lazy
     assert checks.margin == si.getStateSpace().getLongestValidSegmentLength()
     assert checks.fine is not None and checks.fine(a, b)
+
+
+def test_lazy_visibility_under_a_sampling_validator_certifies_with_the_dense_check():
+    # OMPL's discrete validator and a checker without clearance(): the search and the
+    # cutting ask the validator's samples, the returned motions also get the dense check.
+    si, _ = space_information(validator=False)
+    checks = motion_visibility(si, lazy=True, clearance=lambda: probe_clearance(si, 1))
+    assert checks.lazy and checks.advancement is None and checks.fine is None
+    assert not checks.clearance.meaningful
+    assert checks.margin == si.getStateSpace().getLongestValidSegmentLength()
+    a, b = np.array([0.1, 0.1]), np.array([0.7, 0.1])
+    assert checks.visible(a, b) and checks.certified.calls == 0
+    assert checks.visible.certify(a, b) and checks.certified.calls == 1

@@ -3,21 +3,26 @@
 Lazy certification decides most motions with a cheap pre-check; the returned path must still
 be fully certified.  Every returned path of a few roadway runs (lazy and eager) is re-checked
 here with a fresh checker — the swept certificate of each motion and a dense collision
-check of its mapped samples — and on the 2-D map, whose validator samples motions, every
-returned path is re-checked with the exact segment test (no shortcut slips between samples).
+check of its mapped samples — and on the 2-D map and the generic benchmark's worlds, whose
+validators sample motions, every returned path is re-checked with the exact segment test (no
+motion slips between samples past an obstacle).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import ompl.base as ob
+import ompl.geometric as og
 import pytest
 
 from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
 from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.planners.asdtrrt import ASDTRRT
+from asdtrrt_ompl.planners.corner_cutting import shorten
 from asdtrrt_ompl.problem.plane2d import Plane2DGeometry, load_plane2d
+from asdtrrt_ompl.task.circles2d import clipping_segments
+from asdtrrt_ompl.task.generic_worlds import FAMILY_SPECS, family_rng
 from asdtrrt_ompl.task.plane2d import plane2d_experiment
 from asdtrrt_ompl.task.roadway import roadway_experiments
 
@@ -75,9 +80,37 @@ def test_plane2d_paths_do_not_slip_between_the_validators_samples(plane2d_path):
         ss.setPlanner(planner)
         assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
         path = path_values(ss.getSolutionPath(), 2)
-        raw = {(tuple(a), tuple(b)) for a, b in zip(planner.raw_path[:-1], planner.raw_path[1:],
-                                                     strict=True)}
+        # every returned motion, tree edges included, passed the exact segment test
         for a, b in zip(path[:-1], path[1:], strict=True):
-            if (tuple(a), tuple(b)) in raw:
-                continue  # a tree edge: judged by the validator's samples, as any planner's
-            assert geometry.segment_free(a, b), f"seed {seed}: a shortcut enters an obstacle"
+            assert geometry.segment_free(a, b), f"seed {seed}: a motion enters an obstacle"
+
+
+@pytest.mark.parametrize("family", ["circles2d", "boxes4d", "boxes7d"])
+def test_generic_world_paths_pass_the_exact_segment_test(family):
+    """OMPL's discrete validator samples motions; a user's checker with a signed-distance
+    clearance lets AS-DTRRT judge them exactly: no returned segment clips an obstacle, and
+    the same holds for the corner cutting run on another planner's path."""
+    spec = FAMILY_SPECS[family]
+    worlds = [spec.draw(family_rng(11, family)) for _ in range(2)]
+    for k, world in enumerate(worlds):
+        experiment = spec.experiment(world, f"{family}-{k}")
+        for seed in (1, 2, 3):
+            ss = experiment.make_setup()
+            si = ss.getSpaceInformation()
+            planner = ASDTRRT(si, seed=seed)
+            ss.setPlanner(planner)
+            assert ss.solve(10.0) == ob.PlannerStatus.EXACT_SOLUTION
+            assert planner.counters["clearance certificate"] == 1.0
+            path = path_values(ss.getSolutionPath(), si.getStateDimension())
+            assert clipping_segments(world.segment_free, path) == 0, f"{family} {k} {seed}"
+        ss = experiment.make_setup()
+        si = ss.getSpaceInformation()
+        ss.setPlanner(og.RRTConnect(si))
+        assert ss.solve(10.0) == ob.PlannerStatus.EXACT_SOLUTION
+        dim = si.getStateDimension()
+        raw = path_values(ss.getSolutionPath(), dim)
+        edges = {(tuple(a), tuple(b)) for a, b in zip(raw[:-1], raw[1:], strict=True)}
+        cut = path_values(shorten(si, ss.getSolutionPath()), dim)
+        for a, b in zip(cut[:-1], cut[1:], strict=True):
+            if (tuple(a), tuple(b)) not in edges:  # RRTConnect's own edges are its business
+                assert world.segment_free(a, b), f"{family} {k}: a shortcut clips"
