@@ -267,7 +267,7 @@ class ASDTRRT(PythonPlanner):
         """
         floor = self.shrink_floor * run.s0
         while True:
-            x_new = np.clip(x_from + step * direction, run.low, run.high)
+            x_new = np.minimum(np.maximum(x_from + step * direction, run.low), run.high)
             if run.checks.visible(x_from, x_new):
                 d = x_new - x_from
                 return x_new, math.sqrt(float(d @ d))

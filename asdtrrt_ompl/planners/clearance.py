@@ -36,7 +36,7 @@ import ompl.base as ob
 import ompl.util as ou
 
 #: States probed (each with one neighbour: twice as many clearance calls).
-PROBE_STATES = 12
+PROBE_STATES = 8
 #: Relative slack of the Lipschitz test (rounding in the user's distance function).
 LIPSCHITZ_SLACK = 1e-6
 
@@ -208,6 +208,9 @@ class AdvancementCheck:
         self.field = field
         self._longest = float(longest)
         self._density = int(density)
+        # the balls of the last refused segment: (its start's bytes, direction, positions,
+        # clearances), for a retry from the same start
+        self._last: tuple[bytes, np.ndarray, list[float], list[float]] | None = None
         self.exhausted = 0
 
     @property
@@ -224,13 +227,35 @@ class AdvancementCheck:
         length = math.sqrt(float(d @ d))
         if c_a > length:  # b lies inside a's free ball
             return True
-        c_b = field.at(b)
-        if not c_b > 0.0:
-            return False
-        if c_a + c_b > length:
+        u = d / length
+        covered: list[tuple[float, float]] = [(-c_a, c_a)]
+        last, self._last = self._last, None
+        if last is not None and last[0] == a.tobytes():
+            known = _along_ray(last, u, length)
+            if known is None:
+                return False
+            covered += known
+        ts, cs = [0.0], [c_a]
+        if not any(lo < length < hi for lo, hi in covered):
+            c_b = field.at(b)
+            ts.append(length)
+            cs.append(c_b)
+            if not c_b > 0.0:
+                self._last = (a.tobytes(), u, ts, cs)
+                return False
+            if c_a + c_b > length:
+                return True
+            covered.append((length - c_b, length + c_b))
+        if self._cover(a, u, length, _uncovered(length, covered), ts, cs):
             return True
-        a_list, u_list = a.tolist(), (d / length).tolist()
-        gaps = [(c_a, length - c_b)]
+        self._last = (a.tobytes(), u, ts, cs)
+        return False
+
+    def _cover(self, a: np.ndarray, u: np.ndarray, length: float,
+               gaps: list[tuple[float, float]], ts: list[float], cs: list[float]) -> bool:
+        """Cover ``gaps`` (stretches of ``a + t u``) with free balls, breadth first."""
+        field = self.field
+        a_list, u_list = a.tolist(), u.tolist()
         budget = self._density * max(1, math.ceil(length / self._longest))
         while gaps:
             budget -= 1
@@ -240,6 +265,8 @@ class AdvancementCheck:
             lo, hi = gaps.pop(0)
             t = 0.5 * (lo + hi)
             c = field.raw([p + t * q for p, q in zip(a_list, u_list, strict=True)])
+            ts.append(t)
+            cs.append(c)
             if not c > 0.0:
                 return False
             if t - c > lo:
@@ -247,6 +274,41 @@ class AdvancementCheck:
             if t + c < hi:
                 gaps.append((t + c, hi))
         return True
+
+
+def _along_ray(last: tuple, u: np.ndarray, length: float) -> list[tuple[float, float]] | None:
+    """What a refused segment's balls (``last``: its start, direction, positions and
+    clearances) say about a segment from the same start: the stretches its free balls
+    cover, or None when one of its obstacle balls (clearance ``c < 0``: everything within
+    ``-c`` of it is inside an obstacle) meets it.  Empty unless the two run along the same
+    ray, as a shrunk retry of a blocked step does (§3.1.2)."""
+    _, u_last, ts, cs = last
+    off = float(np.max(np.abs(u - u_last)))
+    if off > 1e-9:  # another direction (the rays of one step differ by rounding only)
+        return []
+    slack = 2.0 * off * max(length, 1.0)  # how far apart the two rays can be here
+    covered = []
+    for t, c in zip(ts, cs, strict=True):
+        if t - abs(c) + slack < length:
+            if c < -slack:
+                return None
+            if c > slack:
+                covered.append((t - c + slack, t + c - slack))
+    return covered
+
+
+def _uncovered(length: float, covered: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """The stretches of ``[0, length]`` outside the open intervals ``covered``."""
+    gaps, start = [], 0.0
+    for lo, hi in sorted(covered):
+        if lo > start:
+            gaps.append((start, min(lo, length)))
+        start = max(start, hi)
+        if start >= length:
+            break
+    if start < length:
+        gaps.append((start, length))
+    return [(lo, hi) for lo, hi in gaps if hi > lo]
 
 
 __all__ = ["NOT_PROBED", "AdvancementCheck", "ClearanceField", "ClearanceProbe", "LazyProbe",

@@ -70,47 +70,69 @@ class MotionMemo:
         self._seen[a.tobytes() + b.tobytes()] = bool(valid)
 
     def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
-        ab = a.tobytes() + b.tobytes()
+        ka, kb = a.tobytes(), b.tobytes()
+        return self._answer(a, b, ka + kb, kb + ka)
+
+    def _answer(self, a: np.ndarray, b: np.ndarray, ab: bytes, ba: bytes) -> bool:
+        """The memoised check, with both keys made by the caller."""
         seen = self._seen.get(ab)
         if seen is None:
-            seen = self._seen.get(b.tobytes() + a.tobytes())
-        if seen is None:
-            if len(self._seen) >= self._limit:
-                self._seen.clear()
-            self.calls += 1
-            seen = self._seen[ab] = bool(self._check(a, b))
+            seen = self._seen.get(ba)
+            if seen is None:
+                if len(self._seen) >= self._limit:
+                    self._seen.clear()
+                self.calls += 1
+                seen = self._seen[ab] = bool(self._check(a, b))
         return seen
+
+    def _known(self, ab: bytes, ba: bytes) -> bool | None:
+        seen = self._seen.get(ab)
+        return self._seen.get(ba) if seen is None else seen
 
     def known(self, a: np.ndarray, b: np.ndarray) -> bool | None:
         """The remembered answer for ``a -> b`` (either direction), or None."""
-        seen = self._seen.get(a.tobytes() + b.tobytes())
-        return self._seen.get(b.tobytes() + a.tobytes()) if seen is None else seen
+        ka, kb = a.tobytes(), b.tobytes()
+        return self._known(ka + kb, kb + ka)
 
 
 class LazyMotionMemo(MotionMemo):
-    """Visibility for a lazy planner: a cheap pre-check, backed by the full check.
+    """Visibility for a lazy planner: a cheap check, backed by the full check.
 
     Calling it answers with the full check's result where that is known and otherwise with
-    the pre-check (False: certainly invalid; True: probably valid).  :meth:`certify` runs
-    the full check (remembered); a motion that fails it is remembered as blocked, so the
-    search and the corner cutting never propose it again.
+    the cheap check (False: certainly invalid; True: probably valid).  :meth:`certify` runs
+    the full check (remembered in :attr:`full`); a motion that fails it is remembered as
+    blocked, so the search and the corner cutting never propose it again.
 
     Parameters
     ----------
-    precheck : callable
-        ``precheck(a, b) -> bool``, a necessary condition of the full check.
+    cheap : callable
+        ``cheap(a, b) -> bool``, a necessary condition of the full check: the arm's
+        ``precheck``, or a sampling validator's own ``checkMotion``.
+    stricter : callable
+        What the full check adds: the full check of ``a -> b`` is the (remembered) cheap
+        check and then ``stricter(a, b)`` — ``si.checkMotion`` after the arm's pre-check,
+        the exact segment test after a sampling validator's samples.
+
+    Attributes
+    ----------
     full : MotionMemo
-        The full check (``si.checkMotion``), remembered.
+        The full check, remembered.
     """
 
-    def __init__(self, precheck: Callable[[np.ndarray, np.ndarray], bool], full: MotionMemo,
-                 limit: int = SEEN_LIMIT):
-        super().__init__(precheck, limit)
-        self.full = full
+    def __init__(self, cheap: Callable[[np.ndarray, np.ndarray], bool],
+                 stricter: Callable[[np.ndarray, np.ndarray], bool], limit: int = SEEN_LIMIT):
+        super().__init__(cheap, limit)
+        self.full = MotionMemo(lambda a, b: self.cheap(a, b) and stricter(a, b), limit)
 
     def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
-        known = self.full.known(a, b)
-        return known if known is not None else super().__call__(a, b)
+        ka, kb = a.tobytes(), b.tobytes()
+        ab, ba = ka + kb, kb + ka
+        known = self.full._known(ab, ba)
+        return known if known is not None else self._answer(a, b, ab, ba)
+
+    def cheap(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """The cheap check alone (remembered)."""
+        return MotionMemo.__call__(self, a, b)
 
     def certify(self, a: np.ndarray, b: np.ndarray) -> bool:
         """The full check of ``a -> b``; a failure is also remembered here."""
@@ -196,33 +218,40 @@ def motion_visibility(si: ob.SpaceInformation, lazy: bool = True,
       :data:`FINE_DENSITY` times as densely as the validator samples, in bisection order).
     """
     validator = si.getMotionValidator()
-    sampled = MotionMemo(motion_checker(si))
+    sampled = motion_checker(si)
     if getattr(validator, "exact", False):
         precheck = getattr(validator, "precheck", None) if lazy else None
-        visible = LazyMotionMemo(precheck, sampled) if callable(precheck) else sampled
-        return MotionVisibility(sampled, visible, 0.0, None)
+        if not callable(precheck):
+            eager = MotionMemo(sampled)
+            return MotionVisibility(eager, eager, 0.0, None)
+        visible = LazyMotionMemo(precheck, sampled)
+        return MotionVisibility(visible.full, visible, 0.0, None)
     own = getattr(validator, "check_fine", None)
     probe = NOT_PROBED
     if not callable(own):
         probe = clearance if isinstance(clearance, ClearanceProbe) else clearance()
     if probe.distance_like and clearance_checks:
         longest = si.getStateSpace().getLongestValidSegmentLength()
-        advance = AdvancementCheck(field or ClearanceField(si), longest, FINE_DENSITY)
+        advance = AdvancementCheck(field or ClearanceField(si), longest, COVER_DENSITY)
         if not lazy:
             both = MotionMemo(lambda a, b: advance(a, b) and sampled(a, b))
             return MotionVisibility(both, both, 0.0, None, probe, advance)
-        decided = MotionMemo(advance)
-        full = MotionMemo(lambda a, b: decided(a, b) and sampled(a, b))
-        return MotionVisibility(full, LazyMotionMemo(decided, full), 0.0, None, probe, advance)
+        visible = LazyMotionMemo(advance, sampled)
+        return MotionVisibility(visible.full, visible, 0.0, None, probe, advance)
     margin = sampling_margin(si)
     if not lazy:
+        eager = MotionMemo(sampled)
         fine = own if callable(own) else dense_check(si, FINE_DENSITY)
-        return MotionVisibility(sampled, sampled, margin, fine, probe)
+        return MotionVisibility(eager, eager, margin, fine, probe)
     stricter = own if callable(own) else dense_check(si, FINE_DENSITY,
                                                      skip_validator_samples=True)
-    full = MotionMemo(lambda a, b: sampled(a, b) and stricter(a, b))
-    return MotionVisibility(full, LazyMotionMemo(sampled, full), margin, None, probe)
+    visible = LazyMotionMemo(sampled, stricter)
+    return MotionVisibility(visible.full, visible, margin, None, probe)
 
+
+#: Clearance calls the clearance certificate may make per validator sample of a motion
+#: before it refuses the motion as hugging or grazing an obstacle.
+COVER_DENSITY = 4
 
 #: How many times as densely as the validator the dense fine check samples a motion.
 FINE_DENSITY = 4
