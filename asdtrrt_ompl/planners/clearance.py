@@ -94,7 +94,12 @@ def probe_clearance(si: ob.SpaceInformation, seed: int, count: int = PROBE_STATE
         x = np.array([rng.uniformReal(lo, hi) for lo, hi in zip(low, high, strict=True)])
         u = np.array([rng.gaussian01() for _ in range(dim)])
         y = np.clip(x + step * u / max(float(np.linalg.norm(u)), 1e-12), low, high)
-        (vx, cx), (vy, cy) = at(x), at(y)
+        try:
+            (vx, cx), (vy, cy) = at(x), at(y)
+        except Exception as exc:  # noqa: BLE001 - a clearance() that fails is no guide
+            if _raised_in_is_valid(checker, state):
+                raise
+            return ClearanceProbe(False, False, f"clearance() raised {type(exc).__name__}")
         for v, c in ((vx, cx), (vy, cy)):
             values.append(c)
             valid.append(v)
@@ -117,6 +122,15 @@ def probe_clearance(si: ob.SpaceInformation, seed: int, count: int = PROBE_STATE
     if not lipschitz:
         return ClearanceProbe(True, False, "changes faster than the distance moved")
     return ClearanceProbe(True, True)
+
+
+def _raised_in_is_valid(checker, state) -> bool:
+    """Whether ``isValid`` itself fails at ``state`` (a fault the probe must not hide)."""
+    try:
+        checker.isValid(state)
+    except Exception:  # noqa: BLE001 - the caller re-raises the original
+        return True
+    return False
 
 
 class LazyProbe:

@@ -136,6 +136,17 @@ def test_the_probe_tells_a_distance_from_other_clearances():
     for constant in (lambda x: 0.0, lambda x: 1.0, lambda x: math.nan):
         assert not probe(constant).meaningful
 
+    def unavailable(x):
+        raise NotImplementedError("no clearance here")
+
+    refused = probe(unavailable)  # a checker whose clearance() raises guides nothing...
+    assert not refused.meaningful and "NotImplementedError" in refused.reason
+    ss = setup("sdf", unavailable)  # ... and AS-DTRRT plans without guidance
+    planner = ASDTRRT(ss.getSpaceInformation(), seed=3)
+    ss.setPlanner(planner)
+    assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+    assert planner.environment_source == "none"
+
 
 def exact_segment_free(a, b) -> bool:
     d = b - a
