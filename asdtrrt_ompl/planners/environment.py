@@ -288,7 +288,8 @@ class ClearanceEnvironment:
         norm = math.sqrt(float(grad @ grad))
         if norm < 1e-12:
             return np.zeros(self._dim)
-        return grad * (float(repulsive_magnitude(c, phi_rep, d0)) / norm)
+        ratio = d0 / max(c, 1e-9 * d0)  # repulsive_magnitude() for one distance c <= d0
+        return grad * (phi_rep * (ratio - 1.0) * ratio * ratio / norm)
 
     def repulsion(self, x: np.ndarray, phi_rep: float, d0: float) -> np.ndarray:
         x = np.asarray(x, dtype=float)
