@@ -34,12 +34,13 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_WORLDS = "circles2d=4,boxes4d=3,boxes7d=3"
 PEERS = ("ASDTRRT", "RRTConnect", "RRTConnect+simplify", "BiTRRT+simplify", "RRTstar")
 LAYOUT_FILES = ("summary.md", "benchmark.db", "command.txt")
 
 
 def parse_args(argv):
+    from asdtrrt_ompl.task.generic_worlds import DEFAULT_WORLDS
+
     ap = argparse.ArgumentParser(prog="benchmark/generic.py",
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, default=1, help="world and campaign seed (default 1)")
@@ -55,24 +56,6 @@ def parse_args(argv):
     ap.add_argument("--force", action="store_true", help="replace this script's earlier "
                     "outputs in --out (never other files)")
     return ap.parse_args(argv)
-
-
-def parse_worlds(text: str) -> dict[str, int]:
-    """``"circles2d=4,boxes4d=3"`` -> ``{"circles2d": 4, "boxes4d": 3}`` (UsageError if bad)."""
-    from asdtrrt_ompl.errors import UsageError
-    from asdtrrt_ompl.task.generic_worlds import FAMILY_SPECS
-
-    out: dict[str, int] = {}
-    for item in filter(None, (p.strip() for p in text.split(","))):
-        name, sep, count = item.partition("=")
-        if not sep or name not in FAMILY_SPECS or not count.strip().isdigit():
-            raise UsageError(f"--worlds: bad entry {item!r} (expected FAMILY=COUNT with a "
-                             f"family among {', '.join(FAMILY_SPECS)})")
-        if name in out:
-            raise UsageError(f"--worlds: {name} given twice")
-        if int(count):
-            out[name] = int(count)
-    return out
 
 
 def main(argv=None) -> int:
@@ -96,11 +79,12 @@ def _run(args, argv, stop) -> int:
     from asdtrrt_ompl.bench import quiet_ompl
     from asdtrrt_ompl.errors import UsageError
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
+    from asdtrrt_ompl.task.generic_worlds import parse_world_counts
 
     if args.runs < 1 or not 0 < args.time < float("inf") or args.seed < 0 or args.jobs < 1:
         raise UsageError("--runs and --jobs must be >= 1, --time positive and finite, "
                          "--seed >= 0")
-    worlds = parse_worlds(args.worlds)
+    worlds = parse_world_counts(args.worlds)
     if not worlds and args.no_plane2d and args.no_approach:
         raise UsageError("nothing to run: no worlds, --no-plane2d and --no-approach")
     out = Path(args.out) if args.out else ROOT / "results" / "generic"

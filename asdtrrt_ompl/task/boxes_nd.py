@@ -134,13 +134,16 @@ def random_world(rng: np.random.Generator, dim: int, n_boxes: int, side: float) 
 
 
 class BoxValidityChecker(ob.StateValidityChecker):
-    """Valid = outside every closed box; ``clearance`` = the signed distance to the nearest."""
+    """Valid = outside every closed box; ``clearance`` = the signed distance to the nearest.
+
+    ``calls`` counts ``isValid`` and ``clearance`` calls, as the circle worlds' checker does."""
 
     def __init__(self, si: ob.SpaceInformation, world: BoxWorld):
         super().__init__(si)
         self._world = world
         self._dim = world.dimension
         self._p = np.empty(world.dimension)
+        self.calls = 0
 
     def _point(self, state) -> np.ndarray:
         for i in range(self._dim):
@@ -151,6 +154,7 @@ class BoxValidityChecker(ob.StateValidityChecker):
         return self.clearance(state) > 0.0
 
     def clearance(self, state) -> float:
+        self.calls += 1
         return self._world.signed_distance(self._point(state))
 
 

@@ -112,17 +112,22 @@ def _solvable(world: CircleWorld) -> bool:
 
 
 class CircleValidityChecker(ob.StateValidityChecker):
-    """Valid = outside every disc; ``clearance`` = the signed distance to the nearest one."""
+    """Valid = outside every disc; ``clearance`` = the signed distance to the nearest one.
+
+    ``calls`` counts ``isValid`` and ``clearance`` calls (a cost that does not depend on the
+    machine's load: ``benchmark/checker_calls.py``)."""
 
     def __init__(self, si: ob.SpaceInformation, world: CircleWorld):
         super().__init__(si)
         self._world = world
         self._p = np.empty(2)
+        self.calls = 0
 
     def isValid(self, state) -> bool:  # noqa: N802 - OMPL's name
         return self.clearance(state) > 0.0
 
     def clearance(self, state) -> float:
+        self.calls += 1
         self._p[0], self._p[1] = state[0], state[1]
         return self._world.signed_distance(self._p)
 

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.task import boxes_nd, circles2d
 from asdtrrt_ompl.task.circles2d import clipping_segments
@@ -52,6 +53,32 @@ FAMILY_SPECS: dict[str, FamilySpec] = {
         "boxes7d", lambda rng: boxes_nd.random_world(rng, 7, 40, 0.45),
         boxes_nd.boxes_experiment, "unit 7-cube, wall with a window, 40 boxes of side 0.45"),
 }
+
+
+#: Random worlds per family of the benchmark's default run.
+DEFAULT_WORLDS = "circles2d=4,boxes4d=3,boxes7d=3"
+
+
+def parse_world_counts(text: str) -> dict[str, int]:
+    """``"circles2d=4,boxes4d=3"`` -> ``{"circles2d": 4, "boxes4d": 3}`` (a count of 0
+    leaves a family out).
+
+    Raises
+    ------
+    UsageError
+        One line naming the bad entry.
+    """
+    out: dict[str, int] = {}
+    for item in filter(None, (p.strip() for p in text.split(","))):
+        name, sep, count = item.partition("=")
+        if not sep or name not in FAMILY_SPECS or not count.strip().isdigit():
+            raise UsageError(f"--worlds: bad entry {item!r} (expected FAMILY=COUNT with a "
+                             f"family among {', '.join(FAMILY_SPECS)})")
+        if name in out:
+            raise UsageError(f"--worlds: {name} given twice")
+        if int(count):
+            out[name] = int(count)
+    return out
 
 
 def family_rng(seed: int, family: str) -> np.random.Generator:
@@ -114,5 +141,6 @@ def load_generic(argument: str):
     return None, experiments
 
 
-__all__ = ["FAMILY_SPECS", "FamilySpec", "draw_worlds", "family_rng", "load_generic",
-           "loader_argument", "with_clipping", "world_name"]
+__all__ = ["DEFAULT_WORLDS", "FAMILY_SPECS", "FamilySpec", "draw_worlds", "family_rng",
+           "load_generic", "loader_argument", "parse_world_counts", "with_clipping",
+           "world_name"]
