@@ -42,6 +42,7 @@ class Tree:
 
     def __init__(self, dim: int, capacity: int = 256):
         self._coords = np.empty((capacity, dim))
+        self._sq = np.empty(capacity)  # squared norms of the coordinates (nearest())
         self._parents = np.empty(capacity, dtype=np.int64)
         self._root_of = np.empty(capacity, dtype=np.int64)
         self._alive = np.ones(capacity, dtype=bool)
@@ -69,6 +70,7 @@ class Tree:
     def _grow(self) -> None:
         """Double the capacity; subclasses with per-node arrays extend this."""
         self._coords = np.concatenate([self._coords, np.empty_like(self._coords)])
+        self._sq = np.concatenate([self._sq, np.empty_like(self._sq)])
         self._parents = np.concatenate([self._parents, np.empty_like(self._parents)])
         self._root_of = np.concatenate([self._root_of, np.empty_like(self._root_of)])
         self._alive = np.concatenate([self._alive, np.ones_like(self._alive)])
@@ -79,6 +81,8 @@ class Tree:
             self._grow()
         i = self.n
         self._coords[i] = x
+        row = self._coords[i]
+        self._sq[i] = row @ row
         self._parents[i] = parent
         self._root_of[i] = i if parent < 0 else self._root_of[parent]
         if parent < 0:
@@ -87,11 +91,14 @@ class Tree:
         return i
 
     def nearest(self, x: np.ndarray) -> int:
-        """Index of the live node nearest ``x`` (Euclidean)."""
+        """Index of the live node nearest ``x`` (Euclidean).
+
+        Squared distances less ``|x|^2`` as ``|p|^2 - 2 p.x`` (the nodes' squared norms are
+        kept): one matrix-vector product per query, however many nodes.
+        """
         if self.n == 1:
             return 0
-        diff = self._coords[: self.n] - x
-        d2 = np.einsum("ij,ij->i", diff, diff)
+        d2 = self._sq[: self.n] - 2.0 * (self._coords[: self.n] @ x)
         if self._pruned:
             d2[~self._alive[: self.n]] = np.inf
         return int(np.argmin(d2))
