@@ -124,7 +124,9 @@ def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved
     """
     counts, checks = run.counts, run.checks
     steps = np.asarray(counts.steps, dtype=float)
-    hist, _ = np.histogram(steps / run.s0, bins=STEP_HIST_EDGES)
+    # np.histogram's bins (the last one closed), without its cost: every step is in range
+    hist = np.bincount(np.searchsorted(STEP_HIST_EDGES, steps / run.s0, side="right") - 1,
+                       minlength=len(STEP_HIST_EDGES) - 1)[: len(STEP_HIST_EDGES) - 1]
     motions = checks.visible.calls + (checks.certified.calls if solved and checks.lazy else 0)
     out = {
         "iterations": float(counts.iterations),

@@ -241,14 +241,23 @@ class AdvancementCheck:
         length = math.sqrt(float(d @ d))
         if c_a > length:  # b lies inside a's free ball
             return True
+        last, self._last = self._last, None
+        if last is None or last[0] != a.tobytes():  # the common case: nothing known
+            c_b = field.at(b)
+            if c_b > 0.0 and c_a + c_b > length:
+                return True
+            u = d / length
+            ts, cs = [0.0, length], [c_a, c_b]
+            if c_b > 0.0 and self._cover(a, u, length, [(c_a, length - c_b)], ts, cs):
+                return True
+            self._last = (a.tobytes(), u, ts, cs)
+            return False
         u = d / length
         covered: list[tuple[float, float]] = [(-c_a, c_a)]
-        last, self._last = self._last, None
-        if last is not None and last[0] == a.tobytes():
-            known = _along_ray(last, u, length)
-            if known is None:
-                return False
-            covered += known
+        known = _along_ray(last, u, length)
+        if known is None:
+            return False
+        covered += known
         ts, cs = [0.0], [c_a]
         if not any(lo < length < hi for lo, hi in covered):
             c_b = field.at(b)
