@@ -22,6 +22,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
+
 ROOT = Path(__file__).resolve().parents[1]
 PLANNERS = ("ASDTRRT", "ASDTRRT-noGuidance", "RRTConnect", "RRTConnect+simplify")
 
@@ -31,9 +33,10 @@ def parse_args(argv):
 
     ap = argparse.ArgumentParser(prog="benchmark/checker_calls.py",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--seed", type=int, default=1, help="world seed (default 1)")
+    ap.add_argument("--seed", type=argtypes.seed, default=1, help="world seed (default 1)")
     ap.add_argument("--worlds", default=DEFAULT_WORLDS, help=f"default {DEFAULT_WORLDS}")
-    ap.add_argument("--runs", type=int, default=10, help="solves per planner and world (10)")
+    ap.add_argument("--runs", type=argtypes.positive_int, default=10,
+                    help="solves per planner and world (10)")
     ap.add_argument("--out", default=str(ROOT / "results" / "generic" / "checker_calls.md"))
     ap.add_argument("--force", action="store_true", help="replace --out if it exists")
     return ap.parse_args(argv)

@@ -33,6 +33,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
+
 ROOT = Path(__file__).resolve().parents[1]
 PEERS = ("ASDTRRT", "RRTConnect", "RRTConnect+simplify", "BiTRRT+simplify", "RRTstar")
 LAYOUT_FILES = ("summary.md", "benchmark.db", "command.txt")
@@ -43,10 +45,14 @@ def parse_args(argv):
 
     ap = argparse.ArgumentParser(prog="benchmark/generic.py",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--seed", type=int, default=1, help="world and campaign seed (default 1)")
-    ap.add_argument("--runs", type=int, default=20, help="runs per planner and world (20)")
-    ap.add_argument("--time", type=float, default=10.0, help="time limit per run [s] (10)")
-    ap.add_argument("--jobs", type=int, default=2, help="worker processes at once (2)")
+    ap.add_argument("--seed", type=argtypes.seed, default=1,
+                    help="world and campaign seed (default 1)")
+    ap.add_argument("--runs", type=argtypes.positive_int, default=20,
+                    help="runs per planner and world (20)")
+    ap.add_argument("--time", type=argtypes.positive_float, default=10.0,
+                    help="time limit per run [s] (10)")
+    ap.add_argument("--jobs", type=argtypes.positive_int, default=2,
+                    help="worker processes at once (2)")
     ap.add_argument("--worlds", default=DEFAULT_WORLDS,
                     help=f"random worlds per family (default {DEFAULT_WORLDS}; 0 leaves a "
                     "family out)")
@@ -75,15 +81,44 @@ def main(argv=None) -> int:
         return 2 if isinstance(exc, UsageError) else 1
 
 
+def _parts(args, worlds) -> list[tuple]:
+    """``(experiment source, experiment names, planners)`` of each campaign to run: the
+    random worlds with the unguided twin, the project's own queries without it."""
+    from asdtrrt_ompl.bench import ExperimentSource, check_experiments, select_planners
+    from asdtrrt_ompl.planners.configs import (
+        PlannerConfig,
+        default_planner_dir,
+        load_planner_configs,
+    )
+    from asdtrrt_ompl.studies.generic_report import UNGUIDED
+    from asdtrrt_ompl.task.generic_worlds import load_generic, loader_argument
+
+    peers = tuple(select_planners(load_planner_configs(default_planner_dir()), PEERS))
+    # paired with AS-DTRRT run by run: the same seeds, so the rows differ by the guidance
+    unguided = PlannerConfig(UNGUIDED, "ASDTRRT", (("auto_environment", False),),
+                             source="benchmark/generic.py", seed_group="ASDTRRT")
+    loader = "asdtrrt_ompl.task.generic_worlds:load_generic"
+    own = loader_argument(
+        args.seed, {}, plane2d=None if args.no_plane2d else str(ROOT / "problems" /
+                                                                 "plane2d.yaml"),
+        roadway=None if args.no_approach else str(ROOT / "problems" / "roadway.yaml"))
+    parts = []
+    for argument, planners in ((loader_argument(args.seed, worlds) if worlds else None,
+                                (*peers[:1], unguided, *peers[1:])), (own, peers)):
+        experiments = load_generic(argument)[1] if argument else []
+        if experiments:
+            check_experiments(experiments)  # a query that cannot be set up: before any file
+            parts.append((ExperimentSource(loader, argument),
+                          tuple(e.name for e in experiments), planners))
+    return parts
+
+
 def _run(args, argv, stop) -> int:
     from asdtrrt_ompl.bench import quiet_ompl
-    from asdtrrt_ompl.errors import UsageError
+    from asdtrrt_ompl.errors import AsdtrrtError, UsageError
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
     from asdtrrt_ompl.task.generic_worlds import parse_world_counts
 
-    if args.runs < 1 or not 0 < args.time < float("inf") or args.seed < 0 or args.jobs < 1:
-        raise UsageError("--runs and --jobs must be >= 1, --time positive and finite, "
-                         "--seed >= 0")
     worlds = parse_world_counts(args.worlds)
     if not worlds and args.no_plane2d and args.no_approach:
         raise UsageError("nothing to run: no worlds, --no-plane2d and --no-approach")
@@ -92,56 +127,30 @@ def _run(args, argv, stop) -> int:
                         "force" if args.force or not args.out else "new",
                         hint="give a new or empty directory, or --force to replace this "
                         "script's earlier outputs there").check()
-    outputs.open()
-    print(f"generic.py: writing into {out}/", file=sys.stderr)
-    command = "python benchmark/generic.py " + shlex.join(argv)
-    outputs.write_text("command.txt", command + "\n")
     quiet_ompl()
+    parts = _parts(args, worlds)
+    outputs.open()
     try:
-        return _campaigns(args, worlds, outputs, command, stop)
+        print(f"generic.py: writing into {out}/", file=sys.stderr)
+        command = "python benchmark/generic.py " + shlex.join(argv)
+        outputs.write_text("command.txt", command + "\n")
+        return _campaigns(args, parts, outputs, command, stop)
+    except AsdtrrtError:
+        logs = out / "logs"
+        if not (logs.is_dir() and any(p.stat().st_size for p in logs.glob("*.log"))):
+            outputs.rollback()  # bad input found late: leave nothing behind
+        raise
     finally:
-        outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+        if outputs.locked:
+            outputs.set_status("stopped" if stop.flag.is_set() else "complete")
 
 
-def _campaigns(args, worlds, outputs, command, stop) -> int:
-    from asdtrrt_ompl.bench import (
-        Campaign,
-        ExperimentSource,
-        RunProtocol,
-        build_database,
-        read_runs,
-        run_campaign,
-        select_planners,
-    )
-    from asdtrrt_ompl.planners.configs import (
-        PlannerConfig,
-        default_planner_dir,
-        load_planner_configs,
-    )
-    from asdtrrt_ompl.studies.generic_report import UNGUIDED, summary_markdown
-    from asdtrrt_ompl.task.generic_worlds import load_generic, loader_argument
+def _campaigns(args, parts, outputs, command, stop) -> int:
+    from asdtrrt_ompl.bench import Campaign, RunProtocol, build_database, read_runs, run_campaign
+    from asdtrrt_ompl.studies.generic_report import summary_markdown
 
-    peers = tuple(select_planners(load_planner_configs(default_planner_dir()), PEERS))
-    # paired with AS-DTRRT run by run: the same seeds, so the rows differ by the guidance
-    unguided = PlannerConfig(UNGUIDED, "ASDTRRT", (("auto_environment", False),),
-                             source="benchmark/generic.py", seed_group="ASDTRRT")
     protocol = RunProtocol(runs=args.runs, time_limit=args.time, max_iterations=0,
                            seed=args.seed)
-    loader = "asdtrrt_ompl.task.generic_worlds:load_generic"
-    parts = []
-    if worlds:
-        argument = loader_argument(args.seed, worlds)
-        names = tuple(e.name for e in load_generic(argument)[1])
-        parts.append((ExperimentSource(loader, argument), names, (*peers[:1], unguided,
-                                                                  *peers[1:])))
-    own = loader_argument(args.seed, {},
-                          plane2d=None if args.no_plane2d else str(ROOT / "problems" /
-                                                                    "plane2d.yaml"),
-                          roadway=None if args.no_approach else str(ROOT / "problems" /
-                                                                     "roadway.yaml"))
-    own_names = tuple(e.name for e in load_generic(own)[1])
-    if own_names:
-        parts.append((ExperimentSource(loader, own), own_names, peers))
     logs = []
     for source, names, planners in parts:
         if stop.flag.is_set():

@@ -25,6 +25,8 @@ import sys
 import time
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
+
 ROOT = Path(__file__).resolve().parents[1]
 FAMILIES = ("circles2d", "boxes4d", "boxes7d", "plane2d", "approach")
 
@@ -33,13 +35,16 @@ def parse_args(argv):
     ap = argparse.ArgumentParser(prog="benchmark/profile_generic.py",
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--family", choices=FAMILIES, required=True)
-    ap.add_argument("--worlds", type=int, default=10, help="worlds of the family (default 10)")
-    ap.add_argument("--seeds", type=int, default=3, help="solves per world (default 3)")
-    ap.add_argument("--seed", type=int, default=1, help="world seed (default 1)")
+    ap.add_argument("--worlds", type=argtypes.positive_int, default=10,
+                    help="worlds of the family (default 10)")
+    ap.add_argument("--seeds", type=argtypes.positive_int, default=3,
+                    help="solves per world (default 3)")
+    ap.add_argument("--seed", type=argtypes.seed, default=1, help="world seed (default 1)")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                     help="an AS-DTRRT parameter (true/false or a number), e.g. "
                     "auto_environment=false; repeatable")
-    ap.add_argument("--top", type=int, default=15, help="functions listed per table")
+    ap.add_argument("--top", type=argtypes.positive_int, default=15,
+                    help="functions listed per table")
     ap.add_argument("--out", required=True, help="summary file to write")
     ap.add_argument("--force", action="store_true", help="replace --out if it exists")
     return ap.parse_args(argv)

@@ -91,10 +91,16 @@ def test_script_runs_a_campaign_and_reports_from_its_database(tmp_path):
 
 @pytest.mark.parametrize("args,message", [
     (("--worlds", "spheres=2"), "--worlds: bad entry 'spheres=2'"),
-    (("--runs", 0), "--runs and --jobs must be >= 1"),
     (("--worlds", "circles2d=0", "--no-plane2d", "--no-approach"), "nothing to run"),
 ])
 def test_script_refuses_bad_input_in_one_line(tmp_path, args, message):
     done = _script(*args, "--out", tmp_path / "x")
     assert done.returncode == 2 and message in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "x").exists()
+
+
+def test_script_refuses_a_bad_number_with_the_shared_argument_type(tmp_path):
+    done = _script("--runs", 0, "--out", tmp_path / "x")
+    assert done.returncode == 2 and "argument --runs: must be at least 1" in done.stderr
+    assert not (tmp_path / "x").exists()
