@@ -68,9 +68,11 @@ scene:
   # type: box (size = full extents), cylinder / capsule (size = [radius, length along local
   # z]), sphere (size = [radius]).  rpy in degrees (fixed axes x, y, z).
   obstacles:
-    # The pipe bin on the deck: floor, two side walls, two end walls.
+    # The pipe bin on the deck: floor, two side walls, two end walls.  The near side, which
+    # the boom reaches over to grasp, is 250 mm high (300 mm would come within 76 mm of the
+    # outer boom at the grasp, so no clearance above 75 mm could be kept).
     - {name: bin_floor,     type: box, size: [4400, 950, 50],  xyz: [2900, 525, 1025]}
-    - {name: bin_side_near, type: box, size: [4400, 50, 300],  xyz: [2900, 50, 1150]}
+    - {name: bin_side_near, type: box, size: [4400, 50, 250],  xyz: [2900, 50, 1125]}
     - {name: bin_side_far,  type: box, size: [4400, 50, 300],  xyz: [2900, 1000, 1150]}
     - {name: bin_end_rear,  type: box, size: [50, 950, 300],   xyz: [700, 525, 1150]}
     - {name: bin_end_front, type: box, size: [50, 950, 300],   xyz: [5100, 525, 1150]}
@@ -124,6 +126,31 @@ task:
     e:    {tcp: [2400, 2720, 2200], rpy: [-90, 0, 0]}
   # The pipe stays horizontal and along this world axis while carried.
   carry_axis: [1, 0, 0]
+  # Contact is part of the task, and only that is exempt from the clearance below: the held
+  # pipe leaves the lift support on the straight lift line c2 -> a2 and is laid on the place
+  # support on the straight place line d -> e (and the gripper meets the pipe it grasps on
+  # the grasp line a1 -> c1).  Every other pair keeps its clearance at all times.  The pipe
+  # lies 5 mm above the bin floor and 55 mm above the deck under it, so both are its
+  # support (names of scene.obstacles, or `vehicle`).
+  contacts:
+    lift_support: [bin_floor, vehicle]
+    place_support: [bracket_arm_1, bracket_arm_2]
+
+# Safety (eq (21)'s clearance), in mm and degrees; 0 everywhere is the paper's setting
+# (contact-freedom only).  `plan`, `check` and benchmark/run.py take --clearance MM.
+safety:
+  # From the arm, the gripper and the carried pipe to every obstacle, the roadway shell,
+  # the vehicle and the point cloud: the scan's noise (15 mm) three times over, plus
+  # tracking error of a heavy hydraulic arm.
+  clearance: 50
+  # Between arm links, and between the arm and the pipe (in the bin before the grasp, held
+  # after it): the joints place the links to a few mm; on the grasp and lift lines the
+  # gripper passes 14 mm from the outer boom's end, so more cannot be asked of this arm.
+  self_clearance: 10
+  # The pipe may turn this far in the clamp: every point at distance r from the clamp
+  # centre then moves by at most 2 r sin(angle/2), 17.5 mm at the pipe's ends, which is
+  # added to every required distance of the held pipe.
+  pipe_swing_deg: 0.5
 
 # Benchmark protocol (paper §4.2): 10 runs, 200 s, 100 mm initial step, 10000 iterations.
 benchmark:

@@ -42,6 +42,7 @@ from asdtrrt_ompl.problem.roadway_rules import (
     usable_limits,
     vehicle_fits,
 )
+from asdtrrt_ompl.problem.safety import ContactSpec, SafetySpec, read_contacts, read_safety
 from asdtrrt_ompl.problem.units import DEG, MM
 
 JOINT_TYPES = ("revolute", "prismatic")
@@ -185,6 +186,8 @@ class KeyPose:
 class TaskSpec:
     key_poses: dict[str, KeyPose]
     carry_axis: tuple[float, float, float]
+    #: The obstacles the task touches on purpose (:mod:`asdtrrt_ompl.problem.safety`).
+    contacts: ContactSpec = ContactSpec()
 
 
 @dataclass(frozen=True)
@@ -206,6 +209,8 @@ class Problem:
     scene: SceneSpec
     task: TaskSpec
     benchmark: BenchmarkSpec
+    #: The safety section (:mod:`asdtrrt_ompl.problem.safety`).
+    safety: SafetySpec = SafetySpec()
     extras: dict = field(default_factory=dict)
 
 
@@ -235,11 +240,12 @@ def load_problem(path: str | Path) -> Problem:
     centre_in_roadway(top, "robot.mount.xyz", robot.mount_xyz,
                        (scene.roadway_length, scene.roadway_width, scene.roadway_height,
                         scene.wall_thickness), "scene.roadway")
-    task = _task(top.sub("task"), len(robot.joints), robot)
+    task = _task(top.sub("task"), len(robot.joints), robot, scene)
+    safety = read_safety(top, scene)
     bench = _benchmark(top.sub("benchmark"))
     top.reject_unknown()
     return Problem(name=name, file=Path(path).resolve(), robot=robot, pipe=pipe,
-                   scene=scene, task=task, benchmark=bench)
+                   scene=scene, task=task, benchmark=bench, safety=safety)
 
 
 def _xyz(f: Fields, key: str, default=...) -> tuple[float, float, float]:
@@ -419,7 +425,7 @@ def _scene(f: Fields, base_dir: Path) -> SceneSpec:
 REQUIRED_KEY_POSES = ("home", "a1", "c1", "d", "e")
 
 
-def _task(f: Fields, n_joints: int, robot: RobotSpec) -> TaskSpec:
+def _task(f: Fields, n_joints: int, robot: RobotSpec, scene: SceneSpec) -> TaskSpec:
     kp = f.sub("key_poses")
     poses: dict[str, KeyPose] = {}
     for name in list(kp.data):
@@ -447,8 +453,10 @@ def _task(f: Fields, n_joints: int, robot: RobotSpec) -> TaskSpec:
     if abs(axis[2]) > 1e-9 or np.linalg.norm(axis) == 0:
         raise f.error("carry_axis", "must be a non-zero horizontal direction")
     axis = axis / np.linalg.norm(axis)
+    contacts = read_contacts(f, [o.name for o in scene.obstacles])
     f.reject_unknown()
-    return TaskSpec(key_poses=poses, carry_axis=tuple(float(a) for a in axis))
+    return TaskSpec(key_poses=poses, carry_axis=tuple(float(a) for a in axis),
+                    contacts=contacts)
 
 
 def _benchmark(f: Fields) -> BenchmarkSpec:

@@ -147,7 +147,7 @@ def _alias_bomb(levels: int = 9) -> str:
 def test_an_alias_bomb_is_refused_at_once_with_a_short_line(tmp_path):
     bomb = tmp_path / "bomb.yaml"
     bomb.write_text(ROADWAY.read_text() + _alias_bomb())
-    assert bomb.stat().st_size < 10_000             # 10**9 values once expanded
+    assert bomb.stat().st_size < 12_000             # 10**9 values once expanded
     assert "aliases are expanded" in _refused(bomb)
 
 
