@@ -50,6 +50,16 @@ class SegmentError(AsdtrrtError, RuntimeError):
         self.segment = segment
 
 
+class KeyPoseError(SegmentError):
+    """A key pose of the task has no configuration that can be used (unreachable, in
+    collision, or closer to an obstacle than the safety section allows)."""
+
+    def __init__(self, file: str, pose: str, message: str):
+        AsdtrrtError.__init__(self, f"{file}: key pose {pose}: {message}")
+        self.segment = f"key pose {pose}"
+        self.pose = pose
+
+
 class CommandError(AsdtrrtError, RuntimeError):
     """A command could not do its job."""
 

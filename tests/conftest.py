@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 import pytest
 
 # Tests draw pictures; they never need a display.
@@ -75,3 +76,59 @@ def roadway_robot(roadway_world):
 @pytest.fixture(scope="session")
 def roadway_scene(roadway_world):
     return roadway_world.scene
+
+
+class IndependentDistances:
+    """Every pair's exact distance at a configuration with Pinocchio and coal alone: every
+    robot body (the pipe only when ``attached``) against every scene object (the grasp pipe
+    not once it is attached) and the point cloud's OcTree, and the robot model's own self
+    pairs.  Nothing of the package's checker: the oracle of the clearance tests.
+
+    Attributes
+    ----------
+    pairs : list of (str, str, bool)
+        (body, obstacle or body, self pair) in the order :meth:`distances` returns.
+    """
+
+    def __init__(self, robot, scene, attached: bool):
+        import pinocchio as pin
+
+        self._pin = pin
+        self.model, self.data = robot.model, robot.model.createData()
+        gm = pin.GeometryModel()
+        bodies = [o.name for o in robot.collision_model.geometryObjects
+                  if o.name != "pipe" or attached]
+        for o in robot.collision_model.geometryObjects:
+            if o.name in bodies:
+                gm.addGeometryObject(pin.GeometryObject(o))
+        obstacles = []
+        for o in scene.objects:
+            if attached and o.name == "grasp_pipe":
+                continue
+            gm.addGeometryObject(pin.GeometryObject(o.name, 0, o.placement, o.geometry))
+            obstacles.append(o.name)
+        if scene.octree is not None:
+            gm.addGeometryObject(pin.GeometryObject("point_cloud", 0, pin.SE3.Identity(),
+                                                    scene.octree))
+            obstacles.append("point_cloud")
+        self.pairs = []
+        for b in bodies:
+            for o in obstacles:
+                gm.addCollisionPair(pin.CollisionPair(gm.getGeometryId(b), gm.getGeometryId(o)))
+                self.pairs.append((b, o, False))
+        for a, b in robot.self_collision_pairs(attached):
+            gm.addCollisionPair(pin.CollisionPair(gm.getGeometryId(a), gm.getGeometryId(b)))
+            self.pairs.append((a, b, True))
+        self.gm, self.gd = gm, gm.createData()
+
+    def distances(self, q) -> np.ndarray:
+        """Exact signed distance [m] of every pair of :attr:`pairs` at ``q``."""
+        self._pin.computeDistances(self.model, self.data, self.gm, self.gd,
+                                   np.asarray(q, dtype=float))
+        return np.array([r.min_distance for r in self.gd.distanceResults])
+
+
+@pytest.fixture(scope="session")
+def independent_distances():
+    """:class:`IndependentDistances` (call it with robot, scene, attached)."""
+    return IndependentDistances

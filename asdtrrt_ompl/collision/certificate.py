@@ -11,6 +11,14 @@ cover [0, 1].  Any sound lower bound on c_b certifies; each configuration uses t
 bounds (:mod:`asdtrrt_ompl.collision.bounds`) and refines only the groups that bind the
 radius (or would fail it), so a failure is always confirmed with the exact value.
 
+Margins.  Every group value bounds the group's *margin* from below: the least over its pairs
+of ``distance - required`` (the checker's required distances, 0 by default; a distance
+bound less a constant bounds the margin, which moves no faster than the distance).  So a
+certified motion keeps every required distance everywhere along it.  A body's grid bound
+(one value over all scene objects) is reduced by the most its pairs require.
+:meth:`MotionCertificate.covers_box` certifies a box of configurations around a centre
+(a retimed trajectory over a time interval, :mod:`asdtrrt_ompl.trajectory.certify`).
+
 The configurations a check is sure to look at (a chord's ends, the sample points of a curve,
 the midpoints of one round of gap splitting) get their cheap bounds together
 (:meth:`CollisionChecker.bound_states
@@ -116,20 +124,36 @@ class MotionCertificate:
         # exact (2) for the rest (no pairs, or the self pairs).
         self._level0 = [0 if g in self._active else 2 for g in range(ng)]
         self._reach_rows = np.ascontiguousarray(self.reach_max)
+        # Required distances, per active row: what its grid values (primitives, cloud) are
+        # reduced by, its env pairs' own, the cloud's; per self pair.
+        self._self_required = checker.self_required.tolist()
+        self._env_required = checker.env_required.tolist()
+        cloud_req = dict(zip(checker.cloud_bodies, checker.cloud_required.tolist(),
+                             strict=True))
+        rows = []
+        for a, body in enumerate(self._active):
+            pairs = self.bounds.act_env[a]
+            pair_req = checker.env_required[pairs]
+            rows.append((float(pair_req.max()) if len(pairs) else 0.0,
+                         cloud_req.get(checker.body_names[body], 0.0), pair_req))
+        self._row_grid_required = np.array([[p, c] for p, c, _ in rows]).reshape(-1, 2)
+        self._row_pair_required = [r for _, _, r in rows]
+        self._row_cloud_required = [c for _, c, _ in rows]
 
     def clear_cache(self) -> None:
         """Forget the remembered group clearances (for timing from a cold start)."""
         self._cache.clear()
 
-    def _groups_to_refine(self, values, levels, reach, need, caps) -> list[tuple[int, float]]:
+    def _groups_to_refine(self, values, levels, reach, need, caps, tolerance,
+                          ratio=REFINE_RATIO) -> list[tuple[int, float]]:
         """Groups whose bound should be refined (one level) before certifying with it, with
         the limit to refine each to.
 
         Those at or below the tolerance (a configuration must not fail on a loose bound)
         and those that bind the certified radius well below what refining every group
-        could give (``REFINE_RATIO``), unless already at their cap.
+        could give (``ratio``), unless already at their cap.
         """
-        tolerance, slack = self.checker.tolerance, self.level_slack
+        slack = self.level_slack
         radii, best_possible, exact_radius = [], math.inf, need
         for g in range(self.n_groups):
             travel = reach[g]
@@ -144,7 +168,7 @@ class MotionCertificate:
                     exact_radius = radius
             else:
                 radii.append(math.inf)
-        target = REFINE_RATIO * (best_possible if best_possible < need else need)
+        target = ratio * (best_possible if best_possible < need else need)
         # An exact group's radius caps the certified one: refining any group beyond that
         # radius (or beyond the cap) changes nothing.
         two_tolerances = 2.0 * tolerance
@@ -172,13 +196,17 @@ class MotionCertificate:
         """
         return self._radius(q, B.tolist(), need)
 
-    def _radius(self, q: np.ndarray, reach: list[float], need: float) -> float:
-        """:meth:`radius` with ``B`` as the list ``reach``."""
+    def _radius(self, q: np.ndarray, reach: list[float], need: float,
+                tolerance: float | None = None, ratio: float = REFINE_RATIO) -> float:
+        """:meth:`radius` with ``B`` as the list ``reach`` (``tolerance``: the checker's
+        unless given; ``ratio``: see :meth:`_groups_to_refine`)."""
         checker, bounds = self.checker, self.bounds
+        if tolerance is None:
+            tolerance = checker.tolerance
         key = q.tobytes()
         # Above the tolerance even for a group that does not move (B = 0): a capped value
         # must never read as a failure.
-        margin = 2.0 * checker.tolerance + 1e-9
+        margin = 2.0 * tolerance + 1e-9
         caps = [travel * need + margin for travel in reach]
         known = self._cache.get(key)
         values = None
@@ -189,7 +217,8 @@ class MotionCertificate:
             known_values, known_levels, known_limits = known.values, known.levels, known.limits
             if all(level == 0 or known_values[g] < known_limits[g] or known_limits[g] >= caps[g]
                    for g, level in enumerate(known_levels)) and \
-                    not self._groups_to_refine(known_values, known_levels, reach, need, caps):
+                    not self._groups_to_refine(known_values, known_levels, reach, need, caps,
+                                               tolerance, ratio):
                 values = known_values
                 self._cache.move_to_end(key)
         if values is None:
@@ -200,10 +229,11 @@ class MotionCertificate:
             if known is None:
                 state = checker.bound_state(q, self._ahead.pop(key, None))
                 unrefined = [math.inf] * self.n_bodies
-                for body, value in zip(self._active, state.body.min(axis=1).tolist(),
-                                       strict=True):
+                grid_margins = (state.body - self._row_grid_required).min(axis=1).tolist()
+                for body, value in zip(self._active, grid_margins, strict=True):
                     unrefined[body] = value
-                unrefined += checker.self_distances()[0]
+                unrefined += [d - r for d, r in zip(checker.self_distances()[0],
+                                                    self._self_required, strict=True)]
             else:
                 # Not enough for this motion: start again from level 0, whose values (the
                 # cheap bounds and the exact self distances) depend on q alone and are kept.
@@ -214,13 +244,15 @@ class MotionCertificate:
             level1: dict[int, tuple[np.ndarray, float]] = {}   # env pair bounds, cloud value
             limits = list(caps)                   # the limit each group was refined to
             while True:
-                to_refine = self._groups_to_refine(values, levels, reach, need, caps)
+                to_refine = self._groups_to_refine(values, levels, reach, need, caps,
+                                                   tolerance, ratio)
                 if not to_refine:
                     break
                 for g, limit in to_refine:
                     row = bounds.act_pos[g]
                     if levels[g] == 0:
-                        values[g], pair_bounds, cloud = bounds.refine(state, row, limit)
+                        values[g], pair_bounds, cloud = self._refine_margin(state, row, limit,
+                                                                            values[g])
                         level1[g] = (pair_bounds, cloud)
                         levels[g] = 1
                     else:
@@ -228,14 +260,13 @@ class MotionCertificate:
                             limit = limits[g]
                         pair_bounds, cloud = level1[g]
                         exact, _ = checker.nearest_env_pair(pair_bounds, bounds.act_env[row],
-                                                            cloud, limit)
+                                                            cloud, limit, self._env_required)
                         values[g] = max(values[g], exact)
                         levels[g] = 2
                     limits[g] = limit
             self._cache[key] = GroupClearances(values, levels, limits, state, unrefined)
             if len(self._cache) > self.cache_size:
                 self._cache.popitem(last=False)
-        tolerance = checker.tolerance
         radius = math.inf
         for value, travel in zip(values, reach, strict=True):
             if value <= tolerance:
@@ -245,6 +276,37 @@ class MotionCertificate:
                 if x < radius:
                     radius = x
         return radius
+
+    def _refine_margin(self, state, row: int, limit: float, grid_margin: float):
+        """Level 1 of active row ``row`` in margins: (value, env pair margin bounds, cloud
+        margin bound); distances are refined below ``limit`` + the row's largest required
+        distance, so a capped distance less its requirement stays at or above ``limit``."""
+        grid_required = self._row_grid_required[row]
+        pair_required = self._row_pair_required[row]
+        cloud_required = self._row_cloud_required[row]
+        _, pair_bounds, cloud = self.bounds.refine(state, row,
+                                                   limit + float(grid_required.max()))
+        pair_margins = pair_bounds - pair_required
+        cloud_margin = cloud - cloud_required
+        value = min(float(pair_margins.min()) if len(pair_margins) else math.inf,
+                    cloud_margin)
+        return max(value, grid_margin), pair_margins, cloud_margin
+
+    def covers_box(self, centre: np.ndarray, halfwidth: np.ndarray) -> bool:
+        """True if every configuration q with ``|q_i - centre_i| <= halfwidth_i`` keeps every
+        required distance (margin > 0), the box lying within the joint limits.
+
+        Any such q is within ``B_g = R_g . halfwidth`` of ``centre`` for every point of group
+        g, so a margin above ``B_g`` at the centre proves the box.  Groups are refined until
+        decided (no tolerance: the caller bisects boxes that fail).
+        """
+        centre = np.asarray(centre, dtype=float)
+        halfwidth = np.asarray(halfwidth, dtype=float)
+        lo, hi = self.checker.lower, self.checker.upper
+        if np.any(centre - halfwidth < lo - 1e-12) or np.any(centre + halfwidth > hi + 1e-12):
+            return False
+        reach = (self.group_reach @ halfwidth).tolist()
+        return self._radius(centre, reach, 1.0, tolerance=0.0, ratio=1.0) > 1.0
 
     def _look_ahead(self, Q) -> None:
         """Evaluate the cheap bounds of the configurations ``Q`` that :meth:`radius` will
@@ -258,6 +320,8 @@ class MotionCertificate:
                 keys.append(key)
         if len(todo) > 1:
             ahead.update(zip(keys, self.checker.bound_states(todo), strict=True))
+
+    prepare = _look_ahead  # for callers proving many boxes (asdtrrt_ompl.trajectory.certify)
 
     def check_motion(self, q_a: Sequence[float], q_b: Sequence[float]) -> bool:
         """Certify the straight joint-space motion q_a → q_b (the whole motion).

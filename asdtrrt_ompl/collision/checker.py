@@ -21,6 +21,19 @@ Before the grasp the pipe lying in the bin (``"grasp_pipe"``) is an obstacle and
 robot's pipe is checked against the scene and against the column and booms (not against the
 gripper, which holds it).
 
+Required distances (eq (21)'s clearance, :mod:`asdtrrt_ompl.collision.safety`).  Every
+pair the checker checks has a required distance (``self_required``, ``env_required``,
+``cloud_required``; all 0 by default, the paper's contact-freedom).  A state is valid when
+every pair keeps it: each pair's coal collision request carries it as its security margin,
+so the one ``computeCollisions`` call answers "some pair is closer than it must be" (coal
+inflates the broad phase's boxes by the margin too).  The swept certificate works on the
+*margin* ``distance - required`` of every group, so a certified motion keeps every required
+distance everywhere along it.  ``clearance()`` and ``distances()`` keep returning distances
+(in metres of real distance, whatever is required); :mod:`asdtrrt_ompl.collision.nearest`
+reports pairs with their required distance and margin.  Pairs named ``exempt`` (the task's
+contacts on its straight lines) require only contact-freedom, as every pair does in the
+paper's setting.
+
 Swept motions are certified by conservative advancement
 (:mod:`asdtrrt_ompl.collision.certificate`); :meth:`CollisionChecker.check_motion`,
 :meth:`~CollisionChecker.check_path` and :meth:`~CollisionChecker.reach_bound` hand over to it.
@@ -29,8 +42,7 @@ Swept motions are certified by conservative advancement
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Sequence
 
 import coal
 import numpy as np
@@ -38,9 +50,12 @@ import pinocchio as pin
 
 from asdtrrt_ompl.collision.bounds import BoundState, LowerBounds
 from asdtrrt_ompl.collision.certificate import MotionCertificate
-from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene
+from asdtrrt_ompl.collision.nearest import BodyDistance, body_distances
+from asdtrrt_ompl.collision.safety import POINT_CLOUD, Clearances
+from asdtrrt_ompl.model.scene import GRASP_PIPE, VEHICLE, Scene
 
-POINT_CLOUD = "point_cloud"
+#: The default requirements: contact-freedom only (the paper's setting).
+NO_CLEARANCES = Clearances()
 
 #: Clearance [m] at or below which a configuration on a motion fails the certificate.  Every
 #: checked configuration keeps more than this; between them the distance stays > 0.
@@ -53,31 +68,6 @@ PROBE_BELOW = 1e-3
 #: State checks remembered (by the configuration's bytes; the oldest dropped first): a
 #: planner checks its tree nodes again as the ends of new motions.
 STATE_MEMO_SIZE = 4096
-
-
-@dataclass(frozen=True)
-class BodyDistance:
-    """Nearest obstacle of one robot body: a value of the dict that
-    :meth:`CollisionChecker.distances` returns.
-
-    Attributes
-    ----------
-    body : str
-        Robot body name.
-    distance : float
-        Signed distance [m] (negative: penetration).  For the point cloud a lower bound
-        (see :meth:`CollisionChecker.distances`).
-    obstacle : str
-        Name of the nearest scene object, robot body (self-collision) or ``"point_cloud"``.
-    point_body, point_obstacle : numpy.ndarray
-        Witness points in the world [m]: on the body and on the obstacle.
-    """
-
-    body: str
-    distance: float
-    obstacle: str
-    point_body: np.ndarray
-    point_obstacle: np.ndarray
 
 
 class CollisionChecker:
@@ -94,7 +84,13 @@ class CollisionChecker:
     pipe_attached : bool
         Whether the robot holds the pipe (see the module docstring).
     tolerance : float
-        Clearance [m] a configuration on a certified motion must exceed.
+        Margin [m] (distance less the required distance) a configuration on a certified
+        motion must exceed.
+    clearances : Clearances
+        The required distance of every pair (default: 0, contact-freedom only).
+    exempt : iterable of (str, str)
+        (robot body, scene object or robot body) pairs exempt from their required distance:
+        contacts the task makes on purpose.  They stay contact-free (required distance 0).
 
     Attributes
     ----------
@@ -102,6 +98,8 @@ class CollisionChecker:
         Bodies and scene; collision pairs in the order ``self_pairs``, ``env_pairs``, then
         ``cloud_bodies`` against the point cloud (the bounds and the certificate address
         env pair k as pair ``len(self_pairs) + k``).
+    self_required, env_required, cloud_required : numpy.ndarray
+        The required distance [m] of every self pair, env pair and cloud body.
     bounds : asdtrrt_ompl.collision.bounds.LowerBounds
         The cheap lower bounds of the bodies' distances.
     certificate : asdtrrt_ompl.collision.certificate.MotionCertificate
@@ -111,13 +109,17 @@ class CollisionChecker:
     """
 
     def __init__(self, robot, scene: Scene, pipe_attached: bool, *,
-                 tolerance: float = DEFAULT_TOLERANCE):
+                 tolerance: float = DEFAULT_TOLERANCE,
+                 clearances: Clearances = NO_CLEARANCES,
+                 exempt: Iterable[tuple[str, str]] = ()):
         if not tolerance >= 0:
             raise ValueError(f"tolerance must be >= 0, got {tolerance}")
         self.robot = robot
         self.scene = scene
         self.pipe_attached = bool(pipe_attached)
         self.tolerance = float(tolerance)
+        self.clearances = clearances
+        self.exempt = frozenset(tuple(p) for p in exempt)
         self.model = robot.model
         self.data = robot.model.createData()
         self.lower = np.array(robot.lower, dtype=float)
@@ -154,6 +156,14 @@ class CollisionChecker:
                                if (b, s) not in excluded)
         self.cloud_bodies = tuple(b for b in self.body_names
                                   if has_cloud and (b, POINT_CLOUD) not in excluded)
+        self._check_exempt()
+        c, ex = clearances, self.exempt
+        self.self_required = np.array([0.0 if (a, b) in ex or (b, a) in ex else
+                                       c.self_pair(a, b) for a, b in self.self_pairs])
+        self.env_required = np.array([0.0 if (b, s) in ex else c.env(b, s)
+                                      for b, s in self.env_pairs])
+        self.cloud_required = np.array([0.0 if (b, POINT_CLOUD) in ex else
+                                        c.env(b, POINT_CLOUD) for b in self.cloud_bodies])
         for a, b in self.self_pairs:
             gm.addCollisionPair(pin.CollisionPair(gm.getGeometryId(a), gm.getGeometryId(b)))
         for b, s in self.env_pairs:
@@ -163,6 +173,13 @@ class CollisionChecker:
                                                   gm.getGeometryId(POINT_CLOUD)))
         self.geometry_model = gm
         self.geometry_data = gm.createData()
+        # The required distances as coal's security margins: a pair "collides" when it is
+        # closer than its margin (0: the default request, untouched).
+        required = np.concatenate([self.self_required, self.env_required,
+                                   self.cloud_required]).tolist()
+        for k, margin in enumerate(required):
+            if margin > 0.0:
+                self.geometry_data.collisionRequests[k].security_margin = margin
         self._n_self = len(self.self_pairs)
         self._n_env = len(self.env_pairs)
         self._env_pair_ids = np.arange(self._n_env)
@@ -186,9 +203,11 @@ class CollisionChecker:
         """Pairs whose distance cannot change: a body of revolution about joint 1's axis.
 
         The column turns about its own axis, so its distance to every static object is the
-        same in every configuration: the pairs are checked once here (a collision is a
-        broken scene, not a planning answer) and left out, which also keeps the constant
-        10 mm gap between the column and the deck from capping every clearance.
+        same in every configuration: the pairs are checked once here (a collision, or a
+        distance below the required one, is a broken scene, not a planning answer) and left
+        out, which also keeps the constant 10 mm gap between the column and the deck it
+        stands on (a contact of the task: no clearance required) from capping every
+        clearance.
         """
         out: set[tuple[str, str]] = set()
         model = self.model
@@ -222,6 +241,10 @@ class CollisionChecker:
                 if res.isCollision():
                     raise ValueError(f"robot body {o.name!r} overlaps scene object {s.name!r} "
                                      "in every configuration (check the mount and the scene)")
+                if s.name != VEHICLE:             # the column stands on the deck
+                    self._keeps_required(o.name, g, tf, s.name, s.geometry,
+                                         coal.Transform3s(s.placement.rotation,
+                                                          s.placement.translation))
                 out.add((o.name, s.name))
             if self.scene.octree is not None:
                 res = coal.CollisionResult()
@@ -230,8 +253,33 @@ class CollisionChecker:
                 if res.isCollision():
                     raise ValueError(f"robot body {o.name!r} overlaps the point cloud in "
                                      "every configuration")
+                self._keeps_required(o.name, g, tf, POINT_CLOUD, self.scene.octree,
+                                     coal.Transform3s())
                 out.add((o.name, POINT_CLOUD))
         return out
+
+    def _keeps_required(self, body, geometry, tf, obstacle, other, other_tf) -> None:
+        """Raise unless an invariant pair keeps its required distance (every configuration
+        has the same distance, so the scene is broken if it does not)."""
+        required = self.clearances.env(body, obstacle)
+        if required <= 0.0:
+            return
+        res = coal.DistanceResult()
+        distance = coal.distance(geometry, tf, other, other_tf, coal.DistanceRequest(), res)
+        if distance < required:
+            why = self.clearances.describe(body, obstacle, False)
+            raise ValueError(f"robot body {body!r} is {distance * 1000:.0f} mm from {obstacle!r} "
+                             f"in every configuration ({why})")
+
+    def _check_exempt(self) -> None:
+        """Every exempt pair is a pair this checker checks."""
+        checked = set(self.env_pairs) | set(self.self_pairs) | {(b, a) for a, b in
+                                                                 self.self_pairs}
+        checked |= {(b, POINT_CLOUD) for b in self.cloud_bodies}
+        for pair in self.exempt:
+            if pair not in checked:
+                raise ValueError(f"exempt pair {pair!r} is not a pair this checker checks "
+                                 "(a robot body and a scene object, or two robot bodies)")
 
     # -- counters --------------------------------------------------------------------------
     def reset_counters(self) -> None:
@@ -355,7 +403,8 @@ class CollisionChecker:
         return self._probe(q, min(nearest, upper))
 
     def nearest_env_pair(self, pair_bounds: np.ndarray, pairs: np.ndarray, nearest: float,
-                         limit: float = math.inf) -> tuple[float, int]:
+                         limit: float = math.inf, required: Sequence[float] | None = None
+                         ) -> tuple[float, int]:
         """Branch and bound over env pairs: the nearest exact distance below ``nearest``.
 
         coal measures the env pairs ``pairs`` (indices into ``env_pairs``) in increasing
@@ -368,6 +417,9 @@ class CollisionChecker:
         given ``nearest``; its witness points are in ``geometry_data.distanceResults``).  If
         a bound at or above ``limit`` is met first, that bound is returned instead: a value
         only known to be a lower bound, which is all a caller with that limit needs.
+
+        With ``required`` (per env pair) everything is a margin: ``pair_bounds`` bound
+        ``distance - required`` from below, and so do ``nearest`` and the result.
         """
         order_bounds = np.where(pair_bounds > 0.0, pair_bounds, -np.inf)
         gm, gd, first = self.geometry_model, self.geometry_data, self._n_self
@@ -381,6 +433,8 @@ class CollisionChecker:
             pair = int(pairs[o])
             pin.computeDistance(gm, gd, first + pair)
             distance = gd.distanceResults[first + pair].min_distance
+            if required is not None:
+                distance -= required[pair]
             if distance < nearest:
                 nearest, nearest_pair = distance, pair
         return nearest, nearest_pair
@@ -394,50 +448,9 @@ class CollisionChecker:
         return clearance
 
     def distances(self, q: Sequence[float]) -> dict[str, BodyDistance]:
-        """Per robot body: distance to its nearest obstacle, with witness points.
-
-        A body's obstacles are the scene objects, the point cloud and the bodies it forms a
-        self-collision pair with (the more distal body of a pair reports it, and so does
-        the proximal one).  Distances to the point cloud are lower bounds: the leaf centre
-        nearest to the body's bounding spheres, less the leaf's half diagonal; the witness
-        points then lie on the bounding sphere and towards the leaf.  The primitives are
-        measured by the branch and bound of :meth:`nearest_env_pair`.
-        """
-        q = np.asarray(q, dtype=float)
-        bounds, cover = self.bounds, self.bounds.cover
-        centres = self.bound_state(q).centres
-        self_gaps, self_witnesses = self.self_distances(want_witness=True)
-        nearest: dict[str, BodyDistance] = {}
-        for row, body in enumerate(cover.active.tolist()):
-            name = self.body_names[body]
-            first, end = cover.starts[row], cover.ends[row]
-            distance, witness = math.inf, None
-            if bounds.act_cloud[row]:
-                distance, points = bounds.cloud_query(centres, np.arange(first, end), math.inf,
-                                                      want_witness=True)
-                if points is not None:
-                    witness = (POINT_CLOUD, *points)
-            pairs = bounds.act_env[row]
-            if len(pairs):
-                sphere_bounds = bounds.sphere_obstacle_lb(centres[first:end],
-                                                          cover.rho[first:end]).min(axis=0)
-                distance, pair = self.nearest_env_pair(sphere_bounds[bounds.pair_col[pairs]],
-                                                       pairs, distance)
-                if pair >= 0:
-                    result = self.geometry_data.distanceResults[self._n_self + pair]
-                    witness = (self.env_pairs[pair][1], np.array(result.getNearestPoint1()),
-                               np.array(result.getNearestPoint2()))
-            if witness is not None:
-                nearest[name] = BodyDistance(name, float(distance), *witness)
-        for s, (a, b) in enumerate(self._self_idx):
-            _, point_a, point_b = self_witnesses[s]
-            distance = float(self_gaps[s])
-            name_a, name_b = self.body_names[a], self.body_names[b]
-            for me, other, on_me, on_other in ((name_a, name_b, point_a, point_b),
-                                               (name_b, name_a, point_b, point_a)):
-                if me not in nearest or distance < nearest[me].distance:
-                    nearest[me] = BodyDistance(me, distance, other, on_me, on_other)
-        return nearest
+        """Per robot body: distance to its nearest obstacle, with witness points; see
+        :func:`asdtrrt_ompl.collision.nearest.body_distances`."""
+        return body_distances(self, q)
 
     # -- motions (see asdtrrt_ompl.collision.certificate) ----------------------------------
     def check_motion(self, q_a: Sequence[float], q_b: Sequence[float]) -> bool:

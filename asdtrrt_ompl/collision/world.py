@@ -5,10 +5,19 @@ the command line, the task and the benchmark's experiments of one problem share 
 checkers); :func:`build_robot` and :func:`build_scene` are the cheaper builders for the
 commands that need no checker (``export``, ``workspace``).
 
+Every checker requires the problem's safety distances (:mod:`asdtrrt_ompl.collision.safety`).
+Five checkers: the free arm and the arm carrying the pipe, and one per straight line of the
+task that ends in a contact, which exempts exactly that contact from its clearance (it stays
+contact-free, the paper's setting) and keeps every other pair's: the gripper and the pipe
+it grasps on the grasp line a1 → c1, the held pipe and its lift supports on the lift line
+c2 → a2, the held pipe and its place supports on the place line d → e (the supports named
+in the problem's ``task.contacts``).  The column and the deck it stands on are exempt in
+every checker (an invariant pair, :class:`~asdtrrt_ompl.collision.checker.CollisionChecker`).
+
 A key pose without a valid configuration does not stop the build: ``check`` reports every
 key pose with its reason, while the task asks :meth:`World.require_key_poses` (or
-:meth:`World.q`), which raise :class:`~asdtrrt_ompl.errors.SegmentError` naming
-``key pose <name>``.
+:meth:`World.q`), which raise :class:`~asdtrrt_ompl.errors.KeyPoseError` naming the file
+and ``key pose <name>``.
 """
 
 from __future__ import annotations
@@ -22,9 +31,10 @@ import numpy as np
 
 from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.collision.keyposes import KeyConfiguration, key_pose_configurations
-from asdtrrt_ompl.errors import ProblemError, SegmentError
+from asdtrrt_ompl.collision.safety import PIPE, Clearances, clearances_of
+from asdtrrt_ompl.errors import KeyPoseError, ProblemError
 from asdtrrt_ompl.model.robot import Robot
-from asdtrrt_ompl.model.scene import Scene
+from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene
 from asdtrrt_ompl.problem.roadway import Problem
 
 
@@ -39,6 +49,12 @@ class World:
     scene : Scene
     free, carried : CollisionChecker
         Checkers without and with the pipe attached.
+    grasp_line, lift_line, place_line : CollisionChecker
+        The checkers of the straight lines that end in a contact (module docstring).
+    clearances : Clearances
+        What every checker requires (the problem's safety section).
+    exempt : mapping of str to tuple of (str, str)
+        The exempt pairs of each line checker, by its name.
     key : mapping of str to KeyConfiguration
         Every key pose of the task in task order (``f`` only if the file has it); a pose
         without a valid configuration has ``q`` None and its ``reason``.
@@ -53,6 +69,11 @@ class World:
     scene: Scene
     free: CollisionChecker
     carried: CollisionChecker
+    grasp_line: CollisionChecker
+    lift_line: CollisionChecker
+    place_line: CollisionChecker
+    clearances: Clearances
+    exempt: Mapping[str, tuple[tuple[str, str], ...]]
     key: Mapping[str, KeyConfiguration]
     lever_arm: float
     carry_axis: tuple[float, float, float]
@@ -60,17 +81,23 @@ class World:
     def checker(self, attached: bool) -> CollisionChecker:
         return self.carried if attached else self.free
 
+    def checker_named(self, name: str) -> CollisionChecker:
+        """``"free"``, ``"carried"``, ``"grasp_line"``, ``"lift_line"`` or ``"place_line"``."""
+        if name not in CHECKERS:
+            raise KeyError(f"no checker {name!r} (one of {', '.join(CHECKERS)})")
+        return getattr(self, name)
+
     def q(self, name: str) -> np.ndarray:
         """Joint configuration of key pose ``name``.
 
         Raises
         ------
-        SegmentError
-            If the pose has no valid configuration (segment ``key pose <name>``).
+        KeyPoseError
+            If the pose has no valid configuration.
         """
         k = self.key[name]
         if k.q is None:
-            raise SegmentError(f"key pose {k.name}", k.reason)
+            raise KeyPoseError(self.source, k.name, k.reason)
         return np.array(k.q, dtype=float)
 
     def require_key_poses(self) -> World:
@@ -78,13 +105,18 @@ class World:
 
         Raises
         ------
-        SegmentError
-            Naming the first key pose (in task order) without one.
+        KeyPoseError
+            Naming the file and the first key pose (in task order) without one.
         """
         for k in self.key.values():
             if k.q is None:
-                raise SegmentError(f"key pose {k.name}", k.reason)
+                raise KeyPoseError(self.source, k.name, k.reason)
         return self
+
+    @property
+    def source(self) -> str:
+        """The problem file as the user named it (for messages)."""
+        return self.problem.scene.source or str(self.problem.file)
 
     @property
     def step(self) -> float:
@@ -126,6 +158,21 @@ def build_scene(problem: Problem) -> Scene:
         return Scene.from_spec(problem.scene, problem.pipe)
 
 
+#: The checkers of a world by name (:meth:`World.checker_named`).
+CHECKERS = ("free", "carried", "grasp_line", "lift_line", "place_line")
+
+#: The gripper's body name (it meets the pipe it grasps on the grasp line).
+GRIPPER = "gripper"
+
+
+def contact_exemptions(problem) -> dict[str, tuple[tuple[str, str], ...]]:
+    """The exempt pairs of each line checker (module docstring)."""
+    contacts = problem.task.contacts
+    return {"grasp_line": ((GRIPPER, GRASP_PIPE),),
+            "lift_line": tuple((PIPE, n) for n in contacts.lift_support),
+            "place_line": tuple((PIPE, n) for n in contacts.place_support)}
+
+
 # One entry: the last problem object and its world (identity, not equality: a problem
 # loaded again is a new world).
 _WORLD: list[tuple[Problem, World]] = []
@@ -137,16 +184,27 @@ def build_world(problem: Problem) -> World:
         return _WORLD[0][1]
     robot = build_robot(problem)
     scene = build_scene(problem)
+    clearances = clearances_of(problem)
+    exempt = contact_exemptions(problem)
     # A robot body that overlaps a scene object in every configuration (a mount inside an
-    # obstacle) is a fault of the problem file: say so in one line.
+    # obstacle), or keeps less than its clearance, is a fault of the problem file: say so in
+    # one line.
     with _problem_errors(problem, "robot.mount / scene"):
-        free = CollisionChecker(robot, scene, pipe_attached=False)
-        carried = CollisionChecker(robot, scene, pipe_attached=True)
-    key = {k.name: k for k in key_pose_configurations(problem, robot, free, carried)}
-    world = World(problem, robot, scene, free, carried, key, lever_arm(robot),
-                  tuple(problem.task.carry_axis))
+        checkers = {
+            "free": CollisionChecker(robot, scene, False, clearances=clearances),
+            "carried": CollisionChecker(robot, scene, True, clearances=clearances),
+            "grasp_line": CollisionChecker(robot, scene, False, clearances=clearances,
+                                           exempt=exempt["grasp_line"]),
+            "lift_line": CollisionChecker(robot, scene, True, clearances=clearances,
+                                          exempt=exempt["lift_line"]),
+            "place_line": CollisionChecker(robot, scene, True, clearances=clearances,
+                                           exempt=exempt["place_line"])}
+    key = {k.name: k for k in key_pose_configurations(problem, robot, checkers)}
+    world = World(problem, robot, scene, **checkers, clearances=clearances, exempt=exempt,
+                  key=key, lever_arm=lever_arm(robot), carry_axis=tuple(problem.task.carry_axis))
     _WORLD[:] = [(problem, world)]
     return world
 
 
-__all__ = ["World", "build_robot", "build_scene", "build_world", "lever_arm"]
+__all__ = ["CHECKERS", "GRIPPER", "World", "build_robot", "build_scene", "build_world",
+           "contact_exemptions", "lever_arm"]
