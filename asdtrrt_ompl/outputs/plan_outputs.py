@@ -9,6 +9,13 @@ poses (Figs 15-16) are drawn from a 20 ms sampling.  ``summary.json`` holds the 
 the limits of both phases, the planner step, every segment and the paper's targets, and
 names the problem file (``problem_path``) that ``python -m asdtrrt_ompl view`` rebuilds
 the replay from.
+
+Its safety keys (:func:`safety_summary`): ``safety_clearance_m`` (the clearance ε the plan
+kept), ``self_clearance_m``, ``min_clearance_m`` (the least distance measured from the robot
+and the pipe to every obstacle that is not an exempt contact, and the point cloud; at
+least ``safety_clearance_m``), ``min_clearance_at`` (``time_s``, ``body``, ``obstacle``),
+``min_self_clearance_m`` and ``safety`` (the section, the pipe swing's allowance and the
+exempt pairs with where they are exempt).
 """
 
 from __future__ import annotations
@@ -27,6 +34,7 @@ from asdtrrt_ompl.task.plan import (
     TaskPlan,
     TaskResult,
 )
+from asdtrrt_ompl.task.segments import LINE_CHECKERS, LINE_NAMES
 
 #: Control cycle [s] (§4.2).
 CONTROL_DT = 0.1
@@ -67,7 +75,8 @@ def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit:
         "grasp_time_s": plan.grasp_time,
         "max_velocity_ratio": c["max_velocity_ratio"],
         "max_acceleration_ratio": c["max_acceleration_ratio"],
-        "max_pipe_tilt_deg": c["max_pipe_tilt_deg"], "min_clearance_m": c["min_clearance_m"],
+        "max_pipe_tilt_deg": c["max_pipe_tilt_deg"],
+        **safety_summary(world, c),
         "collision_free": c["collision_free"], "checks": c,
         "alternative_retime": plan.alternative,
         "limits": {"free_phase": {"v": plan.v_limits[0].tolist(), "a": plan.a_limits[0].tolist()},
@@ -80,6 +89,29 @@ def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit:
         "planner_step": {"initial_step_m": world.problem.benchmark.initial_step,
                          "lever_arm_m": world.lever_arm, "range_state_units": world.step},
         "segments": segs, "targets": targets,
+    }
+
+
+def safety_summary(world: World, checks: dict) -> dict:
+    """The safety keys of summary.json (module docstring) from the world and the re-check."""
+    safety, clearances = world.problem.safety, world.clearances
+    exempt = [{"pair": ["column", "vehicle"],
+               "where": "always: the column stands on the deck (its distance never changes)"}]
+    for segment, checker in LINE_CHECKERS.items():
+        for body, obstacle in world.exempt[checker]:
+            exempt.append({"pair": [body, obstacle],
+                           "where": f"{LINE_NAMES[segment]} (segment {segment}), "
+                                    "kept contact-free"})
+    return {
+        "safety_clearance_m": safety.clearance,
+        "self_clearance_m": safety.self_clearance,
+        "min_clearance_m": checks["min_clearance_m"],
+        "min_clearance_at": checks["min_clearance_at"],
+        "min_self_clearance_m": checks["min_self_clearance_m"],
+        "safety": {"clearance_m": safety.clearance, "self_clearance_m": safety.self_clearance,
+                   "pipe_swing_deg": math.degrees(safety.pipe_swing),
+                   "pipe_swing_allowance_m": clearances.pipe_allowance,
+                   "exempt": exempt},
     }
 
 
@@ -212,5 +244,5 @@ def write_command(out_dir: Path, line: str) -> None:
 
 
 __all__ = ["CONTROL_DT", "KEY_POSES", "joint_trajectory_msg", "pipe_end_positions",
-           "replay_inputs", "replay_key_points", "replay_title", "summary_dict",
-           "write_command", "write_outputs"]
+           "replay_inputs", "replay_key_points", "replay_title", "safety_summary",
+           "summary_dict", "write_command", "write_outputs"]

@@ -19,6 +19,11 @@ s = (θ1, θ2, d3, φ) (``carry.py``), and obstacles act on the bodies, so:
   workspace push is about a unit push in state units.
 * **N_obs**: obstacle points within the neighbourhood radius (plus the body radius) of any
   control point (each point counted once).
+* **Required distances** (``margins``, the validity checker's per body: the safety
+  clearance): a body that must keep ε from obstacles has its control points' radii grown by
+  ε, so d_i is the distance to the band the checker forbids and the repulsion acts before
+  the search runs into it (without it the guidance pushes the trees into the band, where
+  every step is blocked).
 
 Units.  AS-DTRRT passes d0 and the neighbourhood radius in state units; they are turned into
 workspace lengths with the same length scale L [m per state unit] the task uses to turn the
@@ -157,13 +162,16 @@ class ArmEnvironment:
         :meth:`asdtrrt_ompl.collision.carry.CarrySpace.jacobian`.
     surface_spacing, control_spacing : float
         See :data:`SURFACE_SPACING`, :data:`CONTROL_SPACING`.
+    margins : mapping of str to float, optional
+        Per body name, the distance [m] it must keep from obstacles (module docstring).
     """
 
     def __init__(self, robot, scene, pipe_attached: bool, *, length_scale: float,
                  state_to_q: Callable[[np.ndarray], np.ndarray | None] | None = None,
                  state_jacobian: Callable[[np.ndarray], np.ndarray | None] | None = None,
                  surface_spacing: float = SURFACE_SPACING,
-                 control_spacing: float = CONTROL_SPACING):
+                 control_spacing: float = CONTROL_SPACING,
+                 margins: dict[str, float] | None = None):
         if not length_scale > 0:
             raise ValueError(f"length_scale must be positive, got {length_scale}")
         self.robot = robot
@@ -176,7 +184,7 @@ class ArmEnvironment:
         self._boxes = _BoxCounts(self.points, BOX_CELL)
         self._model = robot.model
         self._data = robot.model.createData()
-        self._controls = self._control_points(control_spacing)
+        self._controls = self._control_points(control_spacing, margins or {})
         # The control points grouped by joint, as constant points in the joint's frame, so
         # one matrix product per joint places them all (and one cross product per joint
         # gives their Jacobians).
@@ -190,8 +198,9 @@ class ArmEnvironment:
         self._radii = np.array([c[3] for c in self._controls])
         self.calls = 0
 
-    def _control_points(self, spacing: float):
-        """(joint id, placement in joint, local point, radius) along every control body."""
+    def _control_points(self, spacing: float, margins: dict[str, float]):
+        """(joint id, placement in joint, local point, radius) along every control body (the
+        radius grown by the body's margin)."""
         out = []
         bodies = [b for b in CONTROL_BODIES if b != "pipe" or self.pipe_attached]
         for obj in self.robot.collision_model.geometryObjects:
@@ -208,6 +217,7 @@ class ArmEnvironment:
                 zs, r = _grid(-h[2], h[2], spacing), float(np.hypot(h[0], h[1]))
             else:  # pragma: no cover - the robot only has these shapes
                 continue
+            r += float(margins.get(obj.name, 0.0))
             for z in zs:
                 out.append((int(obj.parentJoint), obj.placement, np.array([0.0, 0.0, z]), r))
         return out

@@ -31,7 +31,7 @@ from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
 from asdtrrt_ompl.problem.roadway import MM, Problem
 from asdtrrt_ompl.task.planned import plan_segment
 from asdtrrt_ompl.task.recheck import check_trajectory
-from asdtrrt_ompl.task.retiming import retime_task
+from asdtrrt_ompl.task.retiming import retime_task, task_spans
 from asdtrrt_ompl.task.segments import SegmentResult, task_segments, tcp_length
 from asdtrrt_ompl.task.straight import straight_segment
 from asdtrrt_ompl.trajectory import Trajectory
@@ -95,9 +95,20 @@ class TaskResult:
     failed_status: str = ""
 
 
+def check_straight_lines(world: World) -> None:
+    """Make every straight segment between its key poses now, before any planning: a line
+    that cannot keep its clearance is refused at once (SegmentError naming it, the pair
+    that comes closest and what it needs), not after the planned segments."""
+    for name, kind, a, b, attached in task_segments(world):
+        if kind == "straight":
+            straight_segment(world, name, world.q(a), world.q(b), attached)
+
+
 def plan_task(world: World, config, seed: int, time_limit: float, retime: str = "toppra",
               report: Callable[[str], None] | None = None) -> TaskPlan:
-    """Plan every segment, retime, re-check.  Raises SegmentError naming a failed segment."""
+    """Plan every segment, retime, certify, re-check.  Raises SegmentError naming a failed
+    segment (the straight lines are made first: :func:`check_straight_lines`)."""
+    check_straight_lines(world)
     segments = []
     q_prev = None
     for index, (name, kind, a, b, attached) in enumerate(task_segments(world)):
@@ -120,17 +131,23 @@ def plan_task(world: World, config, seed: int, time_limit: float, retime: str = 
             report(f"segment {name} ({kind}, pipe {'attached' if attached else 'free'}): "
                    f"{len(res.waypoints)} waypoints{extra}, "
                    f"{res.info['tcp_length_mm']:.0f} mm TCP, {res.wall_time:.2f} s")
+    if report is not None:
+        report(f"retiming ({retime}) and proving the trajectory keeps its clearance")
     try:
-        traj, t_grasp, vl, al, info = retime_task(world, segments, retime)
+        traj, t_grasp, vl, al, info = retime_task(world, segments, retime, report)
     except RetimingError as exc:
         raise SegmentError("retiming", str(exc)) from None
-    checks = check_trajectory(world, traj, t_grasp, vl, al)
+    checks = check_trajectory(world, traj, t_grasp, vl, al, task_spans(world, segments, traj))
     checks.update({k: v for k, v in info.items() if k != "alternative"})
     if report is not None:
+        at = checks["min_clearance_at"]
         report(f"retimed ({retime}): {traj.duration:.2f} s, tilt "
                f"{checks['max_pipe_tilt_deg']:.3f} deg, ratios v {checks['max_velocity_ratio']:.4f}"
                f" a {checks['max_acceleration_ratio']:.4f}, "
-               f"{'no collision' if checks['collision_free'] else 'COLLISION'}")
+               f"{'clearance kept' if checks['collision_free'] else 'CLEARANCE VIOLATED'}; "
+               f"least clearance {checks['min_clearance_m'] / MM:.1f} mm ({at['body']} - "
+               f"{at['obstacle']} at {at['time_s']:.2f} s), self "
+               f"{checks['min_self_clearance_m'] / MM:.1f} mm")
     return TaskPlan(traj, tuple(segments), t_grasp, vl, al, retime, checks,
                     info.get("alternative", {}))
 

@@ -141,15 +141,29 @@ def planner_params_for(world: World, planner: str, seg: SegmentSetup | None,
     return {k: v for k, v in wanted.items() if k in known}
 
 
+def body_margins(checker) -> dict[str, float]:
+    """Per robot body, the most its checker requires of it against the scene (its safety
+    clearance): what AS-DTRRT's environment keeps it from."""
+    out: dict[str, float] = {}
+    for (body, _), required in zip(checker.env_pairs, checker.env_required.tolist(),
+                                   strict=True):
+        out[body] = max(out.get(body, 0.0), required)
+    return out
+
+
 def make_environment(world: World, attached: bool, seg: SegmentSetup | None):
-    """ArmEnvironment for the segment's space (reduced when attached)."""
+    """ArmEnvironment for the segment's space (reduced when attached), its bodies kept from
+    obstacles by the distances the segment's checker requires (:func:`body_margins`)."""
     from asdtrrt_ompl.planners.arm_environment import ArmEnvironment
 
+    margins = body_margins(world.checker(attached))
     if attached:
         carry = seg.carry
         return ArmEnvironment(world.robot, world.scene, True, length_scale=world.lever_arm,
-                              state_to_q=carry.state_to_q, state_jacobian=carry.jacobian)
-    return ArmEnvironment(world.robot, world.scene, False, length_scale=world.lever_arm)
+                              state_to_q=carry.state_to_q, state_jacobian=carry.jacobian,
+                              margins=margins)
+    return ArmEnvironment(world.robot, world.scene, False, length_scale=world.lever_arm,
+                          margins=margins)
 
 
 def corner_cut_states(seg: SegmentSetup, S: np.ndarray, time_budget: float | None = None

@@ -8,6 +8,10 @@ straight up → f (gripper flipped to face the wall; optional) → d (in front o
 e straight onto the bracket → **release**.  The ``home`` key pose is not part of the task; it
 is the start of the benchmark's second experiment (``roadway-approach``: home → a1, free
 arm, 6-D joint space).
+
+Each segment has its checker (:func:`segment_checker_name`): the straight lines that end in
+a contact (grasp a1 → c1, lift c2 → a2, place d → e) the world's line checkers, which exempt
+exactly that contact from the clearance; the planned segments the free or carried checker.
 """
 
 from __future__ import annotations
@@ -17,6 +21,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from asdtrrt_ompl.collision.world import World
+
+#: The checker of each straight segment (by the world's checker names), and what it is.
+LINE_CHECKERS = {"a1-c1": "grasp_line", "c2-a2": "lift_line", "d-e": "place_line"}
+LINE_NAMES = {"a1-c1": "the straight grasp line a1 -> c1", "c2-a2": "the straight lift line "
+              "c2 -> a2", "d-e": "the straight place line d -> e"}
+
+
+def segment_checker_name(name: str, attached: bool) -> str:
+    """The world's checker (:meth:`World.checker_named`) of segment ``name``."""
+    return LINE_CHECKERS.get(name, "carried" if attached else "free")
 
 
 def task_segments(world: World) -> list[tuple[str, str, str, str, bool]]:
@@ -66,4 +80,5 @@ def tcp_length(robot, Q: np.ndarray) -> float:
     return float(np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1)))
 
 
-__all__ = ["SegmentResult", "task_segments", "tcp_length"]
+__all__ = ["LINE_CHECKERS", "LINE_NAMES", "SegmentResult", "segment_checker_name",
+           "task_segments", "tcp_length"]

@@ -5,7 +5,9 @@ at the fixed key-pose orientation; IK per sample, the branch followed by nearest
 continuity (``q_ref``), samples added by bisection until every joint-space chord keeps the
 TCP within :data:`STRAIGHT_TCP_TOL` of the line (and, carried, the pipe within
 :data:`DENSIFY_TILT` of level); every chord is certified by the swept checker
-(``CollisionChecker.check_motion``) of the right phase.
+(``CollisionChecker.check_motion``) of the line (:func:`~asdtrrt_ompl.task.segments.
+segment_checker_name`: it exempts the line's contact from the clearance and keeps every
+other pair's).  A chord that fails names the pair that comes closest and what it needs.
 
 :func:`bisect_curve` and :func:`certify_chords` are shared with the densification of the
 planned carried segments (:mod:`asdtrrt_ompl.task.planned`).
@@ -20,8 +22,10 @@ import numpy as np
 
 from asdtrrt_ompl.collision.carry import pipe_tilt_batch
 from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.collision.nearest import PairClearance, least_margin
 from asdtrrt_ompl.collision.world import World
 from asdtrrt_ompl.errors import SegmentError
+from asdtrrt_ompl.task.segments import segment_checker_name
 
 #: Tilt a joint chord of the densified carried path may reach at its midpoint.
 DENSIFY_TILT = math.radians(0.1)
@@ -37,7 +41,8 @@ def straight_segment(world: World, name: str, q_start, q_goal, attached: bool
 
     Raises SegmentError if IK loses the line, the orientation differs, or a chord collides.
     """
-    robot, checker = world.robot, world.checker(attached)
+    robot = world.robot
+    checker = world.checker_named(segment_checker_name(name, attached))
     T0, T1 = robot.fk(q_start), robot.fk(q_goal)
     R = T0[:3, :3]
     if np.linalg.norm(R - T1[:3, :3]) > 1e-6:
@@ -97,13 +102,49 @@ def bisect_curve(t0: float, t1: float, q0: np.ndarray, q1: np.ndarray,
     return np.array(out)
 
 
+#: Samples of a failed chord looked at to say which pair comes closest.
+WHY_SAMPLES = 24
+
+
 def certify_chords(name: str, checker: CollisionChecker, pts: np.ndarray) -> None:
-    """Swept check of every joint chord of ``pts``; raises SegmentError naming the first bad one."""
+    """Swept check of every joint chord of ``pts``; raises SegmentError naming the first bad
+    one and the pair that comes closest on it (:func:`chord_failure`)."""
     for i in range(len(pts) - 1):
         if not checker.check_motion(pts[i], pts[i + 1]):
-            raise SegmentError(name, f"joint chord {i} of {len(pts) - 1} is not collision-free "
-                                     "(swept check)")
+            raise SegmentError(name, f"joint chord {i} of {len(pts) - 1}: "
+                               + chord_failure(checker, pts[i], pts[i + 1]))
 
 
-__all__ = ["DENSIFY_TILT", "MAX_DEPTH", "STRAIGHT_TCP_TOL", "bisect_curve", "certify_chords",
-           "straight_segment"]
+def least_on_chords(checker: CollisionChecker, pts: np.ndarray,
+                    samples: int = WHY_SAMPLES) -> PairClearance | None:
+    """The pair with the least margin over ``samples`` + 1 configurations on each chord of
+    ``pts`` (exact distances; None without pairs)."""
+    worst = None
+    for qa, qb in zip(pts[:-1], pts[1:], strict=True):
+        for t in np.linspace(0.0, 1.0, samples + 1):
+            p = least_margin(checker, qa + t * (qb - qa))
+            if p is not None and (worst is None or p.margin < worst.margin):
+                worst = p
+    return worst
+
+
+def chord_failure(checker: CollisionChecker, qa: np.ndarray, qb: np.ndarray) -> str:
+    """Why the chord qa -> qb failed its swept check: the pair with the least margin over
+    :data:`WHY_SAMPLES` + 1 configurations on it (exact distances), and what it needs."""
+    for t in np.linspace(0.0, 1.0, WHY_SAMPLES + 1):
+        if not checker.in_limits(qa + t * (qb - qa)):
+            return f"leaves the joint limits at {100 * t:.0f}%"
+    worst = least_on_chords(checker, np.stack([qa, qb]))
+    if worst is None:
+        return "not collision-free (swept check)"
+    needs = checker.clearances.describe(worst.body, worst.obstacle, worst.self_pair)
+    if worst.distance <= 0.0:
+        return f"{worst.body} collides with {worst.obstacle} ({needs})"
+    if worst.margin <= checker.tolerance:
+        return f"{worst.body} comes {worst.distance * 1000:.0f} mm from {worst.obstacle} ({needs})"
+    return (f"{worst.body} comes {worst.distance * 1000:.0f} mm from {worst.obstacle} ({needs}), "
+            "closer between the samples (swept check)")
+
+
+__all__ = ["DENSIFY_TILT", "MAX_DEPTH", "STRAIGHT_TCP_TOL", "WHY_SAMPLES", "bisect_curve",
+           "certify_chords", "chord_failure", "least_on_chords", "straight_segment"]

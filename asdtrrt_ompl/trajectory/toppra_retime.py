@@ -150,6 +150,8 @@ def retime_toppra(
     is_valid_config: Callable[[np.ndarray], bool] | None = None,
     check_dt: float = 0.01,
     max_repairs: int = 12,
+    certify: Callable[[Trajectory], np.ndarray] | None = None,
+    report: Callable[[str], None] | None = None,
 ) -> Trajectory:
     """Time-optimal rest-to-rest trajectory through the waypoints (TOPP-RA).
 
@@ -171,6 +173,13 @@ def retime_toppra(
     :class:`RetimingError` names the time and nearest waypoint that stay invalid (if the
     polyline itself is invalid there no amount of repair helps).
 
+    Certification: when ``certify`` is given, a trajectory that passes the sampled check is
+    handed to it (``certify(traj)`` returns the times it could not prove, empty when the
+    whole trajectory is proved, e.g. by :func:`asdtrrt_ompl.trajectory.certify.
+    certify_trajectory`), and the knot intervals around those times are bisected and the
+    path retimed, as for invalid samples, within the same ``max_repairs`` rounds.  A
+    trajectory is returned only when it passes both.
+
     Limits are verified by sampling every polynomial piece (at least 17 points per grid
     step, at most 1 ms apart); grid steps with an overshoot above 1 % are split, a smaller
     one is removed by rescaling the TOPP-RA limits, and the pass repeated, so the result
@@ -188,11 +197,15 @@ def retime_toppra(
         least 2).  Default: ``max(200, 12 × number of waypoints)``.
     is_valid_config : callable, optional
         ``is_valid_config(q) -> bool`` for one configuration (collision and task
-        constraints).  Without it the spline is not re-checked.
+        constraints).  Without it the spline is not re-checked by sampling.
     check_dt : float
         Re-check sampling step [s] (finer than the 100 ms control cycle).
     max_repairs : int
         Bound on repair rounds.
+    certify : callable, optional
+        ``certify(traj) -> times`` not proved (see above).
+    report : callable, optional
+        Gets one line per repair round.
 
     Returns
     -------
@@ -232,23 +245,31 @@ def retime_toppra(
             method="toppra",
             repairs=repair,
         )
-        if is_valid_config is None:
+        if is_valid_config is None and certify is None:
             return traj
-        times = np.append(check_dt * np.arange(int(math.floor(bp[-1] / check_dt)) + 1), bp[-1])
-        qs, _, _ = traj.sample(times)
-        bad = np.array([not is_valid_config(q) for q in qs])
-        if not bad.any():
+        t_bad, what = np.zeros(0), ""
+        if is_valid_config is not None:
+            times = np.append(check_dt * np.arange(int(math.floor(bp[-1] / check_dt)) + 1),
+                              bp[-1])
+            qs, _, _ = traj.sample(times)
+            bad = np.array([not is_valid_config(q) for q in qs])
+            t_bad, what = times[bad], f"{int(bad.sum())} of {times.size} samples invalid"
+        if not len(t_bad) and certify is not None:
+            t_bad = np.asarray(certify(traj), dtype=float)
+            what = f"{len(t_bad)} time interval(s) not proved"
+        if not len(t_bad):
             return traj
-        bad_s = _sample_s(bp, grid, sd, u, times[bad])
-        logger.debug("repair %d: %d invalid samples", repair + 1, int(bad.sum()))
+        bad_s = _sample_s(bp, grid, sd, u, t_bad)
+        logger.debug("repair %d: %s", repair + 1, what)
+        nearest = int(np.argmin(np.abs(s_way[:, None] - bad_s[None, :]).min(axis=1)))
+        if report is not None:
+            report(f"TOPP-RA repair {repair + 1}: {what}, first at t = {t_bad[0]:.3f} s "
+                   f"(near waypoint {nearest}); knots added there")
         if repair == max_repairs:
-            t_bad = times[bad]
-            nearest = int(np.argmin(np.abs(s_way[:, None] - bad_s[None, :]).min(axis=1)))
             raise RetimingError(
                 f"retimed path still invalid after {max_repairs} repair rounds: "
-                f"{int(bad.sum())} of {times.size} samples, first at t = {t_bad[0]:.3f} s "
-                f"of {bp[-1]:.3f} s, near waypoint {nearest}; the checked polyline itself "
-                f"may be invalid there"
+                f"{what}, first at t = {t_bad[0]:.3f} s of {bp[-1]:.3f} s, near waypoint "
+                f"{nearest}; the checked polyline itself may be invalid there"
             )
         knots = _bisect_around(knots, s_way, w, bad_s)
     raise AssertionError("unreachable")  # pragma: no cover

@@ -21,7 +21,6 @@ from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.errors import SegmentError
 from asdtrrt_ompl.outputs.trajectory_csv import csv_columns, read_trajectory_csv
 from asdtrrt_ompl.planners.configs import PlannerConfig
-from asdtrrt_ompl.task.plan import find_planner_config, run_task
 from asdtrrt_ompl.task.planned import plan_segment
 from asdtrrt_ompl.task.roadway import roadway_experiments
 from asdtrrt_ompl.trajectory import limit_ratios
@@ -41,14 +40,8 @@ def world(roadway_world):
 
 
 @pytest.fixture(scope="module")
-def plans(problem):
-    config = find_planner_config("ASDTRRT")
-    out = {}
-    for retime in ("toppra", "quintic"):
-        result = run_task(problem, config, 1, 30.0, retime)
-        assert result.success, result.message
-        out[retime] = result
-    return out
+def plans(task_plans):
+    return task_plans
 
 
 @pytest.fixture(scope="module")
