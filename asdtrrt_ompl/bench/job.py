@@ -295,13 +295,16 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     from asdtrrt_ompl.bench.summary import ASDTRRT
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
-    defaults, experiments = load_experiments(req.problem)
+    asked_clearance = dict(req.protocol).get("clearance")
+    defaults, experiments = load_experiments(req.problem, asked_clearance)
     available = load_planner_configs(req.planner_dir or default_planner_dir())
     select_planners(available, req.planners)  # an unknown name is bad input: say so first
     outputs, note = output_dir(req, default_root, follow_ups)
     outputs.check()
     previous = (outputs.previous or {}).get("meta") if req.resume else None
     job = resolve(req, defaults, previous, sha256(req.problem), available, str(outputs.root))
+    if job.protocol.clearance != asked_clearance:   # a resumed campaign's own clearance
+        _, experiments = load_experiments(req.problem, job.protocol.clearance)
     left_out = left_out_runs(outputs, job, [e.name for e in experiments]) if previous else ()
     if left_out and "runs" not in dict(req.protocol):
         # Resuming a stopped campaign: fill what the stop left out, add no new runs.

@@ -13,7 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from asdtrrt_ompl.bench.spec import ProtocolDefaults, RunProtocol
-from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.errors import ProblemError, UsageError
 from asdtrrt_ompl.problem.fields import read_yaml
 from asdtrrt_ompl.task.experiment import Experiment
 
@@ -33,18 +33,27 @@ def problem_kind(path: str | Path) -> str:
                        "'robot', a 2-D map has 'bounds')")
 
 
-def load_experiments(problem_path: str | Path) -> tuple[ProtocolDefaults, list[Experiment]]:
+def load_experiments(problem_path: str | Path, clearance: float | None = None
+                     ) -> tuple[ProtocolDefaults, list[Experiment]]:
     """Read a problem file into its protocol defaults and experiments.
+
+    ``clearance`` [mm] replaces a roadway problem's ``safety.clearance`` (``--clearance``,
+    validated as the file's value).
 
     Raises
     ------
     ProblemError
         One line naming the file and the bad field.
+    UsageError
+        A clearance for a 2-D map (it has no safety section).
     """
     kind = problem_kind(problem_path)
     if kind == "plane2d":
+        if clearance is not None:
+            raise UsageError(f"{problem_path}: --clearance applies to roadway problems (a 2-D "
+                             "map has no safety section)")
         return _plane2d(problem_path)
-    return _roadway(problem_path)
+    return _roadway(problem_path, clearance)
 
 
 def _defaults(b, quick_runs: int, quick_time_limit: float) -> ProtocolDefaults:
@@ -55,11 +64,14 @@ def _defaults(b, quick_runs: int, quick_time_limit: float) -> ProtocolDefaults:
                             quick_time_limit=quick_time_limit)
 
 
-def _roadway(path) -> tuple[ProtocolDefaults, list[Experiment]]:
+def _roadway(path, clearance: float | None) -> tuple[ProtocolDefaults, list[Experiment]]:
     from asdtrrt_ompl.problem.roadway import load_problem
+    from asdtrrt_ompl.problem.safety import with_clearance
     from asdtrrt_ompl.task.roadway import roadway_experiments
 
     problem = load_problem(path)
+    if clearance is not None:
+        problem = with_clearance(problem, clearance)
     b = problem.benchmark
     return _defaults(b, b.quick_runs, b.quick_time_limit), list(roadway_experiments(problem))
 

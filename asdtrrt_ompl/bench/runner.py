@@ -140,8 +140,10 @@ def _planner_pair(config: PlannerConfig, experiment, ss: og.SimpleSetup, mode: s
 
 
 def experiment_named(task: ShardTask):
-    """Rebuild ``task``'s experiment from its source (workers cannot receive closures)."""
-    _, experiments = load_reference(task.source.loader)(task.source.argument)
+    """Rebuild ``task``'s experiment from its source (workers cannot receive closures), under
+    the protocol's clearance where it sets one."""
+    options = {} if task.protocol.clearance is None else {"clearance": task.protocol.clearance}
+    _, experiments = load_reference(task.source.loader)(task.source.argument, **options)
     by_name = {e.name: e for e in experiments}
     if task.experiment not in by_name:
         raise ValueError(f"experiment {task.experiment!r} not in {sorted(by_name)}")
@@ -312,7 +314,7 @@ def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
     values, graph, counters, error = (captured[-1] if captured else
                                       (None, None, _counters(chain), _last_error(chain)))
     settings = planner_settings(config, planner, stop_how, protocol.first_solution)
-    common = {**settings, **common}
+    common = {**settings, **experiment.settings, **common}
     props.update(_extras(setup.ss, experiment, run, seed if seeded else None, global_seed,
                          values, graph, counters, error, task.shard))
     if counter is not None:

@@ -41,6 +41,9 @@ class RunProtocol:
         equal-time phase runs them for their whole limit.
     simplify : bool
         Let OMPL's Benchmark simplify solutions (its ``simplified ...`` columns).
+    clearance : float or None
+        The safety clearance [mm] every planner and pipeline of the campaign keeps, in place
+        of the problem's ``safety.clearance`` (``--clearance``); None: the problem's.
     """
 
     # metadata: how messages name a field and its unit (default: its name in words).
@@ -50,6 +53,8 @@ class RunProtocol:
     seed: int
     first_solution: bool = field(default=True, metadata={"words": "first-solution stop"})
     simplify: bool = field(default=False, metadata={"words": "OMPL simplification"})
+    clearance: float | None = field(default=None, metadata={"words": "safety clearance",
+                                                            "unit": " mm"})
 
 
 #: A manifest records every field of the protocol but ``runs`` (it keeps runs per part).
@@ -100,7 +105,9 @@ def describe_field(name: str, value) -> tuple[str, str]:
     """``(what, value)`` of a :class:`RunProtocol` field for a message: ``("the time
     limit", "5 s")``, ``("the OMPL simplification", "on")``."""
     meta = next(f.metadata for f in fields(RunProtocol) if f.name == name)
-    if isinstance(value, bool):
+    if value is None:
+        text = "the problem's"
+    elif isinstance(value, bool):
         text = "on" if value else "off"
     else:
         text = (f"{value:g}" if isinstance(value, float) else str(value)) + meta.get("unit", "")
@@ -134,7 +141,8 @@ class ProtocolDefaults:
 
 @dataclass(frozen=True)
 class ExperimentSource:
-    """Where a worker rebuilds the experiments: ``loader(argument) -> (defaults, [Experiment])``.
+    """Where a worker rebuilds the experiments: ``loader(argument) -> (defaults, [Experiment])``
+    (``loader(argument, clearance=mm)`` when the protocol overrides the clearance).
 
     ``loader`` is an import reference like :attr:`PlannerConfig.factory`
     (:func:`~asdtrrt_ompl.planners.configs.load_reference`).

@@ -121,6 +121,18 @@ def directory(text: str) -> str:
         raise argparse.ArgumentTypeError(f"{text[:80]}: not a directory")
     return text
 
-__all__ = ["MAX_SAMPLES", "MAX_SECONDS", "MAX_SEED", "directory", "name_list",
+
+def millimetres(text: str) -> float:
+    """A number of millimetres (``--clearance``); its range is checked where the value is
+    used, as the problem file's is (:func:`asdtrrt_ompl.problem.safety.with_clearance`)."""
+    if len(text.strip()) > 30:
+        raise argparse.ArgumentTypeError(f"expected a number of mm, got {text[:30]!r}...")
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of mm, got {text!r}") from None
+
+
+__all__ = ["MAX_SAMPLES", "MAX_SECONDS", "MAX_SEED", "directory", "millimetres", "name_list",
            "nonnegative_float", "nonnegative_int", "positive_float", "positive_int", "samples",
            "seconds", "seed"]

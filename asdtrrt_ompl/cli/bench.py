@@ -66,6 +66,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    "the problem's)")
     p.add_argument("--seed", type=argtypes.seed, default=None,
                    help=f"campaign seed in 0..{argtypes.MAX_SEED} (default 0)")
+    p.add_argument("--clearance", type=argtypes.millimetres, default=None, metavar="MM",
+                   help="safety clearance [mm] every planner keeps, in place of the problem's "
+                   "safety.clearance (roadway problems; 0: contact-freedom only, the paper's "
+                   "setting)")
     p.add_argument("--jobs", type=argtypes.positive_int, default=1,
                    help="shards run at once, each in its own worker process (with "
                    "--scheduler: shards per experiment)")
@@ -98,6 +102,7 @@ def command_line(prog: str, args: argparse.Namespace) -> str:
     parts = [args.problem]
     for flag, value in (("--planners", args.planners), ("--planner-dir", args.planner_dir),
                         ("--runs", args.runs), ("--time", args.time), ("--seed", args.seed),
+                        ("--clearance", args.clearance),
                         ("--scheduler", args.scheduler), ("--out", args.out)):
         if value is not None:
             parts += [flag, str(value)]
@@ -172,7 +177,7 @@ def request_of(args: argparse.Namespace) -> JobRequest:
     """The parsed command line as a :class:`~asdtrrt_ompl.bench.JobRequest`: the protocol
     fields it sets (``--simplify`` only when given: off is the default, not a request)."""
     given = {"runs": args.runs, "time_limit": args.time, "seed": args.seed,
-             "simplify": True if args.simplify else None}
+             "simplify": True if args.simplify else None, "clearance": args.clearance}
     return JobRequest(
         problem=Path(args.problem), planners=args.planners, planner_dir=args.planner_dir,
         protocol=tuple((k, v) for k, v in given.items() if v is not None), jobs=args.jobs,

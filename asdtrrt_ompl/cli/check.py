@@ -21,8 +21,13 @@ def check_command(args) -> int:
     from asdtrrt_ompl.bench import problem_kind
 
     if problem_kind(args.problem) == "plane2d":
+        if getattr(args, "clearance", None) is not None:
+            from asdtrrt_ompl.errors import UsageError
+
+            raise UsageError(f"{args.problem}: --clearance applies to roadway problems (a 2-D "
+                             "map has no safety section)")
         return _check_plane2d(args.problem)
-    return _check_roadway(args.problem)
+    return _check_roadway(args.problem, getattr(args, "clearance", None))
 
 
 def _check_plane2d(path) -> int:
@@ -57,13 +62,20 @@ def _check_plane2d(path) -> int:
     return 0
 
 
-def _check_roadway(path) -> int:
+def _check_roadway(path, clearance: float | None = None) -> int:
     import numpy as np
 
+    from asdtrrt_ompl.collision.nearest import pair_clearances
     from asdtrrt_ompl.collision.world import build_world
+    from asdtrrt_ompl.errors import SegmentError
     from asdtrrt_ompl.problem.roadway import load_problem, to_display_units
+    from asdtrrt_ompl.problem.safety import describe, with_clearance
+    from asdtrrt_ompl.task.segments import task_segments
+    from asdtrrt_ompl.task.straight import least_on_chords, straight_segment
 
     problem = load_problem(path)
+    if clearance is not None:
+        problem = with_clearance(problem, clearance)
     world = build_world(problem)
     scene = world.scene
     rs = problem.robot
@@ -84,22 +96,56 @@ def _check_roadway(path) -> int:
     print(f"scene    roadway {sc.roadway_length * 1000:.0f} x {sc.roadway_width * 1000:.0f} x "
           f"{sc.roadway_height * 1000:.0f} mm, "
           f"{len(scene.obstacles)} primitives, {len(scene.points)} cloud points")
+    print(f"safety   {describe(problem.safety)} (+{world.clearances.pipe_allowance * 1000:.1f}"
+          f" mm for the held pipe's swing); contacts exempt on their lines only")
     failures = []
     for kp in world.key.values():
         if kp.q is None:
             failures.append(f"key pose {kp.name}: {kp.reason}")
             print(f"task     {kp.name:5s} FAILED: {kp.reason}")
             continue
-        clearance = world.checker(kp.pipe_attached).clearance(kp.q)
+        checker = world.checker_named(kp.checker)
+        pairs = pair_clearances(checker, kp.q)
+        env = next((p for p in pairs if not p.arm_and_pipe and (p.body, p.obstacle)
+                    not in checker.exempt), None)
         print(f"task     {kp.name:5s} ok  pipe {'attached' if kp.pipe_attached else 'free    '} "
-              f"clearance {clearance * 1000:7.1f} mm  q = "
+              + (f"clearance {env.distance * 1000:7.1f} mm ({env.body} - {env.obstacle})"
+                 if env is not None else "clearance -")
+              + f", least margin {_margin(pairs[0], checker)}  q = "
               f"{np.round(to_display_units(rs, kp.q), 1).tolist()}")
+    if not failures:
+        for name, kind, a, b, attached in task_segments(world):
+            if kind != "straight":
+                continue
+            try:
+                W = straight_segment(world, name, world.q(a), world.q(b), attached)
+            except SegmentError as exc:
+                failures.append(str(exc))
+                print(f"line     {name:5s} FAILED: {exc}")
+                continue
+            from asdtrrt_ompl.task.segments import segment_checker_name
+
+            checker = world.checker_named(segment_checker_name(name, attached))
+            worst = least_on_chords(checker, W, samples=8)
+            print(f"line     {name:5s} ok  {len(W)} waypoints, least margin "
+                  f"{_margin(worst, checker)}")
     if failures:
         print(f"check failed: {failures[0]}" + (f" (and {len(failures) - 1} more)"
                                                 if len(failures) > 1 else ""), file=sys.stderr)
         return 1
-    print("check passed: every key pose is reachable and collision-free")
+    print("check passed: every key pose is reachable and keeps its clearance, and so does "
+          "every straight line")
     return 0
+
+
+def _margin(p, checker) -> str:
+    """A pair's margin, distance and requirement for the check's lines."""
+    if p is None:
+        return "-"
+    exempt = (p.body, p.obstacle) in checker.exempt
+    why = "exempt contact" if exempt else f"needs {p.required * 1000:.1f} mm"
+    return (f"{p.margin * 1000:.1f} mm ({p.body} {p.distance * 1000:.1f} mm from "
+            f"{p.obstacle}, {why})")
 
 
 __all__ = ["check_command"]

@@ -36,6 +36,9 @@ EPILOG = (
     "exit status: 0 success, 1 a failed check or plan, 2 bad input (one line on stderr "
     "naming the file and the field).  'asdtrrt COMMAND --help' describes each command.")
 PROBLEM_HELP = "roadway problem file (YAML, e.g. problems/roadway.yaml)"
+CLEARANCE_HELP = ("safety clearance [mm] from every obstacle and the point cloud, in place "
+                  "of the problem's safety.clearance (0: contact-freedom only, the paper's "
+                  "setting)")
 NEW_FILES_OUT_HELP = "output directory (created; an existing file is never replaced)"
 
 
@@ -65,9 +68,12 @@ def build_parser() -> argparse.ArgumentParser:
                         help="print the version and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND",
                                 title="commands", help="one of:")
-    _command(sub, "check", check_command, "validate a problem and check its key poses",
-             "Validate a problem file, summarise robot, pipe and scene, and check that every "
-             "key pose is reachable and collision-free (exit 1 naming the first that is not).")
+    p = _command(sub, "check", check_command, "validate a problem and check its key poses",
+                 "Validate a problem file, summarise robot, pipe and scene, and check that "
+                 "every key pose is reachable and keeps its clearance (exit 1 naming the "
+                 "first that is not).")
+    p.add_argument("--clearance", type=argtypes.millimetres, default=None, metavar="MM",
+                   help=CLEARANCE_HELP + " (roadway problems)")
     p = _command(sub, "workspace", workspace_command,
                  "Monte Carlo workspace picture (paper Fig 5)",
                  "Sample reachable TCP positions with and without the pipe held level; write "
@@ -95,6 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="seed of every random choice (default: %(default)s)")
     p.add_argument("--time", type=argtypes.seconds, default=None,
                    help="planning time limit per segment [s] (default: the problem's)")
+    p.add_argument("--clearance", type=argtypes.millimetres, default=None, metavar="MM",
+                   help=CLEARANCE_HELP)
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output directory (new or empty)")
     p.add_argument("--force", action="store_true",

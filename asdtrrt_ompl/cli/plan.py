@@ -17,7 +17,8 @@ TOOL = "asdtrrt plan"
 
 
 def plan_command(args) -> int:
-    """``python -m asdtrrt_ompl plan PROBLEM [--planner] [--retime] [--seed] [--time] --out``.
+    """``python -m asdtrrt_ompl plan PROBLEM [--planner] [--retime] [--seed] [--time]
+    [--clearance] --out``.
 
     ``--out`` is checked and locked before planning (:mod:`asdtrrt_ompl.outputs.safe_dir`):
     it must be a new or empty directory (with ``--force``, where the parser offers it: one
@@ -31,10 +32,14 @@ def plan_command(args) -> int:
     """
     from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.problem.roadway import load_problem
+    from asdtrrt_ompl.problem.safety import describe, with_clearance
     from asdtrrt_ompl.task.plan import run_task
 
     config = planner_config_or_refuse(args.planner)
     problem = load_problem(args.problem)
+    clearance = getattr(args, "clearance", None)
+    if clearance is not None:
+        problem = with_clearance(problem, clearance)
     retime = getattr(args, "retime", "toppra")
     seed = int(getattr(args, "seed", 1))
     limit = problem.benchmark.time_limit if getattr(args, "time", None) is None else \
@@ -78,7 +83,7 @@ def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_w
         print(line, file=sys.stderr, flush=True)
 
     report(f"plan {problem.name}: planner {config.display_name}, retime {retime}, seed {seed}, "
-           f"{limit:g} s per segment")
+           f"{limit:g} s per segment; {describe(problem.safety)}")
     result = run_task(problem, config, seed, limit, retime, report)
     if not result.success:
         raise CommandError(result.message)
@@ -89,12 +94,15 @@ def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_w
     command = (f"python -m asdtrrt_ompl plan {args.problem} --planner {args.planner} "
                f"--retime {retime} --seed {seed}"
                + (f" --time {args.time:g}" if getattr(args, "time", None) is not None else "")
+               + (f" --clearance {clearance:g}" if clearance is not None else "")
                + f" --out {args.out}")
     _write(outputs, lambda d: (write_outputs(d, result, world, summary),
                                write_command(d, command)))
     print(f"wrote {out}: duration {summary['duration_s']:.2f} s, EE path "
           f"{summary['ee_path_length_mm']:.0f} mm, tilt {summary['max_pipe_tilt_deg']:.3f} deg, "
-          f"planning {summary['planning_time_s']:.2f} s")
+          f"least clearance {summary['min_clearance_m'] * 1000:.1f} mm (kept "
+          f"{summary['safety_clearance_m'] * 1000:g} mm), planning "
+          f"{summary['planning_time_s']:.2f} s")
     return 0
 
 

@@ -62,6 +62,7 @@ class TaskTrial:
     trial: int
     seed: int
     time_limit: float
+    clearance: float | None = None
     quiet: bool = True
 
     @property
@@ -71,9 +72,12 @@ class TaskTrial:
 
     def execute(self, emit, should_stop) -> None:
         from asdtrrt_ompl.problem.roadway import load_problem
+        from asdtrrt_ompl.problem.safety import with_clearance
 
-        emit(trial_row(load_problem(self.problem_path), self.config, self.trial, self.seed,
-                       self.time_limit))
+        problem = load_problem(self.problem_path)
+        if self.clearance is not None:
+            problem = with_clearance(problem, self.clearance)
+        emit(trial_row(problem, self.config, self.trial, self.seed, self.time_limit))
 
 
 def trial_row(problem, config, trial: int, seed: int, time_limit: float) -> dict:
@@ -111,7 +115,7 @@ def _lost_row(config, trial: int, seed: int, ended: Isolated) -> dict:
 def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limit: float,
                    should_stop: Callable[[], bool] = lambda: False,
                    report: Callable[[str], None] | None = None,
-                   first_trial: int = 0) -> pd.DataFrame:
+                   first_trial: int = 0, clearance: float | None = None) -> pd.DataFrame:
     """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
     ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
     retiming, eqs (19)-(20), of the same joint path), planning_time [s], and for a failure
@@ -121,7 +125,8 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
     Every trial runs in a worker process of its own (:class:`TaskTrial`); ``configs`` are
     :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is polled before
     every trial, ``report`` gets one line per finished trial.  Trials are numbered from
-    ``first_trial`` (a resumed campaign continues the numbering and seeds).
+    ``first_trial`` (a resumed campaign continues the numbering and seeds).  ``clearance``
+    [mm] replaces the problem's ``safety.clearance`` (the campaign's).
     """
     rows = []
     path = str(Path(problem_path).resolve())
@@ -130,7 +135,8 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
         for config in configs:
             if should_stop():
                 return pd.DataFrame(rows)
-            ended = run_isolated(TaskTrial(path, config, trial, trial_seed, time_limit),
+            ended = run_isolated(TaskTrial(path, config, trial, trial_seed, time_limit,
+                                           clearance),
                                  trial_deadline(time_limit), should_stop)
             row = ended.results[0] if ended.results else _lost_row(config, trial, trial_seed,
                                                                    ended)
@@ -256,12 +262,14 @@ def _percent(mine: float, peer: float) -> str:
 def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
                         time_limit: float, should_stop: Callable[[], bool] = lambda: False,
                         report: Callable[[str], None] | None = None, first_trial: int = 0,
-                        previous: pd.DataFrame | None = None) -> tuple[pd.DataFrame, str]:
+                        previous: pd.DataFrame | None = None, clearance: float | None = None
+                        ) -> tuple[pd.DataFrame, str]:
     """Run the whole task per planner (:func:`run_whole_task`) for trials ``first_trial`` …
     and return ``(table, Markdown)``: every trial (``previous`` ones first, as
     ``task_runs.csv`` holds them) and the Table 3 layout of them."""
     table = run_whole_task(str(problem), configs, trials, seed, time_limit,
-                           should_stop=should_stop, report=report, first_trial=first_trial)
+                           should_stop=should_stop, report=report, first_trial=first_trial,
+                           clearance=clearance)
     if previous is not None and len(previous):
         table = pd.concat([previous, table], ignore_index=True)
     if not len(table):
@@ -297,7 +305,8 @@ class WholeTask(FollowUp):
         table, text = whole_task_markdown(
             done.request.problem, task_planners(done.job.configs), trials,
             protocol.seed, protocol.time_limit, should_stop=done.should_stop,
-            report=done.say, first_trial=first, previous=previous)
+            report=done.say, first_trial=first, previous=previous,
+            clearance=protocol.clearance)
         write_csv(outputs, TASK_RUNS, table)
         if len(table):
             outputs.set_meta(**{TRIALS_KEY: int(table["trial"].max()) + 1})

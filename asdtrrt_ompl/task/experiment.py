@@ -35,6 +35,9 @@ class Experiment:
         ``"ee path length mm REAL"`` and ``"trajectory duration REAL"``.
     description : str
         One line for logs and summaries.
+    settings : dict of str to str
+        What every run of the experiment shares and the benchmark records in each
+        planner's settings (the roadway's safety clearances, say).
     """
 
     name: str
@@ -43,3 +46,4 @@ class Experiment:
     path_metrics: Callable[[og.SimpleSetup, og.PathGeometric], dict[str, float]] = field(
         default=lambda setup, path: {})
     description: str = ""
+    settings: dict = field(default_factory=dict)

@@ -17,6 +17,7 @@ from collections.abc import Callable
 import numpy as np
 
 from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.collision.safety import clearances_of
 from asdtrrt_ompl.collision.world import World, build_world
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.problem.roadway import MM, Problem
@@ -30,9 +31,21 @@ from asdtrrt_ompl.task.planned import (
 from asdtrrt_ompl.task.segments import tcp_length
 from asdtrrt_ompl.trajectory import retime_toppra
 
+__all__ = ["roadway_experiments", "safety_settings"]
+
+
+def safety_settings(problem: Problem) -> dict[str, str]:
+    """The safety every run of the problem's experiments keeps, as the benchmark records it
+    in each planner's settings."""
+    safety = problem.safety
+    return {"safety clearance mm": f"{safety.clearance / MM:g}",
+            "self clearance mm": f"{safety.self_clearance / MM:g}",
+            "pipe swing deg": f"{math.degrees(safety.pipe_swing):g}",
+            "pipe swing allowance mm": f"{clearances_of(problem).pipe_allowance / MM:.3f}"}
+
 
 def _experiment(world_of: Callable[[], World], name: str, a: str, b: str, attached: bool,
-                description: str):
+                description: str, settings: dict[str, str]):
     # The SegmentSetup behind every SimpleSetup handed out, keyed by the setup's id: the
     # benchmark passes that same object back to path_metrics.  The SegmentSetup holds its
     # setup, so an id is never reused while its entry exists.
@@ -74,7 +87,7 @@ def _experiment(world_of: Callable[[], World], name: str, a: str, b: str, attach
 
     return Experiment(name=f"roadway-{name}", make_setup=make_setup,
                       planner_params=planner_params, path_metrics=path_metrics,
-                      description=description)
+                      description=description, settings=settings)
 
 
 def _dense_polyline(W: np.ndarray, checker: CollisionChecker, step: float = 0.005) -> np.ndarray:
@@ -95,15 +108,19 @@ def roadway_experiments(problem: Problem) -> list:
 
     ``path_metrics`` gives every planner's solution its TCP path length (mapped to joints,
     dense FK) and its TOPP-RA duration (derated limits for the transport; without the
-    collision re-check/repair of the task, which only lengthens corners slightly).
+    collision re-check/repair of the task, which only lengthens corners slightly).  Every
+    checker keeps the problem's safety section (:func:`safety_settings`, recorded with
+    every run).
     """
     def world_of() -> World:
-        # A key pose without a configuration fails here, as a SegmentError naming it.
+        # A key pose without a configuration fails here, as a KeyPoseError naming it.
         return build_world(problem).require_key_poses()
 
+    settings = safety_settings(problem)
     return [
         _experiment(world_of, "transport", "a2", "d", True,
-                    "pipe attached, a2 -> d in the reduced space (theta1, theta2, d3, phi)"),
+                    "pipe attached, a2 -> d in the reduced space (theta1, theta2, d3, phi)",
+                    settings),
         _experiment(world_of, "approach", "home", "a1", False,
-                    "free arm, home -> a1 in the 6-D joint space"),
+                    "free arm, home -> a1 in the 6-D joint space", settings),
     ]

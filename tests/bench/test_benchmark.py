@@ -480,4 +480,9 @@ def test_run_py_quick_roadway(tmp_path):
         assert column in runs and runs[column].notna().any(), column
     text = (out / "summary.md").read_text()
     assert "Whole task" in text and ("PASS" in text or "MISS" in text)
+    # Every planner ran at the problem's safety section, and the database says so.
+    with sqlite3.connect(out / "benchmark.db") as conn:
+        settings = [text for (text,) in conn.execute("SELECT settings FROM plannerConfigs")]
+    assert settings and all("safety clearance mm = 50" in s and "self clearance mm = 10" in s
+                            and "pipe swing deg = 0.5" in s for s in settings)
 

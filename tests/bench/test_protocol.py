@@ -29,7 +29,7 @@ def test_the_manifest_record_round_trips_and_keeps_runs_per_part():
     protocol = RunProtocol(runs=4, time_limit=2.5, max_iterations=10, seed=7, simplify=True)
     record = protocol_record(protocol)
     assert record == {"time limit": 2.5, "max iterations": 10, "seed": 7,
-                      "first solution": True, "simplify": True}
+                      "first solution": True, "simplify": True, "clearance": None}
     assert protocol_from_record(record, runs=4) == protocol
     assert set(protocol_keys()) == {"time limit", "max iterations", "seed"}
 
@@ -80,6 +80,10 @@ def test_a_resumed_job_keeps_the_campaign_protocol_and_adds_runs():
      "the OMPL simplification (on, not off)"),
     (JobRequest(problem=PROBLEM, resume=True), _previous(max_iterations=100),
      "the iteration cap (5000, not 100)"),
+    (JobRequest(problem=PROBLEM, resume=True, protocol=(("clearance", 25.0),)), _previous(),
+     "the safety clearance (25 mm, not the problem's)"),
+    (JobRequest(problem=PROBLEM, resume=True, protocol=(("clearance", 0.0),)),
+     _previous(clearance=50.0), "the safety clearance (0 mm, not 50 mm)"),
 ])
 def test_a_resumed_job_refuses_a_changed_protocol(req, previous, words):
     with pytest.raises(UsageError, match=r"--resume: " + words.replace("(", r"\(")
