@@ -9,5 +9,6 @@ tables, findings and pictures the paper's claims are checked against.
 ``trend_plot``        the paper's Fig 9 from any benchmark database;
 ``plane2d_report``    Table 2 on the 2-D map: tables, targets, trees (``benchmark/plane2d.py``);
 ``whole_task``        Table 3: the whole roadway task per planner, a follow-up of the main job;
+``clearance_study``   eq (21)'s safety clearance: how each planner degrades as it grows;
 ``tables``            the one writer of a study's ``table.csv`` / ``table.md``.
 """

@@ -1,0 +1,129 @@
+#!/usr/bin/env python
+"""How do the planners degrade as the safety clearance grows? (eq (21)'s ε)
+
+    python benchmark/clearance_study.py [--problem problems/roadway.yaml]
+        [--clearance 0,25,50,100] [--planners A,B,...] [--experiment NAME[,NAME]]
+        [--runs N] [--time T] [--seed S] [--jobs J] --out DIR [--force]
+
+One benchmark campaign per clearance ε [mm] (:mod:`asdtrrt_ompl.studies.clearance_study`):
+every planner (default: ASDTRRT, RRTConnect, RRTConnect+simplify, RRTConnect+cut,
+BiTRRT+simplify, RRTstar) on the roadway experiments (default: ``roadway-transport``;
+``--experiment all`` for every one) under the same protocol and seeds, keeping ε.  Writes
+into --out ``summary.md``, ``summary.csv``, ``clearance.png``, ``command.txt`` and, per ε,
+``eps-<ε>/`` (``benchmark.db``, ``logs/``).  A clearance the task's key poses or straight
+lines cannot keep is refused before any run.
+
+--out must be new or empty; ``--force`` replaces this tool's own earlier outputs there
+(never another file).  Ctrl-C or SIGTERM stops after the runs in progress.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import shlex
+import sys
+from pathlib import Path
+
+from asdtrrt_ompl.errors import AsdtrrtError, UsageError
+
+ROOT = Path(__file__).resolve().parents[1]
+PROG = "benchmark/clearance_study.py"
+
+
+def parse_args(argv=None):
+    from asdtrrt_ompl.studies.clearance_study import DEFAULT_CLEARANCES, MAIN_PLANNERS
+
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
+    ap.add_argument("--problem", default=str(ROOT / "problems" / "roadway.yaml"))
+    ap.add_argument("--clearance", default=",".join(f"{c:g}" for c in DEFAULT_CLEARANCES),
+                    help="comma-separated clearances [mm] (default: %(default)s)")
+    ap.add_argument("--planners", default=",".join(MAIN_PLANNERS),
+                    help="comma-separated planner display names (default: %(default)s)")
+    ap.add_argument("--experiment", default="roadway-transport",
+                    help="comma-separated experiments, or 'all' (default: %(default)s)")
+    ap.add_argument("--runs", type=int, default=None, help="runs per planner and clearance "
+                    "(default: the problem's)")
+    ap.add_argument("--time", type=float, default=None, help="s per run (default: the "
+                    "problem's)")
+    ap.add_argument("--seed", type=int, default=1, help="campaign seed (default 1)")
+    ap.add_argument("--jobs", type=int, default=1, help="shards at once (default 1)")
+    ap.add_argument("--out", required=True, help="output directory (new or empty)")
+    ap.add_argument("--force", action="store_true",
+                    help="replace this tool's own earlier outputs in --out")
+    return ap.parse_args(argv)
+
+
+def _clearances(text: str) -> tuple[float, ...]:
+    values = []
+    for part in (p.strip() for p in text.split(",")):
+        try:
+            value = float(part)
+        except ValueError:
+            raise UsageError(f"--clearance: expected comma-separated numbers of mm, got "
+                             f"{part!r}") from None
+        if not (math.isfinite(value) and value >= 0):
+            raise UsageError(f"--clearance: {part} is not a clearance (0 or more mm)")
+        values.append(value)
+    if len(set(values)) != len(values):
+        raise UsageError(f"--clearance lists a clearance twice: {text}")
+    return tuple(sorted(values))
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    args = parse_args(argv)
+    command = f"python {PROG} " + shlex.join(argv)
+    try:
+        return _study(args, command)
+    except AsdtrrtError as exc:
+        print(f"clearance_study.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 2
+
+
+def _study(args, command: str) -> int:
+    from asdtrrt_ompl.bench import StopSignal, quiet_ompl
+    from asdtrrt_ompl.outputs.safe_dir import OutputDir
+    from asdtrrt_ompl.studies.clearance_study import (
+        ClearanceStudy,
+        layout,
+        run_clearance_study,
+    )
+
+    problem = Path(args.problem)
+    if not problem.is_file():
+        raise UsageError(f"--problem {problem}: file not found")
+    for flag, value, low in (("--runs", args.runs, 1), ("--jobs", args.jobs, 1),
+                             ("--seed", args.seed, 0)):
+        if value is not None and value < low:
+            raise UsageError(f"{flag} must be at least {low}, got {value}")
+    if args.time is not None and not (0 < args.time < math.inf):
+        raise UsageError(f"--time must be a positive finite number, got {args.time}")
+    clearances = _clearances(args.clearance)
+    experiments = () if args.experiment == "all" else tuple(
+        e.strip() for e in args.experiment.split(",") if e.strip())
+    study = ClearanceStudy(problem=problem, clearances=clearances,
+                           planners=tuple(p.strip() for p in args.planners.split(",")
+                                          if p.strip()),
+                           experiments=experiments, runs=args.runs, time_limit=args.time,
+                           seed=args.seed, jobs=args.jobs, command=command)
+    outputs = OutputDir(args.out, PROG, layout(clearances),
+                        mode="force" if args.force else "new",
+                        hint="give a new or empty directory, or --force to replace this "
+                        "tool's own outputs there").check()
+    quiet_ompl()
+    outputs.open({"command": command})
+    with StopSignal() as stop:
+        status = run_clearance_study(study, outputs, stop)
+    outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+    return status
+
+
+if __name__ == "__main__":
+    status = main()
+    # nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
+    # docs/ompl-2.0.1-notes.md); every file is written and closed by now, so leave without it.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
