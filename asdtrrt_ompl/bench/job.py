@@ -352,7 +352,9 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
         else:
             result = run_campaign(base, show_progress=show, stop=stop, outputs=outputs)
         done = FinishedJob(req, job, outputs, meta, stop.flag.is_set, say)
-        return _finish(done, defaults, stop, result, command, follow_ups)
+        shared = ", ".join(f"{k} {v}" for k, v in experiments[0].settings.items()) \
+            if experiments else ""
+        return _finish(done, defaults, stop, result, command, follow_ups, shared)
     except AsdtrrtError:
         if not _recorded_runs(outputs):
             # Bad input found late, before any run: leave nothing behind, so the corrected
@@ -385,7 +387,7 @@ def write_csv(outputs: OutputDir, rel: str, table) -> None:
 
 
 def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command: str,
-            follow_ups: Sequence[FollowUp]) -> int:
+            follow_ups: Sequence[FollowUp], shared: str = "") -> int:
     from asdtrrt_ompl.bench.database import build_database, read_runs
     from asdtrrt_ompl.bench.plots import make_plots
     from asdtrrt_ompl.bench.problem_file import problem_kind
@@ -415,7 +417,7 @@ def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command
                         jobs=req.jobs, scheduler=req.scheduler, stopped=stopped or short,
                         earlier=job.commands,
                         run_counts=counts if (stopped or short) else (),
-                        expected_runs=expected)
+                        expected_runs=expected, shared=shared)
     failures = list(result.failures)
     outputs.write_text("summary.md", summary_document(info, summary, runs_df, failures))
     outputs.remove_own_in("plots")  # plots of the database before this part are stale

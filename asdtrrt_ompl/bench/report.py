@@ -62,6 +62,9 @@ class CampaignInfo:
     earlier: tuple[str, ...] = ()
     run_counts: tuple[tuple[str, int], ...] = ()
     expected_runs: int = 0
+    #: What every run shares beyond the protocol (the experiments' settings: the roadway's
+    #: safety clearances), for the protocol line.
+    shared: str = ""
 
 
 def protocol_line(info: CampaignInfo) -> str:
@@ -71,6 +74,7 @@ def protocol_line(info: CampaignInfo) -> str:
             f"{info.initial_step:g}, max iterations {p.max_iterations}, seed {p.seed}, "
             f"jobs {info.jobs}"
             + (f", scheduler {info.scheduler}" if info.scheduler else "")
+            + (f"; every run: {info.shared}" if info.shared else "")
             + (" — STOPPED EARLY: only finished runs are counted" if info.stopped else "")
             + (" (finished runs per planner: " + ", ".join(f"{name} {n}" for name, n in
                                                          info.run_counts)

@@ -310,7 +310,18 @@ class WholeTask(FollowUp):
         write_csv(outputs, TASK_RUNS, table)
         if len(table):
             outputs.set_meta(**{TRIALS_KEY: int(table["trial"].max()) + 1})
-        return "## Whole task (paper Table 3 layout)\n\n" + text
+        return (f"## Whole task (paper Table 3 layout), {_clearance_label(done)}\n\n" + text)
+
+
+def _clearance_label(done: FinishedJob) -> str:
+    """Which safety clearance the trials kept (the paper's Table 3 is at 0)."""
+    from asdtrrt_ompl.problem.roadway import load_problem
+
+    clearance = done.job.protocol.clearance
+    if clearance is None:
+        clearance = load_problem(done.request.problem).safety.clearance * 1000.0
+    paper = "the paper's setting" if clearance == 0 else "the paper's setting is 0"
+    return f"safety clearance {clearance:g} mm ({paper}: --clearance 0)"
 
 
 __all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "TASK_RUNS", "TRIALS_KEY", "TaskTrial",
