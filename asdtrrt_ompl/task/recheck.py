@@ -29,7 +29,7 @@ from asdtrrt_ompl.trajectory import Trajectory, limit_ratios
 #: Sampling steps [s] of the final checks.
 RECHECK_DT = 0.005
 RATIO_DT = 0.002
-CLEARANCE_DT = 0.01
+CLEARANCE_DT = 0.02
 #: Sampling step [s] around the least measured clearance.
 REFINE_DT = 0.0005
 
