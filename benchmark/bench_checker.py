@@ -16,6 +16,10 @@ reduced space (``CarryMotionValidator.checkMotion``) of the protocol's step (0.0
 shortcuts of 10-77 steps, the carry map ``state_to_q`` (one state at a time, and a motion's
 samples at once) and the carried motion pre-check.  Motions start at valid states.
 
+A second table times the package's checker with the problem's safety section (every pair
+keeping its required distance, :mod:`asdtrrt_ompl.collision.safety`) against the same
+checker requiring contact-freedom only, on the same states and motions (valid under both).
+
 Times are CPU times of this process (the machine is shared), the best of ``--repeat`` runs
 with old and new taking turns; every run starts cold (state memo, remembered clearances,
 mapped states forgotten).
@@ -211,6 +215,8 @@ def main(argv=None) -> int:
                              lambda c=chunks: [carry.states_to_q(x) for x in c], R, _nothing,
                              cold_carry))
 
+    safety_rows = _safety_rows(world, robot, scene, free, rng, args.motions, R)
+
     cmd = "python benchmark/bench_checker.py " + " ".join(
         a for a in (argv if argv is not None else sys.argv[1:]))
     lines = [
@@ -235,6 +241,13 @@ def main(argv=None) -> int:
     for label, r_old, r_new, ratio, per in rows:
         unit = f"{per * 1e3:.2f} ms" if per >= 1e-3 else f"{per * 1e6:.1f} µs"
         lines.append(f"| {label} | {r_old:,.0f} | {r_new:,.0f} | {ratio:.2f} | {unit} |")
+    lines += ["", f"With the problem's safety section ({_safety_text(world)}) against "
+              "contact-freedom only: the same checker, the same states and motions.", "",
+              "| measurement | contact-free per second | with clearances per second | "
+              "ratio | with clearances per call |", "|---|---:|---:|---:|---:|"]
+    for label, r_old, r_new, ratio, per in safety_rows:
+        unit = f"{per * 1e3:.2f} ms" if per >= 1e-3 else f"{per * 1e6:.1f} µs"
+        lines.append(f"| {label} | {r_old:,.0f} | {r_new:,.0f} | {ratio:.2f} | {unit} |")
     lines.append("")
     text = "\n".join(lines)
     print(text)
@@ -242,6 +255,72 @@ def main(argv=None) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)
     return 0
+
+
+def _safety_text(world) -> str:
+    s = world.problem.safety
+    return (f"clearance {s.clearance * 1e3:g} mm, self clearance {s.self_clearance * 1e3:g} "
+            f"mm, pipe swing allowance {world.clearances.pipe_allowance * 1e3:.1f} mm")
+
+
+def _safety_rows(world, robot, scene, free, rng, n_motions: int, repeat: int) -> list:
+    """The rows of the second table (module docstring)."""
+    plain = CollisionChecker(robot, scene, pipe_attached=True)
+    safe = CollisionChecker(robot, scene, pipe_attached=True, clearances=world.clearances)
+    both = [q for q in free if safe.is_valid(q)]
+
+    def cold_plain():
+        plain.clear_memo()
+
+    def cold_safe():
+        safe.clear_memo()
+
+    rows = [_compare(f"state checks, states valid under both ({len(both)})", len(both),
+                     lambda: [plain.is_valid(q) for q in both],
+                     lambda: [safe.is_valid(q) for q in both], repeat, cold_plain, cold_safe)]
+    pairs = []
+    for q in both:
+        d = rng.normal(size=6)
+        q2 = np.clip(q + 0.05 * d / np.linalg.norm(d), robot.lower, robot.upper)
+        if safe.is_valid(q2):
+            pairs.append((q, q2))
+        if len(pairs) == n_motions:
+            break
+    ok = [safe.check_motion(a, b) for a, b in pairs]
+    rows.append(_compare(f"swept motion checks, joint step 0.05 ({len(pairs)} motions, "
+                         f"{np.mean(ok):.0%} certified with clearances)", len(pairs),
+                         lambda: [plain.check_motion(a, b) for a, b in pairs],
+                         lambda: [safe.check_motion(a, b) for a, b in pairs], repeat,
+                         cold_plain, cold_safe))
+    branch = WristBranch.of(world.q("a2"))
+    spaces = {}
+    for name, checker in (("plain", plain), ("safe", safe)):
+        carry = CarrySpace(robot, world.carry_axis, branch)
+        spaces[name] = (carry, setup_carry_space(checker, carry)[1])
+    S = rng.uniform(spaces["safe"][0].low, spaces["safe"][0].high, size=(20 * n_motions, 4))
+    Q, okq = spaces["safe"][0].states_to_q(S)
+    starts = [s for s, q, k in zip(S, Q, okq, strict=True) if k and safe.is_valid(q)]
+    moves = []
+    for s in starts[:n_motions]:
+        d = rng.normal(size=4)
+        moves.append((s, np.clip(s + CARRY_STEP * d / np.linalg.norm(d),
+                                 spaces["safe"][0].low, spaces["safe"][0].high)))
+
+    def carried(name):
+        carry, si = spaces[name]
+        states = [(_state(si, a), _state(si, b)) for a, b in moves]
+        return lambda: [si.checkMotion(a, b) for a, b in states]
+
+    def cold(name, checker):
+        def reset():
+            checker.clear_memo()
+            spaces[name][0].clear_memo()
+        return reset
+
+    rows.append(_compare(f"carried motion checks, one step 0.0271 ({len(moves)} motions)",
+                         len(moves), carried("plain"), carried("safe"), repeat,
+                         cold("plain", plain), cold("safe", safe)))
+    return rows
 
 
 if __name__ == "__main__":
