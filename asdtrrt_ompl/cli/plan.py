@@ -32,7 +32,7 @@ def plan_command(args) -> int:
     """
     from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.problem.roadway import load_problem
-    from asdtrrt_ompl.problem.safety import describe, with_clearance
+    from asdtrrt_ompl.problem.safety import with_clearance
     from asdtrrt_ompl.task.plan import run_task
 
     config = planner_config_or_refuse(args.planner)
@@ -76,8 +76,10 @@ def _left(outputs: OutputDir) -> str:
 
 def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_world) -> int:
     from asdtrrt_ompl.outputs.plan_outputs import summary_dict, write_command, write_outputs
+    from asdtrrt_ompl.problem.safety import describe
 
     out = Path(args.out)
+    clearance = getattr(args, "clearance", None)
 
     def report(line: str) -> None:
         print(line, file=sys.stderr, flush=True)
