@@ -26,6 +26,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.errors import AsdtrrtError, UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -39,16 +40,17 @@ def parse_args(argv=None):
     ap.add_argument("--problem", default=str(ROOT / "problems" / "roadway.yaml"))
     ap.add_argument("--clearance", default=",".join(f"{c:g}" for c in DEFAULT_CLEARANCES),
                     help="comma-separated clearances [mm] (default: %(default)s)")
-    ap.add_argument("--planners", default=",".join(MAIN_PLANNERS),
+    ap.add_argument("--planners", type=argtypes.name_list, default=",".join(MAIN_PLANNERS),
                     help="comma-separated planner display names (default: %(default)s)")
     ap.add_argument("--experiment", default="roadway-transport",
                     help="comma-separated experiments, or 'all' (default: %(default)s)")
-    ap.add_argument("--runs", type=int, default=None, help="runs per planner and clearance "
-                    "(default: the problem's)")
-    ap.add_argument("--time", type=float, default=None, help="s per run (default: the "
-                    "problem's)")
-    ap.add_argument("--seed", type=int, default=1, help="campaign seed (default 1)")
-    ap.add_argument("--jobs", type=int, default=1, help="shards at once (default 1)")
+    ap.add_argument("--runs", type=argtypes.positive_int, default=None,
+                    help="runs per planner and clearance (default: the problem's)")
+    ap.add_argument("--time", type=argtypes.positive_float, default=None,
+                    help="s per run (default: the problem's)")
+    ap.add_argument("--seed", type=argtypes.seed, default=1, help="campaign seed (default 1)")
+    ap.add_argument("--jobs", type=argtypes.positive_int, default=1,
+                    help="shards at once (default 1)")
     ap.add_argument("--out", required=True, help="output directory (new or empty)")
     ap.add_argument("--force", action="store_true",
                     help="replace this tool's own earlier outputs in --out")
