@@ -121,10 +121,13 @@ def test_a_capsule_is_written_as_three_shapes_and_read_back_as_one(tmp_path):
         np.testing.assert_allclose(back.size, mine.size, rtol=0, atol=0)
 
 
-def _problem_with(tmp_path: Path, scene_file: Path, mode: str | None, *, keep=True) -> Path:
+def _problem_with(tmp_path: Path, scene_file: Path, mode: str | None, *, keep=True,
+                  contacts=True) -> Path:
     data = yaml.safe_load(ROADWAY.read_text())
     if not keep:
         data["scene"]["obstacles"] = []
+    if not contacts:  # the task's supports are obstacles a replacing scene may not hold
+        data["task"].pop("contacts", None)
     data["scene"]["point_cloud"] = None
     data["scene"]["moveit_scene"] = (str(scene_file) if mode is None
                                      else {"file": str(scene_file), "mode": mode})
@@ -164,7 +167,10 @@ def test_add_mode_adds_and_refuses_a_name_used_twice(tmp_path):
     with pytest.raises(ProblemError, match=r"clash\.scene: line 6: object 'drill_mast': the "
                                            r"name is used twice"):
         load_problem(_problem_with(tmp_path, clash, "add"))
-    replaced = load_problem(_problem_with(tmp_path, clash, "replace"))
+    with pytest.raises(ProblemError, match=r"task\.contacts\.lift_support\[0\]: 'bin_floor' is "
+                                           r"not an obstacle"):
+        load_problem(_problem_with(tmp_path, clash, "replace"))
+    replaced = load_problem(_problem_with(tmp_path, clash, "replace", contacts=False))
     assert [o.name for o in replaced.scene.obstacles] == ["drill_mast"]
 
 
