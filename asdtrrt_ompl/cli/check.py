@@ -27,7 +27,8 @@ def check_command(args) -> int:
             raise UsageError(f"{args.problem}: --clearance applies to roadway problems (a 2-D "
                              "map has no safety section)")
         return _check_plane2d(args.problem)
-    return _check_roadway(args.problem, getattr(args, "clearance", None))
+    return _check_roadway(args.problem, getattr(args, "clearance", None),
+                          getattr(args, "robot_urdf", None))
 
 
 def _check_plane2d(path) -> int:
@@ -62,7 +63,7 @@ def _check_plane2d(path) -> int:
     return 0
 
 
-def _check_roadway(path, clearance: float | None = None) -> int:
+def _check_roadway(path, clearance: float | None = None, robot_urdf=None) -> int:
     import numpy as np
 
     from asdtrrt_ompl.collision.nearest import pair_clearances
@@ -73,7 +74,7 @@ def _check_roadway(path, clearance: float | None = None) -> int:
     from asdtrrt_ompl.task.segments import task_segments
     from asdtrrt_ompl.task.straight import least_on_chords, straight_segment
 
-    problem = load_problem(path)
+    problem = load_problem(path, robot_urdf=robot_urdf)
     if clearance is not None:
         problem = with_clearance(problem, clearance)
     world = build_world(problem)
@@ -82,7 +83,9 @@ def _check_roadway(path, clearance: float | None = None) -> int:
     print(f"problem  {problem.name}  ({problem.file})")
     print(f"robot    {rs.name}: {len(rs.joints)} joints "
           f"({', '.join(f'{j.name}:{j.joint_type[0].upper()}' for j in rs.joints)}), "
-          f"mount at {np.round(np.array(rs.mount_xyz) * 1000).astype(int).tolist()} mm")
+          + (f"from {rs.urdf.urdf}" + (f" + {rs.urdf.srdf.name}" if rs.urdf.srdf else "")
+             + ", first joint at" if rs.urdf is not None else "mount at")
+          + f" {np.round(np.array(rs.mount_xyz) * 1000).astype(int).tolist()} mm")
     for j in rs.joints:
         unit, scale = ("deg", 180 / np.pi) if j.joint_type == "revolute" else ("mm", 1000)
         print(f"         {j.name:3s} [{j.lower * scale:8.1f}, {j.upper * scale:8.1f}] {unit}, "

@@ -3,7 +3,8 @@
 Written into ``--out`` (created if missing; a file already there is never replaced):
 
 ==================================  ======================================================
-``robot.urdf``                      the arm without the pipe, with nominal inertials
+``robot.urdf``                      the arm without the pipe, with nominal inertials (a
+                                    URDF arm: its own URDF as given, and its SRDF)
 ``robot.srdf``                      virtual joint, group ``arm``, end effector ``gripper``,
                                     distinct key poses as group states, the body pairs not
                                     to check (:mod:`asdtrrt_ompl.model.moveit`)
@@ -129,8 +130,17 @@ def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stde
             states[kp.name] = kp.q
     tmp = staging_dir(out, "export")
     try:
-        export_urdf(robot, tmp / "robot.urdf")
-        export_srdf(robot, tmp / "robot.srdf", states)
+        arm = problem.robot.urdf
+        if arm is None:
+            export_urdf(robot, tmp / "robot.urdf")
+            export_srdf(robot, tmp / "robot.srdf", states)
+        else:
+            # A URDF arm is exported as given (its SRDF too, if it has one).
+            write_atomic(tmp / "robot.urdf", arm.urdf.read_text())
+            if arm.srdf is not None:
+                write_atomic(tmp / "robot.srdf", arm.srdf.read_text())
+            else:
+                warn(f"export: {arm.urdf.name} has no SRDF beside it; robot.srdf not written")
         write_atomic(tmp / "kinematics.yaml", kinematics_yaml(robot))
         write_atomic(tmp / "ompl_planning.yaml", ompl_planning_yaml(robot))
         export_pipe_urdf(robot, tmp / "pipe.urdf")
@@ -147,7 +157,7 @@ def export_command(args) -> int:
     """Write the files of the module docstring into ``args.out``."""
     from asdtrrt_ompl.problem.roadway import load_problem
 
-    problem = load_problem(args.problem)
+    problem = load_problem(args.problem, robot_urdf=getattr(args, "robot_urdf", None))
     out = Path(args.out)
     refuse_existing(out, FILES, "export")
     written = write_export(problem, out)

@@ -60,6 +60,14 @@ def _command(sub, name: str, func, help: str, description: str, *,
     return p
 
 
+def _robot_urdf(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot-urdf", default=None, metavar="FILE.urdf",
+                   help="replace the problem's arm by this URDF arm (six joints from the root "
+                        "link to the link 'tcp', the pipe held by 'gripper'; the SRDF beside "
+                        "it, FILE.srdf, disables collision pairs; accelerations and payload "
+                        "stay the problem's)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from asdtrrt_ompl import __version__
 
@@ -74,6 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
                  "first that is not).")
     p.add_argument("--clearance", type=argtypes.millimetres, default=None, metavar="MM",
                    help=CLEARANCE_HELP + " (roadway problems)")
+    _robot_urdf(p)
     p = _command(sub, "workspace", workspace_command,
                  "Monte Carlo workspace picture (paper Fig 5)",
                  "Sample reachable TCP positions with and without the pipe held level; write "
@@ -88,6 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
                  "joint_limits_pipe_attached.yaml, scene.json, scene_points.npy and "
                  "scene_points.pcd.")
     p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
+    _robot_urdf(p)
     p = _command(sub, "plan", plan_command, "plan and retime the pipe-installation task",
                  "Plan every segment of the task, retime the whole path, re-check it, and "
                  "write trajectory.csv, joint_trajectory.json, summary.json, the pictures and "
@@ -110,6 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "files)")
     p.add_argument("--verbose", action="store_true",
                    help="also print OMPL's Info lines (one per planner run)")
+    _robot_urdf(p)
     p = _command(sub, "view", view_command, "re-create a plan directory's 3-D replay",
                  "Write replay.html (offline, self-contained) from a plan directory's "
                  "trajectory.csv and summary.json and the problem file summary.json names.",

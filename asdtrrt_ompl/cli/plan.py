@@ -36,7 +36,7 @@ def plan_command(args) -> int:
     from asdtrrt_ompl.task.plan import run_task
 
     config = planner_config_or_refuse(args.planner)
-    problem = load_problem(args.problem)
+    problem = load_problem(args.problem, robot_urdf=getattr(args, "robot_urdf", None))
     clearance = getattr(args, "clearance", None)
     if clearance is not None:
         problem = with_clearance(problem, clearance)
@@ -93,10 +93,14 @@ def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_w
     summary = summary_dict(result, config, retime, seed, limit, world)
     # What view compares a --problem with (the file's bytes as planned).
     summary["problem_sha256"] = problem_sha256(args.problem)
+    robot_urdf = getattr(args, "robot_urdf", None)
+    if robot_urdf is not None:       # what view needs to rebuild the same arm
+        summary["robot_urdf"] = str(problem.robot.urdf.urdf)
     command = (f"python -m asdtrrt_ompl plan {args.problem} --planner {args.planner} "
                f"--retime {retime} --seed {seed}"
                + (f" --time {args.time:g}" if getattr(args, "time", None) is not None else "")
                + (f" --clearance {clearance:g}" if clearance is not None else "")
+               + (f" --robot-urdf {robot_urdf}" if robot_urdf is not None else "")
                + f" --out {args.out}")
     _write(outputs, lambda d: (write_outputs(d, result, world, summary),
                                write_command(d, command)))

@@ -138,7 +138,8 @@ def replay_of_directory(directory: str | Path, problem: str | Path | None = None
     summary = _summary(directory)
     args = type("Args", (), {"problem": problem})()
     problem_path = _problem_path(args, directory, summary)
-    problem = load_problem(problem_path)
+    urdf = summary.get("robot_urdf")          # a plan made with --robot-urdf
+    problem = load_problem(problem_path, robot_urdf=urdf if isinstance(urdf, str) else None)
     robot, scene = build_robot(problem), build_scene(problem)
 
     csv_path = directory / "trajectory.csv"

@@ -48,7 +48,6 @@ from typing import NamedTuple
 import numpy as np
 
 from asdtrrt_ompl.errors import CarryMapError
-from asdtrrt_ompl.model.wrist_batch import PipeLevelWrist
 
 #: Default bounds of φ [rad]: π (gripper down) to 3π/2 (gripper facing the +y wall) with
 #: a quarter turn of margin on each side.
@@ -121,11 +120,15 @@ class WristBranch:
     q6_ref: float
 
     @classmethod
-    def of(cls, q: Sequence[float]) -> WristBranch:
-        """The branch of configuration ``q`` (its θ5 must not be exactly singular)."""
+    def of(cls, q: Sequence[float], robot=None) -> WristBranch:
+        """The branch of configuration ``q`` (its θ5 must not be exactly singular): the sign
+        of sin θ5, or ``robot.wrist_sign(q)`` when a robot is given (a URDF arm's wrist)."""
         q = np.asarray(q, dtype=float)
-        s5 = math.sin(float(q[4]))
-        return cls(sign=1 if s5 >= 0.0 else -1, q4_ref=float(q[3]), q6_ref=float(q[5]))
+        if robot is not None:
+            sign = robot.wrist_sign(q)
+        else:
+            sign = 1 if math.sin(float(q[4])) >= 0.0 else -1
+        return cls(sign=sign, q4_ref=float(q[3]), q6_ref=float(q[5]))
 
 
 class _LastMotion(NamedTuple):
@@ -164,7 +167,7 @@ class CarrySpace:
         self.branch = branch
         self.low = np.array([*robot.lower[:3], phi_bounds[0]], dtype=float)
         self.high = np.array([*robot.upper[:3], phi_bounds[1]], dtype=float)
-        self.wrist = PipeLevelWrist(robot, self.carry_axis)
+        self.wrist = robot.pipe_level_wrist(self.carry_axis)
         self._branch_args = (branch.sign, branch.q4_ref, branch.q6_ref)
         self.n_maps = 0
         # state bytes -> joint values (None: no solution); read-only, callers get copies.

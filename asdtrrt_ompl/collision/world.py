@@ -35,6 +35,7 @@ from asdtrrt_ompl.collision.safety import PIPE, Clearances, clearances_of
 from asdtrrt_ompl.errors import KeyPoseError, ProblemError
 from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene
+from asdtrrt_ompl.model.urdf_robot import UrdfRobot
 from asdtrrt_ompl.problem.roadway import Problem
 
 
@@ -65,7 +66,7 @@ class World:
     """
 
     problem: Problem
-    robot: Robot
+    robot: Robot | UrdfRobot
     scene: Scene
     free: CollisionChecker
     carried: CollisionChecker
@@ -125,7 +126,10 @@ class World:
 
 
 def lever_arm(robot) -> float:
-    """L [m]: joint 2's axis to the TCP at mid-stroke, √(a2² + d3_mid²) + d6 + tcp_offset."""
+    """L [m]: joint 2's axis to the TCP at mid-stroke, √(a2² + d3_mid²) + d6 + tcp_offset
+    (a URDF arm: its own ``lever_arm()``, the same distances along its chain)."""
+    if robot.spec.urdf is not None:
+        return robot.lever_arm()
     dh = robot.spec.dh
     d3_mid = 0.5 * (robot.lower[2] + robot.upper[2]) + dh[2].d
     return math.hypot(dh[2].a, d3_mid) + dh[5].d + robot.tcp_offset
@@ -146,9 +150,11 @@ def _problem_errors(problem: Problem, where: str):
         raise ProblemError(f"{problem.file}: {prefix}{message}") from None
 
 
-def build_robot(problem: Problem) -> Robot:
-    """The arm of ``problem`` (with its pipe body)."""
+def build_robot(problem: Problem) -> Robot | UrdfRobot:
+    """The arm of ``problem`` (with its pipe body): the DH arm, or the URDF arm."""
     with _problem_errors(problem, "robot"):
+        if problem.robot.urdf is not None:
+            return UrdfRobot(problem.robot, problem.pipe)
         return Robot(problem.robot, problem.pipe)
 
 

@@ -30,6 +30,7 @@ Units are SI throughout (m, rad, s, kg).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -46,6 +47,7 @@ from asdtrrt_ompl.model.kinematics import (
     to_matrix,
     to_se3,
 )
+from asdtrrt_ompl.model.wrist_batch import PipeLevelWrist
 from asdtrrt_ompl.problem.roadway import KeyPose, PipeSpec, RobotSpec
 
 #: Effort limit written into the model and URDF.  The paper gives no actuator torques; the
@@ -233,6 +235,14 @@ class Robot:
         """
         return self._ik.ik_numerical(T_world_tcp, q0, tol=tol, max_iter=max_iter,
                                      damping=damping)
+
+    def wrist_sign(self, q: Sequence[float]) -> int:
+        """The wrist branch of ``q``: the sign of sin θ5 (+1 at θ5 = 0 or π)."""
+        return 1 if math.sin(float(joint_vector(q)[4])) >= 0.0 else -1
+
+    def pipe_level_wrist(self, carry_axis: Sequence[float]) -> PipeLevelWrist:
+        """The batched pipe-level wrist of the carrying space (closed form, eqs (4)-(6))."""
+        return PipeLevelWrist(self, carry_axis)
 
     # -- limits (eq (22)) -------------------------------------------------------------------
     def _derating(self, load_mass: float) -> float:

@@ -97,11 +97,14 @@ def attach_entry(robot, *, attach_at: str = "c1", detach_at: str = "e") -> dict:
 
     T = pipe_grasp_placement(robot)
     pipe = robot.pipe
-    return {"object": GRASP_PIPE, "link": "gripper",
+    urdf_arm = robot.spec.urdf
+    return {"object": GRASP_PIPE,
+            "link": "gripper" if urdf_arm is None else urdf_arm.grasp_frame,
             "pose_in_link": {"xyz": [float(v) + 0.0 for v in T[:3, 3]],
                              "rpy": [float(v) + 0.0
                                      for v in pin.rpy.matrixToRpy(T[:3, :3])]},
-            "touch_links": pipe_touch_links(robot),
+            "touch_links": pipe_touch_links(robot) if urdf_arm is None
+            else robot.pipe_touch_links(),
             "attach_at_key_pose": attach_at, "detach_at_key_pose": detach_at,
             "urdf": PIPE_URDF, "mass_kg": pipe.mass,
             "shape": {"type": "cylinder", "size": [pipe.radius, pipe.length]}}

@@ -165,6 +165,8 @@ def pipe_grasp_placement(robot: Robot) -> np.ndarray:
     """
     if robot.pipe is None:
         raise ValueError("the robot was built without a pipe")
+    if robot.spec.urdf is not None:         # a URDF arm: in its grasp frame's link
+        return robot.pipe_grasp_placement()
     return robot.body_placement("pipe")
 
 

@@ -202,7 +202,9 @@ class ArmEnvironment:
         """(joint id, placement in joint, local point, radius) along every control body (the
         radius grown by the body's margin)."""
         out = []
-        bodies = [b for b in CONTROL_BODIES if b != "pipe" or self.pipe_attached]
+        # A URDF arm names its own bodies (everything but what turns with joint 1 alone).
+        names = getattr(self.robot, "control_bodies", CONTROL_BODIES)
+        bodies = [b for b in names if b != "pipe" or self.pipe_attached]
         for obj in self.robot.collision_model.geometryObjects:
             if obj.name not in bodies:
                 continue

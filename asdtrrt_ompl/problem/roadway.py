@@ -42,6 +42,8 @@ from asdtrrt_ompl.problem.roadway_rules import (
     usable_limits,
     vehicle_fits,
 )
+from asdtrrt_ompl.problem.robot_spec import ArmGeometry, DHRow, JointSpec, RobotSpec
+from asdtrrt_ompl.problem.robot_urdf import urdf_robot_section, with_robot_urdf
 from asdtrrt_ompl.problem.safety import ContactSpec, SafetySpec, read_contacts, read_safety
 from asdtrrt_ompl.problem.units import DEG, MM
 
@@ -49,75 +51,6 @@ JOINT_TYPES = ("revolute", "prismatic")
 OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule")
 _OBSTACLE_SIZE_LEN = {"box": 3, "sphere": 1, "cylinder": 2, "capsule": 2}
 
-
-
-@dataclass(frozen=True)
-class DHRow:
-    """One modified (Craig) DH row: alpha_{i-1} [rad], a_{i-1} [m], d_i [m], theta_i [rad].
-
-    For a revolute joint ``theta`` is the offset added to the joint value; for a prismatic
-    joint ``d`` is.
-    """
-
-    alpha: float
-    a: float
-    d: float
-    theta: float
-    joint_type: str
-
-
-@dataclass(frozen=True)
-class JointSpec:
-    """Limits of one joint, SI (rad or m; rad/s or m/s; rad/s^2 or m/s^2), unloaded."""
-
-    name: str
-    joint_type: str
-    lower: float
-    upper: float
-    max_velocity: float
-    max_acceleration: float
-
-
-@dataclass(frozen=True)
-class ArmGeometry:
-    """Collision bodies of the arm [m] (see ``problems/roadway.yaml`` for the layout)."""
-
-    column_radius: float
-    outer_boom_radius: float
-    outer_boom_length: float
-    inner_boom_radius: float
-    inner_boom_length: float
-    inner_boom_gap: float
-    wrist_radius: float
-    gripper_size: tuple[float, float, float]
-    tcp_offset: float
-
-
-@dataclass(frozen=True)
-class RobotSpec:
-    name: str
-    mount_xyz: tuple[float, float, float]
-    mount_rpy: tuple[float, float, float]
-    dh: tuple[DHRow, ...]
-    joints: tuple[JointSpec, ...]
-    geometry: ArmGeometry
-    payload_capacity: float
-
-    @property
-    def lower(self) -> np.ndarray:
-        return np.array([j.lower for j in self.joints])
-
-    @property
-    def upper(self) -> np.ndarray:
-        return np.array([j.upper for j in self.joints])
-
-    @property
-    def max_velocity(self) -> np.ndarray:
-        return np.array([j.max_velocity for j in self.joints])
-
-    @property
-    def max_acceleration(self) -> np.ndarray:
-        return np.array([j.max_acceleration for j in self.joints])
 
 
 @dataclass(frozen=True)
@@ -221,8 +154,9 @@ def to_display_units(robot: RobotSpec, q) -> np.ndarray:
 
 
 # -- loading ------------------------------------------------------------------------------
-def load_problem(path: str | Path) -> Problem:
-    """Read and validate a roadway problem file.
+def load_problem(path: str | Path, *, robot_urdf: str | Path | None = None) -> Problem:
+    """Read and validate a roadway problem file; ``robot_urdf`` replaces its arm by a URDF
+    arm (``--robot-urdf``, :func:`asdtrrt_ompl.problem.robot_urdf.with_robot_urdf`).
 
     Raises
     ------
@@ -233,7 +167,7 @@ def load_problem(path: str | Path) -> Problem:
     require_kind(top, "roadway", "plan, workspace and export take only roadway problems, "
                                   "check and benchmark/run.py both kinds")
     name = top.string("name")
-    robot = _robot(top.sub("robot"))
+    robot = _robot(top.sub("robot"), base_dir)
     pipe = _pipe(top.sub("pipe"))
     usable_limits(top, robot.joints, robot.payload_capacity, pipe.mass)
     scene = _scene(top.sub("scene"), base_dir)
@@ -244,8 +178,9 @@ def load_problem(path: str | Path) -> Problem:
     safety = read_safety(top, scene)
     bench = _benchmark(top.sub("benchmark"))
     top.reject_unknown()
-    return Problem(name=name, file=Path(path).resolve(), robot=robot, pipe=pipe,
-                   scene=scene, task=task, benchmark=bench, safety=safety)
+    problem = Problem(name=name, file=Path(path).resolve(), robot=robot, pipe=pipe,
+                      scene=scene, task=task, benchmark=bench, safety=safety)
+    return problem if robot_urdf is None else with_robot_urdf(problem, robot_urdf)
 
 
 def _xyz(f: Fields, key: str, default=...) -> tuple[float, float, float]:
@@ -269,7 +204,9 @@ def _sizes(f: Fields, key: str, length: int) -> tuple[float, ...]:
     return tuple(x * MM for x in f.vector(key, length, positive=True, bound=MAX_LENGTH_MM))
 
 
-def _robot(f: Fields) -> RobotSpec:
+def _robot(f: Fields, base_dir: Path) -> RobotSpec:
+    if f.has("urdf"):
+        return urdf_robot_section(f, base_dir)
     name = f.string("name")
     mount = f.sub("mount")
     mount_xyz, mount_rpy = _xyz(mount, "xyz"), _rpy(mount, "rpy")

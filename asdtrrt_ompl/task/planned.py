@@ -101,7 +101,7 @@ def make_segment_setup(world: World, name: str, q_start, q_goal,
     checker = world.checker(attached)
     carry = None
     if attached:
-        carry = CarrySpace(world.robot, world.carry_axis, WristBranch.of(q_start))
+        carry = CarrySpace(world.robot, world.carry_axis, WristBranch.of(q_start, world.robot))
         _, si = setup_carry_space(checker, carry)
         try:
             start, goal = carry.q_to_state(q_start), carry.q_to_state(q_goal)
