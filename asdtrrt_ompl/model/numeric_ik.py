@@ -34,6 +34,10 @@ MAX_ITERATIONS = 200
 #: Damping λ of the least-squares step (J Jᵀ + λ I).
 DAMPING = 1e-8
 
+#: A seed is given up when its error has not halved over this many iterations (it is stuck
+#: on a joint limit or in a local minimum; a converging seed halves it every iteration).
+STALL_WINDOW = 20
+
 #: Longest step [rad or m, infinity norm]: keeps the iteration inside one basin.
 MAX_STEP = 0.5
 
@@ -47,13 +51,18 @@ def clik(model: pin.Model, data: pin.Data, frame_id: int, T: np.ndarray, q0: np.
     """CLIK from ``q0`` to the world pose ``T`` (4x4) of frame ``frame_id``, or None."""
     target = pin.SE3(np.asarray(T[:3, :3], dtype=float), np.asarray(T[:3, 3], dtype=float))
     q = np.clip(np.asarray(q0, dtype=float), lower, upper)
+    history: list[float] = []
     for _ in range(max_iter):
         pin.forwardKinematics(model, data, q)
         oMf = pin.updateFramePlacement(model, data, frame_id)
         fMd = oMf.actInv(target)
         err = pin.log(fMd).vector
-        if float(np.linalg.norm(err)) < tol:
+        size = float(np.linalg.norm(err))
+        if size < tol:
             return q
+        history.append(size)
+        if len(history) > STALL_WINDOW and size > 0.5 * history[-1 - STALL_WINDOW]:
+            return None
         J = pin.computeFrameJacobian(model, data, q, frame_id, pin.LOCAL)
         J = -pin.Jlog6(fMd.inverse()) @ J
         dq = -J.T @ np.linalg.solve(J @ J.T + damping * np.eye(6), err)
@@ -91,5 +100,6 @@ def solve_from_seeds(model: pin.Model, data: pin.Data, frame_id: int, T: np.ndar
     return dedup([q for q in found if q is not None])
 
 
-__all__ = ["DAMPING", "MAX_ITERATIONS", "RANDOM_SEEDS", "SEED", "TOLERANCE", "clik", "dedup",
+__all__ = ["DAMPING", "MAX_ITERATIONS", "RANDOM_SEEDS", "SEED", "STALL_WINDOW", "TOLERANCE",
+           "clik", "dedup",
            "seeds", "solve_from_seeds"]

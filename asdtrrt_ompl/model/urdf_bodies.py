@@ -22,7 +22,8 @@ before the body's joint j, by the triangle inequality along the chain,
 
     R_i = |t_{i+1}|⊥ + sum_{k=i+1}^{j-1} L_k + max |P| + r,
 
-with |t_{i+1}|⊥ the distance of joint i + 1's origin from axis i (constant under the
+(for a body on a prismatic joint j, max |P + s a_j| over the stroke's ends s in place of
+max |P|), with |t_{i+1}|⊥ the distance of joint i + 1's origin from axis i (constant under the
 rotation), L_k the largest distance between the origins of joints k and k + 1 (for a
 prismatic joint k at either end of its stroke, the distance being convex in the stroke).
 All bounds are conservative: no configuration can make a point move farther.
@@ -99,11 +100,16 @@ def link_spans(axes, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
     return out
 
 
-def reach_of(obj: pin.GeometryObject, axes, spans: np.ndarray) -> np.ndarray:
+def reach_of(obj: pin.GeometryObject, axes, spans: np.ndarray, lower: np.ndarray,
+             upper: np.ndarray) -> np.ndarray:
     """R_i (6,) of one body (module docstring)."""
     P, r = hull_points(obj)
     j = int(obj.parentJoint) - 1                # 0-based index of the carrying joint
-    extent = float(np.max(np.linalg.norm(P, axis=1))) + r
+    if axes[j].revolute:
+        extent = float(np.max(np.linalg.norm(P, axis=1))) + r
+    else:   # from the joint's origin the body is slid by the stroke: either end (convex)
+        extent = max(float(np.max(np.linalg.norm(P + v * axes[j].axis, axis=1)))
+                     for v in (lower[j], upper[j])) + r
     R = np.zeros(6)
     for i in range(j + 1):
         if not axes[i].revolute:

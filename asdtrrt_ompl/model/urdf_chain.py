@@ -28,8 +28,11 @@ PRISMATIC_MODELS = ("JointModelPX", "JointModelPY", "JointModelPZ",
 
 
 def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip().splitlines()
-    return text[0] if text else type(exc).__name__
+    """The line that says what went wrong (coal's loader errors start with its source file
+    and say it on a ``message:`` line)."""
+    lines = [s.strip() for s in str(exc).strip().splitlines() if s.strip()]
+    said = [s[len("message:"):].strip() for s in lines if s.startswith("message:")]
+    return said[0] if said else (lines[0] if lines else type(exc).__name__)
 
 
 def load_chain(urdf: Path, joint_names, where: str = "robot.urdf"):

@@ -96,7 +96,7 @@ class UrdfRobot:
                                  arm.srdf is not None, "pipe" if pipe is not None else None,
                                  arm.grasp_frame)
         spans = link_spans(self.kinematics.axes, self.lower, self.upper)
-        self._reach = {o.name: reach_of(o, self.kinematics.axes, spans)
+        self._reach = {o.name: reach_of(o, self.kinematics.axes, spans, self.lower, self.upper)
                        for o in self.collision_model.geometryObjects}
 
     def _collision_model(self, geometry: pin.GeometryModel) -> pin.GeometryModel:
