@@ -69,6 +69,27 @@ class JobRequest:
     no_plots: bool = False
     quiet: bool = False
     verbose: bool = False
+    robot_urdf: Path | None = None
+
+
+def experiment_source(req: JobRequest):
+    """Where workers rebuild the experiments: the problem file, or (``--robot-urdf``) the
+    problem with its arm replaced."""
+    from asdtrrt_ompl.bench.problem_file import robot_source_argument
+    from asdtrrt_ompl.bench.spec import ExperimentSource
+
+    if req.robot_urdf is None:
+        return ExperimentSource(argument=str(req.problem.resolve()))
+    return ExperimentSource(loader="asdtrrt_ompl.bench.problem_file:load_experiments_with_robot",
+                            argument=robot_source_argument(req.problem, req.robot_urdf))
+
+
+def robot_record(req: JobRequest) -> dict:
+    """The manifest's record of ``--robot-urdf`` (nothing without it)."""
+    if req.robot_urdf is None:
+        return {}
+    return {"robot urdf": str(Path(req.robot_urdf).resolve()),
+            "robot urdf sha256": sha256(Path(req.robot_urdf))}
 
 
 @dataclass(frozen=True)
@@ -214,6 +235,9 @@ def resolve(req: JobRequest, defaults: ProtocolDefaults, previous: dict | None,
 
     if previous["problem sha256"] != problem_sha:
         raise differs(f"the content of {req.problem}")
+    recorded_arm = {k: previous[k] for k in ("robot urdf", "robot urdf sha256") if k in previous}
+    if recorded_arm != robot_record(req):
+        raise differs("the arm (--robot-urdf and its content)")
     if previous["equal time"]:
         raise UsageError(f"--resume: the campaign in {where} is an --equal-time campaign, "
                          "which cannot be extended")
@@ -291,12 +315,13 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     from asdtrrt_ompl.bench.campaign import Campaign, connect, quiet_ompl, run_campaign
     from asdtrrt_ompl.bench.equal_time import run_equal_time
     from asdtrrt_ompl.bench.problem_file import load_experiments
-    from asdtrrt_ompl.bench.spec import ExperimentSource, select_planners
+    from asdtrrt_ompl.bench.spec import select_planners
     from asdtrrt_ompl.bench.summary import ASDTRRT
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
     asked_clearance = dict(req.protocol).get("clearance")
-    defaults, experiments = load_experiments(req.problem, asked_clearance)
+    source = experiment_source(req)
+    defaults, experiments = load_experiments(req.problem, asked_clearance, req.robot_urdf)
     available = load_planner_configs(req.planner_dir or default_planner_dir())
     select_planners(available, req.planners)  # an unknown name is bad input: say so first
     outputs, note = output_dir(req, default_root, follow_ups)
@@ -304,7 +329,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     previous = (outputs.previous or {}).get("meta") if req.resume else None
     job = resolve(req, defaults, previous, sha256(req.problem), available, str(outputs.root))
     if job.protocol.clearance != asked_clearance:   # a resumed campaign's own clearance
-        _, experiments = load_experiments(req.problem, job.protocol.clearance)
+        _, experiments = load_experiments(req.problem, job.protocol.clearance, req.robot_urdf)
     left_out = left_out_runs(outputs, job, [e.name for e in experiments]) if previous else ()
     if left_out and "runs" not in dict(req.protocol):
         # Resuming a stopped campaign: fill what the stop left out, add no new runs.
@@ -326,6 +351,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     outputs.open(meta={
         **meta,  # a resumed campaign's follow-up entries
         "problem": str(req.problem.resolve()), "problem sha256": sha256(req.problem),
+        **robot_record(req),
         "planners": [config_record(c) for c in job.configs],
         **protocol_record(job.protocol), "equal time": req.equal_time,
         "runs": [*job.runs_done, job.protocol.runs],
@@ -341,7 +367,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
         if not req.verbose:
             quiet_ompl()
         base = Campaign(
-            source=ExperimentSource(argument=str(req.problem.resolve())),
+            source=source,
             experiments=tuple(e.name for e in experiments), planners=job.configs,
             protocol=job.protocol, out_dir=str(outputs.root), jobs=req.jobs,
             scheduler=req.scheduler, first_run=job.first_run, missing=left_out,

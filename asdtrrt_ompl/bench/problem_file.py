@@ -10,6 +10,7 @@ Pinocchio and coal.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from asdtrrt_ompl.bench.spec import ProtocolDefaults, RunProtocol
@@ -33,12 +34,13 @@ def problem_kind(path: str | Path) -> str:
                        "'robot', a 2-D map has 'bounds')")
 
 
-def load_experiments(problem_path: str | Path, clearance: float | None = None
+def load_experiments(problem_path: str | Path, clearance: float | None = None,
+                     robot_urdf: str | Path | None = None
                      ) -> tuple[ProtocolDefaults, list[Experiment]]:
     """Read a problem file into its protocol defaults and experiments.
 
     ``clearance`` [mm] replaces a roadway problem's ``safety.clearance`` (``--clearance``,
-    validated as the file's value).
+    validated as the file's value), ``robot_urdf`` its arm (``--robot-urdf``).
 
     Raises
     ------
@@ -52,8 +54,25 @@ def load_experiments(problem_path: str | Path, clearance: float | None = None
         if clearance is not None:
             raise UsageError(f"{problem_path}: --clearance applies to roadway problems (a 2-D "
                              "map has no safety section)")
+        if robot_urdf is not None:
+            raise ProblemError(f"--robot-urdf: {problem_path} is a 2-D map; only a roadway "
+                               "problem has an arm")
         return _plane2d(problem_path)
-    return _roadway(problem_path, clearance)
+    return _roadway(problem_path, clearance, robot_urdf)
+
+
+def robot_source_argument(problem_path: str | Path, robot_urdf: str | Path) -> str:
+    """The argument of :func:`load_experiments_with_robot`: both paths, absolute, as JSON."""
+    return json.dumps({"problem": str(Path(problem_path).resolve()),
+                       "robot_urdf": str(Path(robot_urdf).resolve())})
+
+
+def load_experiments_with_robot(argument: str, clearance: float | None = None
+                                ) -> tuple[ProtocolDefaults, list[Experiment]]:
+    """:func:`load_experiments` of a roadway problem whose arm ``--robot-urdf`` replaces
+    (``argument`` from :func:`robot_source_argument`; the workers' loader)."""
+    spec = json.loads(argument)
+    return load_experiments(spec["problem"], clearance, spec["robot_urdf"])
 
 
 def _defaults(b, quick_runs: int, quick_time_limit: float) -> ProtocolDefaults:
@@ -64,12 +83,13 @@ def _defaults(b, quick_runs: int, quick_time_limit: float) -> ProtocolDefaults:
                             quick_time_limit=quick_time_limit)
 
 
-def _roadway(path, clearance: float | None) -> tuple[ProtocolDefaults, list[Experiment]]:
+def _roadway(path, clearance: float | None, robot_urdf=None
+             ) -> tuple[ProtocolDefaults, list[Experiment]]:
     from asdtrrt_ompl.problem.roadway import load_problem
     from asdtrrt_ompl.problem.safety import with_clearance
     from asdtrrt_ompl.task.roadway import roadway_experiments
 
-    problem = load_problem(path)
+    problem = load_problem(path, robot_urdf=robot_urdf)
     if clearance is not None:
         problem = with_clearance(problem, clearance)
     b = problem.benchmark

@@ -75,6 +75,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    "--scheduler: shards per experiment)")
     p.add_argument("--scheduler", help="Dask distributed scheduler address (tcp://host:port); "
                    "its workers must see the problem at this machine's absolute path")
+    p.add_argument("--robot-urdf", default=None, metavar="FILE.urdf",
+                   help="roadway problems: replace the arm by this URDF arm (as on 'plan'; the "
+                   "SRDF beside it disables collision pairs)")
     p.add_argument("--out", help="output directory (default: results/<problem>/; with --quick "
                    "a new scratch directory under the system's temporary directory)")
     mode = p.add_mutually_exclusive_group()
@@ -103,7 +106,8 @@ def command_line(prog: str, args: argparse.Namespace) -> str:
     for flag, value in (("--planners", args.planners), ("--planner-dir", args.planner_dir),
                         ("--runs", args.runs), ("--time", args.time), ("--seed", args.seed),
                         ("--clearance", args.clearance),
-                        ("--scheduler", args.scheduler), ("--out", args.out)):
+                        ("--scheduler", args.scheduler), ("--robot-urdf", args.robot_urdf),
+                        ("--out", args.out)):
         if value is not None:
             parts += [flag, str(value)]
     if args.jobs != 1:
@@ -183,13 +187,16 @@ def request_of(args: argparse.Namespace) -> JobRequest:
         protocol=tuple((k, v) for k, v in given.items() if v is not None), jobs=args.jobs,
         scheduler=args.scheduler, out=args.out, force=args.force, resume=args.resume,
         quick=args.quick, equal_time=args.equal_time, no_plots=args.no_plots,
-        quiet=args.quiet, verbose=args.verbose)
+        quiet=args.quiet, verbose=args.verbose,
+        robot_urdf=None if args.robot_urdf is None else Path(args.robot_urdf))
 
 
 def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
     request = request_of(args)
     if not request.problem.is_file():
         raise UsageError(f"{request.problem}: file not found")
+    if request.robot_urdf is not None and not request.robot_urdf.is_file():
+        raise UsageError(f"--robot-urdf: file not found: {request.robot_urdf}")
     most = local_job_limit()
     if not request.scheduler and request.jobs > most:
         raise UsageError(f"--jobs {request.jobs}: at most {most} worker processes at once on "

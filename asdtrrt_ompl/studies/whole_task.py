@@ -64,6 +64,7 @@ class TaskTrial:
     time_limit: float
     clearance: float | None = None
     quiet: bool = True
+    robot_urdf: str | None = None
 
     @property
     def global_seed(self) -> int:
@@ -74,7 +75,7 @@ class TaskTrial:
         from asdtrrt_ompl.problem.roadway import load_problem
         from asdtrrt_ompl.problem.safety import with_clearance
 
-        problem = load_problem(self.problem_path)
+        problem = load_problem(self.problem_path, robot_urdf=self.robot_urdf)
         if self.clearance is not None:
             problem = with_clearance(problem, self.clearance)
         emit(trial_row(problem, self.config, self.trial, self.seed, self.time_limit))
@@ -115,7 +116,8 @@ def _lost_row(config, trial: int, seed: int, ended: Isolated) -> dict:
 def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limit: float,
                    should_stop: Callable[[], bool] = lambda: False,
                    report: Callable[[str], None] | None = None,
-                   first_trial: int = 0, clearance: float | None = None) -> pd.DataFrame:
+                   first_trial: int = 0, clearance: float | None = None,
+                   robot_urdf: str | None = None) -> pd.DataFrame:
     """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
     ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
     retiming, eqs (19)-(20), of the same joint path), planning_time [s], and for a failure
@@ -126,7 +128,8 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
     :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is polled before
     every trial, ``report`` gets one line per finished trial.  Trials are numbered from
     ``first_trial`` (a resumed campaign continues the numbering and seeds).  ``clearance``
-    [mm] replaces the problem's ``safety.clearance`` (the campaign's).
+    [mm] replaces the problem's ``safety.clearance`` (the campaign's); ``robot_urdf`` its
+    arm (``--robot-urdf``).
     """
     rows = []
     path = str(Path(problem_path).resolve())
@@ -136,7 +139,7 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
             if should_stop():
                 return pd.DataFrame(rows)
             ended = run_isolated(TaskTrial(path, config, trial, trial_seed, time_limit,
-                                           clearance),
+                                           clearance, robot_urdf=robot_urdf),
                                  trial_deadline(time_limit), should_stop)
             row = ended.results[0] if ended.results else _lost_row(config, trial, trial_seed,
                                                                    ended)
@@ -262,14 +265,14 @@ def _percent(mine: float, peer: float) -> str:
 def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
                         time_limit: float, should_stop: Callable[[], bool] = lambda: False,
                         report: Callable[[str], None] | None = None, first_trial: int = 0,
-                        previous: pd.DataFrame | None = None, clearance: float | None = None
-                        ) -> tuple[pd.DataFrame, str]:
+                        previous: pd.DataFrame | None = None, clearance: float | None = None,
+                        robot_urdf: str | None = None) -> tuple[pd.DataFrame, str]:
     """Run the whole task per planner (:func:`run_whole_task`) for trials ``first_trial`` …
     and return ``(table, Markdown)``: every trial (``previous`` ones first, as
     ``task_runs.csv`` holds them) and the Table 3 layout of them."""
     table = run_whole_task(str(problem), configs, trials, seed, time_limit,
                            should_stop=should_stop, report=report, first_trial=first_trial,
-                           clearance=clearance)
+                           clearance=clearance, robot_urdf=robot_urdf)
     if previous is not None and len(previous):
         table = pd.concat([previous, table], ignore_index=True)
     if not len(table):
@@ -306,7 +309,9 @@ class WholeTask(FollowUp):
             done.request.problem, task_planners(done.job.configs), trials,
             protocol.seed, protocol.time_limit, should_stop=done.should_stop,
             report=done.say, first_trial=first, previous=previous,
-            clearance=protocol.clearance)
+            clearance=protocol.clearance,
+            robot_urdf=None if done.request.robot_urdf is None
+            else str(Path(done.request.robot_urdf).resolve()))
         write_csv(outputs, TASK_RUNS, table)
         if len(table):
             outputs.set_meta(**{TRIALS_KEY: int(table["trial"].max()) + 1})
