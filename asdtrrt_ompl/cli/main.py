@@ -92,6 +92,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=argtypes.seed, default=0,
                    help="random seed of the sampling (default: %(default)s)")
     p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
+    _robot_urdf(p)
     p = _command(sub, "export", export_command, "write the arm, pipe and scene for ROS / MoveIt",
                  "Write robot.urdf (no pipe), robot.srdf, pipe.urdf, joint_limits.yaml, "
                  "joint_limits_pipe_attached.yaml, scene.json, scene_points.npy and "

@@ -23,7 +23,7 @@ def workspace_command(args) -> int:
     from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
     from asdtrrt_ompl.problem.roadway import load_problem
 
-    problem = load_problem(args.problem)
+    problem = load_problem(args.problem, robot_urdf=getattr(args, "robot_urdf", None))
     robot = build_robot(problem)
     out = Path(args.out)
     refuse_existing(out, FILES, "workspace")
