@@ -171,10 +171,12 @@ CHECKERS = ("free", "carried", "grasp_line", "lift_line", "place_line")
 GRIPPER = "gripper"
 
 
-def contact_exemptions(problem) -> dict[str, tuple[tuple[str, str], ...]]:
-    """The exempt pairs of each line checker (module docstring)."""
+def contact_exemptions(problem, robot=None) -> dict[str, tuple[tuple[str, str], ...]]:
+    """The exempt pairs of each line checker (module docstring); the gripper is a URDF arm's
+    ``gripper_bodies`` (the bodies of its grasp frame's link)."""
     contacts = problem.task.contacts
-    return {"grasp_line": ((GRIPPER, GRASP_PIPE),),
+    grippers = getattr(robot, "gripper_bodies", (GRIPPER,))
+    return {"grasp_line": tuple((g, GRASP_PIPE) for g in grippers),
             "lift_line": tuple((PIPE, n) for n in contacts.lift_support),
             "place_line": tuple((PIPE, n) for n in contacts.place_support)}
 
@@ -191,7 +193,7 @@ def build_world(problem: Problem) -> World:
     robot = build_robot(problem)
     scene = build_scene(problem)
     clearances = clearances_of(problem)
-    exempt = contact_exemptions(problem)
+    exempt = contact_exemptions(problem, robot)
     # A robot body that overlaps a scene object in every configuration (a mount inside an
     # obstacle), or keeps less than its clearance, is a fault of the problem file: say so in
     # one line.

@@ -101,9 +101,13 @@ class UrdfRobot:
 
     def _collision_model(self, geometry: pin.GeometryModel) -> pin.GeometryModel:
         gm = pin.GeometryModel()
-        for o in geometry.geometryObjects:
-            if o.parentJoint > 0:                  # the root link's bodies never move
-                gm.addGeometryObject(pin.GeometryObject(o))
+        objects = [o for o in geometry.geometryObjects if o.parentJoint > 0]   # the root
+        links = [self.model.frames[o.parentFrame].name for o in objects]       # link's never move
+        for o, link in zip(objects, links, strict=True):
+            copy = pin.GeometryObject(o)
+            if links.count(link) == 1:             # a link of one body: named as the link
+                copy.name = link
+            gm.addGeometryObject(copy)
         if self.pipe is not None:
             # Cylinder along its local z; Ry(90) turns it onto the TCP's x (the pipe axis).
             M = to_se3(self._tip @ np.block([[rot_y(0.5 * math.pi), np.zeros((3, 1))],
@@ -117,6 +121,15 @@ class UrdfRobot:
     @property
     def geometry_names(self) -> tuple[str, ...]:
         return tuple(o.name for o in self.collision_model.geometryObjects)
+
+    @property
+    def gripper_bodies(self) -> tuple[str, ...]:
+        """The bodies that close on the pipe at the grasp: those of the grasp frame's link
+        (or, if it has none, every body of the last joint)."""
+        grasp = self.arm.grasp_frame
+        objs = [o for o in self.collision_model.geometryObjects if o.name != "pipe"]
+        own = tuple(o.name for o in objs if self.model.frames[o.parentFrame].name == grasp)
+        return own or tuple(o.name for o in objs if o.parentJoint == 6)
 
     @property
     def control_bodies(self) -> tuple[str, ...]:

@@ -30,7 +30,7 @@ def test_check_with_the_exported_arm_passes(exported, capsys):
     assert main(["check", str(ROADWAY), "--robot-urdf", str(exported / "robot.urdf")]) == 0
     out = capsys.readouterr().out
     assert f"from {exported / 'robot.urdf'} + robot.srdf" in out
-    assert "check passed: every key pose is reachable and collision-free" in out
+    assert "check passed: every key pose is reachable and keeps its clearance" in out
 
 
 def test_export_with_a_urdf_arm_writes_it_as_given(exported, tmp_path, capsys):

@@ -240,3 +240,25 @@ def test_an_arm_that_cannot_carry_level_gets_a_one_line_reason(roadway_path, tmp
     line = str(info.value)
     assert "\n" not in line and reason in line and "pipe-level carrying space" in line
     assert line.startswith(f"{problem.file}: robot.urdf: ")
+
+
+def test_checkers_require_the_same_distances_as_the_dh_arms(roadway_world, urdf_world):
+    """At the problem's safety section: every pair of every checker requires what the DH
+    arm's same pair requires, and the task's contacts are exempt in the same checkers."""
+    ur = urdf_world.robot
+
+    def body(name: str) -> str:
+        return name if name == "pipe" or not ur.collision_model.existGeometryName(name) \
+            else ur.link_of(name)
+
+    assert urdf_world.clearances == roadway_world.clearances
+    assert not roadway_world.clearances.is_zero
+    for name in ("free", "carried", "grasp_line", "lift_line", "place_line"):
+        a, b = roadway_world.checker_named(name), urdf_world.checker_named(name)
+        for pairs, req in (("self_pairs", "self_required"), ("env_pairs", "env_required")):
+            want = {frozenset(p): r for p, r in zip(getattr(a, pairs), getattr(a, req),
+                                                    strict=True)}
+            got = {frozenset(map(body, p)): r for p, r in zip(getattr(b, pairs),
+                                                              getattr(b, req), strict=True)}
+            assert got == want, (name, pairs)
+        assert {tuple(map(body, p)) for p in b.exempt} == set(a.exempt), name
