@@ -42,6 +42,8 @@ TOOL = "asdtrrt bench"
 #: its follow-ups' files.
 FILES = ("benchmark.db", "summary.csv", "summary.md", "command.txt")
 DIRS = ("logs", "plots")
+#: Where a roadway family's job writes its scenes (the workers read them there).
+SCENES = "scenes"
 _HINT = ("give a new or empty directory, --force to replace this tool's earlier outputs "
          "there, or --resume to add runs to its campaign")
 
@@ -147,6 +149,8 @@ class FollowUp(abc.ABC):
 
     #: Files it writes into the output directory.
     files: tuple[str, ...] = ()
+    #: Its section leads ``summary.md`` (before the campaign's tables) instead of following.
+    leads: bool = False
 
     def process_seed(self, job: Job, meta: dict) -> int | None:
         """OMPL's global seed the job's process must have for this work, or None.
@@ -180,15 +184,18 @@ def sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def layout(follow_ups: Sequence[FollowUp] = ()) -> Layout:
-    """Where a job with ``follow_ups`` writes."""
-    return Layout(files=FILES + tuple(f for fu in follow_ups for f in fu.files), dirs=DIRS)
+def layout(follow_ups: Sequence[FollowUp] = (), dirs: tuple[str, ...] = ()) -> Layout:
+    """Where a job with ``follow_ups`` writes (and in ``dirs``: a family's ``scenes``)."""
+    return Layout(files=FILES + tuple(f for fu in follow_ups for f in fu.files),
+                  dirs=DIRS + dirs)
 
 
 def output_dir(req: JobRequest, default_root: str | Path | None = None,
                follow_ups: Sequence[FollowUp] = ()) -> tuple[OutputDir, str]:
     """The job's output directory (not checked yet) and a note for the user."""
-    where = layout(follow_ups)
+    from asdtrrt_ompl.bench.problem_file import problem_kind
+
+    where = layout(follow_ups, (SCENES,) if problem_kind(req.problem) == "family" else ())
     stem = req.problem.stem + ("-equal-time" if req.equal_time else "")
     if req.out:
         mode = "force" if req.force else "resume" if req.resume else "new"
@@ -314,14 +321,17 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     bad input found late, 128 + signal when stopped)."""
     from asdtrrt_ompl.bench.campaign import Campaign, connect, quiet_ompl, run_campaign
     from asdtrrt_ompl.bench.equal_time import run_equal_time
-    from asdtrrt_ompl.bench.problem_file import load_experiments
+    from asdtrrt_ompl.bench.problem_file import family_source, load_experiments
     from asdtrrt_ompl.bench.spec import select_planners
     from asdtrrt_ompl.bench.summary import ASDTRRT
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
     asked_clearance = dict(req.protocol).get("clearance")
     source = experiment_source(req)
-    defaults, experiments = load_experiments(req.problem, asked_clearance, req.robot_urdf)
+    defaults, experiments = load_experiments(req.problem, asked_clearance, req.robot_urdf,
+                                             quick=req.quick)
+    if not req.planners and defaults.planners:  # the problem's own default set
+        req = replace(req, planners=",".join(defaults.planners))
     available = load_planner_configs(req.planner_dir or default_planner_dir())
     select_planners(available, req.planners)  # an unknown name is bad input: say so first
     outputs, note = output_dir(req, default_root, follow_ups)
@@ -329,7 +339,8 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     previous = (outputs.previous or {}).get("meta") if req.resume else None
     job = resolve(req, defaults, previous, sha256(req.problem), available, str(outputs.root))
     if job.protocol.clearance != asked_clearance:   # a resumed campaign's own clearance
-        _, experiments = load_experiments(req.problem, job.protocol.clearance, req.robot_urdf)
+        _, experiments = load_experiments(req.problem, job.protocol.clearance, req.robot_urdf,
+                                          quick=req.quick)
     left_out = left_out_runs(outputs, job, [e.name for e in experiments]) if previous else ()
     if left_out and "runs" not in dict(req.protocol):
         # Resuming a stopped campaign: fill what the stop left out, add no new runs.
@@ -343,7 +354,8 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     seeds = [s for s in (f.process_seed(job, meta) for f in follow_ups) if s is not None]
     if seeds:
         seed_global_rng(seeds[0])
-    check_experiments(experiments)
+    if not defaults.experiments_checked:
+        check_experiments(experiments)
     if req.equal_time and not any(c.display_name == ASDTRRT for c in job.configs):
         raise UsageError(f"--equal-time needs the planner {ASDTRRT} in --planners")
     if req.scheduler:
@@ -366,6 +378,8 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
         outputs.write_text("command.txt", "\n".join([*job.commands, command]) + "\n")
         if not req.verbose:
             quiet_ompl()
+        source = family_source(req.problem, req.quick, lambda name, text: outputs.write_text(
+            f"{SCENES}/{name}", text)) or source
         base = Campaign(
             source=source,
             experiments=tuple(e.name for e in experiments), planners=job.configs,
@@ -451,14 +465,17 @@ def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command
         make_plots(db, out / "plots", claim=outputs.claim)
     if not stopped:
         kind = problem_kind(req.problem)
-        sections = [text for f in follow_ups if f.wanted(req, kind) and (text := f.run(done))]
+        done_sections = [(f.leads, text) for f in follow_ups
+                         if f.wanted(req, kind) and (text := f.run(done))]
+        sections = [text for leads, text in done_sections if not leads]
+        leading = [text for leads, text in done_sections if leads]
         if stop.flag.is_set():  # stopped during the follow-ups: their sections are partial
             info = replace(info, stopped=True)
             sections.append("(stopped by a signal during this work: the sections above hold "
                             "what finished)")
-        if sections:
+        if sections or leading:
             outputs.write_text("summary.md", summary_document(info, summary, runs_df,
-                                                              failures, sections))
+                                                              failures, sections, leading))
     for _, message, _ in dict.fromkeys(result.errors):
         say(f"error: {message}")
     say(f"wrote {out}/ (benchmark.db: {len(runs_df)} runs)")
@@ -469,6 +486,6 @@ def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command
     return 1 if failures else 0
 
 
-__all__ = ["DIRS", "FILES", "TOOL", "FinishedJob", "FollowUp", "Job", "JobRequest",
+__all__ = ["DIRS", "FILES", "SCENES", "TOOL", "FinishedJob", "FollowUp", "Job", "JobRequest",
            "check_experiments", "config_record", "layout", "left_out_runs", "output_dir",
            "resolve", "run_counts", "run_job", "write_csv"]

@@ -82,7 +82,8 @@ def protocol_line(info: CampaignInfo) -> str:
 
 
 def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFrame,
-                     failures: Iterable[str] = (), sections: Sequence[str] = ()) -> str:
+                     failures: Iterable[str] = (), sections: Sequence[str] = (),
+                     leading: Sequence[str] = ()) -> str:
     """The text of ``summary.md``.
 
     Parameters
@@ -96,13 +97,17 @@ def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFra
         Shards that failed (one line each).
     sections : sequence of str
         Sections (Markdown, each with its heading) the job's follow-ups added.
+    leading : sequence of str
+        Follow-up sections that go before the campaign's tables (a family's report).
     """
     md = [f"# Benchmark: {info.problem_name}", "", f"Command: `{info.command}`", ""]
     if info.earlier:
         md += ["Runs added to the campaign of: "
                + "; ".join(f"`{c}`" for c in info.earlier), ""]
-    md += [protocol_line(info), "",
-          "Statistics over successful (exact) runs; successes over all runs.", "",
+    md += [protocol_line(info), ""]
+    for section in leading:
+        md += [section, "", "## Every experiment", ""]
+    md += ["Statistics over successful (exact) runs; successes over all runs.", "",
           summary_markdown(summary), "", "## Targets (fixed in advance, never tuned)", "",
           "```", *check_targets(runs, equal_time=info.equal_time), "```"]
     failures = list(failures)

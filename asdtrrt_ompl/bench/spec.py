@@ -127,12 +127,19 @@ class ProtocolDefaults:
         The paper's initial step S0, in the problem's state units (m or mm).
     quick_runs, quick_time_limit : int, float
         The ``--quick`` preset (small enough for CI).
+    experiments_checked : bool
+        Every experiment was already set up once while loading (a roadway family's
+        validation does it), so the job need not check them again.
+    planners : tuple of str
+        The display names run when the command line names none (empty: every planner file).
     """
 
     protocol: RunProtocol
     initial_step: float
     quick_runs: int
     quick_time_limit: float
+    experiments_checked: bool = False
+    planners: tuple[str, ...] = ()
 
     def quick(self) -> RunProtocol:
         """The protocol with the quick preset's runs and time limit."""

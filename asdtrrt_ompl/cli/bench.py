@@ -207,12 +207,13 @@ def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
     if request.resume and request.equal_time:
         raise UsageError("--resume cannot extend an --equal-time campaign (its peers' limits "
                          "come from the first phase's median); start a new one")
+    from asdtrrt_ompl.studies.family_followup import FamilyReport
     from asdtrrt_ompl.studies.whole_task import WholeTask
 
     return run_job(request, command_line(command_prog, args), stop,
                    say=lambda line: print(f"{prog}: {line}", file=sys.stderr),
                    default_root=default_root,
-                   follow_ups=(WholeTask(enabled=not args.no_task),))
+                   follow_ups=(WholeTask(enabled=not args.no_task), FamilyReport()))
 
 
 __all__ = ["SWITCHES", "add_arguments", "bench_command", "build_parser", "command_line",

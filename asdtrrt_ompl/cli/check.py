@@ -1,4 +1,5 @@
-"""The ``check`` command: validate a problem file (roadway or 2-D map) and summarise it.
+"""The ``check`` command: validate a problem file (roadway, 2-D map or roadway family) and
+summarise it.
 
 A roadway problem is summarised (robot, pipe, scene) and every key pose is solved and
 checked; a 2-D map's bounds, obstacles, start and goal are shown with the clearance of start
@@ -20,15 +21,35 @@ def check_command(args) -> int:
     """
     from asdtrrt_ompl.bench import problem_kind
 
-    if problem_kind(args.problem) == "plane2d":
-        if getattr(args, "clearance", None) is not None:
-            from asdtrrt_ompl.errors import UsageError
+    kind = problem_kind(args.problem)
+    if kind in ("plane2d", "family") and getattr(args, "clearance", None) is not None:
+        from asdtrrt_ompl.errors import UsageError
 
-            raise UsageError(f"{args.problem}: --clearance applies to roadway problems (a 2-D "
-                             "map has no safety section)")
+        raise UsageError(f"{args.problem}: --clearance applies to roadway problems (a 2-D "
+                         "map or a family file has no safety section of its own)")
+    if kind == "plane2d":
         return _check_plane2d(args.problem)
+    if kind == "family":
+        return _check_family(args.problem)
     return _check_roadway(args.problem, getattr(args, "clearance", None),
                           getattr(args, "robot_urdf", None))
+
+
+def _check_family(path) -> int:
+    """A roadway family file: its fields and base (the scenes are checked as they are
+    drawn, by ``family`` and the benchmark)."""
+    from asdtrrt_ompl.problem.family import load_family
+    from asdtrrt_ompl.problem.family_draw import read_base
+
+    spec = load_family(path)
+    read_base(spec)
+    print(f"family   {spec.name}  ({spec.file}): {spec.count} scenes from seed {spec.seed}, "
+          f"base {spec.base.name}, bracket sides {', '.join(spec.sides)}")
+    for key, (lo, hi) in spec.ranges:
+        print(f"range    {key:24s} [{lo:g}, {hi:g}]")
+    print(f"check passed: the family file is valid; 'family {path} --out DIR' draws and "
+          "checks its scenes")
+    return 0
 
 
 def _check_plane2d(path) -> int:
@@ -101,10 +122,9 @@ def _check_roadway(path, clearance: float | None = None, robot_urdf=None) -> int
           f"{len(scene.obstacles)} primitives, {len(scene.points)} cloud points")
     print(f"safety   {describe(problem.safety)} (+{world.clearances.pipe_allowance * 1000:.1f}"
           f" mm for the held pipe's swing); contacts exempt on their lines only")
-    failures = []
+    failures = world.key_pose_failures()
     for kp in world.key.values():
         if kp.q is None:
-            failures.append(f"key pose {kp.name}: {kp.reason}")
             print(f"task     {kp.name:5s} FAILED: {kp.reason}")
             continue
         checker = world.checker_named(kp.checker)

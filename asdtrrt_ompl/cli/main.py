@@ -1,4 +1,4 @@
-"""Command line: ``python -m asdtrrt_ompl {check,workspace,export,plan,view} ...``.
+"""Command line: ``python -m asdtrrt_ompl {check,workspace,export,plan,view,family,bench} ...``.
 
 Also installed as the console script ``asdtrrt``.  Bad input ends in one line on stderr
 naming the file and the field, with exit status 2; a failed check or plan exits 1; Ctrl-C
@@ -16,6 +16,7 @@ from asdtrrt_ompl.cli.bench import add_arguments as add_bench_arguments
 from asdtrrt_ompl.cli.bench import bench_command
 from asdtrrt_ompl.cli.check import check_command
 from asdtrrt_ompl.cli.export import export_command
+from asdtrrt_ompl.cli.family import family_command
 from asdtrrt_ompl.cli.plan import plan_command
 from asdtrrt_ompl.cli.signals import Stopped, stop_on_signals
 from asdtrrt_ompl.cli.view import view_command
@@ -131,6 +132,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="problem file (default: the one summary.json names)")
     p.add_argument("--out", default=None, metavar="FILE.html",
                    help="page to write (default: DIR/replay.html; never replaced)")
+    p = _command(sub, "family", family_command, "draw a roadway family and write its scenes",
+                 "Draw the scenes of a roadway family file (problems/roadway-family.yaml) from "
+                 "its seed, redraw any whose key poses are unreachable or in collision, and "
+                 "write each as an ordinary roadway problem file plus family.json (drawn "
+                 "parameters, corridor opening, redraws).  Same file, same bytes.")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output directory (new or empty)")
+    p.add_argument("--count", type=argtypes.positive_int, default=None,
+                   help="only the first N scenes (default: the family's count)")
+    p.add_argument("--quiet", action="store_true", help="no line per scene")
     p = _command(sub, "bench", bench_command,
                  "benchmark planners on a problem with OMPL (benchmark/run.py)",
                  "Run the problem's benchmark campaign (the paper's protocol; --quick for its "

@@ -101,6 +101,11 @@ class World:
             raise KeyPoseError(self.source, k.name, k.reason)
         return np.array(k.q, dtype=float)
 
+    def key_pose_failures(self) -> list[str]:
+        """``"key pose <name>: <reason>"`` of every key pose without a valid configuration,
+        in task order (what ``check`` reports; empty when the task can be planned)."""
+        return [f"key pose {k.name}: {k.reason}" for k in self.key.values() if k.q is None]
+
     def require_key_poses(self) -> World:
         """This world, if every key pose has a configuration.
 

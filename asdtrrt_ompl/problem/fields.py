@@ -34,8 +34,9 @@ MAX_INTEGER = 2**53
 SHOWN_CHARS = 80
 
 #: The top-level key that tells each kind of problem file (see :func:`problem_kind_of`).
-KIND_KEYS = {"roadway": "robot", "plane2d": "bounds"}
-KIND_NAMES = {"roadway": "a roadway problem", "plane2d": "a 2-D map (plane2d)"}
+KIND_KEYS = {"roadway": "robot", "plane2d": "bounds", "family": "family"}
+KIND_NAMES = {"roadway": "a roadway problem", "plane2d": "a 2-D map (plane2d)",
+              "family": "a roadway family file"}
 
 
 class _ShortRepr(reprlib.Repr):
@@ -401,7 +402,8 @@ def _join(where: str, key: Any) -> str:
 
 
 def problem_kind_of(top: Fields) -> str | None:
-    """``"roadway"`` or ``"plane2d"`` from the top-level keys (see :data:`KIND_KEYS`)."""
+    """``"roadway"``, ``"plane2d"`` or ``"family"`` from the top-level keys (see
+    :data:`KIND_KEYS`)."""
     for kind, key in KIND_KEYS.items():
         if top.has(key):
             return kind

@@ -154,16 +154,20 @@ def to_display_units(robot: RobotSpec, q) -> np.ndarray:
 
 
 # -- loading ------------------------------------------------------------------------------
-def load_problem(path: str | Path, *, robot_urdf: str | Path | None = None) -> Problem:
-    """Read and validate a roadway problem file; ``robot_urdf`` replaces its arm by a URDF
-    arm (``--robot-urdf``, :func:`asdtrrt_ompl.problem.robot_urdf.with_robot_urdf`).
+def load_problem(path: str | Path, data: dict | None = None, *,
+                 robot_urdf: str | Path | None = None) -> Problem:
+    """Read and validate a roadway problem file (or ``data``, the content of a file that
+    would be at ``path``: a generated scene validated before it is written); ``robot_urdf``
+    replaces its arm by a URDF arm (``--robot-urdf``,
+    :func:`asdtrrt_ompl.problem.robot_urdf.with_robot_urdf`).
 
     Raises
     ------
     ProblemError
         One line naming the file, the field and what was wrong.
     """
-    top, base_dir = read_yaml(path)
+    top, base_dir = (read_yaml(path) if data is None
+                     else (Fields(data, str(path)), Path(path).parent))
     require_kind(top, "roadway", "plan, workspace and export take only roadway problems, "
                                   "check and benchmark/run.py both kinds")
     name = top.string("name")

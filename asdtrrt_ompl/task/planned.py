@@ -37,7 +37,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch, pipe_tilt_batch
+from asdtrrt_ompl.collision.carry import (
+    PHI_BOUNDS,
+    CarrySpace,
+    WristBranch,
+    phi_of,
+    pipe_tilt_batch,
+)
 from asdtrrt_ompl.collision.world import World
 from asdtrrt_ompl.errors import SegmentError
 from asdtrrt_ompl.ompl_bridge.convert import make_path, new_state, path_values
@@ -101,7 +107,8 @@ def make_segment_setup(world: World, name: str, q_start, q_goal,
     checker = world.checker(attached)
     carry = None
     if attached:
-        carry = CarrySpace(world.robot, world.carry_axis, WristBranch.of(q_start, world.robot))
+        carry = CarrySpace(world.robot, world.carry_axis, WristBranch.of(q_start, world.robot),
+                           carry_phi_bounds(world))
         _, si = setup_carry_space(checker, carry)
         try:
             start, goal = carry.q_to_state(q_start), carry.q_to_state(q_goal)
@@ -118,6 +125,22 @@ def make_segment_setup(world: World, name: str, q_start, q_goal,
     ss = og.SimpleSetup(si)
     ss.setStartAndGoalStates(new_state(si, start), new_state(si, goal))
     return SegmentSetup(ss, carry, start, goal, attached)
+
+
+#: φ bounds of a bracket on the -y wall: :data:`PHI_BOUNDS` mirrored in y (a roll φ becomes
+#: -φ, i.e. 2π - φ): gripper down (π) to facing the -y wall (π/2), a quarter turn beyond.
+MIRRORED_PHI_BOUNDS = (2 * math.pi - PHI_BOUNDS[1], 2 * math.pi - PHI_BOUNDS[0])
+
+
+def carry_phi_bounds(world: World) -> tuple[float, float]:
+    """φ bounds of the carrying space: :data:`PHI_BOUNDS` when the placement pose d faces
+    the +y wall (roll in [π, 2π)), :data:`MIRRORED_PHI_BOUNDS` when it faces the -y wall
+    (a mirrored scene, as a roadway family draws); the default without a resolved d."""
+    d = world.key.get("d")
+    if d is None or d.q is None:
+        return PHI_BOUNDS
+    roll = phi_of(world.robot, d.q, world.carry_axis) % (2 * math.pi)
+    return PHI_BOUNDS if roll >= math.pi else MIRRORED_PHI_BOUNDS
 
 
 def planner_params_for(world: World, planner: str, seg: SegmentSetup | None,
