@@ -29,13 +29,16 @@ family:
     cloud: {count: [4000, 8000], roughness: [10, 25], bulge_radius: [300, 600]}
 
 # Every scene's benchmark section; the family benchmark runs each scene's transport and
-# approach query.  quick: the first `scenes` scenes.
+# approach query.  quick: the first `scenes` scenes.  The 10 s limit is 10-50 x the median
+# solve time of every planner on these queries; a run that fails costs at most that.
 benchmark:
   runs: 3
-  time_limit: 20
+  time_limit: 10
   quick: {scenes: 4, runs: 1, time_limit: 10}
   # The packaged planners and pipelines without AS-DTRRT's ablations (ASDTRRT-noAPF,
-  # -fixedStep, -noRetry, -eager, DTRRT), which the single-scene benchmark keeps: the
-  # family's 24 scenes x 2 queries x 3 runs must fit in 25 minutes on 2 cores.
+  # -fixedStep, -noRetry, -eager, DTRRT) and without BiTRRT+simplify, which the
+  # single-scene benchmark keeps: measured on 3 scenes x 3 runs, BiTRRT+simplify alone
+  # took 28 % of the campaign (about 11 s per transport run), and the family's 24 scenes
+  # x 2 queries x 3 runs must fit in 25 minutes on 2 cores.  --planners adds them back.
   planners: [ASDTRRT, ASDTRRT-raw, RRTConnect, RRTConnect+cut, RRTConnect+simplify, BiTRRT,
-             BiTRRT+simplify, RRTstar, AORRTC]
+             RRTstar, AORRTC]
