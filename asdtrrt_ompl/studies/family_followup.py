@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 
-from asdtrrt_ompl.bench import FinishedJob, FollowUp, JobRequest, read_runs, write_csv
+from asdtrrt_ompl.bench import SCENES, FinishedJob, FollowUp, JobRequest, read_runs, write_csv
 from asdtrrt_ompl.studies.family_plots import ratio_plot, tightness_plot
 from asdtrrt_ompl.studies.family_report import report_markdown
 
@@ -32,7 +32,6 @@ class FamilyReport(FollowUp):
         return kind == "family" and not request.equal_time
 
     def run(self, done: FinishedJob) -> str:
-        from asdtrrt_ompl.bench.job import SCENES
         from asdtrrt_ompl.task.family import INDEX
 
         out = done.outputs
