@@ -37,11 +37,18 @@ class FamilyReport(FollowUp):
         out = done.outputs
         runs = read_runs(out.root / "benchmark.db")
         index = json.loads((out.root / SCENES / INDEX).read_text())
+        from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
+
         p = done.job.protocol
+        ran = [c.display_name for c in done.job.configs]
+        files = load_planner_configs(done.request.planner_dir or default_planner_dir())
+        left = sorted(c.display_name for c in files if c.display_name not in ran)
         note = (f"{done.job.total_runs} run(s) per planner and scene-query, {p.time_limit:g} s "
-                f"limit per run, every planner to its first solution; the single-scene "
-                f"benchmark's ablations are left out (the family file's planner list). "
-                f"Medians over exact runs. {NO_TASK}")
+                f"limit per run, every planner to its first solution. Planners: "
+                f"{', '.join(ran)}."
+                + (f" Left out (the family file's planner list says why; --planners adds "
+                   f"them): {', '.join(left)}." if left else "")
+                + f" Medians over exact runs. {NO_TASK}")
         text, ratios, agg = report_markdown(runs, index, note)
         write_csv(out, RATIOS, ratios)
         write_csv(out, SUMMARY, agg)
