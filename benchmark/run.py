@@ -7,6 +7,7 @@
     python benchmark/run.py problems/roadway.yaml --scheduler tcp://host:8786
     python benchmark/run.py problems/roadway.yaml --equal-time
     python benchmark/run.py problems/roadway.yaml --resume --out runs/roadway --runs 10
+    python benchmark/run.py problems/roadway-family.yaml          # the family benchmark
 
 The same command is installed as ``asdtrrt bench`` (:mod:`asdtrrt_ompl.cli.bench`, which
 documents every option); this front end only makes the default output directory this

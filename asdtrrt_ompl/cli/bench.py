@@ -6,7 +6,10 @@
     asdtrrt bench problems/roadway.yaml --resume --out runs/roadway --runs 10
 
 Defaults come from the problem file's ``benchmark`` section (the paper's protocol); ``--quick``
-uses its quick preset.  Writes ``logs/*.log`` (OMPL logs), ``benchmark.db`` (OMPL's log
+uses its quick preset.  A roadway family file (``problems/roadway-family.yaml``) is drawn
+first; its scenes go into ``scenes/`` of the output, every scene's transport and approach is
+an experiment, and the family report (:mod:`asdtrrt_ompl.studies.family_followup`) leads
+``summary.md``.  Writes ``logs/*.log`` (OMPL logs), ``benchmark.db`` (OMPL's log
 reader: Planner Arena opens it), ``summary.csv``, ``summary.md`` (targets, failures and, for
 the roadway, the whole-task table), ``task_runs.csv``, ``plots/*.png`` and ``command.txt``
 into ``--out``; without it, into ``results/<problem>/`` (replacing this tool's earlier

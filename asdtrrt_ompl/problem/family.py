@@ -46,8 +46,8 @@ RANGES: dict[str, RangeRule] = {
         "the arm can reach from one stand"),
     "vehicle.wall_gap": RangeRule(
         (200, 450), (50, 1500), True, "mm",
-        "the vehicle parks close to the wall opposite the bracket (walkway side) so the arm "
-        "reaches across; 0.2-0.45 m is the clearance drivers keep to the rib"),
+        "the vehicle parks close to the rib opposite the bracket so the arm reaches across "
+        "the corridor; 0.2-0.45 m is what drivers keep from that rib"),
     "vehicle.x_offset": RangeRule(
         (-200, 200), (-3000, 3000), True, "mm",
         "where it stops along the roadway varies by a few hundred mm between stands"),
