@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench.summary import is_pipeline, repeats
-from asdtrrt_ompl.outputs.plots import agg_pyplot
+from asdtrrt_ompl.outputs.plots import agg_pyplot, save_claimed
 
 # Known spellings (OMPL first, then MoveIt's) of what the box plots show.
 BOX_METRICS = (
@@ -183,7 +183,7 @@ def make_plots(db: str | Path, out_dir: str | Path,
             if not any(len(v) for v in groups.values()):
                 continue
             fig = _box_figure(plt, groups, label, experiment, colours)
-            written.append(_save(fig, out / f"{tag}_{key}.png", claim))
+            written.append(save_claimed(fig, out / f"{tag}_{key}.png", claim))
         fig, ax = plt.subplots(figsize=(0.9 * len(planners) + 3, 4.0))
         counts = [int(ok.loc[sub.index][sub["planner"] == p].sum()) for p in planners]
         totals = [int((sub["planner"] == p).sum()) for p in planners]
@@ -194,7 +194,7 @@ def make_plots(db: str | Path, out_dir: str | Path,
         ax.set_ylabel("runs")
         ax.set_title(f"{experiment}: successes (coloured: exact solutions, grey: all runs)")
         ax.set_xticks(range(len(planners)), planners, rotation=30, ha="right")
-        written.append(_save(fig, out / f"{tag}_success.png", claim))
+        written.append(save_claimed(fig, out / f"{tag}_success.png", claim))
         written += _progress_plots(sub, progress, experiment, out / f"{tag}_progress", claim,
                                    colours)
     return written
@@ -240,15 +240,5 @@ def _progress_plots(sub: pd.DataFrame, progress: pd.DataFrame, experiment: str,
         # Outside the axes, so no curve is hidden; dashed: pipelines.
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8,
                   title="solid: raw, dashed: pipeline", title_fontsize=8)
-        written.append(_save(fig, Path(f"{stem}_{_slug(prop)}.png"), claim))
+        written.append(save_claimed(fig, Path(f"{stem}_{_slug(prop)}.png"), claim))
     return written
-
-
-def _save(fig, path: Path, claim: Callable[[Path], Path]) -> Path:
-    fig.tight_layout()
-    try:
-        path = claim(path)
-        fig.savefig(path, dpi=120, bbox_inches="tight")
-    finally:
-        agg_pyplot().close(fig)
-    return path

@@ -55,7 +55,28 @@ from asdtrrt_ompl.problem.roadway import KeyPose, PipeSpec, RobotSpec
 EFFORT_NOT_MODELLED = 1e6
 
 
-class Robot:
+class LoadDeratedLimits:
+    """Joint limits derated by the carried load, eq (22), for an arm whose ``spec`` has
+    ``max_velocity``, ``max_acceleration`` and ``payload_capacity`` (the DH arm and the
+    URDF arm share them)."""
+
+    def _derating(self, load_mass: float) -> float:
+        m_max = self.spec.payload_capacity
+        if not 0.0 <= load_mass < m_max:
+            raise ValueError(f"load mass {load_mass} kg must be in [0, {m_max}) kg "
+                             "(payload capacity m_max of eq (22))")
+        return 1.0 - load_mass / m_max
+
+    def velocity_limits(self, load_mass: float = 0.0) -> np.ndarray:
+        """Joint speed limits under a load: v_max (1 - m/m_max), eq (22) [rad/s, m/s]."""
+        return self.spec.max_velocity * self._derating(load_mass)
+
+    def acceleration_limits(self, load_mass: float = 0.0) -> np.ndarray:
+        """Joint acceleration limits under a load: a_max (1 - m/m_max), eq (22)."""
+        return self.spec.max_acceleration * self._derating(load_mass)
+
+
+class Robot(LoadDeratedLimits):
     """The six-axis pipe-installation arm (paper §2.4-2.5) as Pinocchio and coal models.
 
     Parameters
@@ -244,21 +265,6 @@ class Robot:
         """The batched pipe-level wrist of the carrying space (closed form, eqs (4)-(6))."""
         return PipeLevelWrist(self, carry_axis)
 
-    # -- limits (eq (22)) -------------------------------------------------------------------
-    def _derating(self, load_mass: float) -> float:
-        m_max = self.spec.payload_capacity
-        if not 0.0 <= load_mass < m_max:
-            raise ValueError(f"load mass {load_mass} kg must be in [0, {m_max}) kg "
-                             "(payload capacity m_max of eq (22))")
-        return 1.0 - load_mass / m_max
-
-    def velocity_limits(self, load_mass: float = 0.0) -> np.ndarray:
-        """Joint speed limits under a load: v_max (1 - m/m_max), eq (22) [rad/s, m/s]."""
-        return self.spec.max_velocity * self._derating(load_mass)
-
-    def acceleration_limits(self, load_mass: float = 0.0) -> np.ndarray:
-        """Joint acceleration limits under a load: a_max (1 - m/m_max), eq (22)."""
-        return self.spec.max_acceleration * self._derating(load_mass)
 
     # -- Jacobians and control points -----------------------------------------------------
     def _resolve_body(self, body_name: str) -> tuple[int, pin.SE3]:

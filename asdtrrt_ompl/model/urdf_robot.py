@@ -37,6 +37,7 @@ from asdtrrt_ompl.model.kinematics import (
 )
 from asdtrrt_ompl.model.numeric_ik import clik, dedup, solve_from_seeds
 from asdtrrt_ompl.model.orientation_wrist import OrientationWrist
+from asdtrrt_ompl.model.robot import LoadDeratedLimits
 from asdtrrt_ompl.model.urdf_bodies import link_spans, reach_of, self_pairs, srdf_disabled_links
 from asdtrrt_ompl.model.urdf_chain import ChainKinematics, load_chain
 from asdtrrt_ompl.problem.roadway import KeyPose, PipeSpec, RobotSpec
@@ -48,7 +49,7 @@ LIMIT_TOL = 1e-9
 POSE_TOL = 1e-8
 
 
-class UrdfRobot:
+class UrdfRobot(LoadDeratedLimits):
     """The arm of a URDF (module docstring).
 
     Parameters
@@ -264,22 +265,6 @@ class UrdfRobot:
     # -- the carrying space ---------------------------------------------------------------
     def pipe_level_wrist(self, carry_axis: Sequence[float]) -> UrdfPipeLevelWrist:
         return UrdfPipeLevelWrist(self, carry_axis)
-
-    # -- limits (eq (22)) -----------------------------------------------------------------
-    def _derating(self, load_mass: float) -> float:
-        m_max = self.spec.payload_capacity
-        if not 0.0 <= load_mass < m_max:
-            raise ValueError(f"load mass {load_mass} kg must be in [0, {m_max}) kg "
-                             "(payload capacity m_max of eq (22))")
-        return 1.0 - load_mass / m_max
-
-    def velocity_limits(self, load_mass: float = 0.0) -> np.ndarray:
-        """Joint speed limits under a load: v_max (1 - m/m_max), eq (22)."""
-        return self.spec.max_velocity * self._derating(load_mass)
-
-    def acceleration_limits(self, load_mass: float = 0.0) -> np.ndarray:
-        """Joint acceleration limits under a load: a_max (1 - m/m_max), eq (22)."""
-        return self.spec.max_acceleration * self._derating(load_mass)
 
 
 class UrdfPipeLevelWrist:

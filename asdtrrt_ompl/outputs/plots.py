@@ -7,7 +7,7 @@ millimetres.  Figures use matplotlib's Agg backend (no display) and are saved at
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +25,18 @@ def agg_pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def save_claimed(fig, path: Path, claim: Callable[[Path], Path], dpi: int = 120) -> Path:
+    """Lay ``fig`` out, write it where ``claim(path)`` says (an output directory's own file)
+    and close it, also when writing fails."""
+    fig.tight_layout()
+    try:
+        path = claim(path)
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    finally:
+        agg_pyplot().close(fig)
+    return path
 
 
 def save_png(fig, out_png, dpi: int = 130) -> Path:

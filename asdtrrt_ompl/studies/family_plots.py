@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.outputs.plots import agg_pyplot
+from asdtrrt_ompl.outputs.plots import agg_pyplot, save_claimed
 from asdtrrt_ompl.studies.family_report import PATH_PEER, QUERIES, TIME_PEER
 
 METRICS = (("time_ratio", "median time: AS-DTRRT / peer"),
@@ -44,7 +44,7 @@ def ratio_plot(ratios: pd.DataFrame, path: Path, claim: Callable[[Path], Path]) 
                 ax.set_yscale("log")
             ax.axhline(1.0, color="grey", lw=0.8, ls="--")
             ax.set_title(f"{query}: {label}", fontsize=9)
-    return _save(fig, path, claim)
+    return save_claimed(fig, path, claim)
 
 
 def tightness_plot(ratios: pd.DataFrame, path: Path, claim: Callable[[Path], Path]) -> Path:
@@ -65,17 +65,9 @@ def tightness_plot(ratios: pd.DataFrame, path: Path, claim: Callable[[Path], Pat
         what = "time" if column == "time_ratio" else "ee path"
         ax.set_title(f"transport {what}: AS-DTRRT / {peer}", fontsize=9)
         ax.set_xlabel("corridor opening [mm] (smaller: tighter)")
-    return _save(fig, path, claim)
+    return save_claimed(fig, path, claim)
 
 
-def _save(fig, path: Path, claim: Callable[[Path], Path]) -> Path:
-    fig.tight_layout()
-    try:
-        path = claim(path)
-        fig.savefig(path, dpi=120, bbox_inches="tight")
-    finally:
-        agg_pyplot().close(fig)
-    return path
 
 
 __all__ = ["ratio_plot", "tightness_plot"]
