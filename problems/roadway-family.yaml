@@ -42,3 +42,9 @@ benchmark:
   # x 2 queries x 3 runs must fit in 25 minutes on 2 cores.  --planners adds them back.
   planners: [ASDTRRT, ASDTRRT-raw, RRTConnect, RRTConnect+cut, RRTConnect+simplify, BiTRRT,
              RRTstar, AORRTC]
+  # Whole-task trials per planner and scene after the campaign (paper Table 3's measure):
+  # 0, so the default run stays within 25 minutes on 2 cores; the whole task over the 24
+  # scenes takes about 5 more minutes (RRT* alone plans for about 13 s a trial).  Run it
+  # on the finished campaign with `python benchmark/family_task.py results/roadway-family
+  # --out DIR`, or set 1 here to have this run do it.
+  task_trials: 0

@@ -158,4 +158,9 @@ benchmark:
   time_limit: 200
   initial_step: 100
   max_iterations: 10000
+  # Whole-task trials per planner after the campaign (paper Table 3 layout; default: one
+  # per run).  Five keep the main job within 8 minutes on 2 cores: a trial plans, cuts,
+  # retimes (TOPP-RA and quintic) and re-checks every segment, about 3 s per planner
+  # (RRT* about 15 s).
+  task_trials: 5
   quick: {runs: 2, time_limit: 20}

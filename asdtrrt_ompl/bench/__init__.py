@@ -4,8 +4,11 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``spec``            frozen campaign parts: the run protocol, experiment source, shard; planner
                     selection;
 ``problem_file``    problem file → protocol defaults and experiments (roadway or 2-D map);
-``runner``          runs through ``ompl.tools.Benchmark``, a fresh planner per run (in a worker
-                    process); counting motion checks, progress samples; replaying one run;
+``run_setup``       a run's planner and setup (objective mode, seed, first-solution wrapper);
+``counting``        counting a Python motion validator's checks during a run;
+``runner``          runs through ``ompl.tools.Benchmark``, a fresh planner per run, batched per
+                    ``benchmark()`` call (in a worker process); progress samples; replaying
+                    one run;
 ``worker``          the worker process: runs its share of a shard, streams the records back;
 ``supervisor``      one shard in worker processes: a crash or an overrun costs one run; the log;
 ``records``         what a run records beyond OMPL's columns: settings, lost runs;
@@ -40,7 +43,7 @@ _EXPORTS = {
     "campaign": ("Campaign", "CampaignResult", "StopSignal", "quiet_ompl", "run_campaign"),
     "equal_time": ("equal_time_phase", "median_times", "run_equal_time"),
     "job": ("SCENES", "FinishedJob", "FollowUp", "Job", "JobRequest", "check_experiments",
-            "run_job", "write_csv"),
+            "local_workers", "run_job", "write_csv"),
     "database": ("build_database", "read_runs"),
     "summary": ("ASDTRRT", "is_pipeline", "markdown_table", "planner_summary", "plus_minus",
                 "successful"),

@@ -21,6 +21,7 @@ from __future__ import annotations
 import abc
 import hashlib
 import io
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -84,6 +85,13 @@ def experiment_source(req: JobRequest):
         return ExperimentSource(argument=str(req.problem.resolve()))
     return ExperimentSource(loader="asdtrrt_ompl.bench.problem_file:load_experiments_with_robot",
                             argument=robot_source_argument(req.problem, req.robot_urdf))
+
+
+def local_workers(req: JobRequest) -> int:
+    """Processes for this machine's own parallel work (drawing a family's scenes, the whole
+    task): ``--jobs`` here, one per CPU when a Dask scheduler takes the runs."""
+    cpus = os.cpu_count() or 1
+    return max(1, cpus if req.scheduler else min(req.jobs, cpus))
 
 
 def robot_record(req: JobRequest) -> dict:
@@ -329,7 +337,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     asked_clearance = dict(req.protocol).get("clearance")
     source = experiment_source(req)
     defaults, experiments = load_experiments(req.problem, asked_clearance, req.robot_urdf,
-                                             quick=req.quick)
+                                             quick=req.quick, workers=local_workers(req))
     if not req.planners and defaults.planners:  # the problem's own default set
         req = replace(req, planners=",".join(defaults.planners))
     available = load_planner_configs(req.planner_dir or default_planner_dir())
@@ -340,7 +348,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     job = resolve(req, defaults, previous, sha256(req.problem), available, str(outputs.root))
     if job.protocol.clearance != asked_clearance:   # a resumed campaign's own clearance
         _, experiments = load_experiments(req.problem, job.protocol.clearance, req.robot_urdf,
-                                          quick=req.quick)
+                                          quick=req.quick, workers=local_workers(req))
     left_out = left_out_runs(outputs, job, [e.name for e in experiments]) if previous else ()
     if left_out and "runs" not in dict(req.protocol):
         # Resuming a stopped campaign: fill what the stop left out, add no new runs.
@@ -487,5 +495,5 @@ def _finish(done: FinishedJob, defaults: ProtocolDefaults, stop, result, command
 
 
 __all__ = ["DIRS", "FILES", "SCENES", "TOOL", "FinishedJob", "FollowUp", "Job", "JobRequest",
-           "check_experiments", "config_record", "layout", "left_out_runs", "output_dir",
-           "resolve", "run_counts", "run_job", "write_csv"]
+           "check_experiments", "config_record", "layout", "left_out_runs", "local_workers",
+           "output_dir", "resolve", "run_counts", "run_job", "write_csv"]

@@ -39,8 +39,8 @@ def problem_kind(path: str | Path) -> str:
 
 
 def load_experiments(problem_path: str | Path, clearance: float | None = None,
-                     robot_urdf: str | Path | None = None, quick: bool = False
-                     ) -> tuple[ProtocolDefaults, list[Experiment]]:
+                     robot_urdf: str | Path | None = None, quick: bool = False,
+                     workers: int = 1) -> tuple[ProtocolDefaults, list[Experiment]]:
     """Read a problem file into its protocol defaults and experiments.
 
     ``clearance`` [mm] replaces a roadway problem's ``safety.clearance`` (``--clearance``,
@@ -48,7 +48,7 @@ def load_experiments(problem_path: str | Path, clearance: float | None = None,
     family (:mod:`asdtrrt_ompl.task.family`) is drawn and validated here, at ``clearance``
     when given (with ``quick``, only its quick preset's first scenes); its experiments are
     every scene's transport and approach, already set up once by the validation
-    (``ProtocolDefaults.experiments_checked``).
+    (``ProtocolDefaults.experiments_checked``), its scenes drawn in ``workers`` processes.
 
     Raises
     ------
@@ -70,7 +70,7 @@ def load_experiments(problem_path: str | Path, clearance: float | None = None,
         if robot_urdf is not None:
             raise UsageError(f"{problem_path}: --robot-urdf applies to roadway problems, not "
                              "to a family file")
-        return _family(problem_path, quick, clearance)
+        return _family(problem_path, quick, clearance, workers)
     return _roadway(problem_path, clearance, robot_urdf)
 
 
@@ -92,14 +92,15 @@ def load_experiments_with_robot(argument: str, clearance: float | None = None
 _FAMILY: dict = {}
 
 
-def _family(path, quick: bool, clearance: float | None
+def _family(path, quick: bool, clearance: float | None, workers: int = 1
             ) -> tuple[ProtocolDefaults, list[Experiment]]:
     from asdtrrt_ompl.problem.family import load_family
     from asdtrrt_ompl.task.family import family_experiments, generate_family, scene_problems
 
     spec = load_family(path)
     b = spec.benchmark
-    family = generate_family(spec, b.quick_scenes if quick else None, clearance=clearance)
+    family = generate_family(spec, b.quick_scenes if quick else None, clearance=clearance,
+                             workers=workers)
     _FAMILY.clear()
     _FAMILY[(str(Path(path).resolve()), quick)] = family
     base = _roadway_defaults(spec.base)

@@ -1,13 +1,16 @@
-"""Run benchmark runs through ``ompl.tools.Benchmark``, one run and one fresh planner at a time.
+"""Run benchmark runs through ``ompl.tools.Benchmark``, one fresh planner per run.
 
 This is what a worker process (:mod:`asdtrrt_ompl.bench.worker`) executes; the supervising
 process (:mod:`asdtrrt_ompl.bench.supervisor`) writes the log.  Per run:
 
 * a **fresh planner** is made from its :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`
   (reusing one and calling ``clear()`` between runs crashes AORRTC in ompl 2.0.1, see
-  ``docs/ompl-2.0.1-notes.md``), run by a ``Benchmark`` with ``runCount=1``, so a stop
-  request is honoured between runs and an exception escaping ``benchmark()`` (a Python
-  validity checker raising inside a stock planner) costs only that run (a CRASH);
+  ``docs/ompl-2.0.1-notes.md``); the runs of one run index that share an objective mode
+  and a time limit go through one ``Benchmark`` (one planner each, ``runCount=1``), since
+  ``benchmark()`` first describes the space at the cost of a thousand validity checks and
+  a few dozen long motions (:func:`run_batch`).  A stop request is honoured before every
+  run, and an exception escaping ``benchmark()`` (a Python validity checker raising inside
+  a stock planner) costs only the run in progress (a CRASH);
 * our planners get a seed derived from (campaign seed, experiment, planner, run), so a run
   repeats on its own whatever the sharding (:func:`replay_run`); the planner is named by
   its setup's seed group where it has one, so a group's setups draw the same seed per run;
@@ -29,8 +32,6 @@ process (:mod:`asdtrrt_ompl.bench.supervisor`) writes the log.  Per run:
 
 from __future__ import annotations
 
-import inspect
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -40,6 +41,7 @@ import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 
+from asdtrrt_ompl.bench.counting import CountingMotionValidator, install_counter
 from asdtrrt_ompl.bench.logfile import MAX_MEM_MB, LogHeader
 from asdtrrt_ompl.bench.progress_rows import ProgressRecorder, with_native
 from asdtrrt_ompl.bench.records import (
@@ -50,93 +52,19 @@ from asdtrrt_ompl.bench.records import (
     planner_settings,
     property_name,
 )
+from asdtrrt_ompl.bench.run_setup import (
+    make_planner_for,
+    objective_mode,
+    objective_setup,
+    planner_pair,
+    run_seed,
+)
 from asdtrrt_ompl.bench.spec import RunProtocol, ShardTask
 from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
-from asdtrrt_ompl.planners.base import guard_solve
 from asdtrrt_ompl.planners.configs import PlannerConfig, load_reference
 from asdtrrt_ompl.planners.first_solution import (
     FirstSolution,
-    first_solution_planner,
-    set_path_length_objective,
 )
-from asdtrrt_ompl.planners.registry import planner_params
-from asdtrrt_ompl.planners.seeding import derive_seed
-
-
-# -- making planners ----------------------------------------------------------------------
-def _accepts(factory: Callable, name: str) -> bool:
-    try:
-        params = inspect.signature(factory).parameters
-    except (TypeError, ValueError):
-        return False
-    return name in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
-
-
-def make_planner_for(config: PlannerConfig, si: ob.SpaceInformation, extra: dict
-                     ) -> ob.Planner:
-    """Make the planner of ``config``; ``extra`` (problem-implied and protocol params such
-    as ``max_iterations``, ``seed``) is passed only where the planner takes it."""
-    if config.factory is not None:
-        factory = load_reference(config.factory)
-        accepted = {k: v for k, v in extra.items() if _accepts(factory, k)}
-    else:
-        known = planner_params(config.planner)
-        accepted = {k: v for k, v in extra.items() if known is None or k in known}
-    return config.make(si, **accepted)
-
-
-def _objective_mode(config: PlannerConfig, first_solution: bool) -> str:
-    if not config.optimizing:
-        return "problem"
-    return "first-solution" if first_solution else "full-time"
-
-
-def _configure_objective(ss: og.SimpleSetup, mode: str) -> None:
-    """Give an optimizing planner's setup the objective its protocol needs.
-
-    Each objective mode has its own SimpleSetup, since a ProblemDefinition's objective cannot
-    be unset and our BiTRRT reads it (a path-length objective would change its behaviour).
-    """
-    if mode == "first-solution":
-        set_path_length_objective(ss, math.inf)
-    elif mode == "full-time":
-        pdef = ss.getProblemDefinition()
-        obj = (pdef.getOptimizationObjective() if pdef.hasOptimizationObjective()
-               else ob.PathLengthOptimizationObjective(ss.getSpaceInformation()))
-        pdef.setOptimizationObjective(obj)
-        ss.setOptimizationObjective(obj)
-
-
-def _objective_setup(experiment, mode: str) -> og.SimpleSetup:
-    ss = experiment.make_setup()
-    _configure_objective(ss, mode)
-    return ss
-
-
-def run_seed(campaign_seed: int, experiment: str, seed_name: str, run: int) -> int:
-    """The seed of one run of a seeded planner: the same in every process and sharding.
-
-    ``seed_name`` is the setup's :attr:`~asdtrrt_ompl.planners.configs.PlannerConfig.seed_name`
-    (its display name unless it belongs to a seed group).
-    """
-    return derive_seed(campaign_seed, experiment, seed_name, run)
-
-
-def _planner_pair(config: PlannerConfig, experiment, ss: og.SimpleSetup, mode: str,
-                  max_iterations: int, seed: int) -> tuple[ob.Planner, str]:
-    """``(planner to run, how it stops)``: the configured planner, wrapped to stop at its
-    first solution where the protocol needs it; seeded where it has a seed."""
-    extra = {**experiment.planner_params(config.planner), "max_iterations": max_iterations,
-             "seed": seed}
-    planner = make_planner_for(config, ss.getSpaceInformation(), extra)
-    guard_solve(planner)
-    stop_how = "n/a"
-    if mode == "first-solution":
-        planner, stop_how = first_solution_planner(planner, config.planner)
-    for p in planner_chain(planner):
-        if hasattr(p, "seed"):
-            p.seed = seed
-    return planner, stop_how
 
 
 def experiment_named(task: ShardTask):
@@ -166,81 +94,16 @@ def replay_run(experiment, config: PlannerConfig, protocol: RunProtocol, run: in
     (planner, setup, status)
         ``planner`` is the configured planner (not a first-solution wrapper).
     """
-    mode = _objective_mode(config, protocol.first_solution)
-    ss = _objective_setup(experiment, mode)
+    mode = objective_mode(config, protocol.first_solution)
+    ss = objective_setup(experiment, mode)
     seed = run_seed(protocol.seed, experiment.name, config.seed_name, run)
-    planner, _ = _planner_pair(config, experiment, ss, mode, protocol.max_iterations, seed)
+    planner, _ = planner_pair(config, experiment, ss, mode, protocol.max_iterations, seed)
     ss.setPlanner(planner)
     status = ss.solve(protocol.time_limit)
     return (planner.inner if isinstance(planner, FirstSolution) else planner), ss, status
 
 
-# -- counting motion checks ---------------------------------------------------------------
-class CountingMotionValidator(ob.MotionValidator):
-    """A Python motion validator's checks, counted while :attr:`armed`.
-
-    Everything else (``exact``, ``precheck``, ``check_fine``, ...) is the wrapped
-    validator's; ``check_values`` (the array form our planners call instead of
-    ``si.checkMotion``) is counted like ``checkMotion``.
-    """
-
-    def __init__(self, si: ob.SpaceInformation, inner: ob.MotionValidator):
-        super().__init__(si)
-        self._inner = inner
-        self.calls = 0
-        self.valid = 0
-        self.armed = False
-        #: Called after every check and pre-check (the progress recorder's ``tick``).
-        self.on_check: Callable[[], None] = lambda: None
-        direct = getattr(inner, "check_values", None)
-        if callable(direct):
-            def check_values(a, b):
-                return self._count(direct(a, b))
-            self.check_values = check_values
-        cheap = getattr(inner, "precheck", None)
-        if callable(cheap):
-            def precheck(a, b):
-                ok = cheap(a, b)
-                self.on_check()
-                return ok
-            self.precheck = precheck
-
-    def __getattr__(self, name):
-        if name.startswith("__") or name == "_inner":
-            raise AttributeError(name)
-        return getattr(self._inner, name)
-
-    def _count(self, ok) -> bool:
-        ok = bool(ok)
-        if self.armed:
-            self.calls += 1
-            self.valid += ok
-        self.on_check()
-        return ok
-
-    def checkMotion(self, s1, s2) -> bool:  # noqa: N802 - OMPL's name
-        return self._count(self._inner.checkMotion(s1, s2))
-
-    def reset(self) -> None:
-        self.calls = self.valid = 0
-        self.armed = False
-        self.on_check = lambda: None
-
-
-def install_counter(ss: og.SimpleSetup) -> CountingMotionValidator | None:
-    """Wrap ``ss``'s motion validator in a counter if it is a Python one (a C++ validator
-    keeps OMPL's own counters, which are right)."""
-    si = ss.getSpaceInformation()
-    mv = si.getMotionValidator()
-    if mv is None or (type(mv).__module__ or "").startswith("ompl"):
-        return None
-    counter = CountingMotionValidator(si, mv)
-    si.setMotionValidator(counter)
-    si._asdtrrt_counter = (counter, mv)  # both must outlive the setup
-    return counter
-
-
-# -- one run ------------------------------------------------------------------------------
+# -- one batch of runs -------------------------------------------------------------------
 @dataclass
 class _Setup:
     ss: og.SimpleSetup
@@ -258,78 +121,203 @@ def _update_interval(limit: float) -> float:
     return min(0.5, max(0.001, limit / 20000.0))
 
 
-def one_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int,
-            global_seed: int, on_made: Callable[[int | None], None] = lambda seed: None
-            ) -> tuple[RunRecord, LogHeader | None]:
-    """Run ``task.planners[index]`` once (run index ``run``) on a fresh planner.
+@dataclass
+class _Run:
+    """One run of a batch: its planner made and set up, what its events captured."""
 
-    ``on_made(seed)`` is called once the planner is made, with its seed (None for a planner
-    without one), before it runs.
-    """
+    index: int
+    run: int
+    mode: str
+    limit: float
+    seed: int
+    seeded: bool
+    planner: ob.Planner
+    stop_how: str
+    chain: list
+    sampler: ProgressRecorder | None = None
+    captured: tuple | None = None
+    started: float = 0.0
+
+
+def _made_run(task: ShardTask, experiment, setup: _Setup, index: int, run: int) -> _Run:
+    """Make run ``run`` of ``task.planners[index]``: a fresh planner, configured, seeded and
+    given the setup's problem definition (``planner.setup()`` is the run's: see
+    :func:`run_batch`)."""
     config = task.planners[index]
     protocol = task.protocol
-    mode = _objective_mode(config, protocol.first_solution)
-    limit = task.limit_for(config.display_name)
+    mode = objective_mode(config, protocol.first_solution)
     seed = run_seed(protocol.seed, experiment.name, config.seed_name, run)
-    planner, stop_how = _planner_pair(config, experiment, setup.ss, mode,
+    planner, stop_how = planner_pair(config, experiment, setup.ss, mode,
                                       protocol.max_iterations, seed)
     chain = planner_chain(planner)
-    seeded = any(hasattr(p, "seed") for p in chain)
-    on_made(seed if seeded else None)
-    counter = setup.counter
-    if counter is not None:
-        counter.reset()
-    sampler = ProgressRecorder(counter)
-    if counter is not None:
-        counter.on_check = sampler.tick
-    captured: list = []
+    return _Run(index, run, mode, task.limit_for(config.display_name), seed,
+                any(hasattr(p, "seed") for p in chain), planner, stop_how, chain)
+
+
+class _StopRequested(Exception):
+    """Raised by a pre-run event to end a batch before its next run (OMPL passes a Python
+    exception from an event back out of ``benchmark()``)."""
+
+
+class _RecordFailed(Exception):
+    """A run's record could not be made (a bug of ours, not the planner's): re-raised as
+    its cause once OMPL's ``benchmark()`` has returned."""
+
+
+def _restore_ompl_output() -> None:
+    # benchmark() silences OMPL's output while it runs and restores it at its end; an
+    # exception out of it skips the restore.
+    if ou.getOutputHandler() is None:
+        ou.restorePreviousOutputHandler()
+
+
+def run_batch(task: ShardTask, experiment, setup: _Setup, batch: list[tuple[int, int]],
+              global_seed: int, should_stop: Callable[[], bool],
+              on_start: Callable[[int, int], None],
+              on_record: Callable[[RunRecord, LogHeader | None], None],
+              on_made: Callable[[int | None], None] = lambda seed: None) -> list:
+    """Run ``batch`` (``(run, planner index)`` pairs sharing one objective mode and time
+    limit) through one ``ompl.tools.Benchmark`` with one fresh planner per run.
+
+    OMPL's ``benchmark()`` describes the space before its first run
+    (``SimpleSetup::print``: a thousand validity checks and a few dozen long motions, a
+    second or more with the swept certificate); one call for a batch pays that once.  Each
+    run still gets a planner of its own (``runCount`` 1 per planner), the same seeds and the
+    same events as a run of its own.  ``on_start`` and ``on_made`` are called from the
+    run's pre-run event, so the supervisor's watchdog times the run itself; a run's record
+    is sent (``on_record``) as soon as OMPL has recorded it: at the next run's start or at
+    the batch's end.  ``should_stop`` is polled before every run.
+
+    Returns the ``(run, planner index)`` pairs not run: empty unless a stop request or an
+    exception ended the batch (a planner's exception costs its run, recorded as a CRASH,
+    and the runs after it are returned).  An exception before any of the batch's runs
+    started (a planner's ``setup()``, which OMPL calls for every planner first) returns
+    the batch's runs as one-run batches (a list of lists), to be run one by one so that
+    the exception costs its own run only.
+    """
+    runs = [_made_run(task, experiment, setup, index, run) for run, index in batch]
     bench = ot.Benchmark(setup.ss, experiment.name)
-    bench.addPlanner(planner)
-    bench.setPreRunEvent(lambda p: sampler.start())
-    bench.setPostRunEvent(_capture(setup.ss, chain, sampler, captured))
-    header = None
+    for made in runs:
+        bench.addPlanner(made.planner)
+    header_sent = [False]
+    active = [-1]       # the run whose pre-run event came last
+    sent = [0]          # runs whose records have been sent
+
+    def send_finished() -> None:
+        data = bench.getRecordedExperimentData()
+        while sent[0] < len(runs) and sent[0] < len(data.planners) \
+                and len(data.planners[sent[0]].runs):
+            made = runs[sent[0]]
+            header = None if header_sent[0] else LogHeader.from_benchmark(bench)
+            header_sent[0] = True
+            on_record(_record(task, experiment, setup, made, global_seed,
+                              data.planners[sent[0]]), header)
+            sent[0] += 1
+
+    def pre_run(planner) -> None:
+        try:
+            send_finished()
+        except Exception as exc:  # noqa: BLE001 - re-raised after benchmark() returns
+            raise _RecordFailed() from exc
+        if should_stop():
+            raise _StopRequested()
+        k = active[0] = active[0] + 1
+        made = runs[k]
+        on_start(made.run, made.index)
+        on_made(made.seed if made.seeded else None)
+        counter = setup.counter
+        if counter is not None:
+            counter.reset()
+        made.sampler = ProgressRecorder(counter)
+        if counter is not None:
+            counter.on_check = made.sampler.tick
+        made.started = time.perf_counter()
+        made.sampler.start()
+
+    bench.setPreRunEvent(pre_run)
+    bench.setPostRunEvent(_capture(setup.ss, runs, active))
+    limit = runs[0].limit if runs else task.protocol.time_limit
+    try:
+        bench.benchmark(_request(limit, task.protocol.simplify))
+        send_finished()
+    except _StopRequested:
+        _restore_ompl_output()
+        return [(m.run, m.index) for m in runs[sent[0]:]]
+    except _RecordFailed as exc:
+        _restore_ompl_output()
+        raise exc.__cause__ from None
+    except Exception as exc:  # noqa: BLE001 - one run's failure must not end the campaign
+        _restore_ompl_output()
+        send_finished()
+        k = active[0]
+        if k < sent[0]:
+            # Before the batch's next run started: while OMPL set its planners up or
+            # described the space.  Alone, the run at fault is the one in progress.
+            if len(runs) - sent[0] > 1:
+                return [[(m.run, m.index)] for m in runs[sent[0]:]]
+            k = sent[0]
+            made = runs[k]
+            on_start(made.run, made.index)
+            made.started = time.perf_counter()
+        made = runs[k]
+        if made.sampler is not None:
+            made.sampler.stop()
+        on_record(_crash_record(task, experiment, setup, made, global_seed, exc), None)
+        return [(m.run, m.index) for m in runs[k + 1:]]
+    return []
+
+
+def _crash_record(task: ShardTask, experiment, setup: _Setup, made: _Run, global_seed: int,
+                  exc: Exception) -> RunRecord:
+    ou.OMPL_ERROR(f"{task.planners[made.index].display_name}: run {made.run} raised "
+                  f"{type(exc).__name__}: {exc}")
+    return _record(task, experiment, setup, made, global_seed, None,
+                   crash=(exc, time.perf_counter() - made.started))
+
+
+def _record(task: ShardTask, experiment, setup: _Setup, made: _Run, global_seed: int,
+            recorded, crash: tuple[Exception, float] | None = None) -> RunRecord:
+    """The record of ``made`` from OMPL's recorded planner entry (``recorded``), or of its
+    crash (``crash``: the exception and the seconds it ran)."""
+    config = task.planners[made.index]
     progress_names: list[str] = []
     progress: list[dict[str, str]] = []
-    t0 = time.perf_counter()
-    try:
-        bench.benchmark(_request(limit, protocol.simplify))
-        data = bench.getRecordedExperimentData()
-        pe = data.planners[0]
-        name = pe.name
-        props = pe.runs[0].to_dict()
-        common = pe.common.to_dict()
-        header = LogHeader.from_benchmark(bench)
-        if list(pe.progressPropertyNames) and len(pe.runsProgressData):
-            progress_names = sorted(pe.progressPropertyNames)
+    if crash is None:
+        name = recorded.name
+        props = recorded.runs[0].to_dict()
+        common = recorded.common.to_dict()
+        if list(recorded.progressPropertyNames) and len(recorded.runsProgressData):
+            progress_names = sorted(recorded.progressPropertyNames)
             progress = [s if isinstance(s, dict) else s.to_dict()
-                        for s in pe.runsProgressData[0]]
-    except Exception as exc:  # noqa: BLE001 - one run's failure must not end the campaign
-        sampler.stop()
-        elapsed = time.perf_counter() - t0
-        ou.OMPL_ERROR(f"{config.display_name}: run {run} raised {type(exc).__name__}: {exc}")
-        name, common = "geometric_" + planner.getName(), {}
+                        for s in recorded.runsProgressData[0]]
+    else:
+        exc, elapsed = crash
+        name, common = "geometric_" + made.planner.getName(), {}
         props = {"status ENUM": str(STATUS_CRASH), "solved BOOLEAN": "0",
-                 "time REAL": log_value(min(elapsed, limit)),
+                 "time REAL": log_value(min(elapsed, made.limit)),
                  "crash message VARCHAR": log_value(f"{type(exc).__name__}: {exc}")[:400]}
-    values, graph, counters, error = (captured[-1] if captured else
-                                      (None, None, _counters(chain), _last_error(chain)))
-    settings = planner_settings(config, planner, stop_how, protocol.first_solution)
+    values, graph, counters, error = (made.captured if made.captured is not None else
+                                      (None, None, _counters(made.chain),
+                                       _last_error(made.chain)))
+    settings = planner_settings(config, made.planner, made.stop_how,
+                                task.protocol.first_solution)
     common = {**settings, **experiment.settings, **common}
-    props.update(_extras(setup.ss, experiment, run, seed if seeded else None, global_seed,
-                         values, graph, counters, error, task.shard))
+    props.update(_extras(setup.ss, experiment, made.run, made.seed if made.seeded else None,
+                         global_seed, values, graph, counters, error, task.shard))
+    counter = setup.counter
     if counter is not None:
         props["validator motion checks INTEGER"] = str(counter.calls)
         props["validator valid motions INTEGER"] = str(counter.valid)
         props["valid segment fraction REAL"] = (log_value(counter.valid / counter.calls)
                                                 if counter.calls else "nan")
     native_names, native = progress_names, progress
+    sampler = made.sampler or ProgressRecorder(None)
     progress_names, progress, spacing = sampler.rows(float(props.get("time REAL") or 0.0))
-    if native_names and mode == "full-time":
+    if native_names and made.mode == "full-time":
         progress_names, progress = with_native(native_names, native, progress_names, progress)
     props["progress interval REAL"] = log_value(spacing)
-    record = RunRecord(planner=index, run=run, name=name, common=common, props=props,
-                       progress_names=progress_names, progress=progress)
-    return record, header
+    return RunRecord(planner=made.index, run=made.run, name=name, common=common, props=props,
+                     progress_names=progress_names, progress=progress)
 
 
 def _counters(chain: list[ob.Planner]) -> dict:
@@ -348,23 +336,24 @@ def _last_error(chain: list[ob.Planner]) -> str | None:
     return None
 
 
-def _capture(ss: og.SimpleSetup, chain: list[ob.Planner], sampler: ProgressRecorder,
-             captured: list):
+def _capture(ss: og.SimpleSetup, runs: list[_Run], active: list[int]):
     """Post-run event: copy the solution path while the planner's pdef still holds it.
 
     Properties added here are dropped by OMPL (the callback gets a copy), so the values are
-    kept in Python and added to the recorded run after ``benchmark()``.
+    kept in Python (``_Run.captured`` of the active run) and added to the recorded run after.
     """
     si = ss.getSpaceInformation()
     dim = si.getStateDimension()
 
     def post_run(planner, run):
-        sampler.stop()
+        made = runs[active[0]]
+        made.sampler.stop()
         pdef = planner.getProblemDefinition()
         values = None
         if pdef.hasExactSolution():
             values = path_values(pdef.getSolutionPath(), dim)
         graph = None
+        chain = made.chain
         core = chain[-1]
         if core is not chain[0] and (type(core).__module__ or "").startswith("ompl."):
             # OMPL reads the graph of the planner it runs (a wrapper): read the inner one.
@@ -372,7 +361,7 @@ def _capture(ss: og.SimpleSetup, chain: list[ob.Planner], sampler: ProgressRecor
             core.getPlannerData(data)
             if data.numVertices() > 0:
                 graph = (data.numVertices(), data.numEdges())
-        captured.append((values, graph, _counters(chain), _last_error(chain)))
+        made.captured = (values, graph, _counters(chain), _last_error(chain))
 
     return post_run
 
@@ -405,33 +394,63 @@ def _extras(ss: og.SimpleSetup, experiment, run: int, seed: int | None, global_s
 
 
 # -- a worker's share of a shard ----------------------------------------------------------
+def batches(task: ShardTask, items: list[tuple[int, int]]) -> list[list[tuple[int, int]]]:
+    """``items`` in batches of one ``benchmark()`` call each (:func:`run_batch`): the items
+    of one run index that share an objective mode and a time limit, in their order, the
+    batches in the order of their first item.  A stop therefore leaves every planner within
+    one run of the others, as run-by-run order does."""
+    out: list[list[tuple[int, int]]] = []
+    open_: dict[tuple, list[tuple[int, int]]] = {}
+    last_run = None
+    for run, index in items:
+        if run != last_run:
+            open_, last_run = {}, run
+        config = task.planners[index]
+        key = (objective_mode(config, task.protocol.first_solution),
+               task.limit_for(config.display_name))
+        if key not in open_:
+            open_[key] = []
+            out.append(open_[key])
+        open_[key].append((run, index))
+    return out
+
+
 def run_items(task: ShardTask, items: list[tuple[int, int]], global_seed: int,
               should_stop: Callable[[], bool],
               on_start: Callable[[int, int], None],
               on_record: Callable[[RunRecord, LogHeader | None], None],
               on_made: Callable[[int | None], None] = lambda seed: None) -> None:
-    """Run ``items`` (``(run, planner index)`` pairs) of ``task`` in this process.
+    """Run ``items`` (``(run, planner index)`` pairs) of ``task`` in this process, in
+    batches (:func:`batches`, :func:`run_batch`).
 
-    ``should_stop`` is polled before every run; ``on_start(run, index)`` is called before a
-    run's planner is made, ``on_made(seed)`` once it is made, ``on_record(record, header)``
-    after the run (``header`` with the first record only).
+    ``should_stop`` is polled before every run; ``on_start(run, index)`` and
+    ``on_made(seed)`` are called as a run starts, ``on_record(record, header)`` once it is
+    recorded (``header`` with the first record only).
     """
     experiment = experiment_named(task)
     setups: dict[str, _Setup] = {}
-    sent_header = False
-    for run, index in items:
-        if should_stop():
-            return
-        mode = _objective_mode(task.planners[index], task.protocol.first_solution)
+    sent_header = [False]
+
+    def record(rec: RunRecord, header: LogHeader | None) -> None:
+        on_record(rec, None if sent_header[0] else header)
+        sent_header[0] = sent_header[0] or header is not None
+
+    for batch in batches(task, items):
+        mode = objective_mode(task.planners[batch[0][1]], task.protocol.first_solution)
         if mode not in setups:
-            ss = _objective_setup(experiment, mode)
+            ss = objective_setup(experiment, mode)
             setups[mode] = _Setup(ss, install_counter(ss))
-        on_start(run, index)
-        record, header = one_run(task, experiment, setups[mode], index, run, global_seed,
-                                 on_made)
-        on_record(record, None if sent_header else header)
-        sent_header = sent_header or header is not None
+        queue = [batch]
+        while queue:
+            if should_stop():
+                return
+            left = run_batch(task, experiment, setups[mode], queue.pop(0), global_seed,
+                             should_stop, on_start, record, on_made)
+            if left and isinstance(left[0], list):   # run them one by one
+                queue = left + queue
+            elif left:
+                queue.insert(0, left)
 
 
-__all__ = ["CountingMotionValidator", "experiment_named", "install_counter",
-           "make_planner_for", "one_run", "replay_run", "run_items", "run_seed"]
+__all__ = ["CountingMotionValidator", "batches", "experiment_named", "install_counter",
+           "make_planner_for", "replay_run", "run_batch", "run_items", "run_seed"]

@@ -364,14 +364,16 @@ class Isolated:
 
 
 def run_isolated(job, deadline: float, should_stop: Callable[[], bool] = lambda: False,
-                 stop_now: Callable[[], bool] = lambda: False) -> Isolated:
+                 stop_now: Callable[[], bool] = lambda: False,
+                 on_result: Callable[[object], None] | None = None) -> Isolated:
     """Run ``job`` in a worker process of its own, so that a native crash or a hang there
     costs this job only.
 
     ``job`` is picklable and has ``global_seed`` (OMPL's global seed of the process),
     ``quiet`` and ``execute(emit, should_stop)`` (see :mod:`asdtrrt_ompl.bench.worker`).
-    It is killed after ``deadline`` seconds, or at once when ``stop_now()``;
-    ``should_stop()`` is passed on (the job decides when to stop).
+    It is killed once ``deadline`` seconds pass without a result (a job of several pieces
+    emits one result per piece), or at once when ``stop_now()``; ``should_stop()`` is passed
+    on (the job decides when to stop).  ``on_result`` gets each result as it arrives.
     """
     worker = _Worker(job)
     results: list = []
@@ -382,6 +384,9 @@ def run_isolated(job, deadline: float, should_stop: Callable[[], bool] = lambda:
             for kind, payload in worker.messages(0.2):
                 if kind == "result":
                     results.append(payload)
+                    t0 = time.monotonic()
+                    if on_result is not None:
+                        on_result(payload)
                 elif kind == "done":
                     return Isolated("stopped" if stop_sent else "done", tuple(results))
                 elif kind == "error":

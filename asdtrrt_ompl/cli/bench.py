@@ -47,7 +47,8 @@ SWITCHES = (
     ("--equal-time", "optimizing planners get AS-DTRRT's median time; compare path quality"),
     ("--simplify", "let OMPL simplify solutions (adds its 'simplified ...' columns; the path "
      "metrics are then of the simplified path)"),
-    ("--no-task", "skip the whole-task table (roadway problems)"),
+    ("--no-task", "skip the whole-task trials (a roadway problem's Table 3; a family's "
+                  "whole task per scene)"),
     ("--no-plots", "skip plots/"),
     ("--quiet", "no progress display"),
     ("--verbose", "keep OMPL's Info messages"),
@@ -73,9 +74,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="safety clearance [mm] every planner keeps, in place of the problem's "
                    "safety.clearance (roadway problems; 0: contact-freedom only, the paper's "
                    "setting)")
-    p.add_argument("--jobs", type=argtypes.positive_int, default=1,
+    p.add_argument("--jobs", type=argtypes.positive_int, default=DEFAULT_JOBS,
                    help="shards run at once, each in its own worker process (with "
-                   "--scheduler: shards per experiment)")
+                   f"--scheduler: shards per experiment; default {DEFAULT_JOBS}: one per "
+                   "CPU, at most 2, so the same command shards alike on most machines)")
     p.add_argument("--scheduler", help="Dask distributed scheduler address (tcp://host:port); "
                    "its workers must see the problem at this machine's absolute path")
     p.add_argument("--robot-urdf", default=None, metavar="FILE.urdf",
@@ -113,7 +115,7 @@ def command_line(prog: str, args: argparse.Namespace) -> str:
                         ("--out", args.out)):
         if value is not None:
             parts += [flag, str(value)]
-    if args.jobs != 1:
+    if args.jobs != DEFAULT_JOBS:
         parts += ["--jobs", str(args.jobs)]
     for flag in ("force", "resume", "quick", "equal_time", "simplify", "no_task", "no_plots"):
         if getattr(args, flag):
@@ -175,6 +177,12 @@ def run(args: argparse.Namespace, prog: str, command_prog: str,
 
 
 # -- the campaign -------------------------------------------------------------------------
+#: ``--jobs`` by default: one worker per CPU, at most 2.  A stock planner's runs depend on
+#: the sharding (each worker process has its own OMPL global seed), so a fixed default keeps
+#: the same command's shards the same on most machines; 2 is what the targets are timed on.
+DEFAULT_JOBS = min(2, os.cpu_count() or 1)
+
+
 def local_job_limit() -> int:
     """Most shards run at once without a scheduler (each is a worker process)."""
     return 4 * (os.cpu_count() or 1)
@@ -211,12 +219,15 @@ def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
         raise UsageError("--resume cannot extend an --equal-time campaign (its peers' limits "
                          "come from the first phase's median); start a new one")
     from asdtrrt_ompl.studies.family_followup import FamilyReport
+    from asdtrrt_ompl.studies.family_task import FamilyTask
     from asdtrrt_ompl.studies.whole_task import WholeTask
 
     return run_job(request, command_line(command_prog, args), stop,
                    say=lambda line: print(f"{prog}: {line}", file=sys.stderr),
                    default_root=default_root,
-                   follow_ups=(WholeTask(enabled=not args.no_task), FamilyReport()))
+                   follow_ups=(WholeTask(enabled=not args.no_task),
+                               FamilyTask(enabled=not args.no_task),
+                               FamilyReport(task=not args.no_task)))
 
 
 __all__ = ["SWITCHES", "add_arguments", "bench_command", "build_parser", "command_line",

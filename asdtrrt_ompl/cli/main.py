@@ -141,6 +141,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output directory (new or empty)")
     p.add_argument("--count", type=argtypes.positive_int, default=None,
                    help="only the first N scenes (default: the family's count)")
+    p.add_argument("--jobs", type=argtypes.positive_int, default=1,
+                   help="processes drawing scenes at once (the family is the same whatever "
+                        "the number)")
     p.add_argument("--quiet", action="store_true", help="no line per scene")
     p = _command(sub, "bench", bench_command,
                  "benchmark planners on a problem with OMPL (benchmark/run.py)",

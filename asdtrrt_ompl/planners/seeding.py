@@ -1,9 +1,14 @@
 """Every seed of the package: OMPL's global seed, planners' own seeds, derived seeds.
 
-* :func:`seed_global_rng` fixes OMPL's process-wide seed (stock planners draw from it).
-  ``ompl.util.RNG.setSeed`` only takes effect before the process makes its first RNG; a
-  later call logs "Random number generation already started" and changes nothing, so only
-  the first call here reaches OMPL, whoever makes it (the benchmark or the task).
+* :func:`seed_global_rng` fixes OMPL's process-wide seed (stock planners draw from it),
+  once per process: only the first call here reaches OMPL, whoever makes it (the benchmark
+  or the task).
+* :func:`restart_global_rng` restarts OMPL's seed generator, whatever the process drew
+  before: every RNG made after it (a fresh planner's, a fresh sampler's) draws the same
+  seeds in a new process and in one that has planned before.  ``ompl.util.RNG.setSeed``
+  after the first RNG logs "Random number generation already started" but does reseed the
+  generator that seeds every later RNG; only the very first RNG of a process would take
+  the seed itself, so one is made first, and every restart follows the same path.
 * :func:`draw_global_seed` draws a seed from OMPL's global RNG: the default seed of a
   Python planner built without one.
 * :func:`derive_seed` turns any parts (campaign seed, experiment, planner, run index,
@@ -44,6 +49,19 @@ def seed_global_rng(seed: int) -> int:
         ou.RNG.setSeed(int(seed))
         _GLOBAL_SEEDED.append(int(seed))
     return int(ou.RNG.getSeed())
+
+
+def restart_global_rng(seed: int) -> None:
+    """Restart OMPL's seed generator at ``seed`` (module docstring): the RNGs made after
+    this call draw the same seeds whatever came before in the process.  RNGs made before
+    keep their streams, so everything that draws must be made after it."""
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)  # the "already started" message is expected here
+    try:
+        ou.RNG()                          # the generator is past its first seed from here on
+        ou.RNG.setSeed(int(seed))
+    finally:
+        ou.setLogLevel(level)
 
 
 def check_seed(value) -> int:

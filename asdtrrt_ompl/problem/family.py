@@ -118,8 +118,10 @@ MAX_REDRAWS = 1000
 @dataclass(frozen=True)
 class FamilyBenchmark:
     """The benchmark protocol every scene gets (its ``benchmark`` section), the family's
-    quick preset (``quick.scenes`` scenes, the first ones of the family), and the planners
-    the family benchmark runs when ``--planners`` names none (empty: every planner file)."""
+    quick preset (``quick.scenes`` scenes, the first ones of the family), the planners
+    the family benchmark runs when ``--planners`` names none (empty: every planner file),
+    and the whole-task trials per planner and scene after the campaign (``task_trials``;
+    ``quick.task_trials`` under ``--quick``; 0: none)."""
 
     runs: int
     time_limit: float
@@ -127,6 +129,8 @@ class FamilyBenchmark:
     quick_runs: int
     quick_time_limit: float
     planners: tuple[str, ...] = ()
+    task_trials: int = 1
+    quick_task_trials: int = 1
 
 
 @dataclass(frozen=True)
@@ -264,9 +268,12 @@ def _benchmark(f: Fields, count: int) -> FamilyBenchmark:
                                              for p in planners):
         raise f.error("planners", f"expected a list of planner display names, got "
                                   f"{show(planners)}")
+    task_trials = int(f.number("task_trials", 1, minimum=0, maximum=MAX_RUNS, integer=True))
     spec = FamilyBenchmark(
         planners=tuple(p.strip() for p in planners), runs=runs, time_limit=time_limit,
-        quick_scenes=scenes,
+        quick_scenes=scenes, task_trials=task_trials,
+        quick_task_trials=int(quick.number("task_trials", task_trials, minimum=0,
+                                           maximum=MAX_RUNS, integer=True)),
         quick_runs=int(quick.number("runs", 1, minimum=1, maximum=MAX_RUNS, integer=True)),
         quick_time_limit=float(quick.number("time_limit", min(10.0, time_limit),
                                             positive=True, maximum=MAX_TIME_LIMIT)))

@@ -131,6 +131,8 @@ class BenchmarkSpec:
     max_iterations: int
     quick_runs: int
     quick_time_limit: float
+    #: Whole-task trials per planner after the campaign (paper Table 3); None: one per run.
+    task_trials: int | None = None
 
 
 @dataclass(frozen=True)
@@ -400,6 +402,12 @@ def _task(f: Fields, n_joints: int, robot: RobotSpec, scene: SceneSpec) -> TaskS
                     contacts=contacts)
 
 
+def _task_trials(f: Fields) -> int | None:
+    if f.raw("task_trials", None) is None:
+        return None
+    return int(f.number("task_trials", minimum=0, maximum=MAX_RUNS, integer=True))
+
+
 def _benchmark(f: Fields) -> BenchmarkSpec:
     quick = f.sub("quick", {"runs": 2, "time_limit": 20})
     spec = BenchmarkSpec(runs=f.number("runs", minimum=1, maximum=MAX_RUNS, integer=True),
@@ -411,7 +419,8 @@ def _benchmark(f: Fields) -> BenchmarkSpec:
                          quick_runs=quick.number("runs", minimum=1, maximum=MAX_RUNS,
                                                  integer=True),
                          quick_time_limit=quick.number("time_limit", positive=True,
-                                                       maximum=MAX_TIME_LIMIT))
+                                                       maximum=MAX_TIME_LIMIT),
+                         task_trials=_task_trials(f))
     quick.reject_unknown()
     f.reject_unknown()
     return spec

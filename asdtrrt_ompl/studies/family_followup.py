@@ -15,11 +15,21 @@ from asdtrrt_ompl.studies.family_plots import ratio_plot, tightness_plot
 from asdtrrt_ompl.studies.family_report import report_markdown
 
 RATIOS, SUMMARY = "family_ratios.csv", "family_summary.csv"
-#: Why the whole task (paper Table 3) is not part of the family benchmark.
-NO_TASK = ("The whole task (plan and retime all segments, paper Table 3) is not included: a "
-           "trial takes 5-10 s per planner, so one trial per planner and scene would about "
-           "double the family's 25-minute budget on 2 cores; `python benchmark/run.py "
-           "SCENE.yaml` on any written scene (`scenes/`) runs it for that scene.")
+def task_note(request: JobRequest, task: bool = True) -> str:
+    """Where the whole task (paper Table 3's measure) of the family is, for this run
+    (``task``: not ``--no-task``)."""
+    from asdtrrt_ompl.problem.family import load_family
+
+    b = load_family(request.problem).benchmark
+    trials = b.quick_task_trials if request.quick else b.task_trials
+    if not task:
+        return "The whole task in every scene is skipped (--no-task)."
+    if trials:
+        return ("The whole task in every scene (plan and retime all segments) follows the "
+                "campaign's tables below (`family_task_runs.csv`).")
+    return ("The whole task in every scene is not part of this run (the family file's "
+            "`benchmark.task_trials` is 0): `python benchmark/family_task.py DIR --out NEW` "
+            "runs it on the finished campaign.")
 
 
 class FamilyReport(FollowUp):
@@ -27,6 +37,10 @@ class FamilyReport(FollowUp):
 
     files = (RATIOS, SUMMARY)
     leads = True
+
+    def __init__(self, task: bool = True):
+        #: Whether the whole task may run after the campaign (not ``--no-task``).
+        self.task = task
 
     def wanted(self, request: JobRequest, kind: str) -> bool:
         return kind == "family" and not request.equal_time
@@ -48,7 +62,7 @@ class FamilyReport(FollowUp):
                 f"{', '.join(ran)}."
                 + (f" Left out (the family file's planner list says why; --planners adds "
                    f"them): {', '.join(left)}." if left else "")
-                + f" Medians over exact runs. {NO_TASK}")
+                + f" Medians over exact runs. {task_note(done.request, self.task)}")
         text, ratios, agg = report_markdown(runs, index, note)
         write_csv(out, RATIOS, ratios)
         write_csv(out, SUMMARY, agg)
@@ -58,4 +72,4 @@ class FamilyReport(FollowUp):
         return text
 
 
-__all__ = ["NO_TASK", "RATIOS", "SUMMARY", "FamilyReport"]
+__all__ = ["RATIOS", "SUMMARY", "FamilyReport", "task_note"]

@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
+from asdtrrt_ompl.studies.family_losses import loss_markdown, loss_table
 
 PATH = "ee_path_length_mm"
 QUERIES = ("transport", "approach")
@@ -108,7 +109,11 @@ def aggregate(ratios: pd.DataFrame) -> pd.DataFrame:
                 "worst": float(v[worst]) if worst is not None else math.nan,
                 "worst_scene": str(have["scene"].iloc[worst]) if worst is not None else "",
                 "won_share": float(np.mean(v < 1.0)) if len(v) else math.nan})
-    return pd.DataFrame(rows)
+    # Without peers (a campaign of AS-DTRRT alone) there is nothing to aggregate: the
+    # columns still exist, so the report says so rather than failing.
+    return pd.DataFrame(rows, columns=["query", "peer", "metric", "scenes", "missing",
+                                       "geomean", "median", "worst", "worst_scene",
+                                       "won_share"])
 
 
 def success_rows(med: pd.DataFrame) -> pd.DataFrame:
@@ -209,6 +214,7 @@ def report_markdown(runs: pd.DataFrame, index: dict, note: str) -> tuple[str, pd
                          else "—"])
         md += [markdown_table(["peer", "metric", "scenes", "no ratio", "geometric mean",
                                "median", "worst (scene)", "scenes won"], rows), ""]
+    md += [loss_markdown(loss_table(runs, gaps))]
     md += ["### Scenes", "", "Corridor opening: the vertical gap between the vehicle and the "
            "bracket wall the carried pipe must pass (lowest hanging bottom minus highest "
            "standing top).", ""]

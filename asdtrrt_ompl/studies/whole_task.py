@@ -16,7 +16,9 @@
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,6 +31,7 @@ from asdtrrt_ompl.bench import (
     FollowUp,
     Isolated,
     JobRequest,
+    local_workers,
     markdown_table,
     plus_minus,
     run_isolated,
@@ -49,18 +52,19 @@ def trial_deadline(time_limit: float) -> float:
 
 
 @dataclass(frozen=True)
-class TaskTrial:
-    """One whole-task trial, run in a worker process of its own
-    (:func:`~asdtrrt_ompl.bench.run_isolated`): a native crash or a hang costs this trial.
+class TaskTrials:
+    """Whole-task trials run one after another in one worker process of their own
+    (:func:`~asdtrrt_ompl.bench.run_isolated`), one result (a ``task_runs.csv`` row) per
+    trial: a native crash or a hang costs the trial in progress, and the rest go on in a
+    new worker (:func:`run_trials`).
 
-    Its process gets the global seed :func:`~asdtrrt_ompl.task.plan.run_task` sets first,
-    so every trial is repeated exactly, the first or the hundredth.
+    ``items`` are ``(problem path, planner config, trial, trial seed)``.  Each trial
+    restarts OMPL's global RNG from its seed (:func:`~asdtrrt_ompl.task.plan.run_task`), so
+    it repeats exactly whether it runs first in its process or after others; a problem is
+    loaded, and its world built, once for the trials that follow each other on it.
     """
 
-    problem_path: str
-    config: object
-    trial: int
-    seed: int
+    items: tuple
     time_limit: float
     clearance: float | None = None
     quiet: bool = True
@@ -68,24 +72,32 @@ class TaskTrial:
 
     @property
     def global_seed(self) -> int:
-        # What run_task sets (OMPL takes 1..2**31-2).
-        return int(self.seed) % (2**31 - 2) + 1
+        # The process's start seed (OMPL takes 1..2**31-2); every trial restarts the RNG.
+        return int(self.items[0][3]) % (2**31 - 2) + 1
 
     def execute(self, emit, should_stop) -> None:
         from asdtrrt_ompl.problem.roadway import load_problem
         from asdtrrt_ompl.problem.safety import with_clearance
 
-        problem = load_problem(self.problem_path, robot_urdf=self.robot_urdf)
-        if self.clearance is not None:
-            problem = with_clearance(problem, self.clearance)
-        emit(trial_row(problem, self.config, self.trial, self.seed, self.time_limit))
+        loaded: tuple[str, object] | None = None
+        for path, config, trial, seed in self.items:
+            if should_stop():
+                return
+            if loaded is None or loaded[0] != path:
+                problem = load_problem(path, robot_urdf=self.robot_urdf)
+                if self.clearance is not None:
+                    problem = with_clearance(problem, self.clearance)
+                loaded = (path, problem)
+            emit(trial_row(loaded[1], config, trial, seed, self.time_limit))
 
 
 def trial_row(problem, config, trial: int, seed: int, time_limit: float) -> dict:
     """The ``task_runs.csv`` row of one trial, run here."""
     from asdtrrt_ompl.task.plan import run_task
 
-    result = run_task(problem, config, seed, time_limit, retime="toppra")
+    # The trial reports no clearance: the re-check checks every sample, measures nothing.
+    result = run_task(problem, config, seed, time_limit, retime="toppra",
+                      measure_clearance=False)
     success = bool(result.success)
     return {
         "planner": config.display_name, "trial": trial, "seed": seed, "success": success,
@@ -117,39 +129,79 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
                    should_stop: Callable[[], bool] = lambda: False,
                    report: Callable[[str], None] | None = None,
                    first_trial: int = 0, clearance: float | None = None,
-                   robot_urdf: str | None = None) -> pd.DataFrame:
+                   robot_urdf: str | None = None, workers: int = 1) -> pd.DataFrame:
     """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
     ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
     retiming, eqs (19)-(20), of the same joint path), planning_time [s], and for a failure
     its stage (``failure_stage``: the segment, ``retiming``, ``re-check`` or ``worker
     process``), the planner's status (``failure_status``) and the message (``failure``).
 
-    Every trial runs in a worker process of its own (:class:`TaskTrial`); ``configs`` are
-    :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; ``should_stop`` is polled before
-    every trial, ``report`` gets one line per finished trial.  Trials are numbered from
+    ``configs`` are :class:`~asdtrrt_ompl.planners.configs.PlannerConfig`; every planner
+    gets the same seeds (from ``seed`` and the trial).  Trials are numbered from
     ``first_trial`` (a resumed campaign continues the numbering and seeds).  ``clearance``
     [mm] replaces the problem's ``safety.clearance`` (the campaign's); ``robot_urdf`` its
-    arm (``--robot-urdf``).
+    arm (``--robot-urdf``); the rest as :func:`run_trials`.
     """
-    rows = []
     path = str(Path(problem_path).resolve())
-    for trial in range(first_trial, first_trial + trials):
-        trial_seed = derive_seed(seed, "whole task", trial)
-        for config in configs:
-            if should_stop():
-                return pd.DataFrame(rows)
-            ended = run_isolated(TaskTrial(path, config, trial, trial_seed, time_limit,
-                                           clearance, robot_urdf=robot_urdf),
-                                 trial_deadline(time_limit), should_stop)
-            row = ended.results[0] if ended.results else _lost_row(config, trial, trial_seed,
-                                                                   ended)
-            rows.append(row)
+    items = [(path, config, trial, derive_seed(seed, "whole task", trial))
+             for trial in range(first_trial, first_trial + trials) for config in configs]
+    table = run_trials(items, time_limit, should_stop, report, clearance, robot_urdf, workers)
+    return table.drop(columns="problem") if len(table) else table
+
+
+def run_trials(items: list, time_limit: float, should_stop: Callable[[], bool] = lambda: False,
+               report: Callable[[str], None] | None = None, clearance: float | None = None,
+               robot_urdf: str | None = None, workers: int = 1) -> pd.DataFrame:
+    """Run whole-task trials ``items`` (``(problem path, config, trial, seed)``); one row
+    each, in their order (:func:`run_whole_task` lists the columns; ``problem`` is the
+    path), however the work was spread.
+
+    They run in ``workers`` supervised worker processes at once (:class:`TaskTrials`; each
+    takes a contiguous share of the list), so a native crash costs one trial;
+    ``should_stop`` is polled before every trial, ``report`` gets one line per finished
+    trial.
+    """
+    workers = max(1, min(int(workers), len(items)))
+    rows: dict[int, dict] = {}
+    lock = threading.Lock()
+
+    def finished(position: int, row: dict) -> None:
+        with lock:
+            rows[position] = {**row, "problem": items[position][0]}
             if report is not None:
                 why = "" if row["success"] else \
                     f" ({_reason(row['failure_stage'], row['failure_status'])})"
-                report(f"whole task: {config.display_name} trial {trial}: "
+                report(f"whole task: {row['planner']} trial {row['trial']}: "
                        f"{'success' if row['success'] else 'failure'}{why}")
-    return pd.DataFrame(rows)
+
+    def slot(share: list[int]) -> None:
+        while share and not should_stop():
+            job = TaskTrials(tuple(items[k] for k in share), time_limit, clearance,
+                             robot_urdf=robot_urdf)
+            done: list[int] = []
+
+            def on_result(row: dict, share=share, done=done) -> None:
+                finished(share[len(done)], row)
+                done.append(share[len(done)])
+
+            ended = run_isolated(job, trial_deadline(time_limit), should_stop,
+                                 on_result=on_result)
+            share = share[len(done):]
+            if ended.ended in ("done", "stopped") or not share:
+                return
+            _, config, trial, trial_seed = items[share[0]]  # the trial in progress is lost
+            finished(share[0], _lost_row(config, trial, trial_seed, ended))
+            share = share[1:]
+
+    bounds = np.linspace(0, len(items), workers + 1).round().astype(int)
+    shares = [list(range(bounds[k], bounds[k + 1])) for k in range(workers)]
+    if workers == 1:
+        slot(shares[0])
+    else:
+        with ThreadPoolExecutor(workers) as pool:
+            for future in [pool.submit(slot, share) for share in shares]:
+                future.result()
+    return pd.DataFrame([rows[k] for k in sorted(rows)])
 
 
 def _reason(stage: str, status: str) -> str:
@@ -189,10 +241,13 @@ def task_planners(configs) -> list:
 
     The task corner-cuts every planner's path the same way (its own post-processing), so a
     pipeline's post-processor and AS-DTRRT's ``-raw`` / ``-eager`` variants would only repeat
-    the rows of the planners they are built on: they are left out.
+    the rows of the planners they are built on: they are left out.  So are AS-DTRRT's
+    ablations (AS-DTRRT with a part switched off: ``ASDTRRT-noAPF``, ``-fixedStep``,
+    ``-noRetry``), whose effect the campaign's per-query tables measure, except ``DTRRT``
+    (every part off), the stand-in for the paper's D-RRT baseline of Table 3.
     """
     return [c for c in configs if "+" not in c.display_name
-            and not c.display_name.endswith(("-raw", "-eager"))]
+            and (c.planner != ASDTRRT or c.display_name in (ASDTRRT, "DTRRT"))]
 
 
 #: The paper's Table 3 changes of AS-DTRRT against its baselines (time %, path %), by the
@@ -266,13 +321,14 @@ def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
                         time_limit: float, should_stop: Callable[[], bool] = lambda: False,
                         report: Callable[[str], None] | None = None, first_trial: int = 0,
                         previous: pd.DataFrame | None = None, clearance: float | None = None,
-                        robot_urdf: str | None = None) -> tuple[pd.DataFrame, str]:
+                        robot_urdf: str | None = None, workers: int = 1
+                        ) -> tuple[pd.DataFrame, str]:
     """Run the whole task per planner (:func:`run_whole_task`) for trials ``first_trial`` …
     and return ``(table, Markdown)``: every trial (``previous`` ones first, as
     ``task_runs.csv`` holds them) and the Table 3 layout of them."""
     table = run_whole_task(str(problem), configs, trials, seed, time_limit,
                            should_stop=should_stop, report=report, first_trial=first_trial,
-                           clearance=clearance, robot_urdf=robot_urdf)
+                           clearance=clearance, robot_urdf=robot_urdf, workers=workers)
     if previous is not None and len(previous):
         table = pd.concat([previous, table], ignore_index=True)
     if not len(table):
@@ -283,8 +339,9 @@ def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
 class WholeTask(FollowUp):
     """The whole task after a roadway campaign of the main job (module docstring).
 
-    Its trials are the job's runs (as many as the protocol's), under the job's seed and
-    time limit, for the planners :func:`task_planners` keeps.  Off with ``enabled=False``
+    Its trials are one per run of the job, at most the problem's ``benchmark.task_trials``
+    (:func:`wanted_trials`), under the job's seed and time limit, for the planners
+    :func:`task_planners` keeps.  Off with ``enabled=False``
     (``--no-task``) and under ``--equal-time``.
     """
 
@@ -302,20 +359,31 @@ class WholeTask(FollowUp):
         previous = None
         if first and (outputs.root / TASK_RUNS).is_file():
             previous = pd.read_csv(outputs.root / TASK_RUNS)
-        # As many trials as the campaign has runs per planner: a resumed campaign that
-        # filled a stopped part's runs catches up on that part's trials too.
-        trials = max(0, done.job.total_runs - first)
+        # As many trials as the campaign has runs per planner, at most the problem's
+        # benchmark.task_trials: a resumed campaign that filled a stopped part's runs
+        # catches up on that part's trials too.
+        trials = max(0, wanted_trials(done) - first)
         table, text = whole_task_markdown(
             done.request.problem, task_planners(done.job.configs), trials,
             protocol.seed, protocol.time_limit, should_stop=done.should_stop,
             report=done.say, first_trial=first, previous=previous,
             clearance=protocol.clearance,
             robot_urdf=None if done.request.robot_urdf is None
-            else str(Path(done.request.robot_urdf).resolve()))
+            else str(Path(done.request.robot_urdf).resolve()),
+            workers=local_workers(done.request))
         write_csv(outputs, TASK_RUNS, table)
         if len(table):
             outputs.set_meta(**{TRIALS_KEY: int(table["trial"].max()) + 1})
         return (f"## Whole task (paper Table 3 layout), {_clearance_label(done)}\n\n" + text)
+
+
+def wanted_trials(done: FinishedJob) -> int:
+    """The campaign's whole-task trials per planner: one per run per planner, at most the
+    problem's ``benchmark.task_trials``."""
+    from asdtrrt_ompl.problem.roadway import load_problem
+
+    cap = load_problem(done.request.problem).benchmark.task_trials
+    return done.job.total_runs if cap is None else min(cap, done.job.total_runs)
 
 
 def _clearance_label(done: FinishedJob) -> str:
@@ -329,6 +397,6 @@ def _clearance_label(done: FinishedJob) -> str:
     return f"safety clearance {clearance:g} mm ({paper}: --clearance 0)"
 
 
-__all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "TASK_RUNS", "TRIALS_KEY", "TaskTrial",
-           "WholeTask", "failure_table", "run_whole_task", "task_planners", "task_table",
-           "trial_deadline", "whole_task_markdown"]
+__all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "TASK_RUNS", "TRIALS_KEY", "TaskTrials",
+           "WholeTask", "failure_table", "run_trials", "run_whole_task", "task_planners",
+           "task_table", "trial_deadline", "wanted_trials", "whole_task_markdown"]

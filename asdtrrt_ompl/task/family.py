@@ -85,10 +85,14 @@ def scene_stream(seed: int, index: int) -> np.random.Generator:
 
 def generate_family(spec: FamilySpec, count: int | None = None,
                     say: Callable[[str], None] | None = None,
-                    clearance: float | None = None) -> Family:
+                    clearance: float | None = None, workers: int = 1) -> Family:
     """The family's first ``count`` scenes (default: all), each validated (module docstring)
     at its own safety clearance or at ``clearance`` [mm] (``--clearance``: the draws kept may
     then differ from the family's at its own).
+
+    Every scene draws from its own stream (:func:`scene_stream`), so ``workers`` processes
+    may draw scenes at once and the family is the same byte for byte; ``say`` gets one line
+    per scene, in scene order.
 
     Raises
     ------
@@ -99,13 +103,36 @@ def generate_family(spec: FamilySpec, count: int | None = None,
     """
     base = read_base(spec)
     n = spec.count if count is None else min(count, spec.count)
-    scenes = []
-    for k in range(1, n + 1):
-        scenes.append(_one_scene(spec, base, k, clearance))
-        if say:
-            s = scenes[-1]
-            say(f"scene {s.name}: gap {s.gap_mm:.0f} mm, {len(s.refused)} redraw(s)")
-    return Family(spec, tuple(scenes))
+    workers = max(1, min(int(workers), n))
+    if workers == 1:
+        drawn = (_one_scene(spec, base, k, clearance) for k in range(1, n + 1))
+        return Family(spec, tuple(_said(s, say) for s in drawn))
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: a fresh interpreter (no threads or OMPL state inherited); SIGINT ignored there,
+    # the command that started the pool handles it and the pool goes with it.
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_ignore_sigint) as pool:
+        futures = [pool.submit(_one_scene, spec, base, k, clearance) for k in range(1, n + 1)]
+        try:
+            return Family(spec, tuple(_said(f.result(), say) for f in futures))
+        except BaseException:
+            for f in futures:
+                f.cancel()
+            raise
+
+
+def _said(scene: FamilyScene, say: Callable[[str], None] | None) -> FamilyScene:
+    if say:
+        say(f"scene {scene.name}: gap {scene.gap_mm:.0f} mm, {len(scene.refused)} redraw(s)")
+    return scene
+
+
+def _ignore_sigint() -> None:
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _one_scene(spec: FamilySpec, base, k: int, clearance: float | None) -> FamilyScene:

@@ -27,7 +27,7 @@ import numpy as np
 
 from asdtrrt_ompl.collision.world import World, build_world
 from asdtrrt_ompl.errors import RetimingError, SegmentError
-from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
+from asdtrrt_ompl.planners.seeding import derive_seed, restart_global_rng
 from asdtrrt_ompl.problem.roadway import MM, Problem
 from asdtrrt_ompl.task.planned import plan_segment
 from asdtrrt_ompl.task.recheck import check_trajectory
@@ -105,9 +105,12 @@ def check_straight_lines(world: World) -> None:
 
 
 def plan_task(world: World, config, seed: int, time_limit: float, retime: str = "toppra",
-              report: Callable[[str], None] | None = None) -> TaskPlan:
+              report: Callable[[str], None] | None = None,
+              measure_clearance: bool = True) -> TaskPlan:
     """Plan every segment, retime, certify, re-check.  Raises SegmentError naming a failed
-    segment (the straight lines are made first: :func:`check_straight_lines`)."""
+    segment (the straight lines are made first: :func:`check_straight_lines`).  Without
+    ``measure_clearance`` the re-check measures no clearance
+    (:func:`~asdtrrt_ompl.task.recheck.check_trajectory`)."""
     check_straight_lines(world)
     segments = []
     q_prev = None
@@ -137,9 +140,10 @@ def plan_task(world: World, config, seed: int, time_limit: float, retime: str = 
         traj, t_grasp, vl, al, info = retime_task(world, segments, retime, report)
     except RetimingError as exc:
         raise SegmentError("retiming", str(exc)) from None
-    checks = check_trajectory(world, traj, t_grasp, vl, al, task_spans(world, segments, traj))
+    checks = check_trajectory(world, traj, t_grasp, vl, al, task_spans(world, segments, traj),
+                              measure_clearance)
     checks.update({k: v for k, v in info.items() if k != "alternative"})
-    if report is not None:
+    if report is not None and measure_clearance:
         at = checks["min_clearance_at"]
         report(f"retimed ({retime}): {traj.duration:.2f} s, tilt "
                f"{checks['max_pipe_tilt_deg']:.3f} deg, ratios v {checks['max_velocity_ratio']:.4f}"
@@ -153,8 +157,8 @@ def plan_task(world: World, config, seed: int, time_limit: float, retime: str = 
 
 
 def run_task(problem: Problem, config, seed: int, time_limit: float | None = None,
-             retime: str = "toppra", report: Callable[[str], None] | None = None
-             ) -> TaskResult:
+             retime: str = "toppra", report: Callable[[str], None] | None = None,
+             measure_clearance: bool = True) -> TaskResult:
     """The whole task with one planner configuration (the code path of ``plan_command``).
 
     Parameters
@@ -162,18 +166,22 @@ def run_task(problem: Problem, config, seed: int, time_limit: float | None = Non
     problem : Problem
     config : PlannerConfig (or anything with ``planner``, ``display_name``, ``make(si, **kw)``)
     seed : int
-        Seeds the planners (per segment) and OMPL's global RNG (first call in a process).
+        Seeds the planners (per segment) and restarts OMPL's global RNG
+        (:func:`~asdtrrt_ompl.planners.seeding.restart_global_rng`), so a run repeats
+        exactly whatever the process ran before it.
     time_limit : float, optional
         Per planned segment [s]; default the problem's benchmark time limit.
     retime : ``"toppra"`` | ``"quintic"``
+    measure_clearance : bool
+        Measure the trajectory's least clearances (:func:`plan_task`).
     """
     t0 = time.perf_counter()
     # OMPL's global RNG (stock planners draw from it) takes seeds in 1..2**31-2.
-    seed_global_rng(int(seed) % (2**31 - 2) + 1)
+    restart_global_rng(int(seed) % (2**31 - 2) + 1)
     limit = problem.benchmark.time_limit if time_limit is None else float(time_limit)
     try:
         world = build_world(problem).require_key_poses()
-        plan = plan_task(world, config, seed, limit, retime, report)
+        plan = plan_task(world, config, seed, limit, retime, report, measure_clearance)
     except SegmentError as exc:
         status = re.search(r"\(status: ([^)]*)\)", str(exc))
         return TaskResult(False, math.nan, math.nan, 0.0, str(exc), exc.segment,

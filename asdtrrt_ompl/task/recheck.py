@@ -15,6 +15,7 @@ these are what the trajectory actually keeps, at the samples.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -83,10 +84,15 @@ def _refined_minimum(traj: Trajectory, spans, rows, which: int):
 
 def check_trajectory(world: World, traj: Trajectory, grasp_time: float,
                      v_limits: np.ndarray, a_limits: np.ndarray,
-                     spans: Sequence[tuple[str, float, float, object]]) -> dict:
+                     spans: Sequence[tuple[str, float, float, object]],
+                     measure_clearance: bool = True) -> dict:
     """Independent dense re-check of the final trajectory (module docstring).
 
-    ``spans`` are (segment name, start, end, checker) covering ``[0, T]``.
+    ``spans`` are (segment name, start, end, checker) covering ``[0, T]``.  Without
+    ``measure_clearance`` the exact distances are not measured (``min_clearance_m`` and
+    ``min_self_clearance_m`` are NaN, their places None): the check itself, every sample
+    against every pair's required distance, is the same.  A benchmark trial, which reports
+    no clearance, saves a quarter of its time so.
     """
     robot, axis = world.robot, np.asarray(world.carry_axis)
     T = traj.duration
@@ -99,10 +105,14 @@ def check_trajectory(world: World, traj: Trajectory, grasp_time: float,
             violations.append(float(t))
     tilt = pipe_tilt_batch(robot, q[carried], axis) if carried.any() else np.zeros(1)
     vr, ar = limit_ratios(traj, v_limits, a_limits, dt=RATIO_DT)
-    ct = np.append(np.arange(0.0, T, CLEARANCE_DT), T)
-    rows = _least(traj, ct, spans)
-    t_env, env = _refined_minimum(traj, spans, rows, 1)
-    t_arm, arm = _refined_minimum(traj, spans, rows, 2)
+    t_env = t_arm = 0.0
+    env = arm = None
+    if measure_clearance:
+        ct = np.append(np.arange(0.0, T, CLEARANCE_DT), T)
+        rows = _least(traj, ct, spans)
+        t_env, env = _refined_minimum(traj, spans, rows, 1)
+        t_arm, arm = _refined_minimum(traj, spans, rows, 2)
+    unmeasured = math.nan if not measure_clearance else float("inf")
     _, qd0, _ = traj.sample(np.array([0.0, grasp_time, T]))
     dense = np.append(np.arange(0.0, T, RECHECK_DT), T)
     ee_len = tcp_length(robot, traj.sample(dense)[0])
@@ -112,9 +122,9 @@ def check_trajectory(world: World, traj: Trajectory, grasp_time: float,
         "max_pipe_tilt_deg": float(np.degrees(tilt.max())),
         "max_velocity_ratio": vr,
         "max_acceleration_ratio": ar,
-        "min_clearance_m": float(env.distance) if env is not None else float("inf"),
+        "min_clearance_m": float(env.distance) if env is not None else unmeasured,
         "min_clearance_at": _where(t_env, env),
-        "min_self_clearance_m": float(arm.distance) if arm is not None else float("inf"),
+        "min_self_clearance_m": float(arm.distance) if arm is not None else unmeasured,
         "min_self_clearance_at": _where(t_arm, arm),
         "rest_speed_at_start_grasp_release": [float(np.max(np.abs(v))) for v in qd0],
         "ee_path_length_mm": ee_len / MM,

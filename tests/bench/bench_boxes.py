@@ -10,7 +10,10 @@ take ``"/abs/path/bench_boxes.py:name"``), so everything here is module level.
 * :class:`SegfaultPlanner` — a ViaPoint planner that crashes its process natively on the
   run whose seed is :data:`CRASH_SEED`;
 * :class:`SleepyPlanner` — one that ignores its time limit on the run whose seed is
-  :data:`SLEEP_SEED`.
+  :data:`SLEEP_SEED`;
+* :class:`RaisingPlanner` — one whose solve raises a Python exception out of OMPL's
+  ``benchmark()`` on the run whose seed is :data:`RAISE_SEED`
+  (:class:`SetupRaisingPlanner`: its setup, on :data:`SETUP_RAISE_SEED`).
 """
 
 from __future__ import annotations
@@ -32,6 +35,8 @@ HERE = str(Path(__file__).resolve())
 SEED = 11
 CRASH_SEED = derive_seed(SEED, "boxes", "Segfault", 1)
 SLEEP_SEED = derive_seed(SEED, "boxes", "Sleepy", 1)
+RAISE_SEED = derive_seed(SEED, "boxes", "Raising", 1)
+SETUP_RAISE_SEED = derive_seed(SEED, "boxes", "SetupRaising", 1)
 _KEEP: list = []
 
 
@@ -166,9 +171,29 @@ class SleepyPlanner(ViaPointPlanner):
         return super().solve(ptc)
 
 
+class RaisingPlanner(ViaPointPlanner):
+    """Raises out of its solve on one run, as a Python validity checker's bug inside a stock
+    planner would."""
+
+    def solve(self, ptc):
+        if self.seed == RAISE_SEED:
+            raise RuntimeError("a bug in the planner's validity checker")
+        return super().solve(ptc)
+
+
+class SetupRaisingPlanner(ViaPointPlanner):
+    """Raises out of its setup on one run (:data:`SETUP_RAISE_SEED`), which OMPL's
+    ``benchmark()`` calls for every planner before the first run."""
+
+    def setup(self):
+        if self.seed == SETUP_RAISE_SEED:
+            raise RuntimeError("a bug in the planner's setup")
+        super().setup()
+
+
 def spec(name: str) -> PlannerConfig:
     """A test planner by name, or a registry planner."""
-    if name in ("ViaPoint", "Segfault", "Sleepy"):
+    if name in ("ViaPoint", "Segfault", "Sleepy", "Raising", "SetupRaising"):
         return PlannerConfig(name, name, factory=f"{HERE}:{name}Planner")
     return PlannerConfig(name, name)
 

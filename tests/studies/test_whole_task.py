@@ -11,7 +11,7 @@ from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.studies.whole_task import (
     TRIALS_KEY,
-    TaskTrial,
+    TaskTrials,
     WholeTask,
     task_planners,
     task_table,
@@ -30,9 +30,13 @@ def test_task_table_counts_successes_and_compares_with_the_peers():
 
 
 def test_task_planners_leave_out_rows_that_would_repeat():
-    names = ["ASDTRRT", "ASDTRRT-raw", "ASDTRRT-eager", "RRTConnect", "RRTConnect+cut"]
-    kept = task_planners([PlannerConfig(n, "RRTConnect") for n in names])
-    assert [c.display_name for c in kept] == ["ASDTRRT", "RRTConnect"]
+    names = ["ASDTRRT", "ASDTRRT-raw", "ASDTRRT-eager", "ASDTRRT-noAPF", "ASDTRRT-fixedStep",
+             "DTRRT"]
+    stock = [PlannerConfig("RRTConnect", "RRTConnect"),
+             PlannerConfig("RRTConnect+cut", "RRTConnect"), PlannerConfig("RRTstar", "RRTstar")]
+    kept = task_planners([PlannerConfig(n, "ASDTRRT") for n in names] + stock)
+    # AS-DTRRT, the paper's D-RRT stand-in and the stock planners; no pipeline, no ablation.
+    assert [c.display_name for c in kept] == ["ASDTRRT", "DTRRT", "RRTConnect", "RRTstar"]
 
 
 def test_the_follow_up_runs_for_roadway_campaigns_and_continues_its_seeds(tmp_path):
@@ -46,7 +50,7 @@ def test_the_follow_up_runs_for_roadway_campaigns_and_continues_its_seeds(tmp_pa
     job = Job((), RunProtocol(runs=2, time_limit=1.0, max_iterations=0, seed=3))
     # Every trial runs in a process of its own, seeded there: the job's process needs none.
     assert follow_up.process_seed(job, {TRIALS_KEY: 2}) is None
-    first, later = (TaskTrial("p.yaml", None, k, derive_seed(3, "whole task", k), 1.0)
+    first, later = (TaskTrials((("p.yaml", None, k, derive_seed(3, "whole task", k)),), 1.0)
                     for k in (0, 2))
     assert 1 <= first.global_seed < 2**31 - 1 and first.global_seed != later.global_seed
     assert follow_up.files == ("task_runs.csv",)

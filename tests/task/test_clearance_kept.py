@@ -122,3 +122,22 @@ def test_clearance_100_keeps_100_mm(plan_100, independent_distances):
     assert problem.safety.clearance == pytest.approx(0.1)
     _assert_kept(problem, build_world(problem), result, independent_distances)
     assert result.plan.checks["min_clearance_m"] >= 0.1
+
+
+def test_a_recheck_that_measures_no_clearance_checks_the_same(task_plans, roadway_world):
+    # What a benchmark trial runs (it reports no clearance): every sample still checked
+    # against every pair's required distance; only the exact distances are not measured.
+    from asdtrrt_ompl.task.recheck import check_trajectory
+    from asdtrrt_ompl.task.retiming import task_spans
+
+    plan = task_plans["toppra"].plan
+    args = (roadway_world, plan.trajectory, plan.grasp_time, plan.v_limits, plan.a_limits,
+            task_spans(roadway_world, plan.segments, plan.trajectory))
+    measured, unmeasured = check_trajectory(*args), check_trajectory(*args, False)
+    assert unmeasured["collision_free"] == measured["collision_free"] is True
+    for key in ("max_pipe_tilt_deg", "max_velocity_ratio", "ee_path_length_mm"):
+        assert unmeasured[key] == measured[key], key
+    assert math.isnan(unmeasured["min_clearance_m"]) and math.isnan(
+        unmeasured["min_self_clearance_m"])
+    assert unmeasured["min_clearance_at"]["body"] is None
+    assert measured["min_clearance_m"] > 0

@@ -167,4 +167,5 @@ benchmark:
   time_limit: 10
   initial_step: 100
   max_iterations: 10000
+  task_trials: 5
   quick: {runs: 1, time_limit: 10}
