@@ -185,8 +185,9 @@ def run_batch(task: ShardTask, experiment, setup: _Setup, batch: list[tuple[int,
     run still gets a planner of its own (``runCount`` 1 per planner), the same seeds and the
     same events as a run of its own.  ``on_start`` and ``on_made`` are called from the
     run's pre-run event, so the supervisor's watchdog times the run itself; a run's record
-    is sent (``on_record``) as soon as OMPL has recorded it: at the next run's start or at
-    the batch's end.  ``should_stop`` is polled before every run.
+    is sent (``on_record``) from its post-run event (a run to its time limit: once OMPL has
+    recorded its progress rows, at the next run's start or the batch's end).
+    ``should_stop`` is polled before every run.
 
     Returns the ``(run, planner index)`` pairs not run: empty unless a stop request or an
     exception ended the batch (a planner's exception costs its run, recorded as a CRASH,
@@ -203,16 +204,32 @@ def run_batch(task: ShardTask, experiment, setup: _Setup, batch: list[tuple[int,
     active = [-1]       # the run whose pre-run event came last
     sent = [0]          # runs whose records have been sent
 
+    def send(recorded) -> None:
+        header = None if header_sent[0] else LogHeader.from_benchmark(bench)
+        header_sent[0] = True
+        on_record(_record(task, experiment, setup, runs[sent[0]], global_seed, recorded),
+                  header)
+        sent[0] += 1
+
     def send_finished() -> None:
+        """Send the runs OMPL has recorded and whose records are not sent yet."""
         data = bench.getRecordedExperimentData()
         while sent[0] < len(runs) and sent[0] < len(data.planners) \
                 and len(data.planners[sent[0]].runs):
-            made = runs[sent[0]]
-            header = None if header_sent[0] else LogHeader.from_benchmark(bench)
-            header_sent[0] = True
-            on_record(_record(task, experiment, setup, made, global_seed,
-                              data.planners[sent[0]]), header)
-            sent[0] += 1
+            send(data.planners[sent[0]])
+
+    def on_post_run(made: _Run, run) -> None:
+        # A run's record goes out as soon as the run has ended, so that a stop request it
+        # prompts arrives before the next run but one.  OMPL records a run's own progress
+        # rows only after this event: a run to its time limit, which keeps them, is sent
+        # once OMPL has recorded it (send_finished).
+        if made.mode == "full-time":
+            return
+        entry = bench.getRecordedExperimentData().planners[sent[0]]
+        try:
+            send(_PostRunEntry(entry.name, run, entry.common))
+        except Exception as exc:  # noqa: BLE001 - re-raised after benchmark() returns
+            raise _RecordFailed() from exc
 
     def pre_run(planner) -> None:
         try:
@@ -235,7 +252,7 @@ def run_batch(task: ShardTask, experiment, setup: _Setup, batch: list[tuple[int,
         made.sampler.start()
 
     bench.setPreRunEvent(pre_run)
-    bench.setPostRunEvent(_capture(setup.ss, runs, active))
+    bench.setPostRunEvent(_capture(setup.ss, runs, active, on_post_run))
     limit = runs[0].limit if runs else task.protocol.time_limit
     try:
         bench.benchmark(_request(limit, task.protocol.simplify))
@@ -336,8 +353,27 @@ def _last_error(chain: list[ob.Planner]) -> str | None:
     return None
 
 
-def _capture(ss: og.SimpleSetup, runs: list[_Run], active: list[int]):
-    """Post-run event: copy the solution path while the planner's pdef still holds it.
+@dataclass(frozen=True)
+class _PostRunEntry:
+    """What a post-run event knows of its run, in the shape of OMPL's recorded planner
+    entry: the name, the run's properties (the event's copy) and the planner's settings;
+    no OMPL progress rows (OMPL records them after the event)."""
+
+    name: str
+    run: object
+    common: object
+    progressPropertyNames: tuple = ()  # noqa: N815 - OMPL's name
+    runsProgressData: tuple = ()  # noqa: N815 - OMPL's name
+
+    @property
+    def runs(self) -> list:
+        return [self.run]
+
+
+def _capture(ss: og.SimpleSetup, runs: list[_Run], active: list[int],
+             then: Callable[[_Run, object], None]):
+    """Post-run event: copy the solution path while the planner's pdef still holds it, then
+    ``then(run, properties)``.
 
     Properties added here are dropped by OMPL (the callback gets a copy), so the values are
     kept in Python (``_Run.captured`` of the active run) and added to the recorded run after.
@@ -362,6 +398,7 @@ def _capture(ss: og.SimpleSetup, runs: list[_Run], active: list[int]):
             if data.numVertices() > 0:
                 graph = (data.numVertices(), data.numEdges())
         made.captured = (values, graph, _counters(chain), _last_error(chain))
+        then(made, run)
 
     return post_run
 

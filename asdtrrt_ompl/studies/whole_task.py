@@ -1,9 +1,11 @@
 """The whole roadway task per planner (paper Table 3), through ``task.plan.run_task``.
 
 * :func:`run_whole_task` — every segment planned and retimed by ``run_task``, per planner
-  and trial, each trial in a supervised worker process of its own (a native crash costs
-  one trial); each planner gets the same seeds (derived from the campaign seed and the
+  and trial; each planner gets the same seeds (derived from the campaign seed and the
   trial index, not the planner), so the trials differ only by the planner;
+* :func:`run_trials` — any list of trials (problem, planner, trial, seed) in supervised
+  worker processes, ``workers`` at once, each running its share one trial after another
+  (:class:`TaskTrials`: a native crash costs the trial in progress);
 * :func:`failure_table` — why each failed trial failed, by stage and planner status;
 * :func:`task_table` — the trials in the paper's Table 3 layout, with AS-DTRRT's change
   against each peer in percent beside the paper's;
