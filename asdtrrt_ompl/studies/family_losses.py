@@ -18,6 +18,7 @@ import math
 import pandas as pd
 
 from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
+from asdtrrt_ompl.studies.tables import column_median, number_text
 
 PEER, RAW = "RRTConnect", f"{ASDTRRT}-raw"
 #: AS-DTRRT's counters in the table: (column in the database, heading).
@@ -46,19 +47,13 @@ def loss_table(runs: pd.DataFrame, gaps: dict[str, float]) -> pd.DataFrame:
                "ratio": t_mine / t_peer, "time_s": t_mine,
                "search_time_s": float(raw["time"].median()) if len(raw) else math.nan,
                "peer_time_s": t_peer,
-               "peer_graph_states": _median(peer, "graph_states")}
+               "peer_graph_states": column_median(peer, "graph_states")}
         for column, _ in COUNTERS:
-            row[column] = _median(mine, column)
+            row[column] = column_median(mine, column)
         rows.append(row)
     return (pd.DataFrame(rows).sort_values("ratio", ascending=False, kind="stable")
             if rows else pd.DataFrame(rows))
 
-
-def _median(frame: pd.DataFrame, column: str) -> float:
-    if column not in frame:
-        return math.nan
-    values = pd.to_numeric(frame[column], errors="coerce").dropna()
-    return float(values.median()) if len(values) else math.nan
 
 
 def loss_markdown(table: pd.DataFrame) -> str:
@@ -70,16 +65,13 @@ def loss_markdown(table: pd.DataFrame) -> str:
     if not len(table):
         return head + f"None: {ASDTRRT} is at least as fast as {PEER} in every scene.\n"
     rows = [[r["scene"], _int(r["opening_mm"]), f"{r['ratio']:.2f}", f"{r['time_s']:.3f}",
-             _num(r["search_time_s"]), *(_int(r[c]) for c, _ in COUNTERS),
+             number_text(r["search_time_s"]), *(_int(r[c]) for c, _ in COUNTERS),
              f"{r['peer_time_s']:.3f}", _int(r["peer_graph_states"])]
             for _, r in table.iterrows()]
     return head + markdown_table(
         ["scene", "opening mm", f"time / {PEER}", f"{ASDTRRT} s", "search alone s",
          *(h for _, h in COUNTERS), f"{PEER} s", f"{PEER} graph states"], rows) + "\n"
 
-
-def _num(v: float) -> str:
-    return "—" if v != v else f"{v:.3f}"
 
 
 def _int(v: float) -> str:

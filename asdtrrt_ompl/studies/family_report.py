@@ -26,6 +26,7 @@ import pandas as pd
 
 from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
 from asdtrrt_ompl.studies.family_losses import loss_markdown, loss_table
+from asdtrrt_ompl.studies.tables import column_median, number_text
 
 PATH = "ee_path_length_mm"
 QUERIES = ("transport", "approach")
@@ -55,15 +56,9 @@ def medians(runs: pd.DataFrame) -> pd.DataFrame:
         ok = g[g["ok"]]
         rows.append({"scene": scene, "query": query, "planner": planner, "runs": len(g),
                      "exact": int(len(ok)),
-                     "time": _median(ok, "time"), "path": _median(ok, PATH)})
+                     "time": column_median(ok, "time"), "path": column_median(ok, PATH)})
     return pd.DataFrame(rows)
 
-
-def _median(frame: pd.DataFrame, column: str) -> float:
-    if column not in frame:
-        return math.nan
-    values = pd.to_numeric(frame[column], errors="coerce").dropna()
-    return float(values.median()) if len(values) else math.nan
 
 
 def ratio_rows(med: pd.DataFrame, gaps: dict[str, float]) -> pd.DataFrame:
@@ -208,8 +203,9 @@ def report_markdown(runs: pd.DataFrame, index: dict, note: str) -> tuple[str, pd
         rows = []
         for _, r in sel.iterrows():
             rows.append([r["peer"], r["metric"], str(r["scenes"]), str(r["missing"]),
-                         _num(r["geomean"]), _num(r["median"]),
-                         f"{_num(r['worst'])} ({r['worst_scene']})" if r["worst_scene"] else "—",
+                         number_text(r["geomean"]), number_text(r["median"]),
+                         f"{number_text(r['worst'])} ({r['worst_scene']})"
+                         if r["worst_scene"] else "—",
                          f"{100 * r['won_share']:.0f} %" if r["won_share"] == r["won_share"]
                          else "—"])
         md += [markdown_table(["peer", "metric", "scenes", "no ratio", "geometric mean",
@@ -226,7 +222,7 @@ def report_markdown(runs: pd.DataFrame, index: dict, note: str) -> tuple[str, pd
         rows.append([s["name"], f"{p['roadway_width']} x {p['roadway_height']} x "
                      f"{p['roadway_length']}", p["bracket_side"], str(p["bracket_height"]),
                      str(p["pipe_length"]), f"{s['gap_mm']:.0f}", str(s["redraws"]),
-                     _num(t["time_ratio"].iloc[0]) if len(t) else "—"])
+                     number_text(t["time_ratio"].iloc[0]) if len(t) else "—"])
     md += [markdown_table(["scene", "W x H x L mm", "bracket", "bracket z mm", "pipe mm",
                            "opening mm", "redraws", f"transport time / {TIME_PEER}"], rows), ""]
     fails = failure_lines(runs)
@@ -235,9 +231,6 @@ def report_markdown(runs: pd.DataFrame, index: dict, note: str) -> tuple[str, pd
                                                          "solution."]
     return "\n".join(md) + "\n", ratios, agg
 
-
-def _num(v) -> str:
-    return "—" if v != v else f"{v:.3f}"
 
 
 def _table(frame: pd.DataFrame) -> str:

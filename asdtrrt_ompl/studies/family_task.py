@@ -34,6 +34,7 @@ from asdtrrt_ompl.bench import (
     write_csv,
 )
 from asdtrrt_ompl.planners.seeding import derive_seed
+from asdtrrt_ompl.studies.tables import number_text
 from asdtrrt_ompl.studies.whole_task import failure_table, run_trials, task_planners
 
 #: The file of every trial.
@@ -81,9 +82,9 @@ def scene_summary(table: pd.DataFrame) -> tuple[str, pd.DataFrame]:
                         "worst_scene": str(r.idxmax()) if len(r) else "",
                         "won_share": float((r < 1.0).mean()) if len(r) else math.nan})
             last = out[-1]
-            ratio_rows.append([peer, metric, str(last["scenes"]), _num(last["geomean"]),
-                               _num(last["median"]),
-                               f"{_num(last['worst'])} ({last['worst_scene']})"
+            ratio_rows.append([peer, metric, str(last["scenes"]), number_text(last["geomean"]),
+                               number_text(last["median"]),
+                               f"{number_text(last['worst'])} ({last['worst_scene']})"
                                if last["worst_scene"] else "—",
                                f"{100 * last['won_share']:.0f} %" if len(r) else "—"])
     md += [f"{ASDTRRT}'s per-scene median over each peer's, over the scenes both completed "
@@ -101,9 +102,6 @@ def _geomean(r: pd.Series) -> float:
 def _median_text(values: pd.Series, digits: int) -> str:
     return "—" if not len(values) else f"{float(values.median()):.{digits}f}"
 
-
-def _num(v: float) -> str:
-    return "—" if v != v else f"{v:.3f}"
 
 
 def family_whole_task(root: Path, configs, trials: int, seed: int, time_limit: float,

@@ -1,9 +1,11 @@
 """A study's table files: ``table.csv`` (rows as they are) and ``table.md`` (as the study lays
-them out), both naming the command that made them."""
+them out), both naming the command that made them; and the cells the family tables share
+(:func:`column_median`, :func:`number_text`)."""
 
 from __future__ import annotations
 
 import csv
+import math
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -34,4 +36,20 @@ def write_tables(out: Path, rows: Sequence[dict], command: str, note: str,
     (out / "table.md").write_text("\n".join(lines) + "\n")
 
 
-__all__ = ["write_tables"]
+def column_median(frame, column: str) -> float:
+    """The median of a DataFrame column read as numbers (NaN without the column or a
+    number in it)."""
+    import pandas as pd
+
+    if column not in frame:
+        return math.nan
+    values = pd.to_numeric(frame[column], errors="coerce").dropna()
+    return float(values.median()) if len(values) else math.nan
+
+
+def number_text(value: float) -> str:
+    """A ratio or time as a table cell: three decimals, a dash for NaN."""
+    return "—" if value != value else f"{value:.3f}"
+
+
+__all__ = ["column_median", "number_text", "write_tables"]
