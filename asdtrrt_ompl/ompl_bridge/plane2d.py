@@ -89,7 +89,7 @@ class Plane2DMotionValidator(ob.MotionValidator):
         :meth:`checkMotion` (every sample lies on the segment).
 
         For motions a shortcutting planner creates (see
-        :func:`asdtrrt_ompl.planners.visibility.motion_visibility`): they must not slip
+        :mod:`asdtrrt_ompl.planners.motion_checks`): they must not slip
         between the samples of the ordinary check past an obstacle's corner.
         """
         return self._geometry.segment_free(a, b)

@@ -75,20 +75,23 @@ far visible node per kept node by bisection, then rounds of cuts at the corners;
 offered to any planner's path as :func:`asdtrrt_ompl.shorten`.
 
 Guidance without configuration.  With no ``environment`` given (and ``auto_environment``
-on), the validity checker's ``clearance()`` is probed at a few states
-(:mod:`~asdtrrt_ompl.planners.clearance`); where it is meaningful (finite, positive
-somewhere, not constant: OMPL's default returns 0) it is the environment of eq (8) and eq (11)
-(a :class:`~asdtrrt_ompl.planners.environment.ClearanceEnvironment`), else there is none
-(``environment_source`` says which).  An explicit ``environment`` always wins.
+on), the validity checker's ``clearance()`` is probed at states derived from the space's
+bounds (:mod:`~asdtrrt_ompl.planners.clearance`: the verdict does not depend on the seed);
+where it is meaningful (finite, positive somewhere, not constant: OMPL's default returns 0)
+it is the environment of eq (8) and eq (11) (a
+:class:`~asdtrrt_ompl.planners.environment.ClearanceEnvironment` that spends at most
+``clearance_share`` of the solve), else there is none (``environment_source`` says which).
+An explicit ``environment`` always wins; ``auto_environment=False`` asks ``clearance()``
+nothing for guidance.
 
-Motion checks (:func:`~asdtrrt_ompl.planners.visibility.motion_visibility`): lazy where the
-validator offers a cheap check (the arm's pre-check; a sampling validator's own samples),
-with the returned path's motions held to the strongest check; with OMPL's discrete
-validator and a distance-like clearance (``clearance_checks``), motions are judged by
-covering them with the clearance's free balls (exact for a signed distance, and a few
-calls where the validator samples dozens of states).  No motion is checked twice in a
-solve: every check goes through one memo keyed on the end points (either direction), shared
-by the search and the corner cutting.  One solve's state is a
+Motion checks (:mod:`~asdtrrt_ompl.planners.motion_checks`): one service per solve, asked
+by the search, the corner cutting and the final check.  Lazy (the default), the search and
+the cutting ask its cheap check (the arm's pre-check; OMPL's discrete validator's own
+samples) and the returned path's motions get its full check (the swept certificate; samples
+four times as dense), each state and motion once per level.  ``clearance()`` certifies
+motions only with a Lipschitz bound the user states (``clearance_lipschitz``): a workspace
+distance is not 1-Lipschitz in joint radians, so without one it guides and never
+certifies.  One solve's state is a
 :class:`~asdtrrt_ompl.planners.asdtrrt_solve.SolveState`, passed through the search as
 OMPL's RRTConnect passes its ``TreeGrowingInfo``.
 
@@ -124,17 +127,16 @@ from asdtrrt_ompl.planners.asdtrrt_solve import (
     solution_counters,
 )
 from asdtrrt_ompl.planners.base import PythonPlanner
-from asdtrrt_ompl.planners.clearance import ClearanceField, LazyProbe
+from asdtrrt_ompl.planners.clearance import NOT_PROBED, ClearanceField, probe_clearance
 from asdtrrt_ompl.planners.corner_cutting import certified_cut
 from asdtrrt_ompl.planners.environment import (
     ENVIRONMENT_SOURCES,
-    Environment,
+    ClearanceEnvironment,
     choose_environment,
 )
 from asdtrrt_ompl.planners.environment import query as env_query
-from asdtrrt_ompl.planners.seeding import derive_seed
+from asdtrrt_ompl.planners.motion_checks import motion_checks
 from asdtrrt_ompl.planners.tree import TreeSnapshot
-from asdtrrt_ompl.planners.visibility import motion_visibility
 
 __all__ = ["ASDTRRT", "ENVIRONMENT_SOURCES", "PARAMS", "STEP_HIST_EDGES"]
 
@@ -163,14 +165,21 @@ class ASDTRRT(PythonPlanner):
         ``step max``, ``step hist 0`` … ``step hist 8`` (bins :data:`STEP_HIST_EDGES` × S0),
         ``goal states``, ``environment queries``, ``path states raw``, ``path states``,
         ``path length raw``, ``path length``, ``iteration limit``, ``search motion
-        checks`` and ``shortcut motion checks`` (the motion checks before and after the
-        trees joined), ``unguided nodes`` (nodes whose APF-guided step was blocked, which
-        now extend along ``F_rand``), ``clearance guidance`` (1: the environment was the
-        checker's clearance, chosen automatically), ``clearance certificate`` (1: motions
-        were judged on it; its ``calls`` and ``refusals``, motions that hug an obstacle).
+        checks`` and ``shortcut motion checks`` (the cheap motion checks before and after
+        the trees joined), ``cheap motion checks``, ``full motion checks``, ``check
+        ratio`` (the checks over those verifying the returned path once costs), ``motion
+        check kind`` (index in :data:`~asdtrrt_ompl.planners.motion_checks.KINDS`),
+        ``unguided nodes`` (nodes whose APF-guided step was blocked, which now extend along
+        ``F_rand``), ``clearance guidance`` (1: the environment was the checker's
+        clearance, chosen automatically), ``clearance calls``, ``clearance seconds``,
+        ``clearance guidance share`` (of the solve's time), ``clearance guidance skipped``
+        (queries over the share), ``clearance cost ratio`` (per call, against
+        ``isValid``), ``clearance certificate`` (1: motions were judged on it, with a
+        stated ``clearance_lipschitz``; its ``refusals``, motions that hug an obstacle).
     environment_source : str or None
         The last solve's environment (:data:`ENVIRONMENT_SOURCES`): ``"given"``,
-        ``"clearance"`` (chosen automatically) or ``"none"``.
+        ``"clearance"`` (chosen automatically), ``"clearance-rationed"`` (its share ran
+        out) or ``"none"``.
     step_sizes : list of float
         Length of every accepted step of the last run, state units.
     start_tree, goal_tree : TreeSnapshot or None
@@ -218,7 +227,10 @@ class ASDTRRT(PythonPlanner):
     def _state_ok(self, run: SolveState, x: np.ndarray) -> bool:
         set_state(run.scratch, x)
         run.counts.valid += 1
-        return bool(self._si.isValid(run.scratch))
+        ok = bool(self._si.isValid(run.scratch))
+        if ok:
+            run.checks.add_valid_state(x)
+        return ok
 
     def _environment(self, run: SolveState, tree: GuidedTree, i: int, repulsion: bool
                      ) -> tuple[np.ndarray | None, float]:
@@ -268,7 +280,7 @@ class ASDTRRT(PythonPlanner):
         floor = self.shrink_floor * run.s0
         while True:
             x_new = np.minimum(np.maximum(x_from + step * direction, run.low), run.high)
-            if run.checks.visible(x_from, x_new):
+            if run.checks(x_from, x_new):
                 d = x_new - x_from
                 return x_new, math.sqrt(float(d @ d))
             step *= self.shrink
@@ -331,7 +343,7 @@ class ASDTRRT(PythonPlanner):
             _, n_obs = self._environment(run, tree, i, False)
             step = self._step_length(run, n_obs, dist)
             if step >= dist:
-                if not run.checks.visible(x, x_target):
+                if not run.checks(x, x_target):
                     run.counts.blocked += 1
                     return None
                 run.counts.steps.append(dist)
@@ -349,28 +361,33 @@ class ASDTRRT(PythonPlanner):
         checks wired)."""
         s0, d0, radius = self._step_scales()
         bounds = self._space.getBounds()
-        probe = LazyProbe(self._si, derive_seed(self.seed, "clearance probe"))
+        lipschitz = self.clearance_lipschitz if self.clearance_checks else 0.0
+        # The probe's states come from the space's bounds, so one problem gets one verdict
+        # whatever the seed; without auto_environment no clearance() is asked for guidance,
+        # and a stated Lipschitz bound is then taken on the user's word.
+        wants_probe = self.auto_environment and (self.environment is None or lipschitz > 0)
+        probe = probe_clearance(self._si, lipschitz) if wants_probe else NOT_PROBED
         field = ClearanceField(self._si)  # one memory of clearances per solve, shared
-        env, source = self._choose_environment(probe, field)
+        env, source = choose_environment(self._si, self.environment, probe, field,
+                                         share=self.clearance_share)
         run = SolveState(
             dim=self._space.getDimension(),
             low=np.array(bounds.low, dtype=float), high=np.array(bounds.high, dtype=float),
             s0=s0, d0=d0, radius=radius, env=env, env_source=source,
             scratch=self._si.allocState(),
-            checks=motion_visibility(self._si, self.lazy, probe, field=field,
-                                     clearance_checks=self.clearance_checks),
+            checks=motion_checks(self._si, self.lazy, probe=probe,
+                                 clearance_lipschitz=lipschitz, field=field),
             counts=SolveCounts(alpha=self.alpha if self.alpha > 0 else None),
+            clearances=field,
         )
+        if lipschitz > 0 and probe.lipschitz_refuted:
+            ou.OMPL_WARN(f"{self.getName()}: clearance_lipschitz={lipschitz:g} is refuted by "
+                         f"the validity checker ({probe.reason}); motions are not certified "
+                         "by clearance()")
         self._last_counts = run.counts
         self.step_sizes = run.counts.steps
         self.environment_source = source
         return run
-
-    def _choose_environment(self, probe: LazyProbe, field: ClearanceField
-                            ) -> tuple[Environment, str]:
-        """The solve's environment and where it came from (:func:`choose_environment`)."""
-        return choose_environment(self._si, self.environment, self.auto_environment, probe,
-                                  field)
 
     def _solve(self, ptc) -> ob.PlannerStatus:
         self._reset_results()
@@ -427,7 +444,7 @@ class ASDTRRT(PythonPlanner):
             if j is None:
                 continue
             if counts.search_checks is None:
-                counts.search_checks = run.checks.visible.calls
+                counts.search_checks = run.checks.cheap_calls
             pts, owners = self._raw_path(tree, tree.branch(i_new), other, other.branch(j),
                                          start_tree)
             path = self._cut_and_certify(run, pts, owners, ptc)
@@ -486,6 +503,8 @@ class ASDTRRT(PythonPlanner):
                 path: np.ndarray | None) -> None:
         """Fill :attr:`counters` and the tree snapshots (on every exit of the search)."""
         self.start_tree, self.goal_tree = start.snapshot(), goal.snapshot()
+        if isinstance(run.env, ClearanceEnvironment) and run.env.skipped:
+            self.environment_source = "clearance-rationed"
         if run.counts.iteration_limit:
             self.counters["iteration limit"] = 1.0
         self.counters.update(search_counters(run, start, goal, path is not None))

@@ -65,13 +65,22 @@ PARAMS = declare(
              "auto_environment is on (ClearanceEnvironment), else NoEnvironment (F_rep = 0, "
              "N_obs = 0)."),
     switch("auto_environment", True, "With no environment given, probe the validity "
-           "checker's clearance() and guide by it where it is meaningful (finite, positive "
-           "somewhere, not constant; OMPL's default returns 0); False: NoEnvironment."),
-    switch("clearance_checks", True, "With a sampling motion validator (OMPL's discrete "
-           "one) and no exact segment test, where the validity checker's clearance() is "
-           "distance-like (probed), judge motions by conservative advancement on it "
-           "(exact for a signed distance); returned motions also pass si.checkMotion. "
-           "False: the validator's samples, and a dense check of the returned motions."),
+           "checker's clearance() (at states derived from the space's bounds, not the seed) "
+           "and guide by it where it is meaningful (finite, positive somewhere, not constant; "
+           "OMPL's default returns 0); False: no probe and no guidance calls (NoEnvironment)."),
+    numeric("clearance_share", 0.2, "Most share of the solve's time that guidance by "
+            "clearance() may spend (eqs (8), (11)); past it, nodes are not asked (they grow "
+            "unguided) until the share is free again: a costly clearance() guides fewer "
+            "nodes instead of slowing the search.", low_open=True, high=1.0),
+    numeric("clearance_lipschitz", 0.0, "A bound L with |clearance(x) - clearance(y)| <= "
+            "L |x - y| in the state space's metric (1: a point robot whose clearance is the "
+            "distance in the state's units); with it and OMPL's discrete motion validator, "
+            "motions are certified by free balls of radius clearance / L.  0: no bound known "
+            "(a workspace distance on an arm): clearance() guides only, it never certifies.",
+            allow_inf=False),
+    switch("clearance_checks", True, "Use the clearance certificate where "
+           "clearance_lipschitz is stated and the probe does not refute it (False: the "
+           "validator's samples, and a 4x denser check of the returned motions)."),
     integer("max_iterations", 0, "Stop with TIMEOUT after this many extensions (0: "
             "unlimited); the paper's protocol uses 5000."),
     choice("attract_to", "nearest", ATTRACT_TO, "Target of the attraction (eq (7)) and of rho "
@@ -82,9 +91,10 @@ PARAMS = declare(
             allow_inf=True),
     integer("shortcut_rounds", 3, "Rounds of corner cuts after the far-visible-node pass "
             "(each costs about one more check of the path's length)."),
-    switch("lazy", True, "Lazy certification: where the motion validator offers a cheap "
-           "pre-check (ours do), the search and the corner cutting use it, and only the "
-           "returned path's motions get the full check (si.checkMotion); failures are "
-           "remembered and repaired, so the returned path is always fully checked."),
+    switch("lazy", True, "Lazy certification (planners.motion_checks): the search and the "
+           "corner cutting ask the cheap check (the arm's pre-check; the validator's own "
+           "samples), only the returned path's motions get the full check (the swept "
+           "certificate; 4x denser samples), and nothing is checked twice; failures are "
+           "remembered and repaired.  False: every motion gets the full check."),
     renamed={"simplify": "cut_corners"},
 )

@@ -10,15 +10,17 @@ the planner's counters once, when the solve ends.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
 import ompl.base as ob
 
+from asdtrrt_ompl.planners.clearance import ClearanceField
 from asdtrrt_ompl.planners.corner_cutting import polyline_length
-from asdtrrt_ompl.planners.environment import Environment
+from asdtrrt_ompl.planners.environment import ClearanceEnvironment, Environment
+from asdtrrt_ompl.planners.motion_checks import KINDS, MotionChecks
 from asdtrrt_ompl.planners.tree import Tree
-from asdtrrt_ompl.planners.visibility import MotionVisibility
 
 #: Bin edges of the step-size histogram, in units of ``S0`` (counters "step hist 0" ...).
 #: S0 itself lies inside a bin ([0.95, 1.05)), so a fixed step is not split by rounding.
@@ -57,7 +59,8 @@ class SolveCounts:
         Validity checks, shrink retries, blocked steps, environment queries, nodes marked
         unguided, lazy repairs, extensions, goal states drawn.
     search_checks : int or None
-        Motion checks made when the trees first joined (the rest are the corner cutting's).
+        Cheap motion checks made when the trees first joined (the rest are the corner
+        cutting's).
     iteration_limit : bool
         Whether the search stopped at ``max_iterations``.
     steps : list of float
@@ -95,12 +98,17 @@ class SolveState:
     env_source : str
         Where it came from: ``"given"``, ``"clearance"`` (the validity checker's, chosen
         automatically) or ``"none"``.
-    checks : MotionVisibility
-        The solve's motion checks, shared by the search and the corner cutting.
+    checks : MotionChecks
+        The solve's motion-check service, shared by the search, the corner cutting and the
+        final check.
     scratch : ompl.base.State
         A state for validity checks.
     counts : SolveCounts
         What the solve counts.
+    clearances : ClearanceField
+        The solve's ``clearance()`` calls (guidance and certificate), remembered.
+    started : float
+        ``time.perf_counter()`` at the solve's start.
     """
 
     dim: int
@@ -111,31 +119,40 @@ class SolveState:
     radius: float
     env: Environment
     env_source: str
-    checks: MotionVisibility
+    checks: MotionChecks
     scratch: ob.State
     counts: SolveCounts
+    clearances: ClearanceField
+    started: float = field(default_factory=time.perf_counter)
 
 
 def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved: bool
                     ) -> dict[str, float]:
     """The counters of every solve's search (the planner's ``counters`` lists them).
 
-    A lazy solve's full checks count among its motion checks when it returns a path.
+    ``validity checks`` are the planner's own ``isValid`` calls (start and goal states) and
+    the motion-check service's (under OMPL's discrete validator, which it samples itself);
+    ``motion checks`` are the service's checks of both levels.
     """
     counts, checks = run.counts, run.checks
     steps = np.asarray(counts.steps, dtype=float)
     # np.histogram's bins (the last one closed), without its cost: every step is in range
     hist = np.bincount(np.searchsorted(STEP_HIST_EDGES, steps / run.s0, side="right") - 1,
                        minlength=len(STEP_HIST_EDGES) - 1)[: len(STEP_HIST_EDGES) - 1]
-    motions = checks.visible.calls + (checks.certified.calls if solved and checks.lazy else 0)
+    motions = checks.cheap_calls + checks.full_calls
+    validity = counts.valid + checks.validity_checks
+    elapsed = max(time.perf_counter() - run.started, 1e-12)
+    env = run.env if isinstance(run.env, ClearanceEnvironment) else None
     out = {
         "iterations": float(counts.iterations),
         "start tree size": float(start.n),
         "goal tree size": float(goal.n),
         "nodes": float(start.n + goal.n),
-        "validity checks": float(counts.valid),
+        "validity checks": float(validity),
         "motion checks": float(motions),
-        "collision checks": float(counts.valid + motions),
+        "cheap motion checks": float(checks.cheap_calls),
+        "full motion checks": float(checks.full_calls),
+        "collision checks": float(validity + motions),
         "shrink retries": float(counts.retries),
         "blocked extensions": float(counts.blocked),
         "steps": float(len(steps)),
@@ -147,14 +164,29 @@ def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved
         "unguided nodes": float(counts.unguided),
         "S0": float(run.s0),
         "alpha": float(counts.alpha or 0.0),
-        "clearance guidance": float(run.env_source == "clearance"),
+        "motion check kind": float(KINDS.index(checks.levels.kind)),
+        "clearance guidance": float(env is not None),
         "clearance certificate": float(checks.advancement is not None),
+        "clearance calls": float(run.clearances.calls),
+        "clearance seconds": float(run.clearances.seconds),
+        "clearance guidance share": float(env.seconds / elapsed) if env is not None else 0.0,
+        "clearance guidance skipped": float(env.skipped) if env is not None else 0.0,
+        "clearance cost ratio": float(checks.probe.cost_ratio),
     }
     if checks.advancement is not None:
-        out["clearance certificate calls"] = float(checks.advancement.calls)
         out["clearance certificate refusals"] = float(checks.advancement.exhausted)
     out.update({f"step hist {i}": float(c) for i, c in enumerate(hist)})
     return out
+
+
+def check_ratio(run: SolveState, path: np.ndarray) -> float:
+    """The solve's checks over what verifying ``path`` once at the full level costs
+    (:meth:`~asdtrrt_ompl.planners.motion_checks.MotionChecks.verification_cost`): ``isValid``
+    calls under OMPL's discrete validator, motion checks under any other."""
+    checks = run.checks
+    made = (run.counts.valid + checks.validity_checks if checks.levels.cheap is None
+            else checks.cheap_calls + checks.full_calls)
+    return float(made) / max(checks.verification_cost(path), 1)
 
 
 def solution_counters(run: SolveState, start: GuidedTree, goal: GuidedTree,
@@ -167,8 +199,9 @@ def solution_counters(run: SolveState, start: GuidedTree, goal: GuidedTree,
         "path length raw": polyline_length(raw_path),
         "path length": polyline_length(path),
         "search motion checks": float(counts.search_checks),
-        "shortcut motion checks": float(checks.visible.calls - counts.search_checks),
-        "certified motions": float(checks.certified.calls),
+        "shortcut motion checks": float(checks.cheap_calls - counts.search_checks),
+        "certified motions": float(checks.full_calls),
+        "check ratio": check_ratio(run, path),
         "lazy repairs": float(counts.repairs),
         "pruned nodes": float(start.pruned + goal.pruned),
     }

@@ -1,44 +1,48 @@
-"""The validity checker's ``clearance()``: whether it means anything, and what it certifies.
+"""The validity checker's ``clearance()``: whether it means anything, what it costs, what it proves.
 
 OMPL's ``StateValidityChecker.clearance()`` returns 0 unless a checker overrides it, and a
 Python checker that does not override it inherits that 0.  A user's checker that does
-override it (a signed distance, say) carries exactly the obstacle information AS-DTRRT's
-guidance needs (eq (8) and eq (11)), and, if it behaves as a distance, it can also certify
-whole segments.  So it is probed, cheaply, at the states a seeded generator draws
-(:func:`probe_clearance`):
+override it carries the obstacle information AS-DTRRT's guidance needs (eq (8) and
+eq (11)).  It is probed (:func:`probe_clearance`) at states derived from the problem alone
+(a Halton sequence over the space's bounds, never the planner's seed, so one problem gets
+one verdict):
 
 * **meaningful** (guidance): finite at every probe, positive at some valid one, and not the
   same value everywhere;
-* **distance-like** (certification): meaningful, never positive at an invalid probe nor
-  negative at a valid one, and 1-Lipschitz between every probe and a neighbour one longest
-  valid segment away (a signed distance changes by at most the distance moved; one in the
-  wrong unit, or a cost that is not a distance, is refused).
+* **its cost**: the seconds per ``clearance()`` call and per ``isValid`` call at the probes,
+  so a planner can keep guidance within a share of its solve.
 
-A distance-like clearance certifies a segment (:class:`AdvancementCheck`, conservative
-advancement): a state with clearance ``c`` has a free ball of radius ``c`` around it, so
-the segment is covered with such balls until nothing of it is left.
-For a true signed distance that is exact — no segment that clips an obstacle between the
-validator's samples passes — and in open space it needs a few calls where a dense check
-needs hundreds.  A segment that hugs an obstacle or grazes one (the walk would need more
-calls than a dense check) is refused: certified segments keep a little room.  Probes are no
-proof: a clearance that passes them yet over-states the distance somewhere would let a
-clipping segment through, which is why every certified segment must also pass the
-validator's own check (:mod:`~asdtrrt_ompl.planners.visibility`).
+**What a clearance proves.**  A clearance is usually a *workspace* distance (metres between
+the robot's bodies and the obstacles, often with self pairs), and a workspace distance is
+not 1-Lipschitz in joint radians: one radian of a shoulder joint moves the hand by about the
+arm's length.  So a clearance certifies nothing about a motion in configuration space unless
+a bound ``L`` with ``|clearance(x) - clearance(y)| <= L |x - y|`` (in the state space's own
+metric) is known.  The user states it (AS-DTRRT's ``clearance_lipschitz``): ``L = 1`` for a
+point robot whose clearance is the distance in the state's own units, the arm's reach for
+an arm whose clearance is in metres (a bound, not a guess).  Then a state with clearance
+``c`` has a free ball of radius ``c / L`` in configuration space, and a segment covered by
+such balls is free (:class:`AdvancementCheck`, conservative advancement).  The probe can
+refute a stated bound (a pair of probes that changes faster than ``L`` times the distance
+moved, or a clearance whose sign disagrees with ``isValid``), never prove it: a refuted
+bound certifies nothing, and the probe's word is never a certificate.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
 import ompl.base as ob
-import ompl.util as ou
 
 #: States probed (each with one neighbour: twice as many clearance calls).
 PROBE_STATES = 8
 #: Relative slack of the Lipschitz test (rounding in the user's distance function).
 LIPSCHITZ_SLACK = 1e-6
+#: The first primes: the bases of the probe's Halton sequence, one per dimension.
+_PRIMES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73,
+           79, 83, 89, 97, 101, 103, 107, 109, 113, 127, 131)
 
 
 @dataclass(frozen=True)
@@ -49,28 +53,64 @@ class ClearanceProbe:
     ----------
     meaningful : bool
         The clearance can guide AS-DTRRT (eq (8) and eq (11)).
-    distance_like : bool
-        The clearance may certify segments by conservative advancement.
+    lipschitz_refuted : bool
+        The probes refute the stated Lipschitz bound (or there was none to test: False).
     reason : str
-        Why not, in a few words ("" when both hold).
+        Why it is not meaningful or why the bound is refuted, in a few words ("" when
+        neither).
+    clearance_s, valid_s : float
+        Mean seconds of one ``clearance()`` and one ``isValid`` call at the probes (0 when
+        not probed).
     """
 
     meaningful: bool
-    distance_like: bool
+    lipschitz_refuted: bool = False
     reason: str = ""
+    clearance_s: float = 0.0
+    valid_s: float = 0.0
+
+    @property
+    def cost_ratio(self) -> float:
+        """Seconds of a ``clearance()`` call per second of an ``isValid`` call (0: unknown)."""
+        return self.clearance_s / self.valid_s if self.valid_s > 0.0 else 0.0
 
 
-#: The answer for a space whose checker was not probed.
+#: The answer for a space whose checker was not probed (nothing found, nothing refuted).
 NOT_PROBED = ClearanceProbe(False, False, "not probed")
 
 
-def probe_clearance(si: ob.SpaceInformation, seed: int, count: int = PROBE_STATES
+def probe_states(low: np.ndarray, high: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """``count`` probe states in the box ``low .. high`` and a unit direction for each.
+
+    Both come from a Halton sequence (points ``1 .. count`` and ``count + 1 .. 2 count``,
+    one prime base per dimension): a function of the bounds alone, spread evenly.
+    """
+    dim = len(low)
+    bases = [_PRIMES[i % len(_PRIMES)] for i in range(dim)]
+    seq = np.array([[_radical_inverse(k, b) for b in bases] for k in range(1, 2 * count + 1)])
+    states = low + (high - low) * seq[:count]
+    u = 2.0 * seq[count:] - 1.0
+    norms = np.maximum(np.linalg.norm(u, axis=1, keepdims=True), 1e-12)
+    return states, u / norms
+
+
+def _radical_inverse(k: int, base: int) -> float:
+    """The ``k``-th element of the van der Corput sequence in ``base``."""
+    out, f = 0.0, 1.0 / base
+    while k:
+        k, digit = divmod(k, base)
+        out += digit * f
+        f /= base
+    return out
+
+
+def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int = PROBE_STATES
                     ) -> ClearanceProbe:
     """Probe ``si``'s validity checker's ``clearance()`` at ``count`` states (module doc).
 
-    The states are drawn uniformly in the space's bounds by ``ou.RNG(seed)`` (a generator
-    of its own: a planner's search stream is not touched), each with a neighbour one
-    longest valid segment away in a random direction.
+    The states and their neighbours (one longest valid segment away) come from
+    :func:`probe_states`: the verdict depends on the problem only.  With ``lipschitz > 0``
+    the stated bound is tested too (``lipschitz_refuted``).
     """
     space = si.getStateSpace()
     dim = space.getDimension()
@@ -79,49 +119,58 @@ def probe_clearance(si: ob.SpaceInformation, seed: int, count: int = PROBE_STATE
     step = float(space.getLongestValidSegmentLength())
     if not step > 0.0:
         step = 0.01 * float(space.getMaximumExtent())
-    rng = ou.RNG(int(seed))
     checker = si.getStateValidityChecker()
     state = si.allocState()
+    seconds = [0.0, 0.0]  # isValid, clearance
 
     def at(x: np.ndarray) -> tuple[bool, float]:
         for i in range(dim):
             state[i] = float(x[i])
-        return bool(checker.isValid(state)), float(checker.clearance(state))
+        t0 = time.perf_counter()
+        v = bool(checker.isValid(state))
+        t1 = time.perf_counter()
+        c = float(checker.clearance(state))
+        seconds[0] += t1 - t0
+        seconds[1] += time.perf_counter() - t1
+        return v, c
 
-    values, valid, lipschitz = [], [], True
-    sign_ok = True
-    for _ in range(count):
-        x = np.array([rng.uniformReal(lo, hi) for lo, hi in zip(low, high, strict=True)])
-        u = np.array([rng.gaussian01() for _ in range(dim)])
-        y = np.clip(x + step * u / max(float(np.linalg.norm(u)), 1e-12), low, high)
+    values, valid, steep, sign_ok = [], [], False, True
+    xs, us = probe_states(low, high, count)
+    for x, u in zip(xs, us, strict=True):
+        y = np.clip(x + step * u, low, high)
         try:
             (vx, cx), (vy, cy) = at(x), at(y)
         except Exception as exc:  # noqa: BLE001 - a clearance() that fails is no guide
             if _raised_in_is_valid(checker, state):
                 raise
-            return ClearanceProbe(False, False, f"clearance() raised {type(exc).__name__}")
+            return ClearanceProbe(False, lipschitz > 0.0, f"clearance() raised "
+                                  f"{type(exc).__name__}")
         for v, c in ((vx, cx), (vy, cy)):
             values.append(c)
             valid.append(v)
             if math.isfinite(c) and ((v and c < 0.0) or (not v and c > 0.0)):
                 sign_ok = False
-        if math.isfinite(cx) and math.isfinite(cy):
+        if lipschitz > 0.0 and math.isfinite(cx) and math.isfinite(cy):
             moved = float(np.linalg.norm(y - x))
-            if abs(cy - cx) > moved * (1.0 + LIPSCHITZ_SLACK) + 1e-12 * step:
-                lipschitz = False
+            if abs(cy - cx) > lipschitz * moved * (1.0 + LIPSCHITZ_SLACK) + 1e-12 * step:
+                steep = True
+    calls = 2 * count
+    cost = {"clearance_s": seconds[1] / calls, "valid_s": seconds[0] / calls}
     values_arr = np.array(values)
     valid_arr = np.array(valid)
+    refuted = lipschitz > 0.0
     if not np.all(np.isfinite(values_arr)):
-        return ClearanceProbe(False, False, "not finite at every probe")
+        return ClearanceProbe(False, refuted, "not finite at every probe", **cost)
     if not np.any(values_arr[valid_arr] > 0.0):
-        return ClearanceProbe(False, False, "not positive at any valid probe")
+        return ClearanceProbe(False, refuted, "not positive at any valid probe", **cost)
     if float(values_arr.max() - values_arr.min()) <= 1e-12 * max(1.0, abs(values_arr).max()):
-        return ClearanceProbe(False, False, "the same at every probe")
-    if not sign_ok:
-        return ClearanceProbe(True, False, "its sign disagrees with isValid")
-    if not lipschitz:
-        return ClearanceProbe(True, False, "changes faster than the distance moved")
-    return ClearanceProbe(True, True)
+        return ClearanceProbe(False, refuted, "the same at every probe", **cost)
+    if lipschitz > 0.0 and not sign_ok:
+        return ClearanceProbe(True, True, "its sign disagrees with isValid", **cost)
+    if steep:
+        return ClearanceProbe(True, True, f"changes faster than {lipschitz:g} x the distance "
+                              "moved", **cost)
+    return ClearanceProbe(True, False, "", **cost)
 
 
 def _raised_in_is_valid(checker, state) -> bool:
@@ -131,20 +180,6 @@ def _raised_in_is_valid(checker, state) -> bool:
     except Exception:  # noqa: BLE001 - the caller re-raises the original
         return True
     return False
-
-
-class LazyProbe:
-    """A space's :class:`ClearanceProbe`, made on first use (a planner's solve that needs
-    neither guidance nor a clearance certificate never probes)."""
-
-    def __init__(self, si: ob.SpaceInformation, seed: int):
-        self._si, self._seed = si, seed
-        self._probe: ClearanceProbe | None = None
-
-    def __call__(self) -> ClearanceProbe:
-        if self._probe is None:
-            self._probe = probe_clearance(self._si, self._seed)
-        return self._probe
 
 
 class ClearanceField:
@@ -161,6 +196,8 @@ class ClearanceField:
     ----------
     calls : int
         ``clearance()`` calls made.
+    seconds : float
+        Their time (``time.perf_counter``).
     """
 
     def __init__(self, si: ob.SpaceInformation, limit: int = 200_000):
@@ -170,6 +207,7 @@ class ClearanceField:
         self._limit = int(limit)
         self._seen: dict[bytes, float] = {}
         self.calls = 0
+        self.seconds = 0.0
 
     def raw(self, x) -> float:
         """The clearance at coordinates ``x`` (any sequence of floats), not remembered."""
@@ -177,7 +215,10 @@ class ClearanceField:
         for i in range(self._dim):
             state[i] = x[i]
         self.calls += 1
-        return float(self._checker.clearance(state))
+        t0 = time.perf_counter()
+        c = float(self._checker.clearance(state))
+        self.seconds += time.perf_counter() - t0
+        return c
 
     def at(self, x: np.ndarray) -> float:
         """The clearance at the point ``x`` (a float array), remembered."""
@@ -191,10 +232,12 @@ class ClearanceField:
 
 
 class AdvancementCheck:
-    """A segment certified by covering it with free balls of a distance-like clearance.
+    """A segment certified by covering it with free balls of a Lipschitz clearance.
 
-    A state at clearance ``c`` has a free ball of radius ``c`` around it (module doc), so it
-    covers the stretch of the segment within ``c`` of it.  The ends are asked first; then,
+    With the bound ``|clearance(x) - clearance(y)| <= L |x - y|``, a state at clearance
+    ``c`` has a free ball of radius ``c / L`` around it (module doc), so it covers the
+    stretch of the segment within ``c / L`` of it (the clearances below are divided by
+    ``L`` once, where they are read).  The ends are asked first; then,
     breadth first, the middle of every stretch not yet covered, which leaves at most two
     shorter stretches.  The segment passes when nothing is left, and fails at a state with
     clearance ``<= 0`` (an obstacle in the middle of a motion is met after a few calls, as
@@ -206,11 +249,13 @@ class AdvancementCheck:
     Parameters
     ----------
     field : ClearanceField
-        The clearance of a checker that :func:`probe_clearance` found distance-like.
+        The clearance of a checker whose Lipschitz bound ``lipschitz`` is known.
     longest : float
         The space's longest valid segment (the validator's sample spacing).
     density : int
         Calls allowed per longest valid segment of the motion (a dense check's count).
+    lipschitz : float
+        ``L`` of the bound (1: a distance in the state space's own metric).
 
     Attributes
     ----------
@@ -218,8 +263,12 @@ class AdvancementCheck:
         Segments refused because the covering ran out of calls.
     """
 
-    def __init__(self, field: ClearanceField, longest: float, density: int):
+    def __init__(self, field: ClearanceField, longest: float, density: int,
+                 lipschitz: float = 1.0):
+        if not lipschitz > 0.0:
+            raise ValueError(f"lipschitz must be positive, got {lipschitz}")
         self.field = field
+        self._inv_l = 1.0 / float(lipschitz)
         self._longest = float(longest)
         self._density = int(density)
         # the balls of the last refused segment: (its start's bytes, direction, positions,
@@ -233,8 +282,8 @@ class AdvancementCheck:
         return self.field.calls
 
     def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
-        field = self.field
-        c_a = field.at(a)
+        field, inv_l = self.field, self._inv_l
+        c_a = field.at(a) * inv_l
         if not c_a > 0.0:
             return False
         d = b - a
@@ -243,7 +292,7 @@ class AdvancementCheck:
             return True
         last, self._last = self._last, None
         if last is None or last[0] != a.tobytes():  # the common case: nothing known
-            c_b = field.at(b)
+            c_b = field.at(b) * inv_l
             if c_b > 0.0 and c_a + c_b > length:
                 return True
             u = d / length
@@ -260,7 +309,7 @@ class AdvancementCheck:
         covered += known
         ts, cs = [0.0], [c_a]
         if not any(lo < length < hi for lo, hi in covered):
-            c_b = field.at(b)
+            c_b = field.at(b) * inv_l
             ts.append(length)
             cs.append(c_b)
             if not c_b > 0.0:
@@ -287,7 +336,7 @@ class AdvancementCheck:
                 return False
             lo, hi = gaps.pop(0)
             t = 0.5 * (lo + hi)
-            c = field.raw([p + t * q for p, q in zip(a_list, u_list, strict=True)])
+            c = field.raw([p + t * q for p, q in zip(a_list, u_list, strict=True)]) * self._inv_l
             ts.append(t)
             cs.append(c)
             if not c > 0.0:
@@ -334,5 +383,5 @@ def _uncovered(length: float, covered: list[tuple[float, float]]) -> list[tuple[
     return [(lo, hi) for lo, hi in gaps if hi > lo]
 
 
-__all__ = ["NOT_PROBED", "AdvancementCheck", "ClearanceField", "ClearanceProbe", "LazyProbe",
-           "probe_clearance"]
+__all__ = ["NOT_PROBED", "AdvancementCheck", "ClearanceField", "ClearanceProbe",
+           "probe_clearance", "probe_states"]

@@ -18,16 +18,15 @@ b. Up to ``rounds`` rounds of **cuts at the corners**: a vertex ``v`` between ``
    :data:`CUT_MIN_GAIN` × ``step`` are skipped, and rounds stop when one gains nothing.
    With a validator that samples motions (OMPL's discrete one), the deepest accepted cut is
    the one that slips between samples past a corner, so cuts are backed off by one sample
-   spacing (:func:`~asdtrrt_ompl.planners.visibility.sampling_margin`); a validator that
+   spacing (:attr:`~asdtrrt_ompl.planners.motion_checks.Levels.margin`); a validator that
    certifies whole motions needs none.
 c. The pieces a cut leaves of the old segments (``p -> a``, ``b -> n``) lie on checked
-   motions but a discrete validator samples them at other points, so every final segment
-   not checked exactly as it stands is checked once at the end; if one fails, the fully
-   checked result of (a) is returned.
+   motions: where the checks cover whole motions they are known checked (a discrete
+   validator's new end state checked once); any other final segment not checked exactly as
+   it stands is checked once at the end, and if one fails, the result of (a) is returned.
 
-Every motion goes through a :class:`~asdtrrt_ompl.planners.visibility.MotionMemo`, so none
-is checked twice (:mod:`~asdtrrt_ompl.planners.visibility` holds the motion checks, lazy or
-eager).  Every segment of the result has passed the motion check exactly as it stands.
+Every motion goes through one :class:`~asdtrrt_ompl.planners.motion_checks.MotionChecks`
+(lazy or eager), so none is checked twice.
 """
 
 from __future__ import annotations
@@ -42,14 +41,8 @@ import ompl.base as ob
 import ompl.geometric as og
 
 from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
-from asdtrrt_ompl.planners.clearance import probe_clearance
-from asdtrrt_ompl.planners.visibility import (
-    FineMemo,
-    LazyMotionMemo,
-    MotionMemo,
-    MotionVisibility,
-    motion_visibility,
-)
+from asdtrrt_ompl.planners.clearance import NOT_PROBED, probe_clearance
+from asdtrrt_ompl.planners.motion_checks import CHEAP, FULL, MotionChecks, motion_checks
 
 #: Bisection steps of the cut depth ``t`` per vertex in one corner-cutting round.
 CUT_BISECTIONS = 4
@@ -60,9 +53,6 @@ CUT_MIN_GAIN = 0.025
 #: The step of :func:`shorten` when none is given (its cuts skip vertices gaining less
 #: than :data:`CUT_MIN_GAIN` of it): this fraction of the space's maximum extent.
 DEFAULT_STEP_FRACTION = 0.05
-
-#: Seed of the clearance probe of :func:`shorten` (a fixed one: shortening is deterministic).
-PROBE_SEED = 1
 
 #: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
 #: before the raw path's own edges are certified and cut with full checks only.
@@ -88,42 +78,37 @@ class CutResult:
     repairs: int = 0
 
 
-def certified_cut(pts: np.ndarray, checks: MotionVisibility, step: float,
+def certified_cut(pts: np.ndarray, checks: MotionChecks, step: float,
                   stop: Callable[[], bool], *, rounds: int = 3, cut: bool = True,
                   raw_certified: bool = False) -> CutResult:
     """Corner-cut ``pts`` and return a polyline whose every motion passed the full check.
 
-    Eager (``checks.visible`` is the full check) this is :func:`cut_corners`.  Lazy
-    (``checks.visible`` a :class:`~asdtrrt_ompl.planners.visibility.LazyMotionMemo`): the
-    cut path's motions were only checked cheaply, so they are certified now; one that fails
-    is remembered as blocked and the raw path is cut again (at most :data:`LAZY_REPAIRS`
-    times); then the raw path's own edges are certified and it is cut with full checks
-    only.  A raw edge that fails ends it: ``failed_edge`` says which, so a planner can
-    prune its tree there and search on.  With ``raw_certified`` the raw edges count as
-    certified (another planner's path, already checked).  ``stop()`` turning true before
-    the path is certified gives ``path=None``.  With ``cut=False`` the raw path is only
-    certified, not cut.
+    Eager (``checks.lazy`` off) this is :func:`cut_corners` with full checks.  Lazy: the
+    cut path's motions were only checked cheaply, so they are certified now (what their
+    cheap checks covered is not checked again); one that fails is remembered as blocked and
+    the raw path is cut again (at most :data:`LAZY_REPAIRS` times); then the raw path's own
+    edges are certified and it is cut with full checks only.  A raw edge that fails ends
+    it: ``failed_edge`` says which, so a planner can prune its tree there and search on.
+    With ``raw_certified`` the raw edges count as certified (another planner's path,
+    already checked).  ``stop()`` turning true before the path is certified gives
+    ``path=None``.  With ``cut=False`` the raw path is only certified, not cut.
     """
-    def cutter(memo: MotionMemo) -> np.ndarray:
+    def cutter(full: bool) -> np.ndarray:
         if not cut:
             return pts
-        memo = FineMemo(memo, checks.fine) if checks.fine is not None else memo
-        return cut_corners(pts, memo, step, stop, rounds, margin=checks.margin)
+        return cut_corners(pts, checks, step, stop, rounds, full=full)
 
-    visible = checks.visible
-    if not isinstance(visible, LazyMotionMemo):
-        return CutResult(cutter(visible))
-    full = checks.certified
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        checks.remember(a, b, FULL if raw_certified else CHEAP)
+    if not checks.lazy:
+        return CutResult(cutter(True))
     raw_edges = {a.tobytes() + b.tobytes(): k
                  for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True))}
-    if raw_certified:
-        for a, b in zip(pts[:-1], pts[1:], strict=True):
-            full.remember(a, b)
     repairs = 0
     if cut:
         for _ in range(LAZY_REPAIRS):
-            candidate = cutter(visible)
-            failed = _first_uncertified(candidate, visible, stop)
+            candidate = cutter(False)
+            failed = _first_uncertified(candidate, checks, stop)
             if failed is None:
                 return CutResult(candidate, repairs=repairs)
             repairs += 1
@@ -135,18 +120,18 @@ def certified_cut(pts: np.ndarray, checks: MotionVisibility, step: float,
     for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
         if stop():
             return CutResult(None, repairs=repairs)
-        if not visible.certify(a, b):
+        if not checks.certify(a, b):
             return CutResult(None, failed_edge=k, repairs=repairs + 1)
-    return CutResult(cutter(full), repairs=repairs)
+    return CutResult(cutter(True), repairs=repairs)
 
 
-def _first_uncertified(path: np.ndarray, visible: LazyMotionMemo, stop: Callable[[], bool]
+def _first_uncertified(path: np.ndarray, checks: MotionChecks, stop: Callable[[], bool]
                        ) -> bytes | None:
     """The key (``a.tobytes() + b.tobytes()``) of the first motion of ``path`` that fails
     its full check, or None when all pass (also the key of the motion where ``stop()``
     turned true)."""
     for a, b in zip(path[:-1], path[1:], strict=True):
-        if stop() or not visible.certify(a, b):
+        if stop() or not checks.certify(a, b):
             return a.tobytes() + b.tobytes()
     return None
 
@@ -161,25 +146,25 @@ def _dist(a: np.ndarray, b: np.ndarray) -> float:
     return math.sqrt(float(d @ d))
 
 
-def cut_corners(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callable[[], bool],
-                rounds: int = 3, margin: float = 0.0) -> np.ndarray:
+def cut_corners(pts: np.ndarray, checks: MotionChecks, step: float, stop: Callable[[], bool],
+                rounds: int = 3, *, full: bool = False) -> np.ndarray:
     """The corner-cut polyline of ``pts`` (module docstring, steps a-c).
 
-    ``pts``' own segments must be valid under ``visible`` (they are remembered as such).
-    ``margin`` (state units) backs every corner cut off by that distance from the deepest
-    cut ``visible`` accepts (see :func:`cut_round`).  When ``stop()`` turns true midway the
-    best fully checked polyline so far is returned.
+    ``pts``' own segments must be valid motions (they are remembered as such).  Shortcuts
+    are asked of ``checks`` (its cheap check where lazy), or of its full check with
+    ``full``; every cut backs off by ``checks.margin`` (see :func:`cut_round`).  When
+    ``stop()`` turns true midway the best fully checked polyline so far is returned.
     """
+    visible = checks.full if full else checks
     for a, b in zip(pts[:-1], pts[1:], strict=True):
-        if visible.known(a, b) is None:
-            visible.remember(a, b)
+        checks.remember(a, b, CHEAP)
     pts = farthest_visible(pts, visible, stop)
     checked = pts
     for _ in range(rounds):
         if len(pts) < 3 or stop():
             break
         before = polyline_length(pts)
-        pts = cut_round(pts, visible, step, stop, margin)
+        pts = cut_round(pts, visible, step, stop, checks.margin, checks)
         if polyline_length(pts) >= before - 1e-9 * max(before, 1.0):
             break
     if pts is checked:
@@ -190,8 +175,8 @@ def cut_corners(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callabl
     return pts
 
 
-def farthest_visible(pts: np.ndarray, visible: MotionMemo, stop: Callable[[], bool]
-                     ) -> np.ndarray:
+def farthest_visible(pts: np.ndarray, visible: Callable[[np.ndarray, np.ndarray], bool],
+                     stop: Callable[[], bool]) -> np.ndarray:
     """From each kept node, jump to a far later node it sees (module docstring, step a).
 
     Visibility along a path is not monotone, so the jump is to a far visible node, not
@@ -216,14 +201,18 @@ def farthest_visible(pts: np.ndarray, visible: MotionMemo, stop: Callable[[], bo
     return pts[keep]
 
 
-def cut_round(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callable[[], bool],
-              margin: float = 0.0) -> np.ndarray:
+def cut_round(pts: np.ndarray, visible: Callable[[np.ndarray, np.ndarray], bool], step: float,
+              stop: Callable[[], bool], margin: float = 0.0,
+              checks: MotionChecks | None = None) -> np.ndarray:
     """One pass over the interior vertices (module docstring, step b).
 
     With a sampling validator the deepest accepted cut is the one that slips between the
     samples past an obstacle's corner: the bisection drives the cut exactly there.  So with
     ``margin > 0`` the accepted depth is backed off until the cut lies ``margin`` nearer
     the vertex (its chord moves by ``margin`` toward ``v``), and that cut is checked again.
+    The pieces a cut leaves of the two old segments are handed to ``checks``
+    (:meth:`~asdtrrt_ompl.planners.motion_checks.MotionChecks.add_piece`), which knows them
+    checked where its checks cover whole motions.
     """
     out = list(pts)
     min_gain = CUT_MIN_GAIN * step
@@ -248,7 +237,11 @@ def cut_round(pts: np.ndarray, visible: MotionMemo, step: float, stop: Callable[
             if lo > 0.0 and not visible(v + lo * (a0 - v), v + lo * (b0 - v)):
                 lo = 0.0
         if lo > 0.0:
-            out[j : j + 1] = [v + lo * (a0 - v), v + lo * (b0 - v)]
+            cut_a, cut_b = v + lo * (a0 - v), v + lo * (b0 - v)
+            if checks is not None:
+                checks.add_piece(a0, cut_a, a0, v)
+                checks.add_piece(b0, cut_b, b0, v)
+            out[j : j + 1] = [cut_a, cut_b]
             j += 2
         else:
             j += 1
@@ -272,7 +265,8 @@ def _backed_off(a0: np.ndarray, v: np.ndarray, b0: np.ndarray, t: float, margin:
 
 def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
             time_budget: float | None = None, step: float | None = None,
-            rounds: int = 3, lazy: bool = True) -> og.PathGeometric:
+            rounds: int = 3, lazy: bool = True, clearance_lipschitz: float = 0.0
+            ) -> og.PathGeometric:
     """Corner-cut ``path`` (a valid path in a real-vector space) with ``si.checkMotion``.
 
     The same cutting as AS-DTRRT's, for any planner's path.
@@ -295,8 +289,12 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
     rounds : int
         Rounds of corner cuts after the far-visible-node pass.
     lazy : bool
-        Where the validator offers a cheap ``precheck`` (this package's do), decide
-        shortcuts with it and fully check only the result (:func:`certified_cut`).
+        Decide shortcuts with the cheap check (the arm's pre-check, the validator's own
+        samples) and fully check only the result (:func:`certified_cut`).
+    clearance_lipschitz : float
+        A Lipschitz bound of the validity checker's ``clearance()`` in the state space's
+        metric, which lets it certify motions (:mod:`~asdtrrt_ompl.planners.clearance`);
+        0: no bound known, ``clearance()`` is not called.
 
     Returns
     -------
@@ -316,6 +314,7 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
         return bool(ptc()) if ptc is not None else False
 
     scale = step if step is not None else DEFAULT_STEP_FRACTION * si.getMaximumExtent()
-    checks = motion_visibility(si, lazy, lambda: probe_clearance(si, PROBE_SEED))
+    probe = probe_clearance(si, clearance_lipschitz) if clearance_lipschitz > 0 else NOT_PROBED
+    checks = motion_checks(si, lazy, probe=probe, clearance_lipschitz=clearance_lipschitz)
     result = certified_cut(pts, checks, scale, stop, rounds=rounds, raw_certified=True)
     return make_path(si, result.path if result.path is not None else pts)

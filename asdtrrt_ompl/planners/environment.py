@@ -29,7 +29,7 @@ Units: everything is in the units of the state space (mm for ``problems/plane2d.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+import time
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -258,14 +258,27 @@ class ClearanceEnvironment:
     """
 
     def __init__(self, si, h: float, points_per_ball: float = 10.0,
-                 field: ClearanceField | None = None):
+                 field: ClearanceField | None = None, share: float = math.inf):
         if not h > 0:
             raise ValueError(f"h must be positive, got {h}")
+        if not share > 0:
+            raise ValueError(f"share must be positive, got {share}")
         self.si = si
         self.h = float(h)
         self.points_per_ball = float(points_per_ball)
         self.field = field if field is not None else ClearanceField(si)
         self._dim = si.getStateSpace().getDimension()
+        self.share = float(share)
+        self._started = time.perf_counter()
+        self.seconds = 0.0  # in guidance queries (the certificate's calls are not guidance)
+        self.skipped = 0
+
+    def within_share(self) -> bool:
+        """Whether guidance has spent at most :attr:`share` of the time since the
+        environment was made (the solve's start); the first query is always allowed."""
+        if self.seconds == 0.0:
+            return True
+        return self.seconds <= self.share * (time.perf_counter() - self._started)
 
     @property
     def calls(self) -> int:
@@ -292,47 +305,63 @@ class ClearanceEnvironment:
         return grad * (phi_rep * (ratio - 1.0) * ratio * ratio / norm)
 
     def repulsion(self, x: np.ndarray, phi_rep: float, d0: float) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
-        return self._repulsion_at(x, self.clearance(x), phi_rep, d0)
+        return self.query(x, phi_rep, d0, math.inf)[0]
 
     def obstacle_count(self, x: np.ndarray, radius: float) -> float:
+        if not self.within_share():
+            self.skipped += 1
+            return 0.0
+        t0 = time.perf_counter()
         c = self.clearance(x)
+        self.seconds += time.perf_counter() - t0
         return self.points_per_ball * max(0.0, 1.0 - c / radius)
 
     def query(
         self, x: np.ndarray, phi_rep: float, d0: float, radius: float
     ) -> tuple[np.ndarray, float]:
-        """Repulsion and ``N_obs`` from one ``clearance()`` at ``x`` (see :func:`query`)."""
+        """Repulsion and ``N_obs`` from one ``clearance()`` at ``x`` (see :func:`query`).
+
+        Over its :attr:`share` of the solve the query is skipped (counted in
+        :attr:`skipped`): no force and ``N_obs = 0`` there, as without an environment, so
+        a costly ``clearance()`` guides fewer nodes instead of slowing the search.
+        """
+        if not self.within_share():
+            self.skipped += 1
+            return np.zeros(self._dim), 0.0
+        t0 = time.perf_counter()
         x = np.asarray(x, dtype=float)
         c = self.clearance(x)
-        return self._repulsion_at(x, c, phi_rep, d0), self.points_per_ball * max(
+        answer = self._repulsion_at(x, c, phi_rep, d0), self.points_per_ball * max(
             0.0, 1.0 - c / radius
         )
+        self.seconds += time.perf_counter() - t0
+        return answer
 
     def __repr__(self) -> str:
         return f"ClearanceEnvironment(h={self.h:g}, points_per_ball={self.points_per_ball:g})"
 
 
 #: Where a planner's environment came from: the caller's, the validity checker's clearance
-#: (chosen automatically), or none.
-ENVIRONMENT_SOURCES = ("given", "clearance", "none")
+#: (chosen automatically; "clearance-rationed" when its share of the solve ran out and some
+#: nodes went unguided), or none.
+ENVIRONMENT_SOURCES = ("given", "clearance", "clearance-rationed", "none")
 
 #: Finite-difference step of the automatic clearance environment, x the maximum extent.
 CLEARANCE_GRADIENT_STEP = 1e-4
 
 
-def choose_environment(si, given, auto: bool, probe: Callable[[], ClearanceProbe],
-                       field: ClearanceField | None = None) -> tuple[object, str]:
+def choose_environment(si, given, probe: ClearanceProbe, field: ClearanceField | None = None,
+                       share: float = math.inf) -> tuple[object, str]:
     """The environment a planner uses and where it came from (:data:`ENVIRONMENT_SOURCES`).
 
-    An environment ``given`` explicitly wins.  Else, with ``auto``, the validity checker's
-    ``clearance()`` where ``probe()`` (:func:`~asdtrrt_ompl.planners.clearance.
-    probe_clearance`) finds it meaningful: a :class:`ClearanceEnvironment` over ``field``.
-    Else :class:`NoEnvironment` (``probe`` is then not called when ``auto`` is off).
+    An environment ``given`` explicitly wins.  Else the validity checker's ``clearance()``
+    where ``probe`` (:func:`~asdtrrt_ompl.planners.clearance.probe_clearance`) found it
+    meaningful: a :class:`ClearanceEnvironment` over ``field`` that spends at most
+    ``share`` of the solve.  Else :class:`NoEnvironment`.
     """
     if given is not None:
         return given, "given"
-    if auto and probe().meaningful:
+    if probe.meaningful:
         h = CLEARANCE_GRADIENT_STEP * si.getStateSpace().getMaximumExtent()
-        return ClearanceEnvironment(si, h=h, field=field), "clearance"
+        return ClearanceEnvironment(si, h=h, field=field, share=share), "clearance"
     return NoEnvironment(), "none"

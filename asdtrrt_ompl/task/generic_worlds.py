@@ -92,8 +92,21 @@ def world_name(family: str, index: int) -> str:
 
 
 def draw_worlds(spec: FamilySpec, count: int, rng: np.random.Generator) -> list[Experiment]:
-    """The first ``count`` worlds of ``spec`` drawn from ``rng``, as experiments."""
-    return [spec.experiment(spec.draw(rng), world_name(spec.name, k)) for k in range(count)]
+    """The first ``count`` worlds of ``spec`` drawn from ``rng``, as experiments (each a
+    point robot: :func:`point_robot_params`)."""
+    return [replace(spec.experiment(spec.draw(rng), world_name(spec.name, k)),
+                    planner_params=point_robot_params)
+            for k in range(count)]
+
+
+def point_robot_params(planner: str) -> dict:
+    """What a user of a random world tells a planner: the state is the point itself and the
+    checker's ``clearance()`` is its signed distance in the state's own units, so it is
+    1-Lipschitz (``clearance_lipschitz = 1`` where the planner takes it)."""
+    from asdtrrt_ompl.planners.registry import planner_params as accepted
+
+    return {"clearance_lipschitz": 1.0} if "clearance_lipschitz" in (accepted(planner) or ()) \
+        else {}
 
 
 def with_clipping(experiment: Experiment, segment_free, dim: int) -> Experiment:
@@ -142,5 +155,6 @@ def load_generic(argument: str):
 
 
 __all__ = ["DEFAULT_WORLDS", "FAMILY_SPECS", "FamilySpec", "draw_worlds", "family_rng",
-           "load_generic", "loader_argument", "parse_world_counts", "with_clipping",
+           "load_generic", "loader_argument", "parse_world_counts", "point_robot_params",
+           "with_clipping",
            "world_name"]

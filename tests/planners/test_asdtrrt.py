@@ -415,13 +415,14 @@ def test_no_motion_is_checked_twice_and_path_is_valid_under_a_python_validator()
     _ALIVE.append(mv)
     si.setMotionValidator(mv)
     env = PointCloudEnvironment(sphere_cloud(np.array(centres), radii), cell=0.1)
-    planner = ASDTRRT(si, seed=21, environment=env)
+    planner = ASDTRRT(si, seed=21, environment=env, clearance_lipschitz=1.0)
     ss.setPlanner(planner)
     assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
     assert_valid_path(ss, planner)
     c = planner.counters
     # lazy: the search and the cutting decided by the clearance certificate (the checker's
-    # clearance is a signed distance), the returned motions were certified by the validator
+    # clearance is a signed distance in the state's units: 1-Lipschitz, as stated), the
+    # returned motions were certified by the validator
     # (the calls after those are assert_valid_path's)
     assert c["clearance certificate"] == 1.0
     planner_calls = mv.calls[: int(c["certified motions"])]

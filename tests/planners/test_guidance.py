@@ -89,8 +89,12 @@ def test_a_meaningful_clearance_guides_by_default():
     assert planner.environment_source == "clearance"
     c = planner.counters
     assert c["clearance guidance"] == 1.0 and c["environment queries"] > 0
-    # a signed distance also judges the motions (the certificate's calls are counted)
-    assert c["clearance certificate"] == 1.0 and c["clearance certificate calls"] > 0
+    # without a stated Lipschitz bound it certifies nothing
+    assert c["clearance certificate"] == 0.0 and c["clearance calls"] > 0
+    assert 0.0 < c["clearance guidance share"] <= 1.0 and c["clearance cost ratio"] > 0.0
+    # a signed distance in the state's own units is 1-Lipschitz: stated, it judges motions
+    planner = solve(setup("sdf"), clearance_lipschitz=1.0)
+    assert planner.counters["clearance certificate"] == 1.0
 
 
 @pytest.mark.parametrize("kind", ["python-no-clearance", "ompl-function"])
@@ -118,21 +122,24 @@ def test_the_same_seed_gives_the_same_path_with_automatic_guidance():
     np.testing.assert_array_equal(a.path, b.path)
 
 
-def test_the_probe_tells_a_distance_from_other_clearances():
-    def probe(clearance):
+def test_the_probe_refutes_a_wrong_lipschitz_bound():
+    def probe(clearance, lipschitz=1.0):
         ss = setup("sdf", clearance)
         si = ss.getSpaceInformation()
         si.setup()
-        return probe_clearance(si, seed=3)
+        return probe_clearance(si, lipschitz)
 
     sdf = probe(None)
-    assert sdf.meaningful and sdf.distance_like and sdf.reason == ""
-    # twice the distance: a guide, but it over-states the room (not 1-Lipschitz)
+    assert sdf.meaningful and not sdf.lipschitz_refuted and sdf.reason == ""
+    # twice the distance: a guide, but it over-states the room (not 1-Lipschitz) ...
     doubled = probe(lambda x: 2.0 * signed_distance(x))
-    assert doubled.meaningful and not doubled.distance_like
+    assert doubled.meaningful and doubled.lipschitz_refuted
+    assert not probe(lambda x: 2.0 * signed_distance(x), lipschitz=2.0).lipschitz_refuted
     # positive inside the discs too: its sign disagrees with isValid
     to_centre = probe(lambda x: float(np.min(np.linalg.norm(CENTRES - np.asarray(x), axis=1))))
-    assert to_centre.meaningful and not to_centre.distance_like
+    assert to_centre.meaningful and to_centre.lipschitz_refuted
+    # no bound stated: nothing to refute, and nothing certified either
+    assert not probe(lambda x: 2.0 * signed_distance(x), lipschitz=0.0).lipschitz_refuted
     for constant in (lambda x: 0.0, lambda x: 1.0, lambda x: math.nan):
         assert not probe(constant).meaningful
 

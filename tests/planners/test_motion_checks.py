@@ -1,0 +1,153 @@
+"""The motion-check service (planners.motion_checks): two levels, lazy or eager, and nothing
+checked twice."""
+
+from __future__ import annotations
+
+import numpy as np
+import ompl.base as ob
+
+from asdtrrt_ompl.planners.motion_checks import (
+    CHEAP,
+    FINE_DENSITY,
+    FULL,
+    motion_checks,
+)
+
+_ALIVE: list = []  # Python validators handed to C++ must outlive their setups
+
+
+class PrecheckValidator(ob.MotionValidator):
+    """Whole-motion validator (``exact``) with a cheap ``precheck``: the full check refuses
+    every motion that ends beyond x = 0.5, the pre-check only those beyond x = 0.8."""
+
+    exact = True
+
+    def __init__(self, si):
+        super().__init__(si)
+        self.full = self.pre = 0
+
+    def checkMotion(self, s1, s2):  # noqa: N802 - OMPL's name
+        self.full += 1
+        return s2[0] <= 0.5
+
+    def precheck(self, a, b) -> bool:
+        self.pre += 1
+        return b[0] <= 0.8
+
+
+class CountingChecker(ob.StateValidityChecker):
+    """Valid outside the disc of radius 0.2 at (0.5, 0.5); remembers every state asked."""
+
+    def __init__(self, si):
+        super().__init__(si)
+        self.asked: list[tuple[float, float]] = []
+
+    def isValid(self, state):  # noqa: N802 - OMPL's name
+        self.asked.append((state[0], state[1]))
+        return (state[0] - 0.5) ** 2 + (state[1] - 0.5) ** 2 > 0.04
+
+
+def space_information(validator: bool):
+    space = ob.RealVectorStateSpace(2)
+    space.setBounds(0.0, 1.0)
+    si = ob.SpaceInformation(space)
+    checker = CountingChecker(si)
+    _ALIVE.append(checker)
+    si.setStateValidityChecker(checker)
+    mv = None
+    if validator:
+        mv = PrecheckValidator(si)
+        _ALIVE.append(mv)
+        si.setMotionValidator(mv)
+    si.setup()
+    return si, mv, checker
+
+
+def test_lazy_checks_precheck_and_certify_once():
+    si, mv, _ = space_information(validator=True)
+    checks = motion_checks(si, lazy=True)
+    assert checks.lazy and checks.levels.kind == "whole-motion" and checks.margin == 0.0
+    a, b = np.array([0.1, 0.1]), np.array([0.7, 0.1])
+    assert checks(a, b) and checks(b, a)  # pre-check, remembered both ways
+    assert (mv.pre, mv.full) == (1, 0)
+    assert not checks.certify(a, b)  # the full check refuses it ...
+    assert not checks(a, b)  # ... and the search never proposes it again
+    assert (mv.pre, mv.full, checks.full_calls) == (1, 1, 1)
+
+
+def test_eager_checks_are_the_full_check():
+    si, mv, _ = space_information(validator=True)
+    checks = motion_checks(si, lazy=False)
+    a, b = np.array([0.1, 0.1]), np.array([0.7, 0.1])
+    assert not checks(a, b) and not checks(b, a)  # remembered both ways
+    assert (mv.pre, mv.full) == (1, 1)
+    # OMPL's discrete validator, eager: shortcuts back off by one sample spacing, and every
+    # question gets the denser check.
+    si, _, checker = space_information(validator=False)
+    checks = motion_checks(si, lazy=False)
+    assert checks.levels.kind == "discrete"
+    assert checks.margin == si.getStateSpace().getLongestValidSegmentLength()
+    assert checks(a, b) and checks.level(a, b) == FULL
+
+
+def test_the_discrete_check_asks_the_validators_states_in_its_order():
+    si, _, checker = space_information(validator=False)
+    checks = motion_checks(si, lazy=True)
+    a, b = np.array([0.1, 0.1]), np.array([0.9, 0.15])
+    assert checks(a, b)
+    ours = list(checker.asked)
+    checker.asked.clear()
+    sa, sb = si.allocState(), si.allocState()
+    sa[0], sa[1], sb[0], sb[1] = *a, *b
+    assert si.checkMotion(sa, sb)
+    np.testing.assert_allclose(ours, checker.asked)  # the same states, the same order
+
+
+def test_no_state_or_motion_is_checked_twice():
+    si, _, checker = space_information(validator=False)
+    checks = motion_checks(si, lazy=True)
+    a, b, c = np.array([0.1, 0.1]), np.array([0.9, 0.15]), np.array([0.1, 0.9])
+    checks.add_valid_state(a)
+    assert checks(a, b) and checks(b, a) and checks.certify(b, a) and checks.certify(a, b)
+    assert checks(a, c) and checks(c, a)
+    n = si.getStateSpace().validSegmentCount
+    sa, sb, sc = (si.allocState() for _ in range(3))
+    sa[0], sa[1], sb[0], sb[1], sc[0], sc[1] = *a, *b, *c
+    samples_ab, samples_ac = n(sa, sb), n(sa, sc)
+    # each motion's cheap samples once, the full check only its denser samples, a known
+    # end never again
+    assert len(checker.asked) == FINE_DENSITY * samples_ab + samples_ac
+    assert len(set(checker.asked)) == len(checker.asked)
+    assert checks.validity_checks == len(checker.asked)
+    assert (checks.cheap_calls, checks.full_calls) == (2, 1)
+    assert checks.verification_cost(np.array([a, b])) == 1 + FINE_DENSITY * samples_ab
+
+
+def test_a_blocked_motion_fails_early_and_stays_blocked():
+    si, _, checker = space_information(validator=False)
+    checks = motion_checks(si, lazy=True)
+    a, b = np.array([0.1, 0.5]), np.array([0.9, 0.5])  # through the disc's middle
+    assert not checks(a, b)
+    asked = len(checker.asked)
+    assert asked <= 3  # the end, then the middle: in the disc
+    assert not checks(b, a) and not checks.certify(a, b)
+    assert len(checker.asked) == asked
+
+
+def test_a_piece_of_a_checked_motion_is_known_and_its_new_end_checked_once():
+    si, _, checker = space_information(validator=False)
+    checks = motion_checks(si, lazy=True)
+    a, b = np.array([0.1, 0.1]), np.array([0.9, 0.15])
+    assert checks.certify(a, b)
+    before = len(checker.asked)
+    mid = a + 0.3 * (b - a)
+    checks.add_piece(a, mid, a, b)
+    assert len(checker.asked) == before + 1  # only the piece's new end
+    assert checks.level(a, mid) == FULL and checks(a, mid) and checks.certify(a, mid)
+    assert len(checker.asked) == before + 1
+    # a piece of a motion only checked cheaply is cheap; its full check samples it all
+    c = np.array([0.1, 0.9])
+    assert checks(a, c)
+    piece = a + 0.5 * (c - a)
+    checks.add_piece(a, piece, a, c)
+    assert checks.level(a, piece) == CHEAP and checks.certify(a, piece)
