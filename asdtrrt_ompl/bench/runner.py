@@ -26,8 +26,10 @@ process (:mod:`asdtrrt_ompl.bench.supervisor`) writes the log.  Per run:
   most 80 rows spread over the run; ``progress interval REAL`` is our rows' mean spacing;
 * what OMPL cannot record for Python planners is added to the recorded run before it is
   sent (see ``docs/ompl-2.0.1-notes.md``): counters (a pipeline's include ``post time``),
-  the seeds, the innermost planner's graph size, the experiment's path metrics; and the
-  settings of :func:`~asdtrrt_ompl.bench.records.planner_settings`.
+  the seeds, the innermost planner's graph size, the experiment's path metrics and its
+  per-run metrics (``Experiment.run_started`` is called in the pre-run event,
+  ``Experiment.run_metrics`` when the record is made); and the settings of
+  :func:`~asdtrrt_ompl.bench.records.planner_settings`.
 """
 
 from __future__ import annotations
@@ -248,6 +250,7 @@ def run_batch(task: ShardTask, experiment, setup: _Setup, batch: list[tuple[int,
         made.sampler = ProgressRecorder(counter)
         if counter is not None:
             counter.on_check = made.sampler.tick
+        experiment.run_started(setup.ss)
         made.started = time.perf_counter()
         made.sampler.start()
 
@@ -321,6 +324,7 @@ def _record(task: ShardTask, experiment, setup: _Setup, made: _Run, global_seed:
     common = {**settings, **experiment.settings, **common}
     props.update(_extras(setup.ss, experiment, made.run, made.seed if made.seeded else None,
                          global_seed, values, graph, counters, error, task.shard))
+    props.update(_run_metrics(setup.ss, experiment))
     counter = setup.counter
     if counter is not None:
         props["validator motion checks INTEGER"] = str(counter.calls)
@@ -335,6 +339,16 @@ def _record(task: ShardTask, experiment, setup: _Setup, made: _Run, global_seed:
     props["progress interval REAL"] = log_value(spacing)
     return RunRecord(planner=made.index, run=made.run, name=name, common=common, props=props,
                      progress_names=progress_names, progress=progress)
+
+
+def _run_metrics(ss: og.SimpleSetup, experiment) -> dict[str, str]:
+    """The experiment's per-run properties (``Experiment.run_metrics``), as log values."""
+    try:
+        metrics = experiment.run_metrics(ss)
+    except Exception as exc:  # noqa: BLE001 - a metric bug must not lose the run
+        ou.OMPL_WARN(f"{experiment.name}: run metrics failed: {type(exc).__name__}: {exc}")
+        return {}
+    return {key: log_value(float(value)) for key, value in metrics.items()}
 
 
 def _counters(chain: list[ob.Planner]) -> dict:

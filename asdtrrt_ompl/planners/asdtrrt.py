@@ -123,12 +123,13 @@ from asdtrrt_ompl.planners.asdtrrt_solve import (
     GuidedTree,
     SolveCounts,
     SolveState,
+    cut_and_certify,
+    joined_path,
     search_counters,
     solution_counters,
 )
 from asdtrrt_ompl.planners.base import PythonPlanner
 from asdtrrt_ompl.planners.clearance import NOT_PROBED, ClearanceField, probe_clearance
-from asdtrrt_ompl.planners.corner_cutting import certified_cut
 from asdtrrt_ompl.planners.environment import (
     ENVIRONMENT_SOURCES,
     ClearanceEnvironment,
@@ -445,9 +446,11 @@ class ASDTRRT(PythonPlanner):
                 continue
             if counts.search_checks is None:
                 counts.search_checks = run.checks.cheap_calls
-            pts, owners = self._raw_path(tree, tree.branch(i_new), other, other.branch(j),
-                                         start_tree)
-            path = self._cut_and_certify(run, pts, owners, ptc)
+            pts, owners = joined_path(tree, tree.branch(i_new), other, other.branch(j),
+                                      start_tree)
+            self.raw_path = pts
+            path = cut_and_certify(run, pts, owners, ptc, rounds=self.shortcut_rounds,
+                                   cut=self.cut_corners)
             if path is not None:
                 return ob.PlannerStatus.EXACT_SOLUTION, path
         return ob.PlannerStatus.TIMEOUT, None
@@ -465,39 +468,6 @@ class ASDTRRT(PythonPlanner):
             goal_tree.add(x, -1)
             if run.counts.alpha is None:
                 run.counts.alpha = self._auto_alpha(run, start_tree.states[0], x)
-
-    # -- the solution ---------------------------------------------------------------------
-    def _raw_path(self, tree_a: GuidedTree, branch_a: list[int], tree_b: GuidedTree,
-                  branch_b: list[int], start_tree: GuidedTree):
-        """The joined branches, start to goal, and who owns each of its edges.
-
-        ``branch_a`` runs x_new → root of ``tree_a``, ``branch_b`` the meeting node → root of
-        ``tree_b``; the meeting node and x_new are the same point, so it is kept once.
-        ``owners[k]`` is (tree, child node) of the tree edge between points k and k+1.
-        """
-        pts = np.concatenate([tree_a.states[branch_a[::-1]], tree_b.states[branch_b[1:]]])
-        owners = [(tree_a, c) for c in branch_a[::-1][1:]]
-        owners += [(tree_b, c) for c in branch_b[:-1]]
-        if tree_a is not start_tree:
-            pts, owners = pts[::-1], owners[::-1]
-        self.raw_path = pts
-        return pts, owners
-
-    def _cut_and_certify(self, run: SolveState, pts: np.ndarray, owners: list, ptc
-                         ) -> np.ndarray | None:
-        """The path to return, corner-cut, every motion fully checked (``si.checkMotion``).
-
-        See :func:`~asdtrrt_ompl.planners.corner_cutting.certified_cut`.  A raw edge that
-        fails its full check (lazy mode) means the tree was wrong there: that edge's subtree
-        is pruned and None is returned, so the search goes on.
-        """
-        result = certified_cut(pts, run.checks, run.s0, ptc, rounds=self.shortcut_rounds,
-                               cut=self.cut_corners)
-        run.counts.repairs += result.repairs
-        if result.failed_edge is not None:
-            tree, child = owners[result.failed_edge]
-            tree.prune(child)
-        return result.path
 
     def _record(self, run: SolveState, start: GuidedTree, goal: GuidedTree,
                 path: np.ndarray | None) -> None:

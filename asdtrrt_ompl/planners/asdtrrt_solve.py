@@ -17,7 +17,7 @@ import numpy as np
 import ompl.base as ob
 
 from asdtrrt_ompl.planners.clearance import ClearanceField
-from asdtrrt_ompl.planners.corner_cutting import polyline_length
+from asdtrrt_ompl.planners.corner_cutting import certified_cut, polyline_length
 from asdtrrt_ompl.planners.environment import ClearanceEnvironment, Environment
 from asdtrrt_ompl.planners.motion_checks import KINDS, MotionChecks
 from asdtrrt_ompl.planners.tree import Tree
@@ -125,6 +125,38 @@ class SolveState:
     clearances: ClearanceField
     started: float = field(default_factory=time.perf_counter)
 
+
+
+def joined_path(tree_a: GuidedTree, branch_a: list[int], tree_b: GuidedTree,
+                branch_b: list[int], start_tree: GuidedTree) -> tuple[np.ndarray, list]:
+    """The joined branches, start to goal, and who owns each of its edges.
+
+    ``branch_a`` runs x_new → root of ``tree_a``, ``branch_b`` the meeting node → root of
+    ``tree_b``; the meeting node and x_new are the same point, so it is kept once.
+    ``owners[k]`` is (tree, child node) of the tree edge between points k and k+1.
+    """
+    pts = np.concatenate([tree_a.states[branch_a[::-1]], tree_b.states[branch_b[1:]]])
+    owners = [(tree_a, c) for c in branch_a[::-1][1:]]
+    owners += [(tree_b, c) for c in branch_b[:-1]]
+    if tree_a is not start_tree:
+        pts, owners = pts[::-1], owners[::-1]
+    return pts, owners
+
+
+def cut_and_certify(run: SolveState, pts: np.ndarray, owners: list, ptc, *, rounds: int,
+                    cut: bool) -> np.ndarray | None:
+    """The path to return, corner-cut, every motion through the full check.
+
+    See :func:`~asdtrrt_ompl.planners.corner_cutting.certified_cut`.  A raw edge that
+    fails its full check (lazy mode) means the tree was wrong there: that edge's subtree
+    is pruned and None is returned, so the search goes on.
+    """
+    result = certified_cut(pts, run.checks, run.s0, ptc, rounds=rounds, cut=cut)
+    run.counts.repairs += result.repairs
+    if result.failed_edge is not None:
+        tree, child = owners[result.failed_edge]
+        tree.prune(child)
+    return result.path
 
 def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved: bool
                     ) -> dict[str, float]:

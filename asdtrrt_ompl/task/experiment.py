@@ -38,6 +38,13 @@ class Experiment:
     settings : dict of str to str
         What every run of the experiment shares and the benchmark records in each
         planner's settings (the roadway's safety clearances, say).
+    run_started : callable
+        ``run_started(setup)``, called as each run starts (OMPL's pre-run event) with the
+        setup it runs on: e.g. a checker resetting its call counts.
+    run_metrics : callable
+        ``run_metrics(setup) -> dict[str, float]`` of per-run properties recorded for every
+        run, solved or not, when its record is made (after OMPL's own checks of the
+        returned path): e.g. the checker's calls since ``run_started``.
     """
 
     name: str
@@ -47,3 +54,6 @@ class Experiment:
         default=lambda setup, path: {})
     description: str = ""
     settings: dict = field(default_factory=dict)
+    run_started: Callable[[og.SimpleSetup], None] = field(default=lambda setup: None)
+    run_metrics: Callable[[og.SimpleSetup], dict[str, float]] = field(
+        default=lambda setup: {})
