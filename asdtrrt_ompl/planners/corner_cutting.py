@@ -18,8 +18,9 @@ b. Up to ``rounds`` rounds of **cuts at the corners**: a vertex ``v`` between ``
    :data:`CUT_MIN_GAIN` × ``step`` are skipped, and rounds stop when one gains nothing.
    With a validator that samples motions (OMPL's discrete one), the deepest accepted cut is
    the one that slips between samples past a corner, so cuts are backed off by one sample
-   spacing (:attr:`~asdtrrt_ompl.planners.motion_checks.Levels.margin`); a validator that
-   certifies whole motions needs none.
+   spacing (:attr:`~asdtrrt_ompl.planners.motion_checks.Levels.margin`), and so are cuts
+   decided by the arm's sampling pre-check (the deepest one grazes what the swept
+   certificate refuses); a cheap check that judges whole motions needs none.
 c. The pieces a cut leaves of the old segments (``p -> a``, ``b -> n``) lie on checked
    motions: where the checks cover whole motions they are known checked (a discrete
    validator's new end state checked once); any other final segment not checked exactly as

@@ -127,9 +127,10 @@ class Levels:
         motion is checked at the same level (its new end state aside).
     margin : float
         How far corner cuts back off from the deepest cut the cheap check accepts, state
-        units: one sample spacing under a sampling validator (the deepest accepted cut is
-        the one that slips between samples past a corner), 0 where whole motions are
-        judged.
+        units: one longest valid segment wherever the cheap check samples (a sampling
+        validator, the arm's pre-check: the deepest accepted cut is the one that slips
+        between samples past a corner, or grazes what the full check refuses), 0 where the
+        cheap check judges whole motions.
     """
 
     kind: str
@@ -361,7 +362,11 @@ def motion_checks(si: ob.SpaceInformation, lazy: bool = True, *,
     if getattr(validator, "exact", False):
         precheck = getattr(validator, "precheck", None)
         if callable(precheck):
-            levels = Levels("whole-motion", precheck, sampled, True, 0.0)
+            # The pre-check samples, so cuts decided by it back off as under a sampling
+            # validator: the deepest cut it accepts grazes an obstacle, and the certificate
+            # refuses a graze (measured on the roadway approach: lazy repairs per solve
+            # 2, 12, 3, 6, 6, 9 -> 0, 6, 1, 1, 5, 9 over seeds 1-6, the same path lengths).
+            levels = Levels("whole-motion", precheck, sampled, True, margin)
         else:
             levels = Levels("whole-motion", sampled, lambda a, b: True, True, 0.0)
             lazy = False

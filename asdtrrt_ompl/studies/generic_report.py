@@ -10,12 +10,16 @@
   2. in every world AS-DTRRT's median path ≤ 0.9 × RRTConnect+simplify's;
   3. no returned AS-DTRRT segment clips an obstacle under an exact check (every world with
      an exact segment test; the arm's validator certifies whole motions already);
-  4. the moonshot: on the 2-D map and the approach query AS-DTRRT's median time ≤ 1.0 ×
-     raw RRTConnect's;
+  4. on the 2-D map and the approach query AS-DTRRT's median time (search and corner
+     cutting) ≤ 1.5 × raw RRTConnect's (the raw search alone);
+  5. the moonshot: there, ≤ 1.0 × raw RRTConnect's;
 
 * :func:`guidance_rows` — AS-DTRRT with its automatic guidance (the checker's clearance)
   against ``ASDTRRT-noGuidance`` (no environment, the same seeds run by run), world by
   world: does the guidance help?
+* :func:`check_rows` — where AS-DTRRT's checks go, world by world: its counters' medians
+  (validity and motion checks, the check ratio over one verification of the returned path,
+  the ``clearance()`` calls);
 * :func:`summary_markdown` — all of it as ``summary.md``.
 
 "Path" is the end-effector path where the experiment records one (the 2-D map's point path
@@ -43,7 +47,10 @@ PLANNERS = (ASDTRRT, UNGUIDED, RAW, SIMPLIFIED, "BiTRRT+simplify", "RRTstar")
 #: Experiments of the moonshot target (the project's own queries).
 MOONSHOT = ("plane2d", "roadway-approach")
 #: Limits of the targets (module docstring).
-TIME_LIMIT, PATH_LIMIT, MOONSHOT_LIMIT = 1.0, 0.9, 1.0
+TIME_LIMIT, PATH_LIMIT, OWN_LIMIT, MOONSHOT_LIMIT = 1.0, 0.9, 1.5, 1.0
+#: AS-DTRRT's counters in the check table: (database column, heading).
+CHECK_COLUMNS = (("validity_checks", "validity checks"), ("motion_checks", "motion checks"),
+                 ("check_ratio", "check ratio"), ("clearance_calls", "clearance() calls"))
 CLIPPING = "exact_clipping_segments"
 
 
@@ -131,10 +138,29 @@ def check_targets(table: dict[tuple[str, str], Stat], experiments: Sequence[str]
     lines.append(f"{status:5s} no returned AS-DTRRT segment clips an obstacle under an exact "
                  f"check: {clipping} of {solved} paths in {len(checked)} worlds clip")
     ratios = {e: _ratio(table, e, ASDTRRT, RAW, "time") for e in MOONSHOT if e in experiments}
+    lines.append(_all_worlds(f"on the 2-D map and the approach, AS-DTRRT median time <= "
+                             f"{OWN_LIMIT:g} x raw {RAW}'s", ratios, OWN_LIMIT))
     lines.append(_all_worlds(f"moonshot: on the 2-D map and the approach, AS-DTRRT median "
                              f"time <= {MOONSHOT_LIMIT:g} x raw {RAW}'s", ratios,
                              MOONSHOT_LIMIT))
     return lines
+
+
+def check_rows(runs: pd.DataFrame, experiments: Sequence[str]) -> list[list[str]]:
+    """AS-DTRRT's median counters per world (:data:`CHECK_COLUMNS`; "—" where absent)."""
+    rows = []
+    for e in experiments:
+        ours = runs[(runs["experiment"] == e) & (runs["planner"] == ASDTRRT)]
+        ours = ours[successful(ours)]
+        if ours.empty:
+            continue
+        cells = []
+        for column, _ in CHECK_COLUMNS:
+            values = _numbers(ours, column) if column in ours else np.array([])
+            digits = 2 if column == "check_ratio" else 0
+            cells.append(_fmt(_median(values), digits))
+        rows.append([e, *cells])
+    return rows
 
 
 def _all_worlds(what: str, ratios: dict[str, float], limit: float) -> str:
@@ -206,6 +232,15 @@ def summary_markdown(runs: pd.DataFrame, command: str, note: str) -> str:
                   *[f"- {line}" for line in guidance_findings(guidance)], "",
                   markdown_table(["world", "guided successes", "unguided successes",
                                   "median time ratio", "median path ratio"], guidance), ""]
+    checks = check_rows(runs, experiments)
+    if checks:
+        parts += ["## Where AS-DTRRT's checks go", "",
+                  "Medians over its successful runs: validity checks are the isValid calls "
+                  "the planner and its motion-check service made themselves (inside "
+                  "si.checkMotion they are not seen), motion checks those of both levels, "
+                  "the check ratio the solve's checks over what verifying the returned "
+                  "path once at the full level costs.", "",
+                  markdown_table(["world", *[h for _, h in CHECK_COLUMNS]], checks), ""]
     parts += ["## Every world", "",
               "Median time (s, the whole solve: search and post-processing) and median path "
               "over the successful runs; clipping = returned paths with a segment that "
@@ -216,6 +251,7 @@ def summary_markdown(runs: pd.DataFrame, command: str, note: str) -> str:
     return "\n".join(parts)
 
 
-__all__ = ["MOONSHOT", "PLANNERS", "SIMPLIFIED", "Stat", "UNGUIDED", "check_targets",
+__all__ = ["MOONSHOT", "PLANNERS", "SIMPLIFIED", "Stat", "UNGUIDED", "check_rows",
+           "check_targets",
            "family_of", "guidance_findings", "guidance_rows", "stats", "summary_markdown",
            "world_rows"]

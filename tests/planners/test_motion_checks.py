@@ -66,7 +66,9 @@ def space_information(validator: bool):
 def test_lazy_checks_precheck_and_certify_once():
     si, mv, _ = space_information(validator=True)
     checks = motion_checks(si, lazy=True)
-    assert checks.lazy and checks.levels.kind == "whole-motion" and checks.margin == 0.0
+    assert checks.lazy and checks.levels.kind == "whole-motion"
+    # cuts decided by the sampling pre-check back off by one sample spacing
+    assert checks.margin == si.getStateSpace().getLongestValidSegmentLength()
     a, b = np.array([0.1, 0.1]), np.array([0.7, 0.1])
     assert checks(a, b) and checks(b, a)  # pre-check, remembered both ways
     assert (mv.pre, mv.full) == (1, 0)
