@@ -56,7 +56,9 @@ def solve(experiment, planner: str, run: int) -> tuple[int, float]:
     elif planner == "RRTConnect+simplify":
         p = PostProcessed(og.RRTConnect(si), "simplify", 1.0)
     else:
-        p = ASDTRRT(si, seed=run + 1, auto_environment=planner == "ASDTRRT")
+        # the worlds' own parameters (a point robot: clearance_lipschitz = 1)
+        p = ASDTRRT(si, seed=run + 1, auto_environment=planner == "ASDTRRT",
+                    **experiment.planner_params("ASDTRRT"))
     ss.setPlanner(p)
     checker = si.getStateValidityChecker()
     checker.calls = 0

@@ -186,8 +186,10 @@ TRANSPORT_TARGETS = (
     Target("ee_path_length_mm", "BiTRRT", 1.0, strict=True, mine="ASDTRRT-raw",
            note="raw paths"),
 )
-#: The free-arm approach query and the 2-D map: time only.
-APPROACH_TARGETS = (Target("time", "RRTConnect", 1.0, note="pipeline vs raw search"),)
+#: The free-arm approach query and the 2-D map: time only (1.5 x the raw search; 1 x is the
+#: moonshot).
+APPROACH_TARGETS = (Target("time", "RRTConnect", 1.5, note="pipeline vs raw search"),
+                    Target("time", "RRTConnect", 1.0, note="moonshot; pipeline vs raw search"))
 PLANE2D_TARGETS = APPROACH_TARGETS
 #: Under ``--equal-time``: AS-DTRRT's path no longer than RRT*'s (RRT* optimising for
 #: AS-DTRRT's median time).

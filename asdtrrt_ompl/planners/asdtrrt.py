@@ -369,16 +369,18 @@ class ASDTRRT(PythonPlanner):
         wants_probe = self.auto_environment and (self.environment is None or lipschitz > 0)
         probe = probe_clearance(self._si, lipschitz) if wants_probe else NOT_PROBED
         field = ClearanceField(self._si)  # one memory of clearances per solve, shared
+        checks = motion_checks(self._si, self.lazy, probe=probe, clearance_lipschitz=lipschitz,
+                               field=field)
+        counts = SolveCounts(alpha=self.alpha if self.alpha > 0 else None)
         env, source = choose_environment(self._si, self.environment, probe, field,
-                                         share=self.clearance_share)
+                                         share=self.clearance_share,
+                                         work=lambda: counts.valid + checks.work)
         run = SolveState(
             dim=self._space.getDimension(),
             low=np.array(bounds.low, dtype=float), high=np.array(bounds.high, dtype=float),
             s0=s0, d0=d0, radius=radius, env=env, env_source=source,
             scratch=self._si.allocState(),
-            checks=motion_checks(self._si, self.lazy, probe=probe,
-                                 clearance_lipschitz=lipschitz, field=field),
-            counts=SolveCounts(alpha=self.alpha if self.alpha > 0 else None),
+            checks=checks, counts=counts,
             clearances=field,
         )
         if lipschitz > 0 and probe.lipschitz_refuted:

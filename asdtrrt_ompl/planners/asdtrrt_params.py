@@ -68,10 +68,12 @@ PARAMS = declare(
            "checker's clearance() (at states derived from the space's bounds, not the seed) "
            "and guide by it where it is meaningful (finite, positive somewhere, not constant; "
            "OMPL's default returns 0); False: no probe and no guidance calls (NoEnvironment)."),
-    numeric("clearance_share", 0.2, "Most share of the solve's time that guidance by "
-            "clearance() may spend (eqs (8), (11)); past it, nodes are not asked (they grow "
-            "unguided) until the share is free again: a costly clearance() guides fewer "
-            "nodes instead of slowing the search.", low_open=True, high=1.0),
+    numeric("clearance_share", 0.2, "Most share of the solve's work that guidance by "
+            "clearance() may take (eq (8) and eq (11)), counted in calls: a clearance() call "
+            "weighs its cost against isValid (timed by the probe, rounded to a power of 2; "
+            "below 8 it is never rationed), an isValid call 1.  Past the share, nodes are not "
+            "asked (they grow unguided) until it is free again; 1: never rationed.",
+            low_open=True, high=1.0),
     numeric("clearance_lipschitz", 0.0, "A bound L with |clearance(x) - clearance(y)| <= "
             "L |x - y| in the state space's metric (1: a point robot whose clearance is the "
             "distance in the state's units); with it and OMPL's discrete motion validator, "

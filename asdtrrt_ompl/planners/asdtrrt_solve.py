@@ -202,6 +202,8 @@ def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved
         "clearance calls": float(run.clearances.calls),
         "clearance seconds": float(run.clearances.seconds),
         "clearance guidance share": float(env.seconds / elapsed) if env is not None else 0.0,
+        "clearance guidance units": float(env.units) if env is not None else 0.0,
+        "check work": float(counts.valid + checks.work),
         "clearance guidance skipped": float(env.skipped) if env is not None else 0.0,
         "clearance cost ratio": float(checks.probe.cost_ratio),
     }

@@ -100,7 +100,7 @@ def certified_cut(pts: np.ndarray, checks: MotionChecks, step: float,
         return cut_corners(pts, checks, step, stop, rounds, full=full)
 
     for a, b in zip(pts[:-1], pts[1:], strict=True):
-        checks.remember(a, b, FULL if raw_certified else CHEAP)
+        checks.remember(a, b, FULL if raw_certified else CHEAP, given=raw_certified)
     if not checks.lazy:
         return CutResult(cutter(True))
     raw_edges = {a.tobytes() + b.tobytes(): k

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -258,27 +259,41 @@ class ClearanceEnvironment:
     """
 
     def __init__(self, si, h: float, points_per_ball: float = 10.0,
-                 field: ClearanceField | None = None, share: float = math.inf):
+                 field: ClearanceField | None = None, share: float = 1.0,
+                 cost_ratio: float = 0.0, work: Callable[[], float] | None = None):
         if not h > 0:
             raise ValueError(f"h must be positive, got {h}")
-        if not share > 0:
-            raise ValueError(f"share must be positive, got {share}")
+        if not 0 < share <= 1:
+            raise ValueError(f"share must be in (0, 1], got {share}")
         self.si = si
         self.h = float(h)
         self.points_per_ball = float(points_per_ball)
         self.field = field if field is not None else ClearanceField(si)
         self._dim = si.getStateSpace().getDimension()
         self.share = float(share)
-        self._started = time.perf_counter()
+        # Rationing counts calls, not seconds, so that the same seed gives the same path
+        # whatever the machine's load: a clearance() call weighs its cost ratio (rounded to
+        # a power of 2), an isValid call 1.  A clearance() as cheap as a few isValid calls
+        # (ratio below RATION_FROM) is never rationed.
+        self.cost_weight = rounded_ratio(cost_ratio)
+        self._rationed = work is not None and share < 1 and self.cost_weight >= RATION_FROM
+        self._work = work
+        self._factor = share / (1.0 - share) if share < 1 else math.inf
+        self.units = 0.0  # guidance calls x cost_weight
         self.seconds = 0.0  # in guidance queries (the certificate's calls are not guidance)
         self.skipped = 0
 
     def within_share(self) -> bool:
-        """Whether guidance has spent at most :attr:`share` of the time since the
-        environment was made (the solve's start); the first query is always allowed."""
-        if self.seconds == 0.0:
+        """Whether guidance has spent at most :attr:`share` of the solve's work so far (its
+        calls weighted by :attr:`cost_weight` against the planner's ``isValid`` calls); the
+        first query is always allowed."""
+        if not self._rationed or self.units == 0.0:
             return True
-        return self.seconds <= self.share * (time.perf_counter() - self._started)
+        return self.units <= self._factor * float(self._work())
+
+    def _spent(self, calls_before: int, t0: float) -> None:
+        self.units += self.cost_weight * (self.field.calls - calls_before)
+        self.seconds += time.perf_counter() - t0
 
     @property
     def calls(self) -> int:
@@ -311,9 +326,9 @@ class ClearanceEnvironment:
         if not self.within_share():
             self.skipped += 1
             return 0.0
-        t0 = time.perf_counter()
+        t0, calls = time.perf_counter(), self.field.calls
         c = self.clearance(x)
-        self.seconds += time.perf_counter() - t0
+        self._spent(calls, t0)
         return self.points_per_ball * max(0.0, 1.0 - c / radius)
 
     def query(
@@ -321,20 +336,20 @@ class ClearanceEnvironment:
     ) -> tuple[np.ndarray, float]:
         """Repulsion and ``N_obs`` from one ``clearance()`` at ``x`` (see :func:`query`).
 
-        Over its :attr:`share` of the solve the query is skipped (counted in
+        Over its :attr:`share` of the solve's work the query is skipped (counted in
         :attr:`skipped`): no force and ``N_obs = 0`` there, as without an environment, so
         a costly ``clearance()`` guides fewer nodes instead of slowing the search.
         """
         if not self.within_share():
             self.skipped += 1
             return np.zeros(self._dim), 0.0
-        t0 = time.perf_counter()
+        t0, calls = time.perf_counter(), self.field.calls
         x = np.asarray(x, dtype=float)
         c = self.clearance(x)
         answer = self._repulsion_at(x, c, phi_rep, d0), self.points_per_ball * max(
             0.0, 1.0 - c / radius
         )
-        self.seconds += time.perf_counter() - t0
+        self._spent(calls, t0)
         return answer
 
     def __repr__(self) -> str:
@@ -350,18 +365,33 @@ ENVIRONMENT_SOURCES = ("given", "clearance", "clearance-rationed", "none")
 CLEARANCE_GRADIENT_STEP = 1e-4
 
 
+def rounded_ratio(ratio: float) -> float:
+    """A cost ratio rounded to a power of 2 (at least 1): measured timings jitter, the
+    rounded value rarely does, so rationing decisions repeat from run to run."""
+    if not ratio > 1.0 or not math.isfinite(ratio):
+        return 1.0
+    return float(2.0 ** round(math.log2(ratio)))
+
+
+#: Cost weights (rounded clearance()/isValid cost ratios) from which guidance is rationed.
+RATION_FROM = 8.0
+
+
 def choose_environment(si, given, probe: ClearanceProbe, field: ClearanceField | None = None,
-                       share: float = math.inf) -> tuple[object, str]:
+                       share: float = 1.0, work: Callable[[], float] | None = None
+                       ) -> tuple[object, str]:
     """The environment a planner uses and where it came from (:data:`ENVIRONMENT_SOURCES`).
 
     An environment ``given`` explicitly wins.  Else the validity checker's ``clearance()``
     where ``probe`` (:func:`~asdtrrt_ompl.planners.clearance.probe_clearance`) found it
     meaningful: a :class:`ClearanceEnvironment` over ``field`` that spends at most
-    ``share`` of the solve.  Else :class:`NoEnvironment`.
+    ``share`` of the solve's work (``work()``: the planner's ``isValid`` calls so far),
+    weighing each call by the probe's cost ratio.  Else :class:`NoEnvironment`.
     """
     if given is not None:
         return given, "given"
     if probe.meaningful:
         h = CLEARANCE_GRADIENT_STEP * si.getStateSpace().getMaximumExtent()
-        return ClearanceEnvironment(si, h=h, field=field, share=share), "clearance"
+        return ClearanceEnvironment(si, h=h, field=field, share=share,
+                                    cost_ratio=probe.cost_ratio, work=work), "clearance"
     return NoEnvironment(), "none"

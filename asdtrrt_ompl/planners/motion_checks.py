@@ -163,6 +163,9 @@ class MotionChecks:
         samples and the new ends of cut pieces).
     cheap_calls, full_calls : int
         Motion checks of each level really made (remembered answers are not counted).
+    opaque_samples : int
+        For checks made by a callable (``si.checkMotion``, a pre-check): the validator's
+        sample count of each motion, an estimate of the ``isValid`` calls inside.
     """
 
     def __init__(self, si: ob.SpaceInformation, levels: Levels, lazy: bool,
@@ -174,8 +177,10 @@ class MotionChecks:
         self.advancement = advancement
         self._limit = int(limit)
         self._seen: dict[bytes, tuple[int, bool]] = {}  # key -> (level, own samples)
+        self._given: set[bytes] = set()  # motions taken on another planner's word
         self._valid_states: set[bytes] = set()
         self.validity_checks = self.cheap_calls = self.full_calls = 0
+        self.opaque_samples = 0  # validator samples of checks made elsewhere (estimated)
         space = si.getStateSpace()
         self._longest = float(space.getLongestValidSegmentLength())
         self._factor = int(space.getValidSegmentCountFactor())
@@ -184,6 +189,12 @@ class MotionChecks:
         self._is_valid = si.isValid
 
     # -- what the planners ask ------------------------------------------------------------
+    @property
+    def work(self) -> int:
+        """``isValid`` calls of the motion checks so far (:attr:`opaque_samples` estimated):
+        what guidance by ``clearance()`` is rationed against."""
+        return self.validity_checks + self.opaque_samples
+
     @property
     def margin(self) -> float:
         """How far corner cuts back off (:attr:`Levels.margin`)."""
@@ -238,13 +249,18 @@ class MotionChecks:
             return None
         return level >= CHEAP
 
-    def remember(self, a: np.ndarray, b: np.ndarray, level: int = CHEAP) -> None:
+    def remember(self, a: np.ndarray, b: np.ndarray, level: int = CHEAP, *,
+                 given: bool = False) -> None:
         """Record ``a -> b`` at ``level`` without checking (a tree edge, a checked path);
-        a recorded level never lowers a known one, except BLOCKED, which always wins."""
+        a recorded level never lowers a known one, except BLOCKED, which always wins.
+        ``given``: taken on another planner's word (its returned path): the motion itself
+        counts at ``level``, a piece of it only as cheaply checked (:meth:`add_piece`)."""
         key = _key(a, b)
         seen = self._seen.get(key)
         if seen is None or level == BLOCKED or level > seen[0] >= UNKNOWN:
             self._store(key, level, True)
+        if given:
+            self._given.add(key)
         self._valid_states.add(b.tobytes())
 
     def add_valid_state(self, x: np.ndarray) -> None:
@@ -260,13 +276,15 @@ class MotionChecks:
         stays unknown."""
         if not self.levels.pieces_inherit:
             return
-        parent = self._seen.get(_key(parent_a, parent_b))
+        parent_key = _key(parent_a, parent_b)
+        parent = self._seen.get(parent_key)
         if parent is None or parent[0] < CHEAP or self._seen.get(_key(a, b)) is not None:
             return
         if self.levels.cheap is None and not self._state_valid(b):
             self._store(_key(a, b), BLOCKED, True)
             return
-        self._store(_key(a, b), parent[0], False)
+        level = CHEAP if parent_key in self._given else parent[0]
+        self._store(_key(a, b), level, False)
         self._valid_states.add(b.tobytes())
 
     def verification_cost(self, path: np.ndarray) -> int:
@@ -282,11 +300,13 @@ class MotionChecks:
     def _store(self, key: bytes, level: int, own: bool) -> None:
         if len(self._seen) >= self._limit:
             self._seen.clear()
+            self._given.clear()
         self._seen[key] = (level, own)
 
     def _cheap(self, a: np.ndarray, b: np.ndarray) -> bool:
         self.cheap_calls += 1
         if self.levels.cheap is not None:
+            self.opaque_samples += self._segments(a, b)
             ok = bool(self.levels.cheap(a, b))
         else:
             ok = self._sampled(a, b, 1, skip_own=False)
@@ -296,6 +316,7 @@ class MotionChecks:
 
     def _stricter(self, a: np.ndarray, b: np.ndarray, own: bool) -> bool:
         if self.levels.stricter is not None:
+            self.opaque_samples += self._segments(a, b)
             return bool(self.levels.stricter(a, b))
         return self._sampled(a, b, FINE_DENSITY, skip_own=own)
 

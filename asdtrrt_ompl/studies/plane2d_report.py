@@ -147,6 +147,8 @@ def check_targets(rows: list[dict]) -> list[Check]:
     checks.append(na(t, ("ASDTRRT",)) or Check(t, f"{a['successes']}/{a['runs']}",
                                                a["successes"] == a["runs"]))
     table = (
+        ("median time <= 1.5 x RRTConnect's (AS-DTRRT's corner cutting included)",
+         "ASDTRRT", "RRTConnect", "median time s", 1.5, False, " s"),
         ("median time <= RRTConnect's (AS-DTRRT's corner cutting included)", "ASDTRRT",
          "RRTConnect", "median time s", 1.0, False, " s"),
         ("median path <= RRTConnect+simplify's (pipelines)", "ASDTRRT",

@@ -186,3 +186,18 @@ def test_the_clearance_certificate_never_accepts_a_clipping_segment():
     before = check.calls
     assert check(np.array([0.05, 0.95]), np.array([0.05, 0.05]))
     assert check.calls - before < 10
+
+
+def test_every_returned_path_passes_the_exact_audit():
+    # without a bound the motions are sampled (4x as densely for what is returned), with
+    # clearance_lipschitz = 1 they are covered by free balls: no returned segment clips
+    for params in ({}, {"clearance_lipschitz": 1.0}):
+        for seed in range(1, 11):
+            ss = setup("sdf")
+            planner = ASDTRRT(ss.getSpaceInformation(), seed=seed, **params)
+            ss.setPlanner(planner)
+            assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
+            path = planner.path
+            assert all(exact_segment_free(a, b) for a, b in zip(path[:-1], path[1:],
+                                                                 strict=True)), (params, seed)
+            assert planner.counters["check ratio"] >= 1.0

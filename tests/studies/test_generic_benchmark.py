@@ -43,11 +43,12 @@ def test_targets_follow_the_medians_world_by_world():
     ])
     table = stats(runs)
     lines = check_targets(table, ["circles2d-w0", "boxes4d-w0", "plane2d"])
-    time, path, clipping, moonshot = lines
+    time, path, clipping, own, moonshot = lines
     assert time.startswith("MISS") and "boxes4d-w0 1.20" in time and "circles" not in \
         time.split(";")[1]
     assert path.startswith("MISS") and "boxes4d-w0 0.95" in path
     assert clipping.startswith("MISS") and "1 of 4 paths in 3 worlds" in clipping
+    assert own.startswith("MISS") and "<= 1.5 x" in own and "plane2d 2.00" in own
     assert moonshot.startswith("MISS") and "plane2d 2.00" in moonshot
     rows = guidance_rows(table, ["circles2d-w0", "boxes4d-w0"])
     assert rows == [["circles2d-w0", "2/2", "1/1", "0.500", "0.800"]]
@@ -60,9 +61,9 @@ def test_targets_follow_the_medians_world_by_world():
 def test_a_target_passes_only_when_every_world_meets_it():
     runs = runs_frame([("w-w0", "ASDTRRT", 0.5, 0.8, 0),
                        ("w-w0", "RRTConnect+simplify", 1.0, 1.0, 0)])
-    time, path, clipping, moonshot = check_targets(stats(runs), ["w-w0"])
+    time, path, clipping, own, moonshot = check_targets(stats(runs), ["w-w0"])
     assert time.startswith("PASS") and path.startswith("PASS")
-    assert clipping.startswith("PASS") and moonshot.startswith("N/A")
+    assert clipping.startswith("PASS") and own.startswith("N/A") and moonshot.startswith("N/A")
 
 
 def _script(*args):

@@ -167,7 +167,7 @@ def test_plane2d_py_report(tmp_path):
     assert "ASDTRRT-noAPF" not in table
     targets = (out / "targets.md").read_text()
     # Met or missed where both planners ran; N/A (every target reported) where one did not.
-    assert targets.count("| PASS |") + targets.count("| MISS |") == 5
+    assert targets.count("| PASS |") + targets.count("| MISS |") == 6
     assert targets.count("| N/A |") == 5
     assert "issue" not in targets.lower()
     # trees.png repeats each AS-DTRRT variant's run 0 with its recorded seed: no mismatch.

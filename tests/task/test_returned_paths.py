@@ -88,8 +88,9 @@ def test_plane2d_paths_do_not_slip_between_the_validators_samples(plane2d_path):
 @pytest.mark.parametrize("family", ["circles2d", "boxes4d", "boxes7d"])
 def test_generic_world_paths_pass_the_exact_segment_test(family):
     """OMPL's discrete validator samples motions; a user's checker with a signed-distance
-    clearance lets AS-DTRRT judge them exactly: no returned segment clips an obstacle, and
-    the same holds for the corner cutting run on another planner's path."""
+    clearance, stated 1-Lipschitz (a point robot), lets AS-DTRRT judge them exactly: no
+    returned segment clips an obstacle, and the same holds for the corner cutting run on
+    another planner's path."""
     spec = FAMILY_SPECS[family]
     worlds = [spec.draw(family_rng(11, family)) for _ in range(2)]
     for k, world in enumerate(worlds):
@@ -97,7 +98,7 @@ def test_generic_world_paths_pass_the_exact_segment_test(family):
         for seed in (1, 2, 3):
             ss = experiment.make_setup()
             si = ss.getSpaceInformation()
-            planner = ASDTRRT(si, seed=seed)
+            planner = ASDTRRT(si, seed=seed, clearance_lipschitz=1.0)
             ss.setPlanner(planner)
             assert ss.solve(10.0) == ob.PlannerStatus.EXACT_SOLUTION
             assert planner.counters["clearance certificate"] == 1.0
