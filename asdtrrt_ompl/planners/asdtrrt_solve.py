@@ -199,7 +199,7 @@ def search_counters(run: SolveState, start: GuidedTree, goal: GuidedTree, solved
         "motion check kind": float(KINDS.index(checks.levels.kind)),
         "clearance guidance": float(env is not None),
         "clearance certificate": float(checks.advancement is not None),
-        "clearance calls": float(run.clearances.calls),
+        "clearance calls": float(run.clearances.calls + checks.probe.calls),
         "clearance seconds": float(run.clearances.seconds),
         "clearance guidance share": float(env.seconds / elapsed) if env is not None else 0.0,
         "clearance guidance units": float(env.units) if env is not None else 0.0,

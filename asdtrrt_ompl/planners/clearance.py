@@ -61,6 +61,8 @@ class ClearanceProbe:
     clearance_s, valid_s : float
         Mean seconds of one ``clearance()`` and one ``isValid`` call at the probes (0 when
         not probed).
+    calls : int
+        ``clearance()`` calls the probe made.
     """
 
     meaningful: bool
@@ -68,6 +70,7 @@ class ClearanceProbe:
     reason: str = ""
     clearance_s: float = 0.0
     valid_s: float = 0.0
+    calls: int = 0
 
     @property
     def cost_ratio(self) -> float:
@@ -109,8 +112,10 @@ def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int 
     """Probe ``si``'s validity checker's ``clearance()`` at ``count`` states (module doc).
 
     The states and their neighbours (one longest valid segment away) come from
-    :func:`probe_states`: the verdict depends on the problem only.  With ``lipschitz > 0``
-    the stated bound is tested too (``lipschitz_refuted``).
+    :func:`probe_states`: the verdict depends on the problem only.  Without a bound to test
+    the probe stops at the first pair of states that shows the clearance meaningful (a
+    workspace distance on an arm costs milliseconds a call); with ``lipschitz > 0`` every
+    state is asked and the stated bound is tested (``lipschitz_refuted``).
     """
     space = si.getStateSpace()
     dim = space.getDimension()
@@ -137,6 +142,8 @@ def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int 
     values, valid, steep, sign_ok = [], [], False, True
     xs, us = probe_states(low, high, count)
     for x, u in zip(xs, us, strict=True):
+        if lipschitz <= 0.0 and _guides(values, valid):
+            break  # meaningful already: nothing to refute, and each call may cost ms
         y = np.clip(x + step * u, low, high)
         try:
             (vx, cx), (vy, cy) = at(x), at(y)
@@ -154,8 +161,8 @@ def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int 
             moved = float(np.linalg.norm(y - x))
             if abs(cy - cx) > lipschitz * moved * (1.0 + LIPSCHITZ_SLACK) + 1e-12 * step:
                 steep = True
-    calls = 2 * count
-    cost = {"clearance_s": seconds[1] / calls, "valid_s": seconds[0] / calls}
+    calls = len(values)
+    cost = {"clearance_s": seconds[1] / calls, "valid_s": seconds[0] / calls, "calls": calls}
     values_arr = np.array(values)
     valid_arr = np.array(valid)
     refuted = lipschitz > 0.0
@@ -171,6 +178,16 @@ def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int 
         return ClearanceProbe(True, True, f"changes faster than {lipschitz:g} x the distance "
                               "moved", **cost)
     return ClearanceProbe(True, False, "", **cost)
+
+
+def _guides(values: list[float], valid: list[bool]) -> bool:
+    """Whether the probes so far show a meaningful clearance: finite, positive at a valid
+    probe, not the same everywhere."""
+    if not values or not all(math.isfinite(c) for c in values):
+        return False
+    if not any(v and c > 0.0 for c, v in zip(values, valid, strict=True)):
+        return False
+    return max(values) - min(values) > 1e-12 * max(1.0, max(abs(c) for c in values))
 
 
 def _raised_in_is_valid(checker, state) -> bool:

@@ -284,12 +284,12 @@ class ClearanceEnvironment:
         self.skipped = 0
 
     def within_share(self) -> bool:
-        """Whether guidance has spent at most :attr:`share` of the solve's work so far (its
-        calls weighted by :attr:`cost_weight` against the planner's ``isValid`` calls); the
-        first query is always allowed."""
-        if not self._rationed or self.units == 0.0:
+        """Whether one more guidance call keeps guidance within :attr:`share` of the
+        solve's work so far (its calls weighted by :attr:`cost_weight` against the
+        planner's ``isValid`` calls; a query's gradient may overshoot by D calls)."""
+        if not self._rationed:
             return True
-        return self.units <= self._factor * float(self._work())
+        return self.units + self.cost_weight <= self._factor * float(self._work())
 
     def _spent(self, calls_before: int, t0: float) -> None:
         self.units += self.cost_weight * (self.field.calls - calls_before)
