@@ -52,8 +52,8 @@ from asdtrrt_ompl.bench.records import (
     log_value,
     planner_chain,
     planner_settings,
-    property_name,
 )
+from asdtrrt_ompl.bench.run_extras import planner_counters, planner_error, run_extras, run_metrics
 from asdtrrt_ompl.bench.run_setup import (
     make_planner_for,
     objective_mode,
@@ -62,7 +62,7 @@ from asdtrrt_ompl.bench.run_setup import (
     run_seed,
 )
 from asdtrrt_ompl.bench.spec import RunProtocol, ShardTask
-from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
+from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.planners.configs import PlannerConfig, load_reference
 from asdtrrt_ompl.planners.first_solution import (
     FirstSolution,
@@ -317,14 +317,15 @@ def _record(task: ShardTask, experiment, setup: _Setup, made: _Run, global_seed:
                  "time REAL": log_value(min(elapsed, made.limit)),
                  "crash message VARCHAR": log_value(f"{type(exc).__name__}: {exc}")[:400]}
     values, graph, counters, error = (made.captured if made.captured is not None else
-                                      (None, None, _counters(made.chain),
-                                       _last_error(made.chain)))
+                                      (None, None, planner_counters(made.chain),
+                                       planner_error(made.chain)))
     settings = planner_settings(config, made.planner, made.stop_how,
                                 task.protocol.first_solution)
     common = {**settings, **experiment.settings, **common}
-    props.update(_extras(setup.ss, experiment, made.run, made.seed if made.seeded else None,
-                         global_seed, values, graph, counters, error, task.shard))
-    props.update(_run_metrics(setup.ss, experiment))
+    props.update(run_extras(setup.ss, experiment, made.run,
+                            made.seed if made.seeded else None, global_seed, values, graph,
+                            counters, error, task.shard))
+    props.update(run_metrics(setup.ss, experiment))
     counter = setup.counter
     if counter is not None:
         props["validator motion checks INTEGER"] = str(counter.calls)
@@ -339,32 +340,6 @@ def _record(task: ShardTask, experiment, setup: _Setup, made: _Run, global_seed:
     props["progress interval REAL"] = log_value(spacing)
     return RunRecord(planner=made.index, run=made.run, name=name, common=common, props=props,
                      progress_names=progress_names, progress=progress)
-
-
-def _run_metrics(ss: og.SimpleSetup, experiment) -> dict[str, str]:
-    """The experiment's per-run properties (``Experiment.run_metrics``), as log values."""
-    try:
-        metrics = experiment.run_metrics(ss)
-    except Exception as exc:  # noqa: BLE001 - a metric bug must not lose the run
-        ou.OMPL_WARN(f"{experiment.name}: run metrics failed: {type(exc).__name__}: {exc}")
-        return {}
-    return {key: log_value(float(value)) for key, value in metrics.items()}
-
-
-def _counters(chain: list[ob.Planner]) -> dict:
-    for p in chain:
-        counters = getattr(p, "counters", None)
-        if isinstance(counters, dict):
-            return dict(counters)
-    return {}
-
-
-def _last_error(chain: list[ob.Planner]) -> str | None:
-    for p in chain:
-        error = getattr(p, "last_error", None)
-        if error:
-            return error
-    return None
 
 
 @dataclass(frozen=True)
@@ -411,37 +386,10 @@ def _capture(ss: og.SimpleSetup, runs: list[_Run], active: list[int],
             core.getPlannerData(data)
             if data.numVertices() > 0:
                 graph = (data.numVertices(), data.numEdges())
-        made.captured = (values, graph, _counters(chain), _last_error(chain))
+        made.captured = (values, graph, planner_counters(chain), planner_error(chain))
         then(made, run)
 
     return post_run
-
-
-def _extras(ss: og.SimpleSetup, experiment, run: int, seed: int | None, global_seed: int,
-            values, graph, counters: dict, error: str | None, shard: int) -> dict[str, str]:
-    out = {"run INTEGER": str(run), "shard INTEGER": str(shard),
-           "global seed INTEGER": str(global_seed)}
-    if seed is not None:
-        out["seed INTEGER"] = str(seed)
-    for key, value in sorted(counters.items()):
-        try:
-            out[f"{property_name(key)} REAL"] = log_value(float(value))
-        except (TypeError, ValueError):
-            continue
-    if error:
-        out["crash message VARCHAR"] = log_value(error)[:400]
-    if graph is not None:
-        out["graph states INTEGER"], out["graph motions INTEGER"] = map(str, graph)
-    if values is not None and len(values):
-        si = ss.getSpaceInformation()
-        try:
-            metrics = experiment.path_metrics(ss, make_path(si, values))
-        except Exception as exc:  # noqa: BLE001 - a metric bug must not lose the run
-            ou.OMPL_WARN(f"{experiment.name}: path metrics failed: {type(exc).__name__}: {exc}")
-            metrics = {}
-        for key, value in metrics.items():
-            out[key] = log_value(float(value))
-    return out
 
 
 # -- a worker's share of a shard ----------------------------------------------------------
