@@ -242,13 +242,6 @@ class MotionChecks:
         seen = self._seen.get(_key(a, b))
         return UNKNOWN if seen is None else seen[0]
 
-    def known(self, a: np.ndarray, b: np.ndarray) -> bool | None:
-        """The answer :meth:`__call__` would give without checking, or None."""
-        level = self.level(a, b)
-        if level == UNKNOWN or (level == CHEAP and not self.lazy):
-            return None
-        return level >= CHEAP
-
     def remember(self, a: np.ndarray, b: np.ndarray, level: int = CHEAP, *,
                  given: bool = False) -> None:
         """Record ``a -> b`` at ``level`` without checking (a tree edge, a checked path);

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
-from asdtrrt_ompl.studies.tables import number_text
+from asdtrrt_ompl.studies.tables import column_median, column_numbers, number_text
 from asdtrrt_ompl.task.generic_arms import parse_experiment_name
 
 SIMPLIFIED, RAW = "RRTConnect+simplify", "RRTConnect"
@@ -88,30 +88,20 @@ def tagged(runs: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def _numbers(frame: pd.DataFrame, column: str) -> np.ndarray:
-    if column not in frame:
-        return np.array([])
-    return pd.to_numeric(frame[column], errors="coerce").dropna().to_numpy(float)
-
-
-def _median(values: np.ndarray) -> float:
-    return float(np.median(values)) if len(values) else math.nan
-
-
 def present_counters(runs: pd.DataFrame) -> list[str]:
     """The :data:`COUNTERS` columns that hold a number somewhere in ``runs``."""
-    return [c for c, _ in COUNTERS if len(_numbers(runs, c))]
+    return [c for c, _ in COUNTERS if len(column_numbers(runs, c))]
 
 
 def _stat(group: pd.DataFrame, ok: pd.Series, counters: Sequence[str]) -> Stat:
     good = group[ok.loc[group.index]]
     clipped = None
-    if len(_numbers(good, CLIPPING)):
-        clipped = int((_numbers(good, CLIPPING) > 0).sum())
-    return Stat(len(group), len(good), _median(_numbers(good, "time")),
-                _median(_numbers(good, "solution_length")),
-                _median(_numbers(good, "ee_path_length_m")), clipped,
-                tuple((c, _median(_numbers(good, c))) for c in counters))
+    if len(column_numbers(good, CLIPPING)):
+        clipped = int((column_numbers(good, CLIPPING) > 0).sum())
+    return Stat(len(group), len(good), column_median(good, "time"),
+                column_median(good, "solution_length"),
+                column_median(good, "ee_path_length_m"), clipped,
+                tuple((c, column_median(good, c)) for c in counters))
 
 
 def stats(runs: pd.DataFrame, keys: Sequence[str] = ("arm", "scene", "checker")

@@ -37,6 +37,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
+from asdtrrt_ompl.studies.tables import column_median, column_numbers
 
 SIMPLIFIED = "RRTConnect+simplify"
 RAW = "RRTConnect"
@@ -71,16 +72,6 @@ def _path_column(group: pd.DataFrame) -> str:
     return "solution_length"
 
 
-def _numbers(frame: pd.DataFrame, column: str) -> np.ndarray:
-    if column not in frame:
-        return np.array([])
-    return pd.to_numeric(frame[column], errors="coerce").dropna().to_numpy(float)
-
-
-def _median(values: np.ndarray) -> float:
-    return float(np.median(values)) if len(values) else math.nan
-
-
 def stats(runs: pd.DataFrame) -> dict[tuple[str, str], Stat]:
     """``(experiment, planner) -> Stat`` of every pair with runs."""
     ok_all = successful(runs)
@@ -89,9 +80,9 @@ def stats(runs: pd.DataFrame) -> dict[tuple[str, str], Stat]:
         ok = group[ok_all.loc[group.index]]
         clipping = None
         if CLIPPING in ok and ok[CLIPPING].notna().any():
-            clipping = int((_numbers(ok, CLIPPING) > 0).sum())
-        out[(experiment, planner)] = Stat(len(group), len(ok), _median(_numbers(ok, "time")),
-                                          _median(_numbers(ok, _path_column(group))), clipping)
+            clipping = int((column_numbers(ok, CLIPPING) > 0).sum())
+        out[(experiment, planner)] = Stat(len(group), len(ok), column_median(ok, "time"),
+                                          column_median(ok, _path_column(group)), clipping)
     return out
 
 
@@ -154,11 +145,8 @@ def check_rows(runs: pd.DataFrame, experiments: Sequence[str]) -> list[list[str]
         ours = ours[successful(ours)]
         if ours.empty:
             continue
-        cells = []
-        for column, _ in CHECK_COLUMNS:
-            values = _numbers(ours, column) if column in ours else np.array([])
-            digits = 2 if column == "check_ratio" else 0
-            cells.append(_fmt(_median(values), digits))
+        cells = [_fmt(column_median(ours, column), 2 if column == "check_ratio" else 0)
+                 for column, _ in CHECK_COLUMNS]
         rows.append([e, *cells])
     return rows
 

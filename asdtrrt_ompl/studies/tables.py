@@ -1,6 +1,6 @@
 """A study's table files: ``table.csv`` (rows as they are) and ``table.md`` (as the study lays
 them out), both naming the command that made them; and the cells the family tables share
-(:func:`column_median`, :func:`number_text`)."""
+(:func:`column_numbers`, :func:`column_median`, :func:`number_text`)."""
 
 from __future__ import annotations
 
@@ -36,15 +36,24 @@ def write_tables(out: Path, rows: Sequence[dict], command: str, note: str,
     (out / "table.md").write_text("\n".join(lines) + "\n")
 
 
-def column_median(frame, column: str) -> float:
-    """The median of a DataFrame column read as numbers (NaN without the column or a
-    number in it)."""
+def column_numbers(frame, column: str):
+    """A DataFrame column read as numbers, those that are (an empty array without the
+    column)."""
+    import numpy as np
     import pandas as pd
 
     if column not in frame:
-        return math.nan
-    values = pd.to_numeric(frame[column], errors="coerce").dropna()
-    return float(values.median()) if len(values) else math.nan
+        return np.array([])
+    return pd.to_numeric(frame[column], errors="coerce").dropna().to_numpy(float)
+
+
+def column_median(frame, column: str) -> float:
+    """The median of a DataFrame column read as numbers (NaN without the column or a
+    number in it)."""
+    import numpy as np
+
+    values = column_numbers(frame, column)
+    return float(np.median(values)) if len(values) else math.nan
 
 
 def number_text(value: float) -> str:
@@ -52,4 +61,4 @@ def number_text(value: float) -> str:
     return "—" if value != value else f"{value:.3f}"
 
 
-__all__ = ["column_median", "number_text", "write_tables"]
+__all__ = ["column_median", "column_numbers", "number_text", "write_tables"]

@@ -2,8 +2,9 @@
 
 With no ``environment`` given, AS-DTRRT probes the validity checker's ``clearance()`` and
 guides by it where it is meaningful; an explicit environment wins; OMPL's default clearance
-(0) and a Python checker without one give no guidance.  A distance-like clearance also
-judges motions, exactly: no accepted segment clips an obstacle.
+(0) and a Python checker without one give no guidance.  A clearance with a stated Lipschitz
+bound also judges motions, exactly: no accepted segment clips an obstacle; without one the
+returned paths are sampled four times as densely and still pass the exact audit here.
 """
 
 from __future__ import annotations
