@@ -2,9 +2,9 @@
 
 problem -> model -> collision -> ompl_bridge -> planners -> trajectory -> task -> outputs
 -> bench -> studies -> cli -> api (the Python API, which uses the commands' checks).  A
-module may import its own subpackage and the subpackages
-before it; ``asdtrrt_ompl.errors``, ``asdtrrt_ompl.files`` (and the package root, for the
-version) are the base every layer may use.  Imports inside functions count: a lazy import is
+module may import its own subpackage and the subpackages before it; ``asdtrrt_ompl.errors``,
+``asdtrrt_ompl.files``, ``asdtrrt_ompl.names`` (the vocabulary) and the package root (for
+the version) are the base every layer may use.  Imports inside functions count: a lazy import is
 still a dependency.
 
 The paper's studies use the benchmark machinery through its public surface only (the names
@@ -21,7 +21,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "asdtrrt_ompl"
 LAYERS = ("problem", "model", "collision", "ompl_bridge", "planners", "trajectory", "task",
           "outputs", "bench", "studies", "cli", "api")
-BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors", "asdtrrt_ompl.files"}
+BASE = {"asdtrrt_ompl", "asdtrrt_ompl.errors", "asdtrrt_ompl.files", "asdtrrt_ompl.names"}
 
 
 def _module_name(path: Path) -> str:
