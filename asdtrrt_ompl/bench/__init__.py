@@ -21,7 +21,8 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``summary``         summary tables and the targets check;
 ``report``          ``summary.md`` of a campaign;
 ``plots``           plots from any OMPL benchmark database;
-``progress``        the progress line.
+``status_line``     the progress line on stderr (runs done, time left);
+``run_progress_rows`` a run's progress rows for Planner Arena, sampled from the validator.
 
 The names below are the package's public surface: the layer above (the paper's studies,
 :mod:`asdtrrt_ompl.studies`, and the scripts in ``benchmark/``) imports them from here, never

@@ -35,9 +35,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from asdtrrt_ompl.bench.database import build_database
-from asdtrrt_ompl.bench.progress import Progress
 from asdtrrt_ompl.bench.records import RunEvent
 from asdtrrt_ompl.bench.spec import ExperimentSource, RunProtocol, ShardTask
+from asdtrrt_ompl.bench.status_line import StatusLine
 from asdtrrt_ompl.bench.supervisor import ShardResult, Watchdog, run_shard, shard_items
 from asdtrrt_ompl.bench.worker import quiet_ompl
 from asdtrrt_ompl.errors import CommandError, UsageError
@@ -236,7 +236,7 @@ def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | Non
         claim(task.log_path)
         claim(task.log_path + ".tmp")
     Path(tasks[0].log_path).parent.mkdir(parents=True, exist_ok=True)
-    progress = Progress(sum(len(shard_items(t)) for t in tasks), enabled=show_progress)
+    progress = StatusLine(sum(len(shard_items(t)) for t in tasks), enabled=show_progress)
 
     def report(event: RunEvent) -> None:
         progress.update(event)

@@ -107,10 +107,6 @@ def merge_planner_configs(db_path: str | Path) -> None:
             conn.execute(f"DELETE FROM plannerConfigs WHERE id IN ({marks})", others)
 
 
-def table_columns(conn: sqlite3.Connection, table: str) -> list[str]:
-    return [row[1] for row in conn.execute(f"PRAGMA table_info({table})")]
-
-
 def read_runs(db_path: str | Path) -> pd.DataFrame:
     """Every run with its experiment and planner names (columns as in the DB).
 

@@ -20,7 +20,7 @@ process (:mod:`asdtrrt_ompl.bench.supervisor`) writes the log.  Per run:
   ``validator motion checks``, ``validator valid motions`` and the correct
   ``valid segment fraction``;
 * every planner gets dense progress rows of the validator's counts
-  (:mod:`asdtrrt_ompl.bench.progress_rows`), every planner the same; a stock optimizing
+  (:mod:`asdtrrt_ompl.bench.run_progress_rows`), every planner the same; a stock optimizing
   planner running to its time limit keeps OMPL's own progress too (sampled every
   ``timeBetweenUpdates``: 1/20000 of the limit, within 1 ms .. 0.5 s), both thinned to at
   most 80 rows spread over the run; ``progress interval REAL`` is our rows' mean spacing;
@@ -45,7 +45,6 @@ import ompl.util as ou
 
 from asdtrrt_ompl.bench.counting import CountingMotionValidator, install_counter
 from asdtrrt_ompl.bench.logfile import MAX_MEM_MB, LogHeader
-from asdtrrt_ompl.bench.progress_rows import ProgressRecorder, with_native
 from asdtrrt_ompl.bench.records import (
     STATUS_CRASH,
     RunRecord,
@@ -54,6 +53,7 @@ from asdtrrt_ompl.bench.records import (
     planner_settings,
 )
 from asdtrrt_ompl.bench.run_extras import planner_counters, planner_error, run_extras, run_metrics
+from asdtrrt_ompl.bench.run_progress_rows import ProgressRecorder, with_native
 from asdtrrt_ompl.bench.run_setup import (
     make_planner_for,
     objective_mode,

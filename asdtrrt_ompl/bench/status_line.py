@@ -16,7 +16,7 @@ def _clock(seconds: float) -> str:
     return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
 
 
-class Progress:
+class StatusLine:
     """Counts finished runs; redraws one line on a terminal, prints lines (≤ 1 per 5 s)
     otherwise, so CI logs stay short.
 

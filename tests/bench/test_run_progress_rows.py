@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from asdtrrt_ompl.bench import Campaign, RunProtocol, run_campaign
-from asdtrrt_ompl.bench.progress_rows import TARGET_ROWS, ProgressRecorder, thin, with_native
+from asdtrrt_ompl.bench.run_progress_rows import TARGET_ROWS, ProgressRecorder, thin, with_native
 from asdtrrt_ompl.bench.spec import ExperimentSource
 from asdtrrt_ompl.planners.configs import PlannerConfig
 
