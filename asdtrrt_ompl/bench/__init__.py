@@ -15,8 +15,10 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``logfile``         plain records → an OMPL log, through OMPL's own writer;
 ``campaign``        shards over worker processes / Dask, stop on signals, database at the end;
 ``equal_time``      the equal-time phase: optimizing peers get AS-DTRRT's median time;
-``job``             a campaign as the command runs it: checks, output directory, resume, report,
-                    follow-ups the layer above adds;
+``job``             a campaign as the command runs it: checks, output directory, then the report;
+``job_protocol``    the job's request and protocol: a resumed campaign's, the runs a stop left;
+``follow_up``       work the layer above adds after the campaign (the roadway's whole task);
+``job_report``      a job's database, ``summary.csv``, ``summary.md``, plots and exit status;
 ``database``        OMPL logs → ``benchmark.db`` (OMPL's reader) and back into pandas;
 ``summary``         summary tables and the targets check;
 ``report``          ``summary.md`` of a campaign;
@@ -43,8 +45,10 @@ _EXPORTS = {
     "supervisor": ("Isolated", "run_isolated"),
     "campaign": ("Campaign", "CampaignResult", "StopSignal", "quiet_ompl", "run_campaign"),
     "equal_time": ("equal_time_phase", "median_times", "run_equal_time"),
-    "job": ("SCENES", "FinishedJob", "FollowUp", "Job", "JobRequest", "check_experiments",
-            "local_workers", "run_job", "write_csv"),
+    "job": ("SCENES", "check_experiments", "local_workers", "run_job"),
+    "job_protocol": ("Job", "JobRequest"),
+    "follow_up": ("FinishedJob", "FollowUp"),
+    "job_report": ("write_csv",),
     "database": ("build_database", "read_runs"),
     "summary": ("ASDTRRT", "is_pipeline", "markdown_table", "planner_summary", "plus_minus",
                 "successful"),

@@ -2,7 +2,7 @@
 
 ``summary.md`` holds the command, the protocol line, the per-planner tables
 (:func:`~asdtrrt_ompl.bench.summary.summary_markdown`), the targets check, failures and the
-sections the job's follow-ups add (:class:`~asdtrrt_ompl.bench.job.FollowUp`: for the
+sections the job's follow-ups add (:class:`~asdtrrt_ompl.bench.follow_up.FollowUp`: for the
 roadway, the whole task in the paper's Table 3 layout).
 """
 

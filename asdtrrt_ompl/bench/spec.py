@@ -21,7 +21,7 @@ from asdtrrt_ompl.planners.configs import PlannerConfig
 class RunProtocol:
     """How every run of a campaign runs: the one record of the protocol.
 
-    The command line resolves it (:mod:`asdtrrt_ompl.bench.job`), and it travels whole from
+    The command line resolves it (:mod:`asdtrrt_ompl.bench.job_protocol`), and it travels whole from
     there through the campaign and its shards to the worker processes, so an option added
     here reaches every layer.  A resumed campaign's manifest records it
     (:func:`protocol_record`, :func:`protocol_from_record`).

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from asdtrrt_ompl.bench.job import JobRequest, config_record, resolve
+from asdtrrt_ompl.bench.job_protocol import JobRequest, config_record, resolve
 from asdtrrt_ompl.bench.spec import (
     ProtocolDefaults,
     RunProtocol,
