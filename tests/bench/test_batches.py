@@ -6,6 +6,7 @@ from __future__ import annotations
 import ompl.util as ou
 from bench_boxes import RAISE_SEED, SEED, SETUP_RAISE_SEED, source, spec
 
+import asdtrrt_ompl.bench.batch_run as batch_run
 import asdtrrt_ompl.bench.runner as runner
 from asdtrrt_ompl.bench.spec import RunProtocol, ShardTask
 from asdtrrt_ompl.bench.supervisor import shard_items
@@ -42,12 +43,12 @@ def test_batches_group_one_run_index_by_objective_mode_and_limit():
 def test_a_batch_describes_the_space_once_and_records_every_run(monkeypatch):
     made = []
 
-    class CountingBenchmark(runner.ot.Benchmark):
+    class CountingBenchmark(batch_run.ot.Benchmark):
         def __init__(self, *args):
             super().__init__(*args)
             made.append(self)
 
-    monkeypatch.setattr(runner.ot, "Benchmark", CountingBenchmark)
+    monkeypatch.setattr(batch_run.ot, "Benchmark", CountingBenchmark)
     task = _task(["ViaPoint", "RRTConnect"])
     starts, records = _run(task)
     assert len(made) == 3                    # one benchmark() per run index, not per run
