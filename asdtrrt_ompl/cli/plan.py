@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import hashlib
-import os
-import shutil
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli.signals import Stopped
 from asdtrrt_ompl.errors import CommandError, UnknownPlannerError
-from asdtrrt_ompl.outputs.safe_dir import STAGING_PREFIX, Layout, OutputDir, read_manifest
+from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir, read_manifest
+from asdtrrt_ompl.outputs.staging import write_staged
 
 #: Who writes a plan's directory (its manifest says so).
 TOOL = "asdtrrt plan"
@@ -102,8 +101,8 @@ def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_w
                + (f" --clearance {clearance:g}" if clearance is not None else "")
                + (f" --robot-urdf {robot_urdf}" if robot_urdf is not None else "")
                + f" --out {args.out}")
-    _write(outputs, lambda d: (write_outputs(d, result, world, summary),
-                               write_command(d, command)))
+    write_staged(outputs, lambda d: (write_outputs(d, result, world, summary),
+                                     write_command(d, command)))
     print(f"wrote {out}: duration {summary['duration_s']:.2f} s, EE path "
           f"{summary['ee_path_length_mm']:.0f} mm, tilt {summary['max_pipe_tilt_deg']:.3f} deg, "
           f"least clearance {summary['min_clearance_m'] * 1000:.1f} mm (kept "
@@ -137,28 +136,6 @@ def planner_config_or_refuse(name: str):
     hint = f" (did you mean {close[0]}?)" if close else ""
     raise UnknownPlannerError(f"--planner: unknown planner {name!r}{hint}; known: "
                               + ", ".join(known))
-
-
-def _write(outputs: OutputDir, write) -> None:
-    """Run ``write(directory)`` in a staging directory, then move every file it made into
-    ``outputs`` (each claimed first); a failure removes what this run made."""
-    staging = outputs.root / f"{STAGING_PREFIX}{os.getpid()}"
-    try:
-        outputs.open()
-        staging.mkdir()
-        write(staging)
-        mask = os.umask(0)
-        os.umask(mask)
-        for made in sorted(p for p in staging.rglob("*") if p.is_file()):
-            # Normal modes for every output (a writer using mkstemp leaves 0600).
-            os.chmod(made, 0o666 & ~mask)
-            os.replace(made, outputs.claim(made.relative_to(staging)))
-        shutil.rmtree(staging, ignore_errors=True)  # this run's own, now empty, directory
-        outputs.set_status("complete")
-    except BaseException:  # a signal too: the staging directory never stays
-        shutil.rmtree(staging, ignore_errors=True)
-        outputs.discard()
-        raise
 
 
 __all__ = ["plan_command", "planner_config_or_refuse", "problem_sha256"]

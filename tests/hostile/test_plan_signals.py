@@ -14,10 +14,10 @@ import signal
 import pytest
 from hostile_run import Command
 
-from asdtrrt_ompl.cli.plan import _write
 from asdtrrt_ompl.cli.signals import Stopped
 from asdtrrt_ompl.outputs.dir_lock import LOCK
 from asdtrrt_ompl.outputs.safe_dir import MANIFEST, STAGING_PREFIX, Layout, OutputDir, read_manifest
+from asdtrrt_ompl.outputs.staging import write_staged
 
 PLAN = ["plan", "problems/roadway.yaml", "--time", "5"]
 #: The line plan prints once --out is locked, before it plans.
@@ -124,7 +124,7 @@ def test_a_signal_at_every_step_of_writing_leaves_nothing_half_made(tmp_path, mo
         monkeypatch.setattr(OutputDir, where, boom(getattr(OutputDir, where)))
     with pytest.raises(Stopped):
         try:
-            _write(outputs, write)
+            write_staged(outputs, write)
         finally:
             outputs.unlock()
     monkeypatch.undo()
