@@ -6,9 +6,10 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``problem_file``    problem file → protocol defaults and experiments (roadway or 2-D map);
 ``run_setup``       a run's planner and setup (objective mode, seed, first-solution wrapper);
 ``counting``        counting a Python motion validator's checks during a run;
-``runner``          runs through ``ompl.tools.Benchmark``, a fresh planner per run, batched per
-                    ``benchmark()`` call (in a worker process); progress samples; replaying
+``runner``          a worker's share of a shard in batches (in a worker process); replaying
                     one run;
+``batch_run``       one ``ompl.tools.Benchmark`` call over a batch, a fresh planner per run,
+                    and each run's record;
 ``worker``          the worker process: runs its share of a shard, streams the records back;
 ``supervisor``      one shard in worker processes: a crash or an overrun costs one run; the log;
 ``records``         what a run records beyond OMPL's columns: settings, lost runs;
@@ -24,7 +25,8 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``report``          ``summary.md`` of a campaign;
 ``plots``           plots from any OMPL benchmark database;
 ``status_line``     the progress line on stderr (runs done, time left);
-``run_progress_rows`` a run's progress rows for Planner Arena, sampled from the validator.
+``run_progress_rows``
+                    a run's progress rows for Planner Arena, sampled from the validator.
 
 The names below are the package's public surface: the layer above (the paper's studies,
 :mod:`asdtrrt_ompl.studies`, and the scripts in ``benchmark/``) imports them from here, never
