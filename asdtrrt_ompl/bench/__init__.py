@@ -6,22 +6,27 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``problem_file``    problem file → protocol defaults and experiments (roadway or 2-D map);
 ``run_setup``       a run's planner and setup (objective mode, seed, first-solution wrapper);
 ``counting``        counting a Python motion validator's checks during a run;
-``runner``          runs through ``ompl.tools.Benchmark``, a fresh planner per run, batched per
-                    ``benchmark()`` call (in a worker process); progress samples; replaying
+``runner``          a worker's share of a shard in batches (in a worker process); replaying
                     one run;
+``batch_run``       one ``ompl.tools.Benchmark`` call over a batch, a fresh planner per run,
+                    and each run's record;
 ``worker``          the worker process: runs its share of a shard, streams the records back;
 ``supervisor``      one shard in worker processes: a crash or an overrun costs one run; the log;
 ``records``         what a run records beyond OMPL's columns: settings, lost runs;
 ``logfile``         plain records → an OMPL log, through OMPL's own writer;
 ``campaign``        shards over worker processes / Dask, stop on signals, database at the end;
 ``equal_time``      the equal-time phase: optimizing peers get AS-DTRRT's median time;
-``job``             a campaign as the command runs it: checks, output directory, resume, report,
-                    follow-ups the layer above adds;
+``job``             a campaign as the command runs it: checks, output directory, then the report;
+``job_protocol``    the job's request and protocol: a resumed campaign's, the runs a stop left;
+``follow_up``       work the layer above adds after the campaign (the roadway's whole task);
+``job_report``      a job's database, ``summary.csv``, ``summary.md``, plots and exit status;
 ``database``        OMPL logs → ``benchmark.db`` (OMPL's reader) and back into pandas;
 ``summary``         summary tables and the targets check;
 ``report``          ``summary.md`` of a campaign;
 ``plots``           plots from any OMPL benchmark database;
-``progress``        the progress line.
+``status_line``     the progress line on stderr (runs done, time left);
+``run_progress_rows``
+                    a run's progress rows for Planner Arena, sampled from the validator.
 
 The names below are the package's public surface: the layer above (the paper's studies,
 :mod:`asdtrrt_ompl.studies`, and the scripts in ``benchmark/``) imports them from here, never
@@ -42,8 +47,10 @@ _EXPORTS = {
     "supervisor": ("Isolated", "run_isolated"),
     "campaign": ("Campaign", "CampaignResult", "StopSignal", "quiet_ompl", "run_campaign"),
     "equal_time": ("equal_time_phase", "median_times", "run_equal_time"),
-    "job": ("SCENES", "FinishedJob", "FollowUp", "Job", "JobRequest", "check_experiments",
-            "local_workers", "run_job", "write_csv"),
+    "job": ("SCENES", "check_experiments", "local_workers", "run_job"),
+    "job_protocol": ("Job", "JobRequest"),
+    "follow_up": ("FinishedJob", "FollowUp"),
+    "job_report": ("write_csv",),
     "database": ("build_database", "read_runs"),
     "summary": ("ASDTRRT", "is_pipeline", "markdown_table", "planner_summary", "plus_minus",
                 "successful"),
