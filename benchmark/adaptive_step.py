@@ -31,14 +31,14 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import re
 import shlex
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
-from asdtrrt_ompl.errors import AsdtrrtError, UsageError
+from asdtrrt_ompl.cli.harness import EVERY_ERROR, guarded, leave_after
+from asdtrrt_ompl.errors import UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
 PROG = "benchmark/adaptive_step.py"
@@ -86,17 +86,12 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
     command = f"python {PROG} " + shlex.join(argv)
-    try:
-        _check(args)
-        if args.trend is not None:
-            return _trend(args, command)
-        return _study(args, command)
-    except UsageError as exc:
-        print(f"adaptive_step.py: error: {exc}", file=sys.stderr)
-        return 2
-    except AsdtrrtError as exc:
-        print(f"adaptive_step.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
-        return 2
+    return guarded(lambda: _run(args, command), "adaptive_step.py", EVERY_ERROR)
+
+
+def _run(args, command: str) -> int:
+    _check(args)
+    return _study(args, command) if args.trend is None else _trend(args, command)
 
 
 def _outputs(args, layout):
@@ -164,9 +159,4 @@ def _trend(args, command: str) -> int:
 
 
 if __name__ == "__main__":
-    status = main()
-    # nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
-    # docs/ompl-2.0.1-notes.md); every file is written and closed by now, so leave without it.
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
+    leave_after(main)

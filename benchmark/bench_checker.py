@@ -37,6 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.harness import leave_after
 from asdtrrt_ompl.collision import reference as ref
 from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
 from asdtrrt_ompl.collision.checker import CollisionChecker
@@ -324,4 +325,4 @@ def _safety_rows(world, robot, scene, free, rng, n_motions: int, repeat: int) ->
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    leave_after(main)

@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.harness import leave_after
 from asdtrrt_ompl.trajectory import derated_limits, limit_ratios, retime_quintic, retime_toppra
 from asdtrrt_ompl.trajectory.trajectory import polyline_distance
 
@@ -85,4 +86,4 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    leave_after(main)

@@ -16,12 +16,12 @@ empty; ``--force`` replaces this script's earlier outputs there, never other fil
 from __future__ import annotations
 
 import argparse
-import os
 import shlex
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.harness import leave_after
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANNERS = ("BiTRRT", "RRTConnect")
@@ -44,20 +44,13 @@ def parse_args(argv):
 
 
 def main(argv=None) -> int:
-    from asdtrrt_ompl.bench import StopSignal
-    from asdtrrt_ompl.errors import AsdtrrtError, UsageError
+    from asdtrrt_ompl.cli.harness import run_stoppable
+    from asdtrrt_ompl.errors import UsageError
 
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
-    stop = StopSignal()
-    try:
-        with stop:
-            return _run(args, argv, stop)
-    except KeyboardInterrupt:
-        return stop.exit_status()
-    except AsdtrrtError as exc:
-        print(f"bitrrt_vs_rrtconnect.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
-        return 2 if isinstance(exc, UsageError) else 1
+    return run_stoppable(lambda stop: _run(args, argv, stop), "bitrrt_vs_rrtconnect.py",
+                         (UsageError,))
 
 
 def _run(args, argv, stop) -> int:
@@ -126,8 +119,4 @@ def _run(args, argv, stop) -> int:
 
 
 if __name__ == "__main__":
-    status = main()
-    # nanobind reports "leaked instances" at interpreter exit (docs/ompl-2.0.1-notes.md).
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
+    leave_after(main)

@@ -17,12 +17,12 @@ RRTConnect+simplify's.  ``--out`` is a new file (``--force`` replaces it).
 from __future__ import annotations
 
 import argparse
-import os
 import shlex
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.harness import EVERY_ERROR, guarded, leave_after
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANNERS = ("ASDTRRT", "ASDTRRT-noGuidance", "RRTConnect", "RRTConnect+simplify")
@@ -70,15 +70,19 @@ def solve(experiment, planner: str, run: int) -> tuple[int, float]:
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
+    return guarded(lambda: _run(args, argv), "checker_calls.py", EVERY_ERROR)
+
+
+def _run(args, argv) -> int:
+    from asdtrrt_ompl.errors import UsageError
+
     out = Path(args.out)
     if out.exists() and not args.force:
-        print(f"checker_calls.py: error: {out} exists (--force replaces it)", file=sys.stderr)
-        return 2
+        raise UsageError(f"{out} exists (--force replaces it)")
     import numpy as np
     import ompl.util as ou
 
     from asdtrrt_ompl.bench import markdown_table
-    from asdtrrt_ompl.errors import UsageError
     from asdtrrt_ompl.planners.seeding import derive_seed, seed_global_rng
     from asdtrrt_ompl.task.generic_worlds import (
         FAMILY_SPECS,
@@ -87,11 +91,7 @@ def main(argv=None) -> int:
         parse_world_counts,
     )
 
-    try:
-        worlds = parse_world_counts(args.worlds)
-    except UsageError as exc:
-        print(f"checker_calls.py: error: {exc}", file=sys.stderr)
-        return 2
+    worlds = parse_world_counts(args.worlds)
     ou.setLogLevel(ou.LOG_WARN)
     seed_global_rng(derive_seed(args.seed, "checker calls", "global"))
     rows = []
@@ -122,7 +122,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
+    leave_after(main)

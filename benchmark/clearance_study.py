@@ -21,13 +21,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import shlex
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
-from asdtrrt_ompl.errors import AsdtrrtError, UsageError
+from asdtrrt_ompl.cli.harness import EVERY_ERROR, guarded, leave_after
+from asdtrrt_ompl.errors import UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
 PROG = "benchmark/clearance_study.py"
@@ -77,11 +77,7 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
     command = f"python {PROG} " + shlex.join(argv)
-    try:
-        return _study(args, command)
-    except AsdtrrtError as exc:
-        print(f"clearance_study.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
-        return 2
+    return guarded(lambda: _study(args, command), "clearance_study.py", EVERY_ERROR)
 
 
 def _study(args, command: str) -> int:
@@ -123,9 +119,4 @@ def _study(args, command: str) -> int:
 
 
 if __name__ == "__main__":
-    status = main()
-    # nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
-    # docs/ompl-2.0.1-notes.md); every file is written and closed by now, so leave without it.
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
+    leave_after(main)

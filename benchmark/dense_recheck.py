@@ -17,12 +17,12 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import shlex
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.harness import EVERY_ERROR, guarded, leave_after
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANNERS = ("ASDTRRT", "ASDTRRT-raw", "RRTConnect", "RRTConnect+cut", "RRTConnect+simplify",
@@ -57,13 +57,15 @@ def main(argv=None) -> int:
     ap.add_argument("--force", action="store_true",
                     help="replace this script's earlier outputs in --out (never other files)")
     args = ap.parse_args(argv)
+    return guarded(lambda: _run(args, argv), "dense_recheck.py", EVERY_ERROR)
 
+
+def _run(args, argv) -> int:
     import numpy as np
     import ompl.base as ob
     import ompl.util as ou
 
     from asdtrrt_ompl.bench import markdown_table
-    from asdtrrt_ompl.errors import AsdtrrtError
     from asdtrrt_ompl.ompl_bridge.convert import path_values
     from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
@@ -73,13 +75,8 @@ def main(argv=None) -> int:
 
     ou.setLogLevel(ou.LOG_WARN)
     seed_global_rng(derive_seed(args.seed, "dense recheck", "global"))
-    try:
-        outputs = OutputDir(args.out, "dense_recheck.py",
-                            Layout(files=("table.md", "command.txt")),
-                            "force" if args.force else "new").check()
-    except AsdtrrtError as exc:
-        print(f"dense_recheck.py: error: {exc}", file=sys.stderr)
-        return 2
+    outputs = OutputDir(args.out, "dense_recheck.py", Layout(files=("table.md", "command.txt")),
+                        "force" if args.force else "new").check()
     outputs.open()
     command = "python benchmark/dense_recheck.py " + shlex.join(argv)
     outputs.write_text("command.txt", command + "\n")
@@ -124,7 +121,4 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
+    leave_after(main)

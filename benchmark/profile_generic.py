@@ -26,6 +26,7 @@ import time
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.harness import EVERY_ERROR, guarded, leave_after
 
 ROOT = Path(__file__).resolve().parents[1]
 FAMILIES = ("circles2d", "boxes4d", "boxes7d", "plane2d", "approach")
@@ -74,10 +75,15 @@ def queries(family: str, worlds: int, seed: int):
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
+    return guarded(lambda: _run(args, argv), "profile_generic.py", EVERY_ERROR)
+
+
+def _run(args, argv) -> int:
+    from asdtrrt_ompl.errors import UsageError
+
     out = Path(args.out)
     if out.exists() and not args.force:
-        print(f"profile_generic.py: error: {out} exists (--force replaces it)", file=sys.stderr)
-        return 2
+        raise UsageError(f"{out} exists (--force replaces it)")
     import numpy as np
     import ompl.util as ou
 
@@ -124,7 +130,9 @@ def main(argv=None) -> int:
 def _param(text: str) -> tuple[str, object]:
     name, sep, value = text.partition("=")
     if not sep:
-        raise SystemExit(f"profile_generic.py: error: --param {text!r}: expected NAME=VALUE")
+        from asdtrrt_ompl.errors import UsageError
+
+        raise UsageError(f"--param {text!r}: expected NAME=VALUE")
     low = value.strip().lower()
     if low in ("true", "false"):
         return name.strip(), low == "true"
@@ -143,7 +151,4 @@ def _name(func) -> str:
 
 
 if __name__ == "__main__":
-    status = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
+    leave_after(main)

@@ -33,14 +33,13 @@ import argparse
 import os
 import shlex
 import sys
-import traceback
 from pathlib import Path
 
 from asdtrrt_ompl.bench import JobRequest, run_job
 from asdtrrt_ompl.cli import argtypes
-from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
+from asdtrrt_ompl.cli.harness import leave_after, run_stoppable
+from asdtrrt_ompl.errors import UsageError
 
-BAD_INPUT = (ProblemError, PlannerError, UsageError)
 #: The on/off options after --force/--resume, with their help texts.
 SWITCHES = (
     ("--quick", "the problem's quick preset (CI)"),
@@ -139,41 +138,16 @@ def bench_command(args: argparse.Namespace) -> int:
 
 def entry_point(argv: list[str] | None = None, prog: str = "run.py",
                 default_root: str | Path | None = None) -> None:
-    """Run :func:`main`, flush, and leave with ``os._exit`` on every path.
-
-    nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
-    ``docs/ompl-2.0.1-notes.md``); leaving this way keeps the console to what we printed.
-    """
-    try:
-        code = main(argv, prog, default_root)
-    except SystemExit as exc:  # argparse: --help (0) or a bad command line (2)
-        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
-    except KeyboardInterrupt:
-        code = 130
-    except BaseException:  # noqa: BLE001 - a bug: show it, then still leave quietly
-        traceback.print_exc()
-        code = 1
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    """Run :func:`main` and leave with its status on every path, flushed and without
+    nanobind's noise (:func:`asdtrrt_ompl.cli.harness.leave_after`)."""
+    leave_after(main, argv, prog, default_root)
 
 
 def run(args: argparse.Namespace, prog: str, command_prog: str,
         default_root: str | Path | None) -> int:
     """Run the campaign of ``args``; every error of the package becomes one line."""
-    from asdtrrt_ompl.bench import StopSignal
-
-    stop = StopSignal()
-    try:
-        with stop:
-            return _run(args, prog, command_prog, default_root, stop)
-    except KeyboardInterrupt:
-        print(f"{prog}: stopped at once; finished runs are in the logs", file=sys.stderr)
-        return stop.exit_status()
-    except AsdtrrtError as exc:
-        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        print(f"{prog}: error: {text}", file=sys.stderr)
-        return 2 if isinstance(exc, BAD_INPUT) else 1
+    return run_stoppable(lambda stop: _run(args, prog, command_prog, default_root, stop), prog,
+                         stopped_note="stopped at once; finished runs are in the logs")
 
 
 # -- the campaign -------------------------------------------------------------------------

@@ -3,7 +3,8 @@
 Also installed as the console script ``asdtrrt``.  Bad input ends in one line on stderr
 naming the file and the field, with exit status 2; a failed check or plan exits 1; Ctrl-C
 or SIGTERM one line too, after the command's cleanup, with exit status 130 or 143
-(:mod:`asdtrrt_ompl.cli.signals`).
+(:mod:`asdtrrt_ompl.cli.signals`).  The scripts of ``benchmark/`` end the same way, through
+the same harness (:mod:`asdtrrt_ompl.cli.harness`).
 """
 
 from __future__ import annotations
@@ -17,16 +18,12 @@ from asdtrrt_ompl.cli.bench import bench_command
 from asdtrrt_ompl.cli.check import check_command
 from asdtrrt_ompl.cli.export import export_command
 from asdtrrt_ompl.cli.family import family_command
+from asdtrrt_ompl.cli.harness import BAD_INPUT, error_status, leave_after
 from asdtrrt_ompl.cli.plan import plan_command
 from asdtrrt_ompl.cli.signals import Stopped, stop_on_signals
 from asdtrrt_ompl.cli.view import view_command
 from asdtrrt_ompl.cli.workspace import workspace_command
-from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
-
-#: Errors that mean bad input (a problem or planner file, a planner name, the command line):
-#: exit status 2.  Every other error of the package (a failed segment, a command that could
-#: not do its job) exits 1.
-BAD_INPUT = (ProblemError, PlannerError, UsageError)
+from asdtrrt_ompl.errors import AsdtrrtError
 
 #: What ``asdtrrt --help`` says first (the module docstring is for readers of the code).
 DESCRIPTION = (
@@ -174,23 +171,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"asdtrrt {args.command}: stopped by SIGINT", file=sys.stderr)
         return 130
     except AsdtrrtError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2 if isinstance(exc, BAD_INPUT) else 1
+        return error_status(exc, None, BAD_INPUT, whole=True)
 
 
 def entry_point() -> None:
-    """Console-script entry: run :func:`main` and exit with its status.
-
-    nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
-    ``docs/ompl-2.0.1-notes.md``); leaving with ``os._exit`` after flushing keeps a command's
-    output to what it printed itself.
-    """
-    import os
-
-    code = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    """Console-script entry: run :func:`main` and leave with its status
+    (:func:`asdtrrt_ompl.cli.harness.leave_after`: flushed, without nanobind's noise)."""
+    leave_after(main)
 
 
 if __name__ == "__main__":
