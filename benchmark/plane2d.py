@@ -34,12 +34,12 @@ made from the finished runs.
 from __future__ import annotations
 
 import argparse
-import os
 import shlex
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
+from asdtrrt_ompl.cli.harness import leave_after
 from asdtrrt_ompl.errors import UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -68,20 +68,11 @@ def parse_args(argv=None):
 
 
 def main(argv=None) -> int:
-    from asdtrrt_ompl.bench import StopSignal
-    from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError
+    from asdtrrt_ompl.cli.harness import BAD_INPUT, run_stoppable
 
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
-    stop = StopSignal()
-    try:
-        with stop:
-            return _run(args, argv, stop)
-    except KeyboardInterrupt:
-        return stop.exit_status()
-    except AsdtrrtError as exc:
-        print(f"plane2d.py: error: {str(exc).splitlines()[0]}", file=sys.stderr)
-        return 2 if isinstance(exc, UsageError | ProblemError | PlannerError) else 1
+    return run_stoppable(lambda stop: _run(args, argv, stop), "plane2d.py", BAD_INPUT)
 
 
 def _run(args, argv, stop) -> int:
@@ -157,9 +148,9 @@ def _campaign(outputs, base, configs, names, experiment, problem, initial_step, 
     )
     from asdtrrt_ompl.studies.plane2d_report import (
         SAME_TIME,
-        check_targets,
         draw_trees,
         first_run_trees,
+        plane2d_targets,
         table_lines,
         table_rows,
         write_targets,
@@ -199,7 +190,7 @@ def _campaign(outputs, base, configs, names, experiment, problem, initial_step, 
         print(f"{r['planner']:20s} mean {r['mean time s']:.4f} s  {r['mean path mm']:.2f} mm  "
               f"{r['successes']}/{r['runs']}  median {r['median time s']:.4f} s "
               f"{r['median path mm']:.2f} mm  nodes {r['median nodes']:.0f}")
-    for line in write_targets(out, check_targets(rows), command):
+    for line in write_targets(out, plane2d_targets(rows), command):
         print(line)
     captures = first_run_trees(experiment, configs, protocol, runs_df)
     if captures:
@@ -213,9 +204,4 @@ LAYOUT_FILES = ("table.md", "table.csv", "targets.md", "trees.png", "plane2d.db"
 
 
 if __name__ == "__main__":
-    status = main()
-    # nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
-    # docs/ompl-2.0.1-notes.md); every file is written and closed by now, so leave without it.
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(status)
+    leave_after(main)

@@ -18,7 +18,8 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``job``             a campaign as the command runs it: checks, output directory, resume, report,
                     follow-ups the layer above adds;
 ``database``        OMPL logs → ``benchmark.db`` (OMPL's reader) and back into pandas;
-``summary``         summary tables and the targets check;
+``summary``         summary tables;
+``targets``         the targets: what they say, their check, their verdict lines;
 ``report``          ``summary.md`` of a campaign;
 ``plots``           plots from any OMPL benchmark database;
 ``progress``        the progress line.
@@ -48,6 +49,7 @@ _EXPORTS = {
     "summary": ("ASDTRRT", "is_pipeline", "markdown_table", "planner_summary", "plus_minus",
                 "successful"),
     "plots": ("make_plots", "read_database"),
+    "targets": ("Target", "Verdict", "check_targets", "ratio"),
 }
 _MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
 

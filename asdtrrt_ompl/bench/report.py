@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import pandas as pd
 
 from asdtrrt_ompl.bench.spec import RunProtocol
-from asdtrrt_ompl.bench.summary import check_targets, summary_markdown
+from asdtrrt_ompl.bench.summary import summary_markdown
+from asdtrrt_ompl.bench.targets import target_lines
 
 
 @dataclass(frozen=True)
@@ -109,7 +110,7 @@ def summary_document(info: CampaignInfo, summary: pd.DataFrame, runs: pd.DataFra
         md += [section, "", "## Every experiment", ""]
     md += ["Statistics over successful (exact) runs; successes over all runs.", "",
           summary_markdown(summary), "", "## Targets (fixed in advance, never tuned)", "",
-          "```", *check_targets(runs, equal_time=info.equal_time), "```"]
+          "```", *target_lines(runs, equal_time=info.equal_time), "```"]
     failures = list(failures)
     if failures:
         md += ["", "## Failures", ""] + [f"- {f}" for f in failures]

@@ -6,9 +6,9 @@
   **raw paths** (what a planner's search returns: stock planners, ``ASDTRRT-raw``) and
   **pipelines** (search plus post-processing, all inside the timed solve: AS-DTRRT with its
   corner cutting, ``RRTConnect+simplify``, ``RRTConnect+cut``, ``BiTRRT+simplify``, ...);
-  :func:`is_pipeline` says which is which;
-* :func:`check_targets` — the targets (fixed in advance, never tuned): AS-DTRRT's ratios
-  against its peers, one PASS / MISS / N/A line each, every one reported.
+  :func:`is_pipeline` says which is which.
+
+The targets checked against these medians are in :mod:`asdtrrt_ompl.bench.targets`.
 
 Statistics of time and path are over the successful runs (exact solutions), as the paper
 reports them; successes are counted over all runs.
@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -137,128 +136,5 @@ def _summary_table(group: pd.DataFrame) -> str:
     return markdown_table(header, rows)
 
 
-# -- targets ------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Target:
-    """``mine``'s median ``metric`` compared with ``factor x`` a peer's median.
-
-    Attributes
-    ----------
-    metric : str
-        ``"time"`` (the run's solve time, post-processing included) or
-        ``"ee_path_length_mm"``.
-    peer : str
-        The peer planner's name.
-    factor : float
-        The bound is ``factor x`` the peer's median.
-    strict : bool
-        ``<`` instead of ``<=``.
-    mine : str
-        Our planner of the comparison (``ASDTRRT``, or ``ASDTRRT-raw`` against raw peers).
-    note : str
-        Where the target comes from (e.g. the paper's number).
-    """
-
-    metric: str
-    peer: str
-    factor: float
-    strict: bool = False
-    mine: str = ASDTRRT
-    note: str = ""
-
-
-#: Targets of the first-solution protocol on the roadway transport query.  Paths are
-#: compared like with like (AS-DTRRT's cut path with pipelines, its raw path with raw
-#: peers); times always include everything the user waits for (AS-DTRRT's corner cutting,
-#: a pipeline's post-processing), so AS-DTRRT's time against a raw peer's is the time to
-#: a better path.
-TRANSPORT_TARGETS = (
-    Target("time", "RRTConnect", 0.6, note="pipeline vs raw search"),
-    Target("time", "RRTConnect+simplify", 0.25),
-    Target("ee_path_length_mm", "RRTConnect+simplify", 0.8),
-    Target("time", "RRTConnect+cut", 1.0),
-    Target("ee_path_length_mm", "RRTConnect+cut", 1.02),
-    Target("time", "RRTstar", 0.8, note="paper: -20.22 %; RRT* to its first solution"),
-    Target("ee_path_length_mm", "RRTstar", 0.79, mine="ASDTRRT-raw",
-           note="paper: -21.17 %; raw paths"),
-    Target("time", "BiTRRT+simplify", 1.0, strict=True),
-    Target("ee_path_length_mm", "BiTRRT+simplify", 1.0, strict=True),
-    Target("ee_path_length_mm", "BiTRRT", 1.0, strict=True, mine="ASDTRRT-raw",
-           note="raw paths"),
-)
-#: The free-arm approach query and the 2-D map: time only (1.5 x the raw search; 1 x is the
-#: moonshot).
-APPROACH_TARGETS = (Target("time", "RRTConnect", 1.5, note="pipeline vs raw search"),
-                    Target("time", "RRTConnect", 1.0, note="moonshot; pipeline vs raw search"))
-PLANE2D_TARGETS = APPROACH_TARGETS
-#: Under ``--equal-time``: AS-DTRRT's path no longer than RRT*'s (RRT* optimising for
-#: AS-DTRRT's median time).
-EQUAL_TIME_TARGETS = (Target("ee_path_length_mm", "RRTstar", 1.0),)
-
-
-def targets_for(experiment: str, equal_time: bool = False) -> tuple[Target, ...]:
-    """The targets of an experiment, by its name."""
-    if equal_time:
-        return EQUAL_TIME_TARGETS
-    if "transport" in experiment:
-        return TRANSPORT_TARGETS
-    return APPROACH_TARGETS if "approach" in experiment else PLANE2D_TARGETS
-
-
-def _median(runs: pd.DataFrame, planner: str, metric: str) -> float:
-    sel = runs[(runs["planner"] == planner) & successful(runs)]
-    if metric not in sel:
-        return math.nan
-    values = pd.to_numeric(sel[metric], errors="coerce").dropna()
-    return float(values.median()) if len(values) else math.nan
-
-
-def check_targets(runs: pd.DataFrame, equal_time: bool = False) -> list[str]:
-    """PASS / MISS / N/A lines for every experiment and each of its targets.
-
-    The lines say what was measured; a MISS is reported, never hidden or tuned away, and a
-    target whose planners were not run says N/A.
-    """
-    lines = []
-    for experiment in sorted(runs["experiment"].unique()):
-        sub = runs[runs["experiment"] == experiment]
-        lines.append(f"{experiment}:")
-        mine = sub[sub["planner"] == ASDTRRT]
-        if mine.empty:
-            lines.append(f"  N/A   {ASDTRRT} was not run")
-            continue
-        if not equal_time:
-            ok = int(successful(mine).sum())
-            verdict = "PASS" if ok == len(mine) else "MISS"
-            lines.append(f"  {verdict}  {ASDTRRT} succeeds in every run: {ok}/{len(mine)}")
-        for target in targets_for(experiment, equal_time):
-            lines.append("  " + _target_line(sub, target))
-    return lines
-
-
-def _target_line(runs: pd.DataFrame, t: Target) -> str:
-    what = "median time" if t.metric == "time" else "median ee path"
-    rel = "<" if t.strict else "<="
-    bound = f"{t.factor:g} x {t.peer}" if t.factor != 1.0 else t.peer
-    text = f"{t.mine} {what} {rel} {bound}"
-    if t.note:
-        text += f" ({t.note})"
-    planners = set(runs["planner"])
-    missing = [n for n in (t.mine, t.peer) if n not in planners]
-    if missing:
-        return f"N/A   {text}: {' and '.join(missing)} not run"
-    mine, peer = _median(runs, t.mine, t.metric), _median(runs, t.peer, t.metric)
-    if mine != mine or peer != peer:
-        return (f"N/A   {text}: no successful run to compare ({t.mine} {mine:g}, "
-                f"{t.peer} {peer:g})")
-    limit = t.factor * peer
-    passed = mine < limit if t.strict else mine <= limit
-    ratio = mine / peer if peer else math.inf
-    return (f"{'PASS' if passed else 'MISS'}  {text}: {mine:.4g} vs {peer:.4g} "
-            f"(ratio {ratio:.3f}, limit {t.factor:g})")
-
-
-__all__ = ["APPROACH_TARGETS", "ASDTRRT", "EQUAL_TIME_TARGETS", "PLANE2D_TARGETS",
-           "RAW_VARIANTS", "STATUS_EXACT", "TRANSPORT_TARGETS", "Target", "check_targets",
-           "is_pipeline", "markdown_table", "planner_summary", "plus_minus", "repeats",
-           "successful", "summary_markdown", "targets_for"]
+__all__ = ["ASDTRRT", "RAW_VARIANTS", "STATUS_EXACT", "is_pipeline", "markdown_table",
+           "planner_summary", "plus_minus", "repeats", "successful", "summary_markdown"]

@@ -22,7 +22,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench import (
@@ -32,6 +31,7 @@ from asdtrrt_ompl.bench import (
     markdown_table,
     planner_summary,
     plus_minus,
+    ratio,
     read_runs,
     run_campaign,
     select_planners,
@@ -209,9 +209,9 @@ def summary_markdown(summary: pd.DataFrame, study: ClearanceStudy, stopped: bool
 
 
 def _ratio(a, b) -> str:
-    if a is None or b is None or not (np.isfinite(a) and np.isfinite(b)) or b == 0:
-        return "—"
-    return f"{a / b:.2f}"
+    """The ratio with two decimals, "—" where :func:`~asdtrrt_ompl.bench.ratio` has none."""
+    value = ratio(a, b)
+    return "—" if value != value else f"{value:.2f}"
 
 
 def _planner_order(group: pd.DataFrame, wanted: Sequence[str]) -> list[str]:

@@ -7,7 +7,7 @@ AS-DTRRT's are divided by each peer's (:func:`ratio_rows`), and over the scenes
 share of scenes AS-DTRRT wins (ratio < 1).  A scene where either planner has no exact run
 has no ratio: it is counted apart (``missing``), and its failures are listed.
 
-The targets, fixed in advance and never tuned (:func:`check_targets`):
+The targets, fixed in advance and never tuned (:func:`family_targets`):
 
 1. AS-DTRRT solves every scene-query that any planner solves (a scene-query is solved by a
    planner when at least one of its runs ends with an exact solution);
@@ -24,7 +24,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
+from asdtrrt_ompl.bench import ASDTRRT, Verdict, markdown_table, ratio, successful
 from asdtrrt_ompl.studies.family_losses import loss_markdown, loss_table
 from asdtrrt_ompl.studies.tables import column_median, number_text
 
@@ -76,14 +76,10 @@ def ratio_rows(med: pd.DataFrame, gaps: dict[str, float]) -> pd.DataFrame:
             other = by.loc[peer]
             rows.append({"scene": scene, "query": query, "peer": peer,
                          "gap_mm": gaps.get(scene, math.nan),
-                         "time_ratio": _ratio(mine["time"], other["time"]),
-                         "path_ratio": _ratio(mine["path"], other["path"])})
+                         "time_ratio": ratio(mine["time"], other["time"]),
+                         "path_ratio": ratio(mine["path"], other["path"])})
     return pd.DataFrame(rows, columns=["scene", "query", "peer", "gap_mm", "time_ratio",
                                        "path_ratio"])
-
-
-def _ratio(a: float, b: float) -> float:
-    return a / b if a == a and b == b and b > 0 else math.nan
 
 
 def aggregate(ratios: pd.DataFrame) -> pd.DataFrame:
@@ -140,19 +136,19 @@ def failure_lines(runs: pd.DataFrame) -> list[str]:
     return lines
 
 
-def check_targets(med: pd.DataFrame, agg: pd.DataFrame) -> list[str]:
-    """The targets of the module docstring as PASS / MISS / N/A lines."""
+def family_targets(med: pd.DataFrame, agg: pd.DataFrame) -> list[Verdict]:
+    """The verdict of each target of the module docstring."""
     lines = []
     solved = med[med["exact"] > 0]
     any_solved = solved.groupby(["scene", "query"]).size().index
     mine = set(map(tuple, solved[solved["planner"] == ASDTRRT][["scene", "query"]].to_numpy()))
+    every = f"{ASDTRRT} solves every scene-query any planner solves"
     if ASDTRRT not in set(med["planner"]):
-        lines.append(f"N/A   {ASDTRRT} solves every scene-query any planner solves: not run")
+        lines.append(Verdict(every, "not run", None))
     else:
         lost = [f"{s} {q}" for s, q in any_solved if (s, q) not in mine]
-        lines.append(f"{'PASS' if not lost else 'MISS'}  {ASDTRRT} solves every scene-query "
-                     f"any planner solves: {len(any_solved) - len(lost)}/{len(any_solved)}"
-                     + (f" (not: {', '.join(lost)})" if lost else ""))
+        lines.append(Verdict(every, f"{len(any_solved) - len(lost)}/{len(any_solved)}"
+                             + (f" (not: {', '.join(lost)})" if lost else ""), not lost))
 
     def row(peer: str, metric: str):
         sel = agg[(agg["query"] == "transport") & (agg["peer"] == peer)
@@ -165,14 +161,14 @@ def check_targets(med: pd.DataFrame, agg: pd.DataFrame) -> list[str]:
         r = row(peer, metric)
         text = f"transport: {ASDTRRT} {what} <= {limit:g} x {peer} (geometric mean over scenes)"
         if r is None:
-            lines.append(f"N/A   {text}: no scene with both solved")
+            lines.append(Verdict(text, "no scene with both solved", None))
             continue
-        lines.append(f"{'PASS' if r['geomean'] <= limit else 'MISS'}  {text}: "
-                     f"{r['geomean']:.3f} over {r['scenes']} scenes")
+        lines.append(Verdict(text, f"{r['geomean']:.3f} over {r['scenes']} scenes",
+                             r["geomean"] <= limit))
         if worst_limit is not None:
-            lines.append(f"{'PASS' if r['worst'] <= worst_limit else 'MISS'}  transport: "
-                         f"{ASDTRRT} {what} <= {worst_limit:g} x {peer} in the worst scene: "
-                         f"{r['worst']:.3f} ({r['worst_scene']})")
+            lines.append(Verdict(f"transport: {ASDTRRT} {what} <= {worst_limit:g} x {peer} in "
+                                 "the worst scene", f"{r['worst']:.3f} ({r['worst_scene']})",
+                                 r["worst"] <= worst_limit))
     return lines
 
 
@@ -189,7 +185,7 @@ def report_markdown(runs: pd.DataFrame, index: dict, note: str) -> tuple[str, pd
           f"{index.get('seed', '?')}; {index.get('redraws', 0)} refused draws redrawn), "
           "each with its transport and approach query. " + note, "",
           "### Targets (fixed in advance, never tuned)", "", "```",
-          *check_targets(med, agg), "```", "",
+          *(v.line for v in family_targets(med, agg)), "```", "",
           "### Success over all scene-queries", "",
           "A scene-query is solved when at least one run ends with an exact solution.", "",
           _table(success_rows(med)), ""]
@@ -239,5 +235,5 @@ def _table(frame: pd.DataFrame) -> str:
 
 
 __all__ = ["PATH_GEOMEAN", "PATH_PEER", "STATUS_NAMES", "TIME_GEOMEAN", "TIME_PEER",
-           "TIME_WORST", "aggregate", "check_targets", "failure_lines", "medians",
+           "TIME_WORST", "aggregate", "family_targets", "failure_lines", "medians",
            "ratio_rows", "report_markdown", "split_experiment", "success_rows"]

@@ -6,7 +6,7 @@ and planner, pooling the scene's queries.  Statistics are over the successful ru
 solutions), successes over all runs; a ratio is one of medians, and a ratio whose
 numerator or denominator is missing or zero shows as "—".
 
-The targets, fixed in advance and never tuned (:func:`check_targets`), each PASS or MISS
+The targets, fixed in advance and never tuned (:func:`arm_targets`), each PASS or MISS
 with its numbers (N/A only when the campaign did not run what the target needs):
 
 1. isValid-only checker, in every arm and scene: (a) AS-DTRRT's median time <= 0.6 x
@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
+from asdtrrt_ompl.bench import ASDTRRT, Verdict, markdown_table, ratio, successful
 from asdtrrt_ompl.studies.tables import column_median, column_numbers, number_text
 from asdtrrt_ompl.task.generic_arms import parse_experiment_name
 
@@ -114,33 +114,26 @@ def stats(runs: pd.DataFrame, keys: Sequence[str] = ("arm", "scene", "checker")
             for k, g in runs.groupby([*keys, "planner"], sort=True)}
 
 
-def ratio(top: float, bottom: float) -> float:
-    """``top / bottom``; NaN when either is missing or ``bottom`` is not positive."""
-    if top != top or bottom != bottom or not bottom > 0:
-        return math.nan
-    return top / bottom
-
-
 def _field(table: dict, key: tuple, field: str) -> float:
     s = table.get(key)
     return getattr(s, field) if s is not None and s.successes else math.nan
 
 
-def _all_groups(label: str, ratios: dict[str, float], limit: float) -> str:
+def _all_groups(label: str, ratios: dict[str, float], limit: float) -> Verdict:
     """A target over groups: PASS when every group has a ratio within ``limit``."""
     if not ratios:
-        return f"N/A   {label}: not run"
+        return Verdict(label, "not run", None)
     known = {g: r for g, r in ratios.items() if r == r}
     over = [g for g, r in known.items() if r > limit]
-    status = "PASS" if known and not over and len(known) == len(ratios) else "MISS"
     cells = ", ".join(f"{g} {number_text(r)}" for g, r in ratios.items())
     detail = (f"worst {max(known.values()):.3f}, median {np.median(list(known.values())):.3f}"
               if known else "no ratio")
-    return f"{status:5s} {label}: {detail} ({cells})"
+    return Verdict(label, f"{detail} ({cells})",
+                   bool(known) and not over and len(known) == len(ratios))
 
 
-def check_targets(runs: pd.DataFrame) -> list[str]:
-    """One PASS / MISS / N/A line per target (module docstring)."""
+def arm_targets(runs: pd.DataFrame) -> list[Verdict]:
+    """The verdict of each target (module docstring)."""
     runs = runs if "arm" in runs else tagged(runs)
     table = stats(runs)
     arm_table = stats(runs, ("arm", "checker"))
@@ -164,14 +157,14 @@ def check_targets(runs: pd.DataFrame) -> list[str]:
     mine = [s for (a, sc, c, p), s in table.items() if c == ISVALID and p == ASDTRRT]
     audited = [s for s in mine if s.clipped is not None]
     clipped, paths = sum(s.clipped for s in audited), sum(s.successes for s in audited)
-    status = "N/A" if not mine else ("PASS" if audited and clipped == 0 else "MISS")
-    lines.append(f"{status:5s} 1c isValid only: no AS-DTRRT path clipped under the dense "
-                 f"audit: {clipped} of {paths} paths clipped")
+    lines.append(Verdict("1c isValid only: no AS-DTRRT path clipped under the dense audit",
+                         f"{clipped} of {paths} paths clipped",
+                         None if not mine else bool(audited) and clipped == 0))
     runs_c = [s for (a, sc, c, p), s in table.items() if c == CLEARANCE and p == ASDTRRT]
     solved, total = sum(s.successes for s in runs_c), sum(s.runs for s in runs_c)
-    status = "N/A" if not runs_c else ("PASS" if solved == total else "MISS")
-    lines.append(f"{status:5s} 2a with clearance(): every AS-DTRRT run solved: {solved} of "
-                 f"{total} runs solved")
+    lines.append(Verdict("2a with clearance(): every AS-DTRRT run solved",
+                         f"{solved} of {total} runs solved",
+                         None if not runs_c else solved == total))
     lines.append(_all_groups(f"2b with clearance(): AS-DTRRT median time <= "
                              f"{CLEARANCE_TIME_LIMIT:g} x its isValid-only time in every "
                              "arm-scene",
@@ -238,7 +231,8 @@ def summary_markdown(runs: pd.DataFrame, command: str, note: str) -> str:
     heads = [f"median {labels[c]}" for c in counters]
     parts = ["# Generic arms: AS-DTRRT on published arms, as a new OMPL user runs it", "",
              f"Command: `{command}`", "", note, "",
-             "## Targets (fixed in advance, never tuned)", "", "```", *check_targets(runs),
+             "## Targets (fixed in advance, never tuned)", "", "```",
+             *(v.line for v in arm_targets(runs)),
              "```", "",
              "## Checks per run", "",
              "Medians over the successful runs of every arm and scene.  The checker's calls "
@@ -259,5 +253,5 @@ def summary_markdown(runs: pd.DataFrame, command: str, note: str) -> str:
     return "\n".join(parts)
 
 
-__all__ = ["CLIPPING", "COUNTERS", "PLANNERS", "Stat", "check_rows", "check_targets",
-           "group_rows", "present_counters", "ratio", "stats", "summary_markdown", "tagged"]
+__all__ = ["CLIPPING", "COUNTERS", "PLANNERS", "Stat", "arm_targets", "check_rows",
+           "group_rows", "present_counters", "stats", "summary_markdown", "tagged"]

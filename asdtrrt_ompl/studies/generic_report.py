@@ -3,7 +3,7 @@
 * :func:`world_rows` — per world (experiment) and planner: successes, median time, median
   path, and how many returned paths have a segment that clips an obstacle under the world's
   exact segment test;
-* :func:`check_targets` — the targets, fixed in advance and never tuned, as ratios with
+* :func:`world_targets` — the targets, fixed in advance and never tuned, as ratios with
   PASS, MISS or N/A:
 
   1. in every world AS-DTRRT's median time ≤ 1.0 × RRTConnect+simplify's;
@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench import ASDTRRT, markdown_table, successful
+from asdtrrt_ompl.bench import ASDTRRT, Verdict, markdown_table, ratio, successful
 from asdtrrt_ompl.studies.tables import column_median, column_numbers
 
 SIMPLIFIED = "RRTConnect+simplify"
@@ -104,31 +104,30 @@ def _fmt(value: float, digits: int) -> str:
     return "—" if value != value else f"{value:.{digits}f}"
 
 
-def _ratio(table, experiment: str, planner: str, peer: str, field: str) -> float:
+def _stat_ratio(table, experiment: str, planner: str, peer: str, field: str) -> float:
     a, b = table.get((experiment, planner)), table.get((experiment, peer))
     if a is None or b is None or not a.successes or not b.successes:
         return math.nan
-    top, bottom = getattr(a, field), getattr(b, field)
-    return top / bottom if bottom > 0 else math.nan
+    return ratio(getattr(a, field), getattr(b, field))
 
 
-def check_targets(table: dict[tuple[str, str], Stat], experiments: Sequence[str]
-                  ) -> list[str]:
-    """One PASS / MISS / N/A line per target (module docstring), worst world named."""
+def world_targets(table: dict[tuple[str, str], Stat], experiments: Sequence[str]
+                  ) -> list[Verdict]:
+    """The verdict of each target (module docstring), worst world named."""
     lines = []
     for field, limit, what in (("time", TIME_LIMIT, "median time"),
                                ("path", PATH_LIMIT, "median path")):
-        ratios = {e: _ratio(table, e, ASDTRRT, SIMPLIFIED, field) for e in experiments}
+        ratios = {e: _stat_ratio(table, e, ASDTRRT, SIMPLIFIED, field) for e in experiments}
         lines.append(_all_worlds(f"in every world, AS-DTRRT {what} <= {limit:g} x "
                                  f"{SIMPLIFIED}'s", ratios, limit))
     checked = {e: table[(e, ASDTRRT)] for e in experiments
                if (e, ASDTRRT) in table and table[(e, ASDTRRT)].clipping_paths is not None}
     clipping = sum(s.clipping_paths for s in checked.values())
     solved = sum(s.successes for s in checked.values())
-    status = "N/A" if not checked else ("PASS" if clipping == 0 else "MISS")
-    lines.append(f"{status:5s} no returned AS-DTRRT segment clips an obstacle under an exact "
-                 f"check: {clipping} of {solved} paths in {len(checked)} worlds clip")
-    ratios = {e: _ratio(table, e, ASDTRRT, RAW, "time") for e in MOONSHOT if e in experiments}
+    lines.append(Verdict("no returned AS-DTRRT segment clips an obstacle under an exact check",
+                         f"{clipping} of {solved} paths in {len(checked)} worlds clip",
+                         None if not checked else clipping == 0))
+    ratios = {e: _stat_ratio(table, e, ASDTRRT, RAW, "time") for e in MOONSHOT if e in experiments}
     lines.append(_all_worlds(f"on the 2-D map and the approach, AS-DTRRT median time <= "
                              f"{OWN_LIMIT:g} x raw {RAW}'s", ratios, OWN_LIMIT))
     lines.append(_all_worlds(f"moonshot: on the 2-D map and the approach, AS-DTRRT median "
@@ -151,13 +150,12 @@ def check_rows(runs: pd.DataFrame, experiments: Sequence[str]) -> list[list[str]
     return rows
 
 
-def _all_worlds(what: str, ratios: dict[str, float], limit: float) -> str:
+def _all_worlds(what: str, ratios: dict[str, float], limit: float) -> Verdict:
     known = {e: r for e, r in ratios.items() if r == r}
     if not known:
-        return f"N/A   {what}: no world with both planners solved"
+        return Verdict(what, "no world with both planners solved", None)
     worst = max(known, key=known.get)
     misses = [e for e, r in known.items() if r > limit]
-    status = "MISS" if misses or len(known) < len(ratios) else "PASS"
     middle = float(np.median(list(known.values())))
     detail = f"worst {worst} {known[worst]:.3f}, median {middle:.3f}"
     if misses:
@@ -165,7 +163,7 @@ def _all_worlds(what: str, ratios: dict[str, float], limit: float) -> str:
             f"{e} {known[e]:.2f}" for e in misses)
     if len(known) < len(ratios):
         detail += f"; {len(ratios) - len(known)} world(s) without a ratio"
-    return f"{status:5s} {what}: {detail}"
+    return Verdict(what, detail, not misses and len(known) == len(ratios))
 
 
 def guidance_rows(table: dict[tuple[str, str], Stat], experiments: Sequence[str]
@@ -173,8 +171,8 @@ def guidance_rows(table: dict[tuple[str, str], Stat], experiments: Sequence[str]
     """Guided AS-DTRRT against ``ASDTRRT-noGuidance`` per world: time and path ratios."""
     rows = []
     for e in experiments:
-        t = _ratio(table, e, ASDTRRT, UNGUIDED, "time")
-        p = _ratio(table, e, ASDTRRT, UNGUIDED, "path")
+        t = _stat_ratio(table, e, ASDTRRT, UNGUIDED, "time")
+        p = _stat_ratio(table, e, ASDTRRT, UNGUIDED, "path")
         if t == t or p == p:
             g, u = table[(e, ASDTRRT)], table[(e, UNGUIDED)]
             rows.append([e, f"{g.successes}/{g.runs}", f"{u.successes}/{u.runs}",
@@ -214,7 +212,7 @@ def summary_markdown(runs: pd.DataFrame, command: str, note: str) -> str:
     parts = ["# Generic benchmark: AS-DTRRT in anyone's OMPL problem", "",
              f"Command: `{command}`", "", note, "",
              "## Targets (fixed in advance, never tuned)", "", "```",
-             *check_targets(table, experiments), "```", ""]
+             *(v.line for v in world_targets(table, experiments)), "```", ""]
     if guidance:
         parts += ["## Does the automatic guidance help? (ASDTRRT / ASDTRRT-noGuidance)", "",
                   *[f"- {line}" for line in guidance_findings(guidance)], "",
@@ -240,6 +238,5 @@ def summary_markdown(runs: pd.DataFrame, command: str, note: str) -> str:
 
 
 __all__ = ["MOONSHOT", "PLANNERS", "SIMPLIFIED", "Stat", "UNGUIDED", "check_rows",
-           "check_targets",
            "family_of", "guidance_findings", "guidance_rows", "stats", "summary_markdown",
-           "world_rows"]
+           "world_rows", "world_targets"]

@@ -3,8 +3,8 @@
 * :func:`table_rows`, :func:`table_lines` — ``table.md`` / ``table.csv``
   (:func:`~asdtrrt_ompl.studies.tables.write_tables`): Table 2's columns (mean time, mean
   path, successes) plus medians, standard deviations and nodes;
-* :func:`check_targets`, :func:`write_targets` — ``targets.md``: the targets (fixed in
-  advance, never tuned) as ratios, PASS, MISS or N/A;
+* :data:`PLANE2D_TARGETS`, :func:`plane2d_targets`, :func:`write_targets` — ``targets.md``:
+  the targets (fixed in advance, never tuned) as ratios, PASS, MISS or N/A;
 * :func:`first_run_trees`, :func:`draw_trees` — ``trees.png``: both trees and the path of
   each AS-DTRRT variant's first run, as the paper's Fig 7/8.  The database cannot hold a
   tree, so the run is repeated in-process with the seed the campaign derived for it
@@ -24,7 +24,17 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench import RunProtocol, is_pipeline, replay_run, run_seed, successful
+from asdtrrt_ompl.bench import (
+    RunProtocol,
+    Target,
+    Verdict,
+    check_targets,
+    is_pipeline,
+    ratio,
+    replay_run,
+    run_seed,
+    successful,
+)
 from asdtrrt_ompl.outputs.map_plot import draw_map
 from asdtrrt_ompl.outputs.plots import agg_pyplot
 from asdtrrt_ompl.planners.configs import PlannerConfig
@@ -111,83 +121,61 @@ def table_lines(rows: list[dict]) -> list[str]:
 
 
 # -- the targets --------------------------------------------------------------------------
-@dataclass(frozen=True)
-class Check:
-    """One target: what it says, what was measured, and PASS (True) / MISS (False) / N/A."""
+#: The 2-D map's targets, each with its wording (the table's first column).
+PLANE2D_TARGETS = (
+    Target("median time s", "RRTConnect", 1.5, unit=" s", label="median time <= 1.5 x "
+           "RRTConnect's (AS-DTRRT's corner cutting included)"),
+    Target("median time s", "RRTConnect", unit=" s", label="median time <= RRTConnect's "
+           "(AS-DTRRT's corner cutting included)"),
+    Target("median path mm", "RRTConnect+simplify",
+           label="median path <= RRTConnect+simplify's (pipelines)"),
+    Target("median time s", "RRTConnect+cut", unit=" s",
+           label="median time <= RRTConnect+cut's (pipelines)"),
+    Target("median path mm", "RRTConnect", 0.8, mine="ASDTRRT-raw",
+           label="raw search: median path <= 0.8 x RRTConnect's (raw paths)"),
+    Target("median path mm", SAME_TIME, label="median path <= RRT* given the same time"),
+    Target("median nodes", "ASDTRRT-fixedStep", strict=True,
+           label="adaptive step: fewer nodes than fixed step"),
+    Target("median time s", "ASDTRRT-fixedStep", strict=True, unit=" s",
+           label="adaptive step: less time than fixed step"),
+    Target("median time s", "DTRRT", strict=True, unit=" s",
+           label="AS-DTRRT: less time than the paper's D-RRT (DTRRT)"),
+    Target("median path mm", "DTRRT", strict=True,
+           label="AS-DTRRT: shorter path than the paper's D-RRT (DTRRT)"),
+)
 
-    target: str
-    measured: str
-    passed: bool | None
 
-
-def _ratio(a: float, b: float) -> float:
-    return a / b if b else math.inf
-
-
-def check_targets(rows: list[dict]) -> list[Check]:
+def plane2d_targets(rows: list[dict]) -> list[Verdict]:
     """AS-DTRRT's targets on the 2-D map (medians over successful runs); N/A where a planner
-    was not run.  Paths are compared like with like: AS-DTRRT's cut path with pipelines and
-    with RRT* given the same time, its raw search (ASDTRRT-raw) with raw peers; times always
-    include everything inside the solve (AS-DTRRT's corner cutting included)."""
+    was not run or has no successful run.  Paths are compared like with like: AS-DTRRT's
+    cut path with pipelines and with RRT* given the same time, its raw search
+    (ASDTRRT-raw) with raw peers; times always include everything inside the solve
+    (AS-DTRRT's corner cutting included)."""
     r = {row["planner"]: row for row in rows}
-
-    def na(target: str, names: tuple[str, ...]) -> Check | None:
-        missing = [name for name in names if name not in r]
-        return Check(target, f"{', '.join(missing)} not run", None) if missing else None
-
-    def compare(target, mine, peer, key, factor, strict=False, unit="") -> Check:
-        m, p = r[mine][key], r[peer][key]
-        limit = factor * p
-        return Check(target, f"{m:.4g}{unit} / {p:.4g}{unit} = {_ratio(m, p):.3f}",
-                     m < limit if strict else m <= limit)
-
-    checks = []
-    t = "AS-DTRRT succeeds in every run"
     a = r.get("ASDTRRT")
-    checks.append(na(t, ("ASDTRRT",)) or Check(t, f"{a['successes']}/{a['runs']}",
-                                               a["successes"] == a["runs"]))
-    table = (
-        ("median time <= 1.5 x RRTConnect's (AS-DTRRT's corner cutting included)",
-         "ASDTRRT", "RRTConnect", "median time s", 1.5, False, " s"),
-        ("median time <= RRTConnect's (AS-DTRRT's corner cutting included)", "ASDTRRT",
-         "RRTConnect", "median time s", 1.0, False, " s"),
-        ("median path <= RRTConnect+simplify's (pipelines)", "ASDTRRT",
-         "RRTConnect+simplify", "median path mm", 1.0, False, ""),
-        ("median time <= RRTConnect+cut's (pipelines)", "ASDTRRT", "RRTConnect+cut",
-         "median time s", 1.0, False, " s"),
-        ("raw search: median path <= 0.8 x RRTConnect's (raw paths)", "ASDTRRT-raw",
-         "RRTConnect", "median path mm", 0.8, False, ""),
-        ("median path <= RRT* given the same time", "ASDTRRT", SAME_TIME, "median path mm",
-         1.0, False, ""),
-        ("adaptive step: fewer nodes than fixed step", "ASDTRRT", "ASDTRRT-fixedStep",
-         "median nodes", 1.0, True, ""),
-        ("adaptive step: less time than fixed step", "ASDTRRT", "ASDTRRT-fixedStep",
-         "median time s", 1.0, True, " s"),
-        ("AS-DTRRT: less time than the paper's D-RRT (DTRRT)", "ASDTRRT", "DTRRT",
-         "median time s", 1.0, True, " s"),
-        ("AS-DTRRT: shorter path than the paper's D-RRT (DTRRT)", "ASDTRRT", "DTRRT",
-         "median path mm", 1.0, True, ""),
-    )
-    for target, mine, peer, key, factor, strict, unit in table:
-        checks.append(na(target, (mine, peer))
-                      or compare(target, mine, peer, key, factor, strict, unit))
-    return checks
+    first = Verdict("AS-DTRRT succeeds in every run", *(
+        ("ASDTRRT not run", None) if a is None
+        else (f"{a['successes']}/{a['runs']}", a["successes"] == a["runs"])))
+
+    def median(planner: str, column: str) -> float | None:
+        return r[planner][column] if planner in r else None
+
+    def measured(t: Target, mine: float, peer: float) -> str:
+        return f"{mine:.4g}{t.unit} / {peer:.4g}{t.unit} = {ratio(mine, peer):.3f}"
+
+    return [first, *check_targets(PLANE2D_TARGETS, median, measured, missing_join=", ")]
 
 
-def _verdict(check: Check) -> str:
-    return "N/A" if check.passed is None else ("PASS" if check.passed else "MISS")
-
-
-def write_targets(out: Path, checks: list[Check], command: str) -> list[str]:
+def write_targets(out: Path, verdicts: list[Verdict], command: str) -> list[str]:
     """``targets.md``; returns one ``PASS/MISS/N/A  target: measured`` line per check."""
     lines = [f"Command: `{command}`", "",
              "Targets (fixed in advance, never tuned) as ratios from this one run "
              "(medians over successful runs; paths compared like with like: pipelines with "
              "pipelines, raw paths with raw paths).", "",
              "| Target | Measured | Result |", "|---|---|---|"]
-    lines += [f"| {c.target} | {c.measured} | {_verdict(c)} |" for c in checks]
+    lines += [f"| {v.text} | {v.measured} | {v.status} |" for v in verdicts]
     (out / "targets.md").write_text("\n".join(lines) + "\n")
-    return [f"{_verdict(c)}  {c.target}: {c.measured}" for c in checks]
+    return [v.line for v in verdicts]
 
 
 # -- the trees ----------------------------------------------------------------------------

@@ -29,7 +29,8 @@ from asdtrrt_ompl.bench.equal_time import run_equal_time
 from asdtrrt_ompl.bench.plots import make_plots
 from asdtrrt_ompl.bench.runner import replay_run
 from asdtrrt_ompl.bench.spec import ExperimentSource, ProtocolDefaults, RunProtocol
-from asdtrrt_ompl.bench.summary import check_targets, planner_summary
+from asdtrrt_ompl.bench.summary import planner_summary
+from asdtrrt_ompl.bench.targets import target_lines
 from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
@@ -428,7 +429,7 @@ def test_summary_tables_and_targets():
                          "time": time_s + 0.01 * k, "solution_length": 1.0,
                          "ee_path_length_mm": path + k})
     df = pd.DataFrame(rows)
-    lines = check_targets(df)
+    lines = target_lines(df)
     assert any(line.strip().startswith("MISS") and "0.8 x RRTstar" in line for line in lines)
     assert any(line.strip().startswith("PASS") and "0.6 x RRTConnect " in line
                for line in lines)

@@ -4,12 +4,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from asdtrrt_ompl.bench.summary import (
-    check_targets,
-    is_pipeline,
-    planner_summary,
-    summary_markdown,
-)
+from asdtrrt_ompl.bench.summary import is_pipeline, planner_summary, summary_markdown
+from asdtrrt_ompl.bench.targets import target_lines
 
 
 def runs(experiment: str, planners: dict[str, tuple[float, float]], n: int = 3) -> pd.DataFrame:
@@ -49,7 +45,7 @@ def test_every_target_is_reported_met_missed_or_not_applicable():
                                    "RRTConnect+cut": (0.35, 2010.0), "RRTstar": (1.0, 5000.0)}),
         runs("roadway-approach", {"ASDTRRT": (0.2, 3000.0), "RRTConnect": (0.1, 5000.0)}),
     ])
-    lines = check_targets(df)
+    lines = target_lines(df)
     text = "\n".join(lines)
     assert "PASS  ASDTRRT median time <= 0.6 x RRTConnect " in text       # 0.29 <= 0.306
     assert "PASS  ASDTRRT median time <= 0.25 x RRTConnect+simplify" in text

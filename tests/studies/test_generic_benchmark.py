@@ -12,12 +12,12 @@ import pandas as pd
 import pytest
 
 from asdtrrt_ompl.studies.generic_report import (
-    check_targets,
     family_of,
     guidance_findings,
     guidance_rows,
     stats,
     summary_markdown,
+    world_targets,
 )
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -42,7 +42,7 @@ def test_targets_follow_the_medians_world_by_world():
         ("plane2d", "ASDTRRT", 0.02, 120.0, 0), ("plane2d", "RRTConnect", 0.01, 150.0, 0),
     ])
     table = stats(runs)
-    lines = check_targets(table, ["circles2d-w0", "boxes4d-w0", "plane2d"])
+    lines = [v.line for v in world_targets(table, ["circles2d-w0", "boxes4d-w0", "plane2d"])]
     time, path, clipping, own, moonshot = lines
     assert time.startswith("MISS") and "boxes4d-w0 1.20" in time and "circles" not in \
         time.split(";")[1]
@@ -61,7 +61,7 @@ def test_targets_follow_the_medians_world_by_world():
 def test_a_target_passes_only_when_every_world_meets_it():
     runs = runs_frame([("w-w0", "ASDTRRT", 0.5, 0.8, 0),
                        ("w-w0", "RRTConnect+simplify", 1.0, 1.0, 0)])
-    time, path, clipping, own, moonshot = check_targets(stats(runs), ["w-w0"])
+    time, path, clipping, own, moonshot = (v.line for v in world_targets(stats(runs), ["w-w0"]))
     assert time.startswith("PASS") and path.startswith("PASS")
     assert clipping.startswith("PASS") and own.startswith("N/A") and moonshot.startswith("N/A")
 

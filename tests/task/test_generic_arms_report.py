@@ -18,15 +18,15 @@ from asdtrrt_ompl.bench import (
     ExperimentSource,
     RunProtocol,
     build_database,
+    ratio,
     read_runs,
     run_campaign,
     select_planners,
 )
 from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 from asdtrrt_ompl.studies.generic_arms_report import (
+    arm_targets,
     check_rows,
-    check_targets,
-    ratio,
     stats,
     summary_markdown,
 )
@@ -64,7 +64,7 @@ def test_targets_pass_when_every_arm_scene_meets_them():
         ("ur5-table-q0-isvalid", "RRTConnect", EXACT, 0.4, 20.0, 0, 200),
         ("ur5-table-q0-clearance", "ASDTRRT", EXACT, 1.0, 8.0, 0, 100),
     ])
-    lines = check_targets(runs)
+    lines = [v.line for v in arm_targets(runs)]
     assert [line.split()[0] for line in lines] == ["PASS"] * 6
     assert "ur5-table 0.600" in lines[0] and "ur5-table 0.800" in lines[1]
     assert "0 of 2 paths clipped" in lines[2] and "1 of 1 runs solved" in lines[3]
@@ -82,7 +82,7 @@ def test_a_miss_names_its_numbers_and_a_missing_ratio_is_a_dash():
         ("panda-cage-q0-clearance", "ASDTRRT", TIMEOUT, 5.0, None, None, 100),
         ("panda-cage-q1-clearance", "ASDTRRT", EXACT, 2.0, 5.0, 0, 100),
     ])
-    time, path, clipping, solved, slower, moonshot = check_targets(runs)
+    time, path, clipping, solved, slower, moonshot = (v.line for v in arm_targets(runs))
     assert time.startswith("MISS") and "panda-cage —" in time and "ur5-table 0.900" in time
     assert path.startswith("MISS") and "ur5-table 0.950" in path
     assert clipping.startswith("MISS") and "1 of 2 paths clipped" in clipping
@@ -127,7 +127,7 @@ def test_a_tiny_campaign_on_the_hand_written_arm_reports_from_its_database(tmp_p
         assert runs[column].notna().all(), column
     clearance = runs[runs["experiment"] == names[1]]
     assert clearance["checker_clearance_calls"].notna().all()
-    lines = check_targets(runs)
+    lines = [v.line for v in arm_targets(runs)]
     assert len(lines) == 6 and all(line.split()[0] in ("PASS", "MISS") for line in lines)
     table = stats(runs)
     assert ("toy", "table", "isvalid", "ASDTRRT") in table
