@@ -61,6 +61,11 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("duration_s", "s", "the retimed trajectory's duration"),
     Quantity("ee_path_length_mm", "mm", "the end-effector (tool centre point) path length"),
     # --- benchmark runs and studies ---
+    Quantity("quintic_duration_s", "s",
+             "the duration of the same joint path retimed by quintic segments (a whole-task "
+             "trial)"),
+    Quantity("quintic_ee_path_length_mm", "mm",
+             "the end-effector path length of the quintic retiming (a whole-task trial)"),
 )
 
 OLD_NAMES: dict[str, str] = {
@@ -71,6 +76,8 @@ OLD_NAMES: dict[str, str] = {
     "ee_path_mm": "ee_path_length_mm",
     "tcp_length_mm": "ee_path_length_mm",
     # --- benchmark runs and studies ---
+    "quintic_operation_time": "quintic_duration_s",
+    "quintic_ee_path_mm": "quintic_ee_path_length_mm",
 }
 
 

@@ -33,6 +33,7 @@ from asdtrrt_ompl.bench import (
     markdown_table,
     write_csv,
 )
+from asdtrrt_ompl.names import current_name
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.studies.tables import number_text
 from asdtrrt_ompl.studies.whole_task import failure_table, run_trials, task_planners
@@ -53,10 +54,11 @@ def family_trials(scene_paths: list[tuple[str, str]], configs, trials: int, seed
 def scene_summary(table: pd.DataFrame) -> tuple[str, pd.DataFrame]:
     """The Markdown of the family's whole task and its per-planner rows (module
     docstring)."""
+    table = table.rename(columns=current_name)
     scenes = sorted(set(table["scene"]))
     per_scene = (table.groupby(["planner", "scene"])
-                 .agg(done=("success", "any"), time=("operation_time", "median"),
-                      path=("ee_path_mm", "median"))
+                 .agg(done=("success", "any"), time=("duration_s", "median"),
+                      path=("ee_path_length_mm", "median"))
                  .reset_index())
     rows = []
     for planner, group in per_scene.groupby("planner", sort=True):

@@ -39,6 +39,7 @@ from asdtrrt_ompl.bench import (
     run_isolated,
     write_csv,
 )
+from asdtrrt_ompl.names import current_name
 from asdtrrt_ompl.planners.seeding import derive_seed
 
 #: The manifest entry holding the next trial index of a campaign.
@@ -103,8 +104,8 @@ def trial_row(problem, config, trial: int, seed: int, time_limit: float) -> dict
     success = bool(result.success)
     return {
         "planner": config.display_name, "trial": trial, "seed": seed, "success": success,
-        "operation_time": float(result.operation_time) if success else math.nan,
-        "ee_path_mm": float(result.ee_path_length_mm) if success else math.nan,
+        "duration_s": float(result.operation_time) if success else math.nan,
+        "ee_path_length_mm": float(result.ee_path_length_mm) if success else math.nan,
         **_quintic(result, success),
         "planning_time": float(result.planning_time),
         "failure_stage": "" if success else _stage(result.failed_segment),
@@ -121,8 +122,8 @@ def _stage(failed: str) -> str:
 
 def _lost_row(config, trial: int, seed: int, ended: Isolated) -> dict:
     return {"planner": config.display_name, "trial": trial, "seed": seed, "success": False,
-            "operation_time": math.nan, "ee_path_mm": math.nan,
-            "quintic_operation_time": math.nan, "quintic_ee_path_mm": math.nan,
+            "duration_s": math.nan, "ee_path_length_mm": math.nan,
+            "quintic_duration_s": math.nan, "quintic_ee_path_length_mm": math.nan,
             "planning_time": math.nan, "failure_stage": "worker process",
             "failure_status": ended.ended, "failure": ended.reason}
 
@@ -132,8 +133,8 @@ def run_whole_task(problem_path: str, configs, trials: int, seed: int, time_limi
                    report: Callable[[str], None] | None = None,
                    first_trial: int = 0, clearance: float | None = None,
                    robot_urdf: str | None = None, workers: int = 1) -> pd.DataFrame:
-    """One row per planner and trial: planner, trial, seed, success, operation_time [s] and
-    ee_path_mm with TOPP-RA, quintic_operation_time [s] and quintic_ee_path_mm (the paper's
+    """One row per planner and trial: planner, trial, seed, success, duration_s and
+    ee_path_length_mm with TOPP-RA, quintic_duration_s and quintic_ee_path_length_mm (the paper's
     retiming, eqs (19)-(20), of the same joint path), planning_time [s], and for a failure
     its stage (``failure_stage``: the segment, ``retiming``, ``re-check`` or ``worker
     process``), the planner's status (``failure_status``) and the message (``failure``).
@@ -234,8 +235,8 @@ def failure_table(results: pd.DataFrame) -> str:
 def _quintic(result, success: bool) -> dict[str, float]:
     """The quintic retiming of the trial's path (``run_task`` computes it beside TOPP-RA)."""
     alt = result.plan.alternative if (success and result.plan is not None) else {}
-    return {"quintic_operation_time": float(alt.get("duration_s", math.nan)),
-            "quintic_ee_path_mm": float(alt.get("ee_path_length_mm", math.nan))}
+    return {"quintic_duration_s": float(alt.get("duration_s", math.nan)),
+            "quintic_ee_path_length_mm": float(alt.get("ee_path_length_mm", math.nan))}
 
 
 def task_planners(configs) -> list:
@@ -258,21 +259,23 @@ PAPER_TABLE3_CHANGE = {"RRTstar": ("RRT*", -20.22, -21.17), "DTRRT": ("D-RRT", -
                        "AORRTC": ("Bi-RRT*", -4.69, -6.85)}
 
 #: Retimings of the whole-task table: (title, time column, path column).
-TASK_RETIMINGS = (("TOPP-RA (time-optimal under the joint limits)", "operation_time",
-                   "ee_path_mm"),
+TASK_RETIMINGS = (("TOPP-RA (time-optimal under the joint limits)", "duration_s",
+                   "ee_path_length_mm"),
                   ("quintic segments, the paper's retiming (eqs (19)-(20)), same joint path",
-                   "quintic_operation_time", "quintic_ee_path_mm"))
+                   "quintic_duration_s", "quintic_ee_path_length_mm"))
 
 
 def task_table(results: pd.DataFrame) -> str:
     """Markdown in the paper's Table 3 layout from whole-task results, one table per retiming.
 
     ``results`` has one row per planner and trial: ``planner``, ``success`` (bool),
-    ``operation_time`` [s] and ``ee_path_mm`` (TOPP-RA) and, where present,
-    ``quintic_operation_time`` and ``quintic_ee_path_mm``.  μ ± σ are over successful trials;
+    ``duration_s`` and ``ee_path_length_mm`` (TOPP-RA) and, where present,
+    ``quintic_duration_s`` and ``quintic_ee_path_length_mm`` (or their old names,
+    :data:`asdtrrt_ompl.names.OLD_NAMES`).  μ ± σ are over successful trials;
     below each table, AS-DTRRT's change against each peer, ``(ours − peer) / peer`` in
     percent, beside the paper's Table 3 change against the baseline the peer stands in for.
     """
+    results = results.rename(columns=current_name)
     parts = []
     for title, time_col, path_col in TASK_RETIMINGS:
         if time_col not in results or results[time_col].isna().all():
@@ -360,7 +363,7 @@ class WholeTask(FollowUp):
         first = int(done.meta.get(TRIALS_KEY, 0))
         previous = None
         if first and (outputs.root / TASK_RUNS).is_file():
-            previous = pd.read_csv(outputs.root / TASK_RUNS)
+            previous = pd.read_csv(outputs.root / TASK_RUNS).rename(columns=current_name)
         # As many trials as the campaign has runs per planner, at most the problem's
         # benchmark.task_trials: a resumed campaign that filled a stopped part's runs
         # catches up on that part's trials too.

@@ -49,7 +49,7 @@ def test_family_benchmark_smoke(tmp_path):
     assert list(task["scene"]) == ["roadway-family-01"] * 2
     assert sorted(task["planner"]) == ["ASDTRRT", "RRTConnect"]
     assert task["success"].astype(bool).all(), task.to_dict("records")
-    assert (task["operation_time"] > 0).all() and (task["ee_path_mm"] > 0).all()
+    assert (task["duration_s"] > 0).all() and (task["ee_path_length_mm"] > 0).all()
     section = text[text.index("## The whole task over the scenes"):]
     assert "| ASDTRRT | 1/1 |" in section and "| RRTConnect | 1/1 |" in section
     assert "| RRTConnect | operation time | 1 |" in section

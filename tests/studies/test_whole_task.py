@@ -18,15 +18,24 @@ from asdtrrt_ompl.studies.whole_task import (
 )
 
 
-def test_task_table_counts_successes_and_compares_with_the_peers():
-    table = task_table(pd.DataFrame({
+def _trials(time: str, path: str) -> pd.DataFrame:
+    return pd.DataFrame({
         "planner": ["ASDTRRT", "ASDTRRT", "RRTstar", "RRTstar"],
         "success": [True, True, True, False],
-        "operation_time": [10.0, 12.0, 20.0, math.nan],
-        "ee_path_mm": [800.0, 1000.0, 1000.0, math.nan]}))
+        time: [10.0, 12.0, 20.0, math.nan],
+        path: [800.0, 1000.0, 1000.0, math.nan]})
+
+
+def test_task_table_counts_successes_and_compares_with_the_peers():
+    table = task_table(_trials("duration_s", "ee_path_length_mm"))
     assert "2/2" in table and "1/2" in table
     assert "-45.00 %" in table and "-10.00 %" in table  # (11-20)/20 and (900-1000)/1000
     assert "RRT*: -20.22 % / -21.17 %" in table  # the paper's change beside ours
+
+
+def test_task_table_reads_the_old_column_names_of_committed_results():
+    assert task_table(_trials("operation_time", "ee_path_mm")) == \
+        task_table(_trials("duration_s", "ee_path_length_mm"))
 
 
 def test_task_planners_leave_out_rows_that_would_repeat():
