@@ -7,7 +7,7 @@
     python benchmark/adaptive_step.py --trend DB [--experiment NAME] [--planners A,B,...]
                                       --out DIR [--force]
 
-The study (:mod:`asdtrrt_ompl.studies.adaptive_study`): AS-DTRRT with APF guidance and the
+The study (:mod:`asdtrrt_ompl.studies.adaptive_step.variants`): AS-DTRRT with APF guidance and the
 shrink-retry on, under five step settings — fixed S0; eq (12) as printed and in the prose's
 form, each with the query-scaled alpha and with the paper's literal alpha (0.8 per mm,
 converted to the state units) — each with the raw path and with the corner cutting
@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 import shlex
 import sys
 from pathlib import Path
@@ -94,68 +93,20 @@ def _run(args, command: str) -> int:
     return _study(args, command) if args.trend is None else _trend(args, command)
 
 
-def _outputs(args, layout):
-    from asdtrrt_ompl.outputs.safe_dir import OutputDir
-
-    return OutputDir(args.out, PROG, layout, mode="force" if args.force else "new",
-                     hint="give a new or empty directory, or --force to replace this "
-                     "tool's own outputs there")
-
-
 def _study(args, command: str) -> int:
-    from asdtrrt_ompl.bench import StopSignal, quiet_ompl
-    from asdtrrt_ompl.studies.adaptive_run import LAYOUT, StudyRequest, resolve, run_study
+    from asdtrrt_ompl.studies.adaptive_step.run import StudyRequest, run_in
 
-    problem = Path(args.problem)
-    if not problem.is_file():
-        raise UsageError(f"--problem {problem}: file not found")
-    req = StudyRequest(problem=problem, experiment=args.experiment, runs=args.runs,
+    req = StudyRequest(problem=Path(args.problem), experiment=args.experiment, runs=args.runs,
                        time_limit=args.time, seed=args.seed, jobs=args.jobs,
                        fig_run=args.fig_run, command=command)
-    plan = resolve(req)
-    outputs = _outputs(args, LAYOUT).check()
-    quiet_ompl()
-    outputs.open({"command": command})
-    with StopSignal() as stop:
-        status = run_study(req, plan, outputs, stop)
-    outputs.set_status("stopped" if stop.flag.is_set() else "complete")
-    return status
+    return run_in(req, Path(args.out), args.force, PROG)
 
 
 def _trend(args, command: str) -> int:
-    from asdtrrt_ompl.outputs.safe_dir import Layout
-    from asdtrrt_ompl.studies.trend_plot import experiments_in, trend_chart
+    from asdtrrt_ompl.studies.trend.run import draw_trends
 
-    db = Path(args.trend)
-    if not db.is_file():
-        raise UsageError(f"--trend {db}: file not found")
-    try:
-        names = experiments_in(db)
-    except Exception as exc:  # noqa: BLE001 - any unreadable database is one line
-        raise UsageError(f"--trend {db}: not a benchmark database ({type(exc).__name__}: "
-                         f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
-    if args.experiment is not None:
-        if args.experiment not in names:
-            raise UsageError(f"--experiment {args.experiment}: not in {db} (it holds: "
-                             f"{', '.join(names) or 'none'})")
-        names = [args.experiment]
-    planners = [p.strip() for p in args.planners.split(",") if p.strip()] \
-        if args.planners else None
-    files = {n: f"trend_{re.sub(r'[^A-Za-z0-9_.-]+', '_', n)}.png" for n in names}
-    outputs = _outputs(args, Layout(files=("command.txt", *files.values()))).check()
-    outputs.open({"command": command})
-    outputs.write_text("command.txt", command + "\n")
-    for name, file in files.items():
-        try:
-            path = trend_chart(db, name, outputs.claim(file), planners,
-                               title=f"{name}: time, path and successes across the planners "
-                               f"(mean ± std over successful runs; open circle: median)\n"
-                               f"{command}")
-        except ValueError as exc:
-            raise UsageError(str(exc)) from None
-        print(f"wrote {path}", file=sys.stderr)
-    outputs.set_status("complete")
-    return 0
+    return draw_trends(Path(args.trend), args.experiment, args.planners, Path(args.out),
+                       args.force, PROG, command)
 
 
 if __name__ == "__main__":

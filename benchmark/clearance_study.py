@@ -5,7 +5,7 @@
         [--clearance 0,25,50,100] [--planners A,B,...] [--experiment NAME[,NAME]]
         [--runs N] [--time T] [--seed S] [--jobs J] --out DIR [--force]
 
-One benchmark campaign per clearance ε [mm] (:mod:`asdtrrt_ompl.studies.clearance_study`):
+One benchmark campaign per clearance ε [mm] (:mod:`asdtrrt_ompl.studies.clearance.run`):
 every planner (default: ASDTRRT, RRTConnect, RRTConnect+simplify, RRTConnect+cut,
 BiTRRT+simplify, RRTstar) on the roadway experiments (default: ``roadway-transport``;
 ``--experiment all`` for every one) under the same protocol and seeds, keeping ε.  Writes
@@ -20,21 +20,19 @@ lines cannot keep is refused before any run.
 from __future__ import annotations
 
 import argparse
-import math
 import shlex
 import sys
 from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.cli.harness import EVERY_ERROR, guarded, leave_after
-from asdtrrt_ompl.errors import UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
 PROG = "benchmark/clearance_study.py"
 
 
 def parse_args(argv=None):
-    from asdtrrt_ompl.studies.clearance_study import DEFAULT_CLEARANCES, MAIN_PLANNERS
+    from asdtrrt_ompl.studies.clearance.study import DEFAULT_CLEARANCES, MAIN_PLANNERS
 
     ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0])
     ap.add_argument("--problem", default=str(ROOT / "problems" / "roadway.yaml"))
@@ -57,22 +55,6 @@ def parse_args(argv=None):
     return ap.parse_args(argv)
 
 
-def _clearances(text: str) -> tuple[float, ...]:
-    values = []
-    for part in (p.strip() for p in text.split(",")):
-        try:
-            value = float(part)
-        except ValueError:
-            raise UsageError(f"--clearance: expected comma-separated numbers of mm, got "
-                             f"{part!r}") from None
-        if not (math.isfinite(value) and value >= 0):
-            raise UsageError(f"--clearance: {part} is not a clearance (0 or more mm)")
-        values.append(value)
-    if len(set(values)) != len(values):
-        raise UsageError(f"--clearance lists a clearance twice: {text}")
-    return tuple(sorted(values))
-
-
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
@@ -81,41 +63,12 @@ def main(argv=None) -> int:
 
 
 def _study(args, command: str) -> int:
-    from asdtrrt_ompl.bench import StopSignal, quiet_ompl
-    from asdtrrt_ompl.outputs.safe_dir import OutputDir
-    from asdtrrt_ompl.studies.clearance_study import (
-        ClearanceStudy,
-        layout,
-        run_clearance_study,
-    )
+    from asdtrrt_ompl.studies.clearance.run import run_in
+    from asdtrrt_ompl.studies.clearance.study import study_from_flags
 
-    problem = Path(args.problem)
-    if not problem.is_file():
-        raise UsageError(f"--problem {problem}: file not found")
-    for flag, value, low in (("--runs", args.runs, 1), ("--jobs", args.jobs, 1),
-                             ("--seed", args.seed, 0)):
-        if value is not None and value < low:
-            raise UsageError(f"{flag} must be at least {low}, got {value}")
-    if args.time is not None and not (0 < args.time < math.inf):
-        raise UsageError(f"--time must be a positive finite number, got {args.time}")
-    clearances = _clearances(args.clearance)
-    experiments = () if args.experiment == "all" else tuple(
-        e.strip() for e in args.experiment.split(",") if e.strip())
-    study = ClearanceStudy(problem=problem, clearances=clearances,
-                           planners=tuple(p.strip() for p in args.planners.split(",")
-                                          if p.strip()),
-                           experiments=experiments, runs=args.runs, time_limit=args.time,
-                           seed=args.seed, jobs=args.jobs, command=command)
-    outputs = OutputDir(args.out, PROG, layout(clearances),
-                        mode="force" if args.force else "new",
-                        hint="give a new or empty directory, or --force to replace this "
-                        "tool's own outputs there").check()
-    quiet_ompl()
-    outputs.open({"command": command})
-    with StopSignal() as stop:
-        status = run_clearance_study(study, outputs, stop)
-    outputs.set_status("stopped" if stop.flag.is_set() else "complete")
-    return status
+    study = study_from_flags(args.problem, args.clearance, args.planners, args.experiment,
+                             args.runs, args.time, args.seed, args.jobs, command)
+    return run_in(study, Path(args.out), args.force)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,6 @@ after the trials in progress and writes what finished.
 from __future__ import annotations
 
 import argparse
-import io
 import os
 import shlex
 import sys
@@ -40,41 +39,14 @@ def main(argv=None) -> int:
 
 
 def _task(args, argv) -> int:
-    from asdtrrt_ompl.bench import SCENES, StopSignal, select_planners
-    from asdtrrt_ompl.bench.spec import protocol_from_record
-    from asdtrrt_ompl.errors import UsageError
-    from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir, read_manifest
-    from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
-    from asdtrrt_ompl.studies.family_task import FAMILY_TASK_RUNS, family_whole_task
-    from asdtrrt_ompl.task.family import INDEX
+    from asdtrrt_ompl.studies.family.task import task_again
 
-    root = Path(args.campaign)
     say = (lambda line: None) if args.quiet else (
         lambda line: print(f"family_task.py: {line}", file=sys.stderr))
-    index = root / SCENES / INDEX
-    manifest = read_manifest(root)
-    if not index.is_file() or manifest is None or "planners" not in manifest.get("meta", {}):
-        raise UsageError(f"{root}: not a family campaign's directory (no {SCENES}/{INDEX} "
-                         "or no campaign manifest)")
-    meta = manifest["meta"]
-    protocol = protocol_from_record(meta, 1)
-    configs = select_planners(load_planner_configs(default_planner_dir()),
-                              ",".join(p["display_name"] for p in meta["planners"]))
-    outputs = OutputDir(args.out, "family_task.py", Layout(exclusive=True), "new").check()
-    outputs.open()
-    outputs.write_text("command.txt", "python benchmark/family_task.py "
-                       + shlex.join(sys.argv[1:] if argv is None else argv) + "\n")
-    with StopSignal() as stop:
-        table, text = family_whole_task(root, configs, args.trials, protocol.seed,
-                                        protocol.time_limit, protocol.clearance,
-                                        args.jobs, stop.flag.is_set, say)
-    if len(table):
-        buffer = io.StringIO()
-        table.to_csv(buffer, index=False)
-        outputs.write_text(FAMILY_TASK_RUNS, buffer.getvalue())
-    outputs.write_text("family_task.md", text or "(no whole-task trial finished)\n")
-    outputs.set_status("stopped" if stop.flag.is_set() else "complete")
-    print(text)
+    command = "python benchmark/family_task.py " + shlex.join(sys.argv[1:] if argv is None
+                                                               else argv)
+    print(task_again(Path(args.campaign), Path(args.out), args.trials, args.jobs, say,
+                     command))
     return 0
 
 

@@ -36,8 +36,6 @@ from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.cli.harness import leave_after
 
 ROOT = Path(__file__).resolve().parents[1]
-PEERS = ("ASDTRRT", "RRTConnect", "RRTConnect+simplify", "BiTRRT+simplify", "RRTstar")
-LAYOUT_FILES = ("summary.md", "benchmark.db", "command.txt")
 
 
 def parse_args(argv):
@@ -67,108 +65,19 @@ def parse_args(argv):
 def main(argv=None) -> int:
     from asdtrrt_ompl.cli.harness import run_stoppable
     from asdtrrt_ompl.errors import UsageError
+    from asdtrrt_ompl.studies.generic.run import GenericRequest, run_generic
 
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
-    return run_stoppable(lambda stop: _run(args, argv, stop), "generic.py", (UsageError,))
-
-
-def _parts(args, worlds) -> list[tuple]:
-    """``(experiment source, experiment names, planners)`` of each campaign to run: the
-    random worlds with the unguided twin, the project's own queries without it."""
-    from asdtrrt_ompl.bench import ExperimentSource, check_experiments, select_planners
-    from asdtrrt_ompl.planners.configs import (
-        PlannerConfig,
-        default_planner_dir,
-        load_planner_configs,
-    )
-    from asdtrrt_ompl.studies.generic_report import UNGUIDED
-    from asdtrrt_ompl.task.generic_worlds import load_generic, loader_argument
-
-    peers = tuple(select_planners(load_planner_configs(default_planner_dir()), PEERS))
-    # paired with AS-DTRRT run by run: the same seeds, so the rows differ by the guidance
-    unguided = PlannerConfig(UNGUIDED, "ASDTRRT", (("auto_environment", False),),
-                             source="benchmark/generic.py", seed_group="ASDTRRT")
-    loader = "asdtrrt_ompl.task.generic_worlds:load_generic"
-    own = loader_argument(
-        args.seed, {}, plane2d=None if args.no_plane2d else str(ROOT / "problems" /
-                                                                 "plane2d.yaml"),
-        roadway=None if args.no_approach else str(ROOT / "problems" / "roadway.yaml"))
-    parts = []
-    for argument, planners in ((loader_argument(args.seed, worlds) if worlds else None,
-                                (*peers[:1], unguided, *peers[1:])), (own, peers)):
-        experiments = load_generic(argument)[1] if argument else []
-        if experiments:
-            check_experiments(experiments)  # a query that cannot be set up: before any file
-            parts.append((ExperimentSource(loader, argument),
-                          tuple(e.name for e in experiments), planners))
-    return parts
-
-
-def _run(args, argv, stop) -> int:
-    from asdtrrt_ompl.bench import quiet_ompl
-    from asdtrrt_ompl.errors import AsdtrrtError, UsageError
-    from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
-    from asdtrrt_ompl.task.generic_worlds import parse_world_counts
-
-    worlds = parse_world_counts(args.worlds)
-    if not worlds and args.no_plane2d and args.no_approach:
-        raise UsageError("nothing to run: no worlds, --no-plane2d and --no-approach")
-    out = Path(args.out) if args.out else ROOT / "results" / "generic"
-    outputs = OutputDir(out, "generic.py", Layout(files=LAYOUT_FILES, dirs=("logs",)),
-                        "force" if args.force or not args.out else "new",
-                        hint="give a new or empty directory, or --force to replace this "
-                        "script's earlier outputs there").check()
-    quiet_ompl()
-    parts = _parts(args, worlds)
-    outputs.open()
-    try:
-        print(f"generic.py: writing into {out}/", file=sys.stderr)
-        command = "python benchmark/generic.py " + shlex.join(argv)
-        outputs.write_text("command.txt", command + "\n")
-        return _campaigns(args, parts, outputs, command, stop)
-    except AsdtrrtError:
-        logs = out / "logs"
-        if not (logs.is_dir() and any(p.stat().st_size for p in logs.glob("*.log"))):
-            outputs.rollback()  # bad input found late: leave nothing behind
-        raise
-    finally:
-        if outputs.locked:
-            outputs.set_status("stopped" if stop.flag.is_set() else "complete")
-
-
-def _campaigns(args, parts, outputs, command, stop) -> int:
-    from asdtrrt_ompl.bench import Campaign, RunProtocol, build_database, read_runs, run_campaign
-    from asdtrrt_ompl.studies.generic_report import summary_markdown
-
-    protocol = RunProtocol(runs=args.runs, time_limit=args.time, max_iterations=0,
-                           seed=args.seed)
-    logs = []
-    for source, names, planners in parts:
-        if stop.flag.is_set():
-            break
-        result = run_campaign(Campaign(source=source, experiments=names, planners=planners,
-                                       protocol=protocol, out_dir=str(outputs.root),
-                                       jobs=args.jobs),
-                              show_progress=True, stop=stop, outputs=outputs)
-        logs += result.log_files
-    if not logs:
-        print("generic.py: no run finished; nothing written", file=sys.stderr)
-        return stop.exit_status() if stop.flag.is_set() else 1
-    with stop.deferred():
-        db = build_database(outputs.claim("benchmark.db"), logs, claim=outputs.claim)
-    note = (f"{args.runs} runs per planner and world, {args.time:g} s limit per run, "
-            f"{args.jobs} worker process(es) on this machine; campaign and world seed "
-            f"{args.seed} (every run's seed derived from it); every planner to its first "
-            "solution; random worlds with every planner's defaults (OMPL's discrete motion "
-            "validator, a Python checker whose clearance() is a signed distance), the 2-D map "
-            "and the approach with their experiments' parameters. Ratios are of medians."
-            + (" STOPPED EARLY: only finished runs are counted." if stop.flag.is_set()
-               else ""))
-    text = summary_markdown(read_runs(db), command, note)
-    outputs.write_text("summary.md", text)
-    print(text)
-    return stop.exit_status() if stop.flag.is_set() else 0
+    req = GenericRequest(
+        seed=args.seed, runs=args.runs, time_limit=args.time, jobs=args.jobs,
+        worlds=args.worlds,
+        plane2d=None if args.no_plane2d else str(ROOT / "problems" / "plane2d.yaml"),
+        roadway=None if args.no_approach else str(ROOT / "problems" / "roadway.yaml"),
+        out=Path(args.out) if args.out else ROOT / "results" / "generic",
+        force=args.force or not args.out,
+        command="python benchmark/generic.py " + shlex.join(argv))
+    return run_stoppable(lambda stop: run_generic(req, stop), "generic.py", (UsageError,))
 
 
 if __name__ == "__main__":

@@ -40,13 +40,12 @@ from pathlib import Path
 
 from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.cli.harness import leave_after
-from asdtrrt_ompl.errors import UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def parse_args(argv=None):
-    from asdtrrt_ompl.studies.plane2d_report import TABLE2_PLANNERS
+    from asdtrrt_ompl.studies.plane2d.report import TABLE2_PLANNERS
 
     ap = argparse.ArgumentParser(prog="benchmark/plane2d.py",
                                  description=__doc__.splitlines()[0])
@@ -69,138 +68,17 @@ def parse_args(argv=None):
 
 def main(argv=None) -> int:
     from asdtrrt_ompl.cli.harness import BAD_INPUT, run_stoppable
+    from asdtrrt_ompl.studies.plane2d.run import Plane2DRequest, run_plane2d
 
     argv = sys.argv[1:] if argv is None else argv
     args = parse_args(argv)
-    return run_stoppable(lambda stop: _run(args, argv, stop), "plane2d.py", BAD_INPUT)
-
-
-def _run(args, argv, stop) -> int:
-    from dataclasses import replace
-
-    from asdtrrt_ompl.bench import (
-        Campaign,
-        ExperimentSource,
-        check_experiments,
-        load_experiments,
-        problem_kind,
-        quiet_ompl,
-        select_planners,
-    )
-    from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError
-    from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
-    from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
-    from asdtrrt_ompl.problem.plane2d import load_plane2d
-
-    problem_path = Path(args.problem)
-    if not problem_path.is_file():
-        raise UsageError(f"{problem_path}: file not found")
-    try:
-        if problem_kind(problem_path) != "plane2d":
-            raise UsageError(f"{problem_path}: not a 2-D map (benchmark/run.py runs the others)")
-        defaults, (experiment,) = load_experiments(problem_path)
-        problem = load_plane2d(problem_path)
-        packaged = load_planner_configs(default_planner_dir())
-        configs = select_planners(packaged, args.planners)
-    except (ProblemError, PlannerError) as exc:
-        raise UsageError(str(exc).splitlines()[0]) from None
-    names = [c.display_name for c in configs]
-    protocol = replace(defaults.protocol, runs=args.runs or defaults.protocol.runs,
-                       time_limit=args.time or defaults.protocol.time_limit, seed=args.seed)
-    out = Path(args.out) if args.out else ROOT / "results" / "plane2d"
-    layout = Layout(files=LAYOUT_FILES, dirs=("logs",))
-    outputs = OutputDir(out, "plane2d.py", layout, "force" if args.force or not args.out
-                        else "new", hint="give a new or empty directory, or --force to "
-                        "replace this script's earlier outputs there").check()
-    check_experiments([experiment])  # a query that cannot be set up: before any file
-    outputs.open()
-    try:
-        print(f"plane2d.py: writing into {out}/", file=sys.stderr)
-        command = "python benchmark/plane2d.py " + shlex.join(argv)
-        outputs.write_text("command.txt", command + "\n")
-        outputs.claim_all(["table.md", "table.csv", "targets.md", "trees.png"])
-        quiet_ompl()
-        base = Campaign(source=ExperimentSource(argument=str(problem_path.resolve())),
-                        experiments=(experiment.name,), planners=tuple(configs),
-                        protocol=protocol, out_dir=str(out))
-        return _campaign(outputs, base, configs, names, experiment, problem,
-                         defaults.initial_step, command, stop)
-    except AsdtrrtError:
-        logs = out / "logs"
-        if not (logs.is_dir() and any(p.stat().st_size for p in logs.glob("*.log"))):
-            outputs.rollback()  # bad input found late: leave nothing behind
-        raise
-    finally:
-        if outputs.locked:
-            outputs.set_status("stopped" if stop.flag.is_set() else "complete")
-
-
-def _campaign(outputs, base, configs, names, experiment, problem, initial_step, command,
-              stop) -> int:
-    from dataclasses import replace
-
-    from asdtrrt_ompl.bench import (
-        build_database,
-        equal_time_phase,
-        median_times,
-        read_runs,
-        run_campaign,
-    )
-    from asdtrrt_ompl.studies.plane2d_report import (
-        SAME_TIME,
-        draw_trees,
-        first_run_trees,
-        plane2d_targets,
-        table_lines,
-        table_rows,
-        write_targets,
-    )
-    from asdtrrt_ompl.studies.tables import write_tables
-
-    out = outputs.root
-    protocol = base.protocol
-    result = run_campaign(base, show_progress=True, stop=stop, outputs=outputs)
-    if result.database is None:
-        print("plane2d.py: no run finished; nothing written", file=sys.stderr)
-        return stop.exit_status() if stop.flag.is_set() else 1
-    if "ASDTRRT" in names and "RRTstar" in names and not stop.flag.is_set():
-        rrtstar = next(c for c in configs if c.display_name == "RRTstar")
-        result = equal_time_phase(base, result, (replace(rrtstar, display_name=SAME_TIME),),
-                                  stop, log_prefix="rrtstar-same-time-", outputs=outputs)
-    stopped = stop.flag.is_set()
-    # Each phase left its own benchmark.db; the report's database holds both phases.
-    with stop.deferred():
-        db = build_database(outputs.claim("plane2d.db"), result.log_files,
-                            claim=outputs.claim)
-    (out / "benchmark.db").unlink(missing_ok=True)  # written by this run's phases
-    runs_df = read_runs(db)
-    rows = table_rows(runs_df, [*names, SAME_TIME])
-    same_time = median_times(db, [experiment.name]).get(experiment.name, float("nan"))
-    note = (f"{protocol.runs} runs per planner, {protocol.time_limit:g} s limit, S0 = range = "
-            f"{initial_step:g} mm, AS-DTRRT variants capped at "
-            f"{protocol.max_iterations} iterations, campaign seed {protocol.seed} (each run's seed "
-            "derived from it). Time = OMPL's solve time (post-processing included); path = the "
-            "path each planner returned, raw paths and pipelines in separate tables. RRTstar "
-            "stops at its "
-            f"first solution; {SAME_TIME} optimises for AS-DTRRT's median time "
-            f"({same_time:.4f} s)."
-            + (" STOPPED EARLY: only finished runs are counted." if stopped else ""))
-    write_tables(out, rows, command, note, table_lines(rows), empty_header="planner")
-    for r in rows:
-        print(f"{r['planner']:20s} mean {r['mean time s']:.4f} s  {r['mean path mm']:.2f} mm  "
-              f"{r['successes']}/{r['runs']}  median {r['median time s']:.4f} s "
-              f"{r['median path mm']:.2f} mm  nodes {r['median nodes']:.0f}")
-    for line in write_targets(out, plane2d_targets(rows), command):
-        print(line)
-    captures = first_run_trees(experiment, configs, protocol, runs_df)
-    if captures:
-        draw_trees(out, problem, captures, rows, command)
-    print(f"wrote {out}/ ({db.name}: {len(runs_df)} runs)", file=sys.stderr)
-    return stop.exit_status() if stopped else 0
-
-
-LAYOUT_FILES = ("table.md", "table.csv", "targets.md", "trees.png", "plane2d.db",
-                "benchmark.db", "command.txt")
+    req = Plane2DRequest(
+        problem=Path(args.problem), runs=args.runs, time_limit=args.time, seed=args.seed,
+        planners=args.planners,
+        out=Path(args.out) if args.out else ROOT / "results" / "plane2d",
+        force=args.force or not args.out,
+        command="python benchmark/plane2d.py " + shlex.join(argv))
+    return run_stoppable(lambda stop: run_plane2d(req, stop), "plane2d.py", BAD_INPUT)
 
 
 if __name__ == "__main__":

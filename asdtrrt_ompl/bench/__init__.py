@@ -37,7 +37,7 @@ import importlib
 #: Module -> the public names it defines.
 _EXPORTS = {
     "spec": ("ExperimentSource", "ProtocolDefaults", "RunProtocol", "ShardTask",
-             "select_planners"),
+             "protocol_from_record", "select_planners"),
     "problem_file": ("load_experiments", "problem_kind"),
     "runner": ("replay_run", "run_seed"),
     "supervisor": ("Isolated", "run_isolated"),

@@ -8,7 +8,7 @@
 Defaults come from the problem file's ``benchmark`` section (the paper's protocol); ``--quick``
 uses its quick preset.  A roadway family file (``problems/roadway-family.yaml``) is drawn
 first; its scenes go into ``scenes/`` of the output, every scene's transport and approach is
-an experiment, and the family report (:mod:`asdtrrt_ompl.studies.family_followup`) leads
+an experiment, and the family report (:mod:`asdtrrt_ompl.studies.family.followup`) leads
 ``summary.md``.  Writes ``logs/*.log`` (OMPL logs), ``benchmark.db`` (OMPL's log
 reader: Planner Arena opens it), ``summary.csv``, ``summary.md`` (targets, failures and, for
 the roadway, the whole-task table), ``task_runs.csv``, ``plots/*.png`` and ``command.txt``
@@ -192,9 +192,9 @@ def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
     if request.resume and request.equal_time:
         raise UsageError("--resume cannot extend an --equal-time campaign (its peers' limits "
                          "come from the first phase's median); start a new one")
-    from asdtrrt_ompl.studies.family_followup import FamilyReport
-    from asdtrrt_ompl.studies.family_task import FamilyTask
-    from asdtrrt_ompl.studies.whole_task import WholeTask
+    from asdtrrt_ompl.studies.family.followup import FamilyReport
+    from asdtrrt_ompl.studies.family.task import FamilyTask
+    from asdtrrt_ompl.studies.whole_task.followup import WholeTask
 
     return run_job(request, command_line(command_prog, args), stop,
                    say=lambda line: print(f"{prog}: {line}", file=sys.stderr),

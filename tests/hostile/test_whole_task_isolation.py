@@ -7,7 +7,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from asdtrrt_ompl.planners.configs import PlannerConfig
-from asdtrrt_ompl.studies.whole_task import failure_table, run_whole_task
+from asdtrrt_ompl.studies.whole_task.table import failure_table
+from asdtrrt_ompl.studies.whole_task.trials import run_whole_task
 
 ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent

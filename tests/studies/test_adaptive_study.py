@@ -13,8 +13,8 @@ import pytest
 
 from asdtrrt_ompl.bench import RunProtocol, is_pipeline, replay_run, run_seed
 from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
-from asdtrrt_ompl.studies.adaptive_findings import acts_word, findings_markdown, paired
-from asdtrrt_ompl.studies.adaptive_study import (
+from asdtrrt_ompl.studies.adaptive_step.findings import acts_word, findings_markdown, paired
+from asdtrrt_ompl.studies.adaptive_step.variants import (
     COMMON_SEED_NAME,
     STEP_SETTINGS,
     study_configs,
@@ -22,7 +22,7 @@ from asdtrrt_ompl.studies.adaptive_study import (
     variant_params,
     variant_rows,
 )
-from asdtrrt_ompl.studies.trend_plot import trend_rows
+from asdtrrt_ompl.studies.trend.chart import trend_rows
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "benchmark" / "adaptive_step.py"
@@ -197,7 +197,7 @@ def test_trend_cli_draws_every_experiment_of_a_database(study_dir, tmp_path):
 
 @pytest.mark.parametrize("ee_of", [lambda length: length * (1 + 1e-7), lambda length: None])
 def test_the_ee_path_column_is_left_out_where_it_repeats_the_path(ee_of):
-    from asdtrrt_ompl.studies.adaptive_study import table_lines
+    from asdtrrt_ompl.studies.adaptive_step.variants import table_lines
 
     runs = _runs("AS-fixed", [20, 21, 22], [100.0, 101.0, 102.0])
     for r in runs:

@@ -11,7 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from asdtrrt_ompl.studies.generic_report import (
+from asdtrrt_ompl.studies.generic.report import (
     family_of,
     guidance_findings,
     guidance_rows,

@@ -9,13 +9,9 @@ import pandas as pd
 from asdtrrt_ompl.bench import Job, JobRequest, RunProtocol
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
-from asdtrrt_ompl.studies.whole_task import (
-    TRIALS_KEY,
-    TaskTrials,
-    WholeTask,
-    task_planners,
-    task_table,
-)
+from asdtrrt_ompl.studies.whole_task.followup import TRIALS_KEY, WholeTask
+from asdtrrt_ompl.studies.whole_task.table import task_table
+from asdtrrt_ompl.studies.whole_task.trials import TaskTrials, task_planners
 
 
 def _trials(time: str, path: str) -> pd.DataFrame:

@@ -24,7 +24,7 @@ from asdtrrt_ompl.bench import (
     select_planners,
 )
 from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
-from asdtrrt_ompl.studies.generic_arms_report import (
+from asdtrrt_ompl.studies.generic_arms.report import (
     arm_targets,
     check_rows,
     stats,

@@ -122,7 +122,7 @@ def study_configs(variants: list[Variant], paper_alpha: float) -> tuple[PlannerC
     :data:`COMMON_SEED_NAME` (paired seeds)."""
     return tuple(
         PlannerConfig(display_name=v.name, planner="ASDTRRT",
-                      source="asdtrrt_ompl.studies.adaptive_study",
+                      source="asdtrrt_ompl.studies.adaptive_step.variants",
                       params=tuple(sorted(variant_params(v, paper_alpha).items())),
                       seed_group=COMMON_SEED_NAME)
         for v in variants)

@@ -1,5 +1,5 @@
 """Plots of the roadway family benchmark, from its per-scene ratios
-(:func:`asdtrrt_ompl.studies.family_report.ratio_rows`).
+(:func:`asdtrrt_ompl.studies.family.report.ratio_rows`).
 
 * ``family_ratios.png``: per query (columns) and metric (rows), the distribution over the
   scenes of AS-DTRRT's median over each peer's (box and the scenes as points, log scale);
@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.outputs.plots import agg_pyplot, save_claimed
-from asdtrrt_ompl.studies.family_report import PATH_PEER, QUERIES, TIME_PEER
+from asdtrrt_ompl.studies.family.report import PATH_PEER, QUERIES, TIME_PEER
 
 METRICS = (("time_ratio", "median time: AS-DTRRT / peer"),
            ("path_ratio", "median ee path: AS-DTRRT / peer"))

@@ -26,7 +26,7 @@ from asdtrrt_ompl.outputs.map_plot import draw_map
 from asdtrrt_ompl.outputs.plots import agg_pyplot
 from asdtrrt_ompl.planners.asdtrrt import STEP_HIST_EDGES
 from asdtrrt_ompl.planners.configs import PlannerConfig
-from asdtrrt_ompl.studies.adaptive_study import N_BINS, REFERENCE, bin_labels
+from asdtrrt_ompl.studies.adaptive_step.variants import N_BINS, REFERENCE, bin_labels
 
 
 def draw_steps(out_png: Path, rows: list[dict], title: str) -> Path:

@@ -1,10 +1,10 @@
 """The adaptive-step study from start to finish (``benchmark/adaptive_step.py`` is its front end).
 
-:func:`run_study` runs the variants of :mod:`asdtrrt_ompl.studies.adaptive_study` as one
+:func:`run_study` runs the variants of :mod:`asdtrrt_ompl.studies.adaptive_step.variants` as one
 campaign (:func:`~asdtrrt_ompl.bench.run_campaign`: the logs, ``benchmark.db``), then writes
 from the database ``table.md`` / ``table.csv``, ``steps.png``, ``findings.md``
-(:mod:`~asdtrrt_ompl.studies.adaptive_findings`) and, on a 2-D map, ``fig7_trees.png``
-(:mod:`~asdtrrt_ompl.studies.adaptive_plots`).  Every file is claimed in the output
+(:mod:`~asdtrrt_ompl.studies.adaptive_step.findings`) and, on a 2-D map, ``fig7_trees.png``
+(:mod:`~asdtrrt_ompl.studies.adaptive_step.plots`).  Every file is claimed in the output
 directory's manifest before it is written (:class:`~asdtrrt_ompl.outputs.safe_dir.OutputDir`).
 """
 
@@ -21,20 +21,22 @@ from asdtrrt_ompl.bench import (
     StopSignal,
     load_experiments,
     problem_kind,
+    quiet_ompl,
     read_runs,
     run_campaign,
 )
 from asdtrrt_ompl.errors import UsageError
-from asdtrrt_ompl.outputs.safe_dir import Layout
-from asdtrrt_ompl.studies.adaptive_findings import findings_markdown
-from asdtrrt_ompl.studies.adaptive_plots import draw_fig7, draw_steps, fig7_captures
-from asdtrrt_ompl.studies.adaptive_study import (
+from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
+from asdtrrt_ompl.studies.adaptive_step.findings import findings_markdown
+from asdtrrt_ompl.studies.adaptive_step.plots import draw_fig7, draw_steps, fig7_captures
+from asdtrrt_ompl.studies.adaptive_step.variants import (
     paper_alpha_for,
     study_configs,
     study_variants,
     table_lines,
     variant_rows,
 )
+from asdtrrt_ompl.studies.campaign_dir import run_in_outputs
 from asdtrrt_ompl.studies.tables import write_tables
 
 #: The experiment studied on a roadway problem unless another is named.
@@ -91,6 +93,19 @@ def resolve(req: StudyRequest) -> StudyPlan:
                          f"{req.fig_run}")
     return StudyPlan(kind, next(e for e in experiments if e.name == wanted), protocol,
                      defaults.initial_step, paper_alpha_for(req.problem, kind))
+
+
+def run_in(req: StudyRequest, out: Path, force: bool, tool: str) -> int:
+    """Resolve ``req`` and run the study into the directory ``out`` (new or empty;
+    ``force``: replace ``tool``'s earlier outputs there); the exit status."""
+    if not req.problem.is_file():
+        raise UsageError(f"--problem {req.problem}: file not found")
+    plan = resolve(req)
+    outputs = OutputDir(out, tool, LAYOUT, mode="force" if force else "new",
+                        hint="give a new or empty directory, or --force to replace this "
+                        "tool's own outputs there").check()
+    quiet_ompl()
+    return run_in_outputs(outputs, req.command, lambda stop: run_study(req, plan, outputs, stop))
 
 
 def run_study(req: StudyRequest, plan: StudyPlan, outputs, stop: StopSignal) -> int:
@@ -158,4 +173,4 @@ def _fig7(req: StudyRequest, plan: StudyPlan, outputs, variants, configs, runs) 
 
 
 __all__ = ["FIG7_VARIANTS", "LAYOUT", "LOG_PREFIX", "ROADWAY_DEFAULT", "StudyPlan",
-           "StudyRequest", "resolve", "run_study"]
+           "StudyRequest", "resolve", "run_in", "run_study"]

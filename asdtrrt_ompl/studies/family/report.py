@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench import ASDTRRT, Verdict, markdown_table, ratio, successful
-from asdtrrt_ompl.studies.family_losses import loss_markdown, loss_table
+from asdtrrt_ompl.studies.family.losses import loss_markdown, loss_table
 from asdtrrt_ompl.studies.tables import column_median, number_text
 
 PATH = "ee_path_length_mm"

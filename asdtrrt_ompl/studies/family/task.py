@@ -1,13 +1,13 @@
 """The whole task over a roadway family, as a follow-up of the family benchmark.
 
 After the family campaign, every planner of the whole-task table
-(:func:`~asdtrrt_ompl.studies.whole_task.task_planners`) plans and retimes the whole
+(:func:`~asdtrrt_ompl.studies.whole_task.trials.task_planners`) plans and retimes the whole
 installation task (every segment, TOPP-RA and the paper's quintic retiming, the dense
 re-check) in every written scene (``scenes/``), ``task_trials`` trials per planner and scene
 (the family file's ``benchmark.task_trials``, default 1; ``quick.task_trials`` under
 ``--quick``), under the campaign's seed, time
 limit and clearance; trials run in supervised worker processes, ``--jobs`` at once, as the
-single scene's (:func:`~asdtrrt_ompl.studies.whole_task.run_trials`).  It writes
+single scene's (:func:`~asdtrrt_ompl.studies.whole_task.trials.run_trials`).  It writes
 ``family_task_runs.csv`` (one row per scene, planner and trial) and a section of
 ``summary.md``: per planner, the scenes whose task it completed and its operation time and
 end-effector path over them, and AS-DTRRT's per-scene ratio to each peer (geometric mean,
@@ -29,14 +29,20 @@ from asdtrrt_ompl.bench import (
     FinishedJob,
     FollowUp,
     JobRequest,
+    StopSignal,
     local_workers,
     markdown_table,
+    protocol_from_record,
+    select_planners,
     write_csv,
 )
+from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.names import current_name
+from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir, read_manifest
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.studies.tables import number_text
-from asdtrrt_ompl.studies.whole_task import failure_table, run_trials, task_planners
+from asdtrrt_ompl.studies.whole_task.table import failure_table
+from asdtrrt_ompl.studies.whole_task.trials import run_trials, task_planners
 
 #: The file of every trial.
 FAMILY_TASK_RUNS = "family_task_runs.csv"
@@ -166,5 +172,38 @@ class FamilyTask(FollowUp):
         return text
 
 
+def task_again(campaign: Path, out: Path, trials: int, jobs: int, say, command: str
+               ) -> str:
+    """The whole task in every scene of a finished family campaign's directory, with its
+    planners, seed, time limit and clearance (its manifest), ``trials`` per planner and
+    scene, ``jobs`` worker processes at once; into the new or empty directory ``out``
+    (``family_task.md``, :data:`FAMILY_TASK_RUNS`, ``command.txt``); the section's text.
+    The first SIGINT or SIGTERM stops after the trials in progress."""
+    from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
+    from asdtrrt_ompl.task.family import INDEX
+
+    index = campaign / SCENES / INDEX
+    manifest = read_manifest(campaign)
+    if not index.is_file() or manifest is None or "planners" not in manifest.get("meta", {}):
+        raise UsageError(f"{campaign}: not a family campaign's directory (no {SCENES}/{INDEX} "
+                         "or no campaign manifest)")
+    meta = manifest["meta"]
+    protocol = protocol_from_record(meta, 1)
+    configs = select_planners(load_planner_configs(default_planner_dir()),
+                              ",".join(p["display_name"] for p in meta["planners"]))
+    outputs = OutputDir(out, "family_task.py", Layout(exclusive=True), "new").check()
+    outputs.open()
+    outputs.write_text("command.txt", command + "\n")
+    with StopSignal() as stop:
+        table, text = family_whole_task(campaign, configs, trials, protocol.seed,
+                                        protocol.time_limit, protocol.clearance,
+                                        jobs, stop.flag.is_set, say)
+    if len(table):
+        write_csv(outputs, FAMILY_TASK_RUNS, table)
+    outputs.write_text("family_task.md", text or "(no whole-task trial finished)\n")
+    outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+    return text
+
+
 __all__ = ["FAMILY_TASK_RUNS", "FamilyTask", "family_trials", "family_whole_task",
-           "scene_summary"]
+           "scene_summary", "task_again"]

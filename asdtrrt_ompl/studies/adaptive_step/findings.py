@@ -1,7 +1,7 @@
 """``findings.md`` of the adaptive-step study, generated from the database (no typed numbers).
 
 Every adaptive variant is compared with the fixed-step variant of the same corner cutting,
-run by run: the study pairs seeds (:mod:`asdtrrt_ompl.studies.adaptive_study`), so run ``r``
+run by run: the study pairs seeds (:mod:`asdtrrt_ompl.studies.adaptive_step.variants`), so run ``r``
 of both started from one seed.  Per metric it reports the pairs (runs both solved), the
 median of the per-run ratio variant / fixed, the share of runs where the variant was
 lower, and the two-sided Wilcoxon signed-rank p-value of the paired differences.
@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench import successful
-from asdtrrt_ompl.studies.adaptive_study import PAPER_FIG7, Variant
+from asdtrrt_ompl.studies.adaptive_step.variants import PAPER_FIG7, Variant
 
 #: Significance level of the paired test.
 P_LEVEL = 0.05

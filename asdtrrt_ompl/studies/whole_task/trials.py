@@ -1,4 +1,4 @@
-"""The whole roadway task per planner (paper Table 3), through ``task.plan.run_task``.
+"""The whole roadway task's trials, through ``task.plan.run_task``.
 
 * :func:`run_whole_task` — every segment planned and retimed by ``run_task``, per planner
   and trial; each planner gets the same seeds (derived from the campaign seed and the
@@ -6,13 +6,7 @@
 * :func:`run_trials` — any list of trials (problem, planner, trial, seed) in supervised
   worker processes, ``workers`` at once, each running its share one trial after another
   (:class:`TaskTrials`: a native crash costs the trial in progress);
-* :func:`failure_table` — why each failed trial failed, by stage and planner status;
-* :func:`task_table` — the trials in the paper's Table 3 layout, with AS-DTRRT's change
-  against each peer in percent beside the paper's;
-* :class:`WholeTask` — the whole task as a follow-up of the main benchmark job
-  (:class:`~asdtrrt_ompl.bench.FollowUp`): after a roadway campaign, ``task_runs.csv``
-  and the "Whole task" section of ``summary.md``; a resumed campaign continues the trial
-  numbering (the manifest's ``task trials``).
+* :func:`task_planners` — the planners of the whole-task table.
 """
 
 from __future__ import annotations
@@ -27,23 +21,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from asdtrrt_ompl.bench import (
-    ASDTRRT,
-    FinishedJob,
-    FollowUp,
-    Isolated,
-    JobRequest,
-    local_workers,
-    markdown_table,
-    plus_minus,
-    run_isolated,
-    write_csv,
-)
-from asdtrrt_ompl.names import current_name
+from asdtrrt_ompl.bench import ASDTRRT, Isolated, run_isolated
 from asdtrrt_ompl.planners.seeding import derive_seed
 
-#: The manifest entry holding the next trial index of a campaign.
-TRIALS_KEY = "task trials"
 #: The file of every trial.
 TASK_RUNS = "task_runs.csv"
 
@@ -211,27 +191,6 @@ def _reason(stage: str, status: str) -> str:
     return f"{stage}: {status}" if status else str(stage)
 
 
-def failure_table(results: pd.DataFrame) -> str:
-    """Why each failed trial failed, for every planner: Markdown, one row per planner and
-    (stage, status, message), with the count."""
-    if not len(results):
-        return ""
-    failed = results[~results["success"].astype(bool)].copy()
-    if not len(failed):
-        return "Every trial succeeded."
-    for column in ("failure_stage", "failure_status", "failure"):
-        failed[column] = (failed[column].fillna("").astype(str) if column in failed
-                          else "(not recorded)")
-    rows = []
-    totals = results.groupby("planner", sort=False).size()
-    for (planner, stage, status, message), group in failed.groupby(
-            ["planner", "failure_stage", "failure_status", "failure"], sort=False):
-        rows.append([planner, f"{len(group)}/{totals[planner]}", stage or "—", status or "—",
-                     message[:200] or "—"])
-    return ("**Why trials failed** (stage, planner status, message)\n\n"
-            + markdown_table(["planner", "failed trials", "stage", "status", "message"], rows))
-
-
 def _quintic(result, success: bool) -> dict[str, float]:
     """The quintic retiming of the trial's path (``run_task`` computes it beside TOPP-RA)."""
     alt = result.plan.alternative if (success and result.plan is not None) else {}
@@ -253,155 +212,5 @@ def task_planners(configs) -> list:
             and (c.planner != ASDTRRT or c.display_name in (ASDTRRT, "DTRRT"))]
 
 
-#: The paper's Table 3 changes of AS-DTRRT against its baselines (time %, path %), by the
-#: planner of this suite that stands in for each baseline (A-RRT has none).
-PAPER_TABLE3_CHANGE = {"RRTstar": ("RRT*", -20.22, -21.17), "DTRRT": ("D-RRT", -15.48, -13.78),
-                       "AORRTC": ("Bi-RRT*", -4.69, -6.85)}
-
-#: Retimings of the whole-task table: (title, time column, path column).
-TASK_RETIMINGS = (("TOPP-RA (time-optimal under the joint limits)", "duration_s",
-                   "ee_path_length_mm"),
-                  ("quintic segments, the paper's retiming (eqs (19)-(20)), same joint path",
-                   "quintic_duration_s", "quintic_ee_path_length_mm"))
-
-
-def task_table(results: pd.DataFrame) -> str:
-    """Markdown in the paper's Table 3 layout from whole-task results, one table per retiming.
-
-    ``results`` has one row per planner and trial: ``planner``, ``success`` (bool),
-    ``duration_s`` and ``ee_path_length_mm`` (TOPP-RA) and, where present,
-    ``quintic_duration_s`` and ``quintic_ee_path_length_mm`` (or their old names,
-    :data:`asdtrrt_ompl.names.OLD_NAMES`).  μ ± σ are over successful trials;
-    below each table, AS-DTRRT's change against each peer, ``(ours − peer) / peer`` in
-    percent, beside the paper's Table 3 change against the baseline the peer stands in for.
-    """
-    results = results.rename(columns=current_name)
-    parts = []
-    for title, time_col, path_col in TASK_RETIMINGS:
-        if time_col not in results or results[time_col].isna().all():
-            continue
-        parts.append(f"**{title}**\n\n" + _task_table(results, time_col, path_col))
-    return "\n\n".join(parts)
-
-
-def _task_table(results: pd.DataFrame, time_col: str, path_col: str) -> str:
-    stats = {}
-    for planner, group in results.groupby("planner", sort=False):
-        ok = group[group["success"].astype(bool)]
-        stats[planner] = {
-            "n": len(group), "k": len(ok),
-            "t": (ok[time_col].mean(), ok[time_col].std(ddof=1)),
-            "p": (ok[path_col].mean(), ok[path_col].std(ddof=1)),
-        }
-    header = ["planner", "operation time s (μ ± σ)", "end-effector path mm (μ ± σ)",
-              "successful trials"]
-    rows = [[name, plus_minus(*s["t"], 2), plus_minus(*s["p"], 1), f"{s['k']}/{s['n']}"]
-            for name, s in stats.items()]
-    out = markdown_table(header, rows)
-    if ASDTRRT in stats:
-        mine = stats[ASDTRRT]
-        change = []
-        for name, s in stats.items():
-            if name == ASDTRRT:
-                continue
-            paper = PAPER_TABLE3_CHANGE.get(name)
-            change.append([name, _percent(mine["t"][0], s["t"][0]),
-                           _percent(mine["p"][0], s["p"][0]),
-                           f"{paper[0]}: {paper[1]:+.2f} % / {paper[2]:+.2f} %" if paper
-                           else "—"])
-        if change:
-            out += ("\n\nAS-DTRRT's change against each peer (negative: AS-DTRRT is lower)\n\n"
-                    + markdown_table(["peer", "operation time", "end-effector path",
-                                      "paper (baseline: time / path)"], change))
-    return out
-
-
-def _percent(mine: float, peer: float) -> str:
-    if not (np.isfinite(mine) and np.isfinite(peer)) or peer == 0:
-        return "—"
-    return f"{100.0 * (mine - peer) / peer:+.2f} %"
-
-
-def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
-                        time_limit: float, should_stop: Callable[[], bool] = lambda: False,
-                        report: Callable[[str], None] | None = None, first_trial: int = 0,
-                        previous: pd.DataFrame | None = None, clearance: float | None = None,
-                        robot_urdf: str | None = None, workers: int = 1
-                        ) -> tuple[pd.DataFrame, str]:
-    """Run the whole task per planner (:func:`run_whole_task`) for trials ``first_trial`` …
-    and return ``(table, Markdown)``: every trial (``previous`` ones first, as
-    ``task_runs.csv`` holds them) and the Table 3 layout of them."""
-    table = run_whole_task(str(problem), configs, trials, seed, time_limit,
-                           should_stop=should_stop, report=report, first_trial=first_trial,
-                           clearance=clearance, robot_urdf=robot_urdf, workers=workers)
-    if previous is not None and len(previous):
-        table = pd.concat([previous, table], ignore_index=True)
-    if not len(table):
-        return table, "(no whole-task trial finished)"
-    return table, task_table(table) + "\n\n" + failure_table(table)
-
-
-class WholeTask(FollowUp):
-    """The whole task after a roadway campaign of the main job (module docstring).
-
-    Its trials are one per run of the job, at most the problem's ``benchmark.task_trials``
-    (:func:`wanted_trials`), under the job's seed and time limit, for the planners
-    :func:`task_planners` keeps.  Off with ``enabled=False``
-    (``--no-task``) and under ``--equal-time``.
-    """
-
-    files = (TASK_RUNS,)
-
-    def __init__(self, enabled: bool = True):
-        self.enabled = enabled
-
-    def wanted(self, request: JobRequest, kind: str) -> bool:
-        return self.enabled and kind == "roadway" and not request.equal_time
-
-    def run(self, done: FinishedJob) -> str:
-        protocol, outputs = done.job.protocol, done.outputs
-        first = int(done.meta.get(TRIALS_KEY, 0))
-        previous = None
-        if first and (outputs.root / TASK_RUNS).is_file():
-            previous = pd.read_csv(outputs.root / TASK_RUNS).rename(columns=current_name)
-        # As many trials as the campaign has runs per planner, at most the problem's
-        # benchmark.task_trials: a resumed campaign that filled a stopped part's runs
-        # catches up on that part's trials too.
-        trials = max(0, wanted_trials(done) - first)
-        table, text = whole_task_markdown(
-            done.request.problem, task_planners(done.job.configs), trials,
-            protocol.seed, protocol.time_limit, should_stop=done.should_stop,
-            report=done.say, first_trial=first, previous=previous,
-            clearance=protocol.clearance,
-            robot_urdf=None if done.request.robot_urdf is None
-            else str(Path(done.request.robot_urdf).resolve()),
-            workers=local_workers(done.request))
-        write_csv(outputs, TASK_RUNS, table)
-        if len(table):
-            outputs.set_meta(**{TRIALS_KEY: int(table["trial"].max()) + 1})
-        return (f"## Whole task (paper Table 3 layout), {_clearance_label(done)}\n\n" + text)
-
-
-def wanted_trials(done: FinishedJob) -> int:
-    """The campaign's whole-task trials per planner: one per run per planner, at most the
-    problem's ``benchmark.task_trials``."""
-    from asdtrrt_ompl.problem.roadway import load_problem
-
-    cap = load_problem(done.request.problem).benchmark.task_trials
-    return done.job.total_runs if cap is None else min(cap, done.job.total_runs)
-
-
-def _clearance_label(done: FinishedJob) -> str:
-    """Which safety clearance the trials kept (the paper's Table 3 is at 0)."""
-    from asdtrrt_ompl.problem.roadway import load_problem
-
-    clearance = done.job.protocol.clearance
-    if clearance is None:
-        clearance = load_problem(done.request.problem).safety.clearance * 1000.0
-    paper = "the paper's setting" if clearance == 0 else "the paper's setting is 0"
-    return f"safety clearance {clearance:g} mm ({paper}: --clearance 0)"
-
-
-__all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "TASK_RUNS", "TRIALS_KEY", "TaskTrials",
-           "WholeTask", "failure_table", "run_trials", "run_whole_task", "task_planners",
-           "task_table", "trial_deadline", "wanted_trials", "whole_task_markdown"]
+__all__ = ["TASK_RUNS", "TaskTrials", "run_trials", "run_whole_task", "task_planners",
+           "trial_deadline", "trial_row"]
