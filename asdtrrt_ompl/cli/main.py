@@ -66,6 +66,13 @@ def _robot_urdf(p: argparse.ArgumentParser) -> None:
                         "stay the problem's)")
 
 
+def _new_files_out(p: argparse.ArgumentParser) -> None:
+    """``--out`` (new files only) and ``--robot-urdf``: the flags ``workspace`` and
+    ``export`` end with."""
+    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
+    _robot_urdf(p)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from asdtrrt_ompl import __version__
 
@@ -89,14 +96,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="samples of each set (default: %(default)s)")
     p.add_argument("--seed", type=argtypes.seed, default=0,
                    help="random seed of the sampling (default: %(default)s)")
-    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
-    _robot_urdf(p)
+    _new_files_out(p)
     p = _command(sub, "export", export_command, "write the arm, pipe and scene for ROS / MoveIt",
                  "Write robot.urdf (no pipe), robot.srdf, pipe.urdf, joint_limits.yaml, "
                  "joint_limits_pipe_attached.yaml, scene.json, scene_points.npy and "
                  "scene_points.pcd.")
-    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
-    _robot_urdf(p)
+    _new_files_out(p)
     p = _command(sub, "plan", plan_command, "plan and retime the pipe-installation task",
                  "Plan every segment of the task, retime the whole path, re-check it, and "
                  "write trajectory.csv, joint_trajectory.json, summary.json, the pictures and "

@@ -34,7 +34,8 @@ def layout(clearances: Sequence[float]) -> Layout:
 
 @dataclass(frozen=True)
 class ClearanceStudy:
-    """What to run.
+    """What the study runs: one campaign per clearance, every planner on the problem's
+    experiments under one protocol and one seed (paired seeds across the clearances).
 
     Attributes
     ----------

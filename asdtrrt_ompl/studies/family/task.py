@@ -27,8 +27,6 @@ from asdtrrt_ompl.bench import (
     ASDTRRT,
     SCENES,
     FinishedJob,
-    FollowUp,
-    JobRequest,
     StopSignal,
     local_workers,
     markdown_table,
@@ -41,6 +39,7 @@ from asdtrrt_ompl.names import current_name
 from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir, read_manifest
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.studies.tables import number_text
+from asdtrrt_ompl.studies.whole_task.followup import TaskFollowUp
 from asdtrrt_ompl.studies.whole_task.table import failure_table
 from asdtrrt_ompl.studies.whole_task.trials import run_trials, task_planners
 
@@ -143,17 +142,12 @@ def family_whole_task(root: Path, configs, trials: int, seed: int, time_limit: f
         f"{failures}\n")
 
 
-class FamilyTask(FollowUp):
+class FamilyTask(TaskFollowUp):
     """The whole task in every scene of a family campaign (module docstring).  Off with
     ``enabled=False`` (``--no-task``) and under ``--equal-time``."""
 
     files = (FAMILY_TASK_RUNS,)
-
-    def __init__(self, enabled: bool = True):
-        self.enabled = enabled
-
-    def wanted(self, request: JobRequest, kind: str) -> bool:
-        return self.enabled and kind == "family" and not request.equal_time
+    kind = "family"
 
     def run(self, done: FinishedJob) -> str:
         from asdtrrt_ompl.problem.family import load_family

@@ -11,19 +11,13 @@ the automatic guidance does.  Writes ``summary.md`` (:mod:`.report`), ``benchmar
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 from asdtrrt_ompl.bench import (
-    Campaign,
     ExperimentSource,
-    RunProtocol,
-    build_database,
     check_experiments,
     quiet_ompl,
-    read_runs,
-    run_campaign,
     select_planners,
 )
 from asdtrrt_ompl.errors import UsageError
@@ -33,7 +27,11 @@ from asdtrrt_ompl.planners.configs import (
     default_planner_dir,
     load_planner_configs,
 )
-from asdtrrt_ompl.studies.campaign_dir import campaign_outputs, stop_status
+from asdtrrt_ompl.studies.campaign_dir import (
+    campaign_outputs,
+    first_solution_campaign,
+    report_campaign,
+)
 from asdtrrt_ompl.studies.generic.report import UNGUIDED, summary_markdown
 from asdtrrt_ompl.task.generic_worlds import load_generic, loader_argument, parse_world_counts
 
@@ -100,34 +98,19 @@ def run_generic(req: GenericRequest, stop) -> int:
 
 
 def _campaigns(req: GenericRequest, parts, outputs, stop) -> int:
-    protocol = RunProtocol(runs=req.runs, time_limit=req.time_limit, max_iterations=0,
-                           seed=req.seed)
     logs = []
-    for source, names, planners in parts:
+    for part in parts:
         if stop.flag.is_set():
             break
-        result = run_campaign(Campaign(source=source, experiments=names, planners=planners,
-                                       protocol=protocol, out_dir=str(outputs.root),
-                                       jobs=req.jobs),
-                              show_progress=True, stop=stop, outputs=outputs)
-        logs += result.log_files
-    if not logs:
-        print(f"{PROG}: no run finished; nothing written", file=sys.stderr)
-        return stop.exit_status() if stop.flag.is_set() else 1
-    with stop.deferred():
-        db = build_database(outputs.claim("benchmark.db"), logs, claim=outputs.claim)
+        logs += first_solution_campaign(outputs, stop, part, req.runs, req.time_limit,
+                                        req.seed, req.jobs).log_files
     note = (f"{req.runs} runs per planner and world, {req.time_limit:g} s limit per run, "
             f"{req.jobs} worker process(es) on this machine; campaign and world seed "
             f"{req.seed} (every run's seed derived from it); every planner to its first "
             "solution; random worlds with every planner's defaults (OMPL's discrete motion "
             "validator, a Python checker whose clearance() is a signed distance), the 2-D map "
-            "and the approach with their experiments' parameters. Ratios are of medians."
-            + (" STOPPED EARLY: only finished runs are counted." if stop.flag.is_set()
-               else ""))
-    text = summary_markdown(read_runs(db), req.command, note)
-    outputs.write_text("summary.md", text)
-    print(text)
-    return stop_status(stop)
+            "and the approach with their experiments' parameters. Ratios are of medians.")
+    return report_campaign(outputs, logs, stop, PROG, req.command, note, summary_markdown)
 
 
 __all__ = ["GenericRequest", "run_generic"]

@@ -8,25 +8,23 @@ Arms of ``example-robot-data`` in a few scenes, each with its queries and checke
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 from asdtrrt_ompl.bench import (
-    Campaign,
     ExperimentSource,
-    RunProtocol,
-    build_database,
     check_experiments,
     quiet_ompl,
-    read_runs,
-    run_campaign,
     select_planners,
 )
 from asdtrrt_ompl.errors import CommandError, UsageError
 from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir
 from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
-from asdtrrt_ompl.studies.campaign_dir import campaign_outputs, stop_status
+from asdtrrt_ompl.studies.campaign_dir import (
+    campaign_outputs,
+    first_solution_campaign,
+    report_campaign,
+)
 from asdtrrt_ompl.studies.generic_arms.report import summary_markdown
 from asdtrrt_ompl.task import arm_models
 from asdtrrt_ompl.task.arm_checker import AUDIT_FACTOR, CHECKERS, RESOLUTION
@@ -94,18 +92,8 @@ def run_arms(req: ArmsRequest, stop) -> int:
 
 
 def _campaign(req: ArmsRequest, source, names, planners, outputs, stop) -> int:
-    protocol = RunProtocol(runs=req.runs, time_limit=req.time_limit, max_iterations=0,
-                           seed=req.seed)
-    result = run_campaign(Campaign(source=source, experiments=names, planners=planners,
-                                   protocol=protocol, out_dir=str(outputs.root),
-                                   jobs=req.jobs),
-                          show_progress=True, stop=stop, outputs=outputs)
-    if not result.log_files:
-        print(f"{PROG}: no run finished; nothing written", file=sys.stderr)
-        return stop.exit_status() if stop.flag.is_set() else 1
-    with stop.deferred():
-        db = build_database(outputs.claim("benchmark.db"), result.log_files,
-                            claim=outputs.claim)
+    result = first_solution_campaign(outputs, stop, (source, names, planners), req.runs,
+                                     req.time_limit, req.seed, req.jobs)
     note = (f"{req.runs} runs per planner and query, {req.time_limit:g} s limit per run, "
             f"{req.jobs} worker process(es) on this machine; arms {req.arms}, scenes "
             f"{req.scenes}, {req.queries} queries per arm and scene, checkers "
@@ -114,13 +102,9 @@ def _campaign(req: ArmsRequest, source, names, planners, outputs, stop) -> int:
             f"discrete motion validator at validity resolution {RESOLUTION:g} of the extent; "
             f"every returned path audited at 1/{AUDIT_FACTOR} of the validator's longest "
             "valid segment. RRTConnect+simplify is RRTConnect followed by OMPL's "
-            "PathSimplifier.simplify(path, 1 s) inside the timed solve. Ratios are of medians."
-            + (" STOPPED EARLY: only finished runs are counted." if stop.flag.is_set()
-               else ""))
-    text = summary_markdown(read_runs(db), req.command, note)
-    outputs.write_text("summary.md", text)
-    print(text)
-    return stop_status(stop)
+            "PathSimplifier.simplify(path, 1 s) inside the timed solve. Ratios are of medians.")
+    return report_campaign(outputs, result.log_files, stop, PROG, req.command, note,
+                           summary_markdown)
 
 
 __all__ = ["ArmsRequest", "run_arms"]

@@ -46,7 +46,20 @@ def whole_task_markdown(problem: str | Path, configs, trials: int, seed: int,
     return table, task_table(table) + "\n\n" + failure_table(table)
 
 
-class WholeTask(FollowUp):
+class TaskFollowUp(FollowUp):
+    """A whole-task follow-up of the campaigns of one problem :attr:`kind`; off with
+    ``enabled=False`` (``--no-task``) and under ``--equal-time``."""
+
+    kind = ""
+
+    def __init__(self, enabled: bool = True):
+        self.enabled = enabled
+
+    def wanted(self, request: JobRequest, kind: str) -> bool:
+        return self.enabled and kind == self.kind and not request.equal_time
+
+
+class WholeTask(TaskFollowUp):
     """The whole task after a roadway campaign of the main job (module docstring).
 
     Its trials are one per run of the job, at most the problem's ``benchmark.task_trials``
@@ -56,12 +69,7 @@ class WholeTask(FollowUp):
     """
 
     files = (TASK_RUNS,)
-
-    def __init__(self, enabled: bool = True):
-        self.enabled = enabled
-
-    def wanted(self, request: JobRequest, kind: str) -> bool:
-        return self.enabled and kind == "roadway" and not request.equal_time
+    kind = "roadway"
 
     def run(self, done: FinishedJob) -> str:
         protocol, outputs = done.job.protocol, done.outputs
@@ -107,4 +115,4 @@ def _clearance_label(done: FinishedJob) -> str:
     return f"safety clearance {clearance:g} mm ({paper}: --clearance 0)"
 
 
-__all__ = ["TRIALS_KEY", "WholeTask", "wanted_trials", "whole_task_markdown"]
+__all__ = ["TRIALS_KEY", "TaskFollowUp", "WholeTask", "wanted_trials", "whole_task_markdown"]
