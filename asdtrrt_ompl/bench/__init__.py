@@ -21,7 +21,8 @@ through ``ompl.tools.Benchmark`` in worker processes, their logs, database and r
 ``follow_up``       work the layer above adds after the campaign (the roadway's whole task);
 ``job_report``      a job's database, ``summary.csv``, ``summary.md``, plots and exit status;
 ``database``        OMPL logs → ``benchmark.db`` (OMPL's reader) and back into pandas;
-``summary``         summary tables and the targets check;
+``summary``         summary tables;
+``targets``         the targets: what they say, their check, their verdict lines;
 ``report``          ``summary.md`` of a campaign;
 ``plots``           plots from any OMPL benchmark database;
 ``status_line``     the progress line on stderr (runs done, time left);
@@ -41,7 +42,7 @@ import importlib
 #: Module -> the public names it defines.
 _EXPORTS = {
     "spec": ("ExperimentSource", "ProtocolDefaults", "RunProtocol", "ShardTask",
-             "select_planners"),
+             "protocol_from_record", "select_planners"),
     "problem_file": ("load_experiments", "problem_kind"),
     "runner": ("replay_run", "run_seed"),
     "supervisor": ("Isolated", "run_isolated"),
@@ -55,6 +56,7 @@ _EXPORTS = {
     "summary": ("ASDTRRT", "is_pipeline", "markdown_table", "planner_summary", "plus_minus",
                 "successful"),
     "plots": ("make_plots", "read_database"),
+    "targets": ("Target", "Verdict", "check_targets", "ratio"),
 }
 _MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
 

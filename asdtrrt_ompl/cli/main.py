@@ -3,7 +3,8 @@
 Also installed as the console script ``asdtrrt``.  Bad input ends in one line on stderr
 naming the file and the field, with exit status 2; a failed check or plan exits 1; Ctrl-C
 or SIGTERM one line too, after the command's cleanup, with exit status 130 or 143
-(:mod:`asdtrrt_ompl.cli.signals`).
+(:mod:`asdtrrt_ompl.cli.signals`).  The scripts of ``benchmark/`` end the same way, through
+the same harness (:mod:`asdtrrt_ompl.cli.harness`).
 """
 
 from __future__ import annotations
@@ -17,16 +18,12 @@ from asdtrrt_ompl.cli.bench import bench_command
 from asdtrrt_ompl.cli.check import check_command
 from asdtrrt_ompl.cli.export import export_command
 from asdtrrt_ompl.cli.family import family_command
+from asdtrrt_ompl.cli.harness import BAD_INPUT, error_status, leave_after
 from asdtrrt_ompl.cli.plan import plan_command
 from asdtrrt_ompl.cli.signals import Stopped, stop_on_signals
 from asdtrrt_ompl.cli.view import view_command
 from asdtrrt_ompl.cli.workspace import workspace_command
-from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
-
-#: Errors that mean bad input (a problem or planner file, a planner name, the command line):
-#: exit status 2.  Every other error of the package (a failed segment, a command that could
-#: not do its job) exits 1.
-BAD_INPUT = (ProblemError, PlannerError, UsageError)
+from asdtrrt_ompl.errors import AsdtrrtError
 
 #: What ``asdtrrt --help`` says first (the module docstring is for readers of the code).
 DESCRIPTION = (
@@ -69,6 +66,13 @@ def _robot_urdf(p: argparse.ArgumentParser) -> None:
                         "stay the problem's)")
 
 
+def _new_files_out(p: argparse.ArgumentParser) -> None:
+    """``--out`` (new files only) and ``--robot-urdf``: the flags ``workspace`` and
+    ``export`` end with."""
+    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
+    _robot_urdf(p)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from asdtrrt_ompl import __version__
 
@@ -92,14 +96,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="samples of each set (default: %(default)s)")
     p.add_argument("--seed", type=argtypes.seed, default=0,
                    help="random seed of the sampling (default: %(default)s)")
-    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
-    _robot_urdf(p)
+    _new_files_out(p)
     p = _command(sub, "export", export_command, "write the arm, pipe and scene for ROS / MoveIt",
                  "Write robot.urdf (no pipe), robot.srdf, pipe.urdf, joint_limits.yaml, "
                  "joint_limits_pipe_attached.yaml, scene.json, scene_points.npy and "
                  "scene_points.pcd.")
-    p.add_argument("--out", required=True, metavar="DIR", help=NEW_FILES_OUT_HELP)
-    _robot_urdf(p)
+    _new_files_out(p)
     p = _command(sub, "plan", plan_command, "plan and retime the pipe-installation task",
                  "Plan every segment of the task, retime the whole path, re-check it, and "
                  "write trajectory.csv, joint_trajectory.json, summary.json, the pictures and "
@@ -174,23 +176,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"asdtrrt {args.command}: stopped by SIGINT", file=sys.stderr)
         return 130
     except AsdtrrtError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2 if isinstance(exc, BAD_INPUT) else 1
+        return error_status(exc, None, BAD_INPUT, whole=True)
 
 
 def entry_point() -> None:
-    """Console-script entry: run :func:`main` and exit with its status.
-
-    nanobind reports "leaked instances" of OMPL objects at interpreter exit (noise, see
-    ``docs/ompl-2.0.1-notes.md``); leaving with ``os._exit`` after flushing keeps a command's
-    output to what it printed itself.
-    """
-    import os
-
-    code = main()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    """Console-script entry: run :func:`main` and leave with its status
+    (:func:`asdtrrt_ompl.cli.harness.leave_after`: flushed, without nanobind's noise)."""
+    leave_after(main)
 
 
 if __name__ == "__main__":

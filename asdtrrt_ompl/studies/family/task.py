@@ -1,13 +1,13 @@
 """The whole task over a roadway family, as a follow-up of the family benchmark.
 
 After the family campaign, every planner of the whole-task table
-(:func:`~asdtrrt_ompl.studies.whole_task.task_planners`) plans and retimes the whole
+(:func:`~asdtrrt_ompl.studies.whole_task.trials.task_planners`) plans and retimes the whole
 installation task (every segment, TOPP-RA and the paper's quintic retiming, the dense
 re-check) in every written scene (``scenes/``), ``task_trials`` trials per planner and scene
 (the family file's ``benchmark.task_trials``, default 1; ``quick.task_trials`` under
 ``--quick``), under the campaign's seed, time
 limit and clearance; trials run in supervised worker processes, ``--jobs`` at once, as the
-single scene's (:func:`~asdtrrt_ompl.studies.whole_task.run_trials`).  It writes
+single scene's (:func:`~asdtrrt_ompl.studies.whole_task.trials.run_trials`).  It writes
 ``family_task_runs.csv`` (one row per scene, planner and trial) and a section of
 ``summary.md``: per planner, the scenes whose task it completed and its operation time and
 end-effector path over them, and AS-DTRRT's per-scene ratio to each peer (geometric mean,
@@ -27,15 +27,21 @@ from asdtrrt_ompl.bench import (
     ASDTRRT,
     SCENES,
     FinishedJob,
-    FollowUp,
-    JobRequest,
+    StopSignal,
     local_workers,
     markdown_table,
+    protocol_from_record,
+    select_planners,
     write_csv,
 )
+from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.names import current_name
+from asdtrrt_ompl.outputs.safe_dir import Layout, OutputDir, read_manifest
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.studies.tables import number_text
-from asdtrrt_ompl.studies.whole_task import failure_table, run_trials, task_planners
+from asdtrrt_ompl.studies.whole_task.followup import TaskFollowUp
+from asdtrrt_ompl.studies.whole_task.table import failure_table
+from asdtrrt_ompl.studies.whole_task.trials import run_trials, task_planners
 
 #: The file of every trial.
 FAMILY_TASK_RUNS = "family_task_runs.csv"
@@ -53,10 +59,11 @@ def family_trials(scene_paths: list[tuple[str, str]], configs, trials: int, seed
 def scene_summary(table: pd.DataFrame) -> tuple[str, pd.DataFrame]:
     """The Markdown of the family's whole task and its per-planner rows (module
     docstring)."""
+    table = table.rename(columns=current_name)
     scenes = sorted(set(table["scene"]))
     per_scene = (table.groupby(["planner", "scene"])
-                 .agg(done=("success", "any"), time=("operation_time", "median"),
-                      path=("ee_path_mm", "median"))
+                 .agg(done=("success", "any"), time=("duration_s", "median"),
+                      path=("ee_path_length_mm", "median"))
                  .reset_index())
     rows = []
     for planner, group in per_scene.groupby("planner", sort=True):
@@ -135,17 +142,12 @@ def family_whole_task(root: Path, configs, trials: int, seed: int, time_limit: f
         f"{failures}\n")
 
 
-class FamilyTask(FollowUp):
+class FamilyTask(TaskFollowUp):
     """The whole task in every scene of a family campaign (module docstring).  Off with
     ``enabled=False`` (``--no-task``) and under ``--equal-time``."""
 
     files = (FAMILY_TASK_RUNS,)
-
-    def __init__(self, enabled: bool = True):
-        self.enabled = enabled
-
-    def wanted(self, request: JobRequest, kind: str) -> bool:
-        return self.enabled and kind == "family" and not request.equal_time
+    kind = "family"
 
     def run(self, done: FinishedJob) -> str:
         from asdtrrt_ompl.problem.family import load_family
@@ -164,5 +166,38 @@ class FamilyTask(FollowUp):
         return text
 
 
+def task_again(campaign: Path, out: Path, trials: int, jobs: int, say, command: str
+               ) -> str:
+    """The whole task in every scene of a finished family campaign's directory, with its
+    planners, seed, time limit and clearance (its manifest), ``trials`` per planner and
+    scene, ``jobs`` worker processes at once; into the new or empty directory ``out``
+    (``family_task.md``, :data:`FAMILY_TASK_RUNS`, ``command.txt``); the section's text.
+    The first SIGINT or SIGTERM stops after the trials in progress."""
+    from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
+    from asdtrrt_ompl.task.family import INDEX
+
+    index = campaign / SCENES / INDEX
+    manifest = read_manifest(campaign)
+    if not index.is_file() or manifest is None or "planners" not in manifest.get("meta", {}):
+        raise UsageError(f"{campaign}: not a family campaign's directory (no {SCENES}/{INDEX} "
+                         "or no campaign manifest)")
+    meta = manifest["meta"]
+    protocol = protocol_from_record(meta, 1)
+    configs = select_planners(load_planner_configs(default_planner_dir()),
+                              ",".join(p["display_name"] for p in meta["planners"]))
+    outputs = OutputDir(out, "family_task.py", Layout(exclusive=True), "new").check()
+    outputs.open()
+    outputs.write_text("command.txt", command + "\n")
+    with StopSignal() as stop:
+        table, text = family_whole_task(campaign, configs, trials, protocol.seed,
+                                        protocol.time_limit, protocol.clearance,
+                                        jobs, stop.flag.is_set, say)
+    if len(table):
+        write_csv(outputs, FAMILY_TASK_RUNS, table)
+    outputs.write_text("family_task.md", text or "(no whole-task trial finished)\n")
+    outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+    return text
+
+
 __all__ = ["FAMILY_TASK_RUNS", "FamilyTask", "family_trials", "family_whole_task",
-           "scene_summary"]
+           "scene_summary", "task_again"]
