@@ -137,7 +137,7 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
     """
     from asdtrrt_ompl.cli.plan import planner_config_or_refuse, problem_sha256
     from asdtrrt_ompl.collision.world import build_world
-    from asdtrrt_ompl.outputs.plan_outputs import summary_dict
+    from asdtrrt_ompl.outputs.summary import summary_dict
     from asdtrrt_ompl.task.plan import run_task
 
     if retime not in ("toppra", "quintic"):

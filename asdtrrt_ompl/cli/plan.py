@@ -75,7 +75,8 @@ def _left(outputs: OutputDir) -> str:
 
 
 def _plan(args, problem, config, retime, seed, limit, outputs, run_task, build_world) -> int:
-    from asdtrrt_ompl.outputs.plan_outputs import summary_dict, write_command, write_outputs
+    from asdtrrt_ompl.outputs.plan_outputs import write_command, write_outputs
+    from asdtrrt_ompl.outputs.summary import summary_dict
     from asdtrrt_ompl.problem.safety import describe
 
     out = Path(args.out)

@@ -28,6 +28,9 @@ EE_TOLERANCE = 1e-3
 
 
 def _summary(directory: Path) -> dict:
+    """The directory's summary.json, in the shape written now (an older plan's too)."""
+    from asdtrrt_ompl.outputs.summary import current_summary
+
     path = directory / "summary.json"
     if not path.is_file():
         raise UsageError(f"{path}: not found (view needs a directory written by plan)")
@@ -37,7 +40,7 @@ def _summary(directory: Path) -> dict:
         raise UsageError(f"{path}: not valid JSON: {exc}") from None
     if not isinstance(doc, dict):
         raise UsageError(f"{path}: expected a JSON object")
-    return doc
+    return current_summary(doc)
 
 
 def _problem_path(args, directory: Path, summary: dict) -> Path:
@@ -71,12 +74,7 @@ def _check_rows(path: Path) -> None:
                     raise UsageError(f"{path}: damaged at line {number}: {len(fields)} "
                                      f"fields, the header has {width} (cut short or edited? "
                                      "re-run plan)")
-                try:
-                    values = [float(v) for v in fields]
-                except ValueError:
-                    bad = next(v for v in fields if not _is_number(v))
-                    raise UsageError(f"{path}: damaged at line {number}: {bad[:30]!r} is "
-                                     "not a number (re-run plan)") from None
+                values = [_number(field, path, number) for field in fields]
                 if not all(math.isfinite(v) for v in values) or values[0] < last:
                     raise UsageError(f"{path}: damaged at line {number}: a value that is "
                                      "not finite, or a time before the previous row's "
@@ -88,12 +86,13 @@ def _check_rows(path: Path) -> None:
         raise UsageError(f"{path}: cannot be read ({exc.strerror or exc})") from None
 
 
-def _is_number(text: str) -> bool:
+def _number(field: str, path: Path, line: int) -> float:
+    """``field`` as a number, or the one line that says the table is damaged there."""
     try:
-        float(text)
+        return float(field)
     except ValueError:
-        return False
-    return True
+        raise UsageError(f"{path}: damaged at line {line}: {field[:30]!r} is not a number "
+                         "(re-run plan)") from None
 
 
 def _warn_if_changed(problem_path: Path, summary: dict, directory: Path) -> None:

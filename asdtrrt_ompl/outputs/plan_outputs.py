@@ -5,114 +5,23 @@ The trajectory is sampled at the 100 ms control cycle (:data:`CONTROL_DT`, §4.2
 ``trajectory_msgs/JointTrajectory``, see :func:`joint_trajectory_msg`) and for
 ``replay.html`` (one animation key per row, :mod:`asdtrrt_ompl.outputs.replay`); the joint
 curves (Fig 17), the end-effector path with the pipe-end traces (Figs 13, 20) and the key
-poses (Figs 15-16) are drawn from a 20 ms sampling.  ``summary.json`` holds the re-check,
-the limits of both phases, the planner step, every segment and the paper's targets, and
-names the problem file (``problem_path``) that ``python -m asdtrrt_ompl view`` rebuilds
-the replay from.
-
-Its safety keys (:func:`safety_summary`): ``safety_clearance_m`` (the clearance ε the plan
-kept), ``self_clearance_m``, ``min_clearance_m`` (the least distance measured from the robot
-and the pipe to every obstacle that is not an exempt contact, and the point cloud; at
-least ``safety_clearance_m``), ``min_clearance_at`` (``time_s``, ``body``, ``obstacle``),
-``min_self_clearance_m`` and ``safety`` (the section, the pipe swing's allowance and the
-exempt pairs with where they are exempt).
+poses (Figs 15-16) are drawn from a 20 ms sampling.  ``summary.json`` (the re-check, the
+limits of both phases, the planner step, every segment and the paper's targets) is made
+and read by :mod:`asdtrrt_ompl.outputs.summary`.
 """
 
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
 from asdtrrt_ompl.collision.world import World
-from asdtrrt_ompl.task.plan import (
-    MAX_TILT,
-    PAPER_EE_PATH_MM,
-    PAPER_OPERATION_TIME_S,
-    TaskPlan,
-    TaskResult,
-)
-from asdtrrt_ompl.task.segments import LINE_CHECKERS, LINE_NAMES
+from asdtrrt_ompl.task.plan import TaskPlan, TaskResult
 
 #: Control cycle [s] (§4.2).
 CONTROL_DT = 0.1
-
-
-def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit: float,
-                 world: World) -> dict:
-    """The content of summary.json for a successful ``result``."""
-    plan = result.plan
-    c = plan.checks
-    duration = plan.trajectory.duration
-    segs = []
-    for s in plan.segments:
-        segs.append({"name": s.name, "kind": s.kind, "pipe_attached": s.pipe_attached,
-                     "planning_time_s": s.planning_time, "wall_time_s": s.wall_time,
-                     **s.info})
-    alt = plan.alternative.get("duration_s")
-    tilt_ok = c["max_pipe_tilt_deg"] <= math.degrees(MAX_TILT)
-    targets = {
-        "duration_s <= 0.5 x 142 s": {"value": duration, "bound": 0.5 * PAPER_OPERATION_TIME_S,
-                                      "pass": duration <= 0.5 * PAPER_OPERATION_TIME_S},
-        "ee_path_length_mm <= 6280": {"value": c["ee_path_length_mm"],
-                                      "bound": PAPER_EE_PATH_MM,
-                                      "pass": c["ee_path_length_mm"] <= PAPER_EE_PATH_MM},
-        "max_pipe_tilt_deg <= 0.5": {"value": c["max_pipe_tilt_deg"], "bound": 0.5,
-                                     "pass": tilt_ok},
-    }
-    if retime == "toppra" and alt:
-        targets["duration_s <= 0.8 x quintic (same path)"] = {
-            "value": duration, "bound": 0.8 * alt, "pass": duration <= 0.8 * alt}
-    return {
-        "problem": str(world.problem.file.name), "problem_path": str(world.problem.file),
-        "planner": config.display_name,
-        "planner_algorithm": config.planner, "retime": retime, "seed": seed,
-        "time_limit_per_segment_s": time_limit,
-        "planning_time_s": result.planning_time, "wall_time_s": result.wall_time,
-        "ee_path_length_mm": c["ee_path_length_mm"], "duration_s": duration,
-        "grasp_time_s": plan.grasp_time,
-        "max_velocity_ratio": c["max_velocity_ratio"],
-        "max_acceleration_ratio": c["max_acceleration_ratio"],
-        "max_pipe_tilt_deg": c["max_pipe_tilt_deg"],
-        **safety_summary(world, c),
-        "collision_free": c["collision_free"], "checks": c,
-        "alternative_retime": plan.alternative,
-        "limits": {"free_phase": {"v": plan.v_limits[0].tolist(), "a": plan.a_limits[0].tolist()},
-                   "carried_phase": {"v": plan.v_limits[1].tolist(),
-                                     "a": plan.a_limits[1].tolist()},
-                   "pipe_mass_kg": world.problem.pipe.mass,
-                   "payload_capacity_kg": world.problem.robot.payload_capacity,
-                   "load_derating_factor": 1 - world.problem.pipe.mass
-                   / world.problem.robot.payload_capacity},
-        "planner_step": {"initial_step_m": world.problem.benchmark.initial_step,
-                         "lever_arm_m": world.lever_arm, "range_state_units": world.step},
-        "segments": segs, "targets": targets,
-    }
-
-
-def safety_summary(world: World, checks: dict) -> dict:
-    """The safety keys of summary.json (module docstring) from the world and the re-check."""
-    safety, clearances = world.problem.safety, world.clearances
-    exempt = [{"pair": ["column", "vehicle"],
-               "where": "always: the column stands on the deck (its distance never changes)"}]
-    for segment, checker in LINE_CHECKERS.items():
-        for body, obstacle in world.exempt[checker]:
-            exempt.append({"pair": [body, obstacle],
-                           "where": f"{LINE_NAMES[segment]} (segment {segment}), "
-                                    "kept contact-free"})
-    return {
-        "safety_clearance_m": safety.clearance,
-        "self_clearance_m": safety.self_clearance,
-        "min_clearance_m": checks["min_clearance_m"],
-        "min_clearance_at": checks["min_clearance_at"],
-        "min_self_clearance_m": checks["min_self_clearance_m"],
-        "safety": {"clearance_m": safety.clearance, "self_clearance_m": safety.self_clearance,
-                   "pipe_swing_deg": math.degrees(safety.pipe_swing),
-                   "pipe_swing_allowance_m": clearances.pipe_allowance,
-                   "exempt": exempt},
-    }
 
 
 #: Key poses marked in the pictures and the replay, in task order.
@@ -244,5 +153,5 @@ def write_command(out_dir: Path, line: str) -> None:
 
 
 __all__ = ["CONTROL_DT", "KEY_POSES", "joint_trajectory_msg", "pipe_end_positions",
-           "replay_inputs", "replay_key_points", "replay_title", "safety_summary",
-           "summary_dict", "write_command", "write_outputs"]
+           "replay_inputs", "replay_key_points", "replay_title", "write_command",
+           "write_outputs"]

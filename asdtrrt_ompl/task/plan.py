@@ -32,12 +32,12 @@ from asdtrrt_ompl.problem.roadway import MM, Problem
 from asdtrrt_ompl.task.planned import plan_segment
 from asdtrrt_ompl.task.recheck import check_trajectory
 from asdtrrt_ompl.task.retiming import retime_task, task_spans
-from asdtrrt_ompl.task.segments import SegmentResult, task_segments, tcp_length
+from asdtrrt_ompl.task.segments import SegmentResult, ee_path_length, task_segments
 from asdtrrt_ompl.task.straight import straight_segment
 from asdtrrt_ompl.trajectory import Trajectory
 
 #: Paper's values the targets compare with (Table 3 / §4.2).
-PAPER_OPERATION_TIME_S = 142.0
+PAPER_DURATION_S = 142.0
 PAPER_EE_PATH_MM = 6280.0
 
 #: Pipe tilt budget [rad] of the final trajectory (≤ 0.5°).
@@ -65,7 +65,7 @@ class TaskResult:
     Attributes
     ----------
     success : bool
-    operation_time : float
+    duration_s : float
         Duration of the final trajectory [s] (nan on failure).
     ee_path_length_mm : float
         TCP path length of the final trajectory [mm] (nan on failure).
@@ -85,7 +85,7 @@ class TaskResult:
     """
 
     success: bool
-    operation_time: float
+    duration_s: float
     ee_path_length_mm: float
     planning_time: float
     message: str = ""
@@ -125,7 +125,7 @@ def plan_task(world: World, config, seed: int, time_limit: float, retime: str = 
         else:
             res = plan_segment(world, name, q_start, q_goal, attached, config,
                                derive_seed(seed, "task segment", index), time_limit)
-        res.info["tcp_length_mm"] = tcp_length(world.robot, res.waypoints) / MM
+        res.info["ee_path_length_mm"] = ee_path_length(world.robot, res.waypoints) / MM
         segments.append(res)
         q_prev = res.waypoints[-1]
         if report is not None:
@@ -133,7 +133,7 @@ def plan_task(world: World, config, seed: int, time_limit: float, retime: str = 
                      f"{res.info['states_simplified']} states" if kind == "planned" else "")
             report(f"segment {name} ({kind}, pipe {'attached' if attached else 'free'}): "
                    f"{len(res.waypoints)} waypoints{extra}, "
-                   f"{res.info['tcp_length_mm']:.0f} mm TCP, {res.wall_time:.2f} s")
+                   f"{res.info['ee_path_length_mm']:.0f} mm TCP, {res.wall_time:.2f} s")
     if report is not None:
         report(f"retiming ({retime}) and proving the trajectory keeps its clearance")
     try:
@@ -213,5 +213,5 @@ def find_planner_config(name: str, directory: Path | None = None):
     return PlannerConfig(display_name=name, planner=name)
 
 
-__all__ = ["MAX_TILT", "PAPER_EE_PATH_MM", "PAPER_OPERATION_TIME_S", "TaskPlan", "TaskResult",
+__all__ = ["MAX_TILT", "PAPER_DURATION_S", "PAPER_EE_PATH_MM", "TaskPlan", "TaskResult",
            "find_planner_config", "plan_task", "run_task"]

@@ -24,7 +24,7 @@ from asdtrrt_ompl.collision.carry import pipe_tilt_batch
 from asdtrrt_ompl.collision.nearest import PairClearance, least_clearances
 from asdtrrt_ompl.collision.world import World
 from asdtrrt_ompl.problem.roadway import MM
-from asdtrrt_ompl.task.segments import tcp_length
+from asdtrrt_ompl.task.segments import ee_path_length
 from asdtrrt_ompl.trajectory import Trajectory, limit_ratios
 
 #: Sampling steps [s] of the final checks.
@@ -115,7 +115,7 @@ def check_trajectory(world: World, traj: Trajectory, grasp_time: float,
     unmeasured = math.nan if not measure_clearance else float("inf")
     _, qd0, _ = traj.sample(np.array([0.0, grasp_time, T]))
     dense = np.append(np.arange(0.0, T, RECHECK_DT), T)
-    ee_len = tcp_length(robot, traj.sample(dense)[0])
+    ee_len = ee_path_length(robot, traj.sample(dense)[0])
     return {
         "collision_free": not violations,
         "collision_times_s": violations[:10],

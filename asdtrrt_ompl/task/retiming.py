@@ -38,7 +38,7 @@ from asdtrrt_ompl.collision.world import World
 from asdtrrt_ompl.errors import RetimingError
 from asdtrrt_ompl.problem.roadway import MM
 from asdtrrt_ompl.task.recheck import RECHECK_DT
-from asdtrrt_ompl.task.segments import SegmentResult, segment_checker_name, tcp_length
+from asdtrrt_ompl.task.segments import SegmentResult, ee_path_length, segment_checker_name
 from asdtrrt_ompl.trajectory import (
     Trajectory,
     concatenate,
@@ -166,7 +166,8 @@ def retime_task(world: World, segments: Sequence[SegmentResult], retime: str,
                                                   (car_segs, v_car, a_car))])
         dense = np.append(np.arange(0.0, alt.duration, RECHECK_DT), alt.duration)
         info["alternative"] = {"retime": other, "duration_s": alt.duration,
-                               "ee_path_length_mm": tcp_length(robot, alt.sample(dense)[0]) / MM}
+                               "ee_path_length_mm": ee_path_length(robot, alt.sample(dense)[0])
+                               / MM}
     except RetimingError as exc:
         info["alternative"] = {"retime": other, "error": str(exc)}
     return traj, float(free.duration), np.stack([v_free, v_car]), np.stack([a_free, a_car]), info

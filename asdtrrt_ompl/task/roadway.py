@@ -28,7 +28,7 @@ from asdtrrt_ompl.task.planned import (
     make_segment_setup,
     planner_params_for,
 )
-from asdtrrt_ompl.task.segments import tcp_length
+from asdtrrt_ompl.task.segments import ee_path_length
 from asdtrrt_ompl.trajectory import retime_toppra
 
 __all__ = ["roadway_experiments", "safety_settings"]
@@ -82,7 +82,7 @@ def _experiment(world_of: Callable[[], World], name: str, a: str, b: str, attach
         dense = _dense_polyline(W, world.checker(attached))
         mass = world.problem.pipe.mass if attached else 0.0
         traj = retime_toppra(W, robot.velocity_limits(mass), robot.acceleration_limits(mass))
-        return {"ee path length mm REAL": tcp_length(robot, dense) / MM,
+        return {"ee path length mm REAL": ee_path_length(robot, dense) / MM,
                 "trajectory duration REAL": traj.duration}
 
     return Experiment(name=f"roadway-{name}", make_setup=make_setup,

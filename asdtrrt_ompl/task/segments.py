@@ -1,4 +1,5 @@
-"""The task's segments: their order, the record of a planned or straight segment, TCP length.
+"""The task's segments: their order, the record of a planned or straight segment, the
+end-effector path length.
 
 The task
 --------
@@ -74,11 +75,11 @@ class SegmentResult:
     info: dict = field(default_factory=dict)
 
 
-def tcp_length(robot, Q: np.ndarray) -> float:
-    """Length [m] of the TCP polyline through FK of the rows of ``Q``."""
+def ee_path_length(robot, Q: np.ndarray) -> float:
+    """Length [m] of the end-effector (TCP) polyline through FK of the rows of ``Q``."""
     P = robot.fk_batch(np.atleast_2d(Q))[:, :3, 3]
     return float(np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1)))
 
 
-__all__ = ["LINE_CHECKERS", "LINE_NAMES", "SegmentResult", "segment_checker_name",
-           "task_segments", "tcp_length"]
+__all__ = ["LINE_CHECKERS", "LINE_NAMES", "SegmentResult", "ee_path_length",
+           "segment_checker_name", "task_segments"]

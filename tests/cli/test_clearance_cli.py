@@ -92,8 +92,7 @@ def test_plan_records_the_clearance_it_kept(tmp_path, capsys):
     assert set(summary["min_clearance_at"]) == {"time_s", "body", "obstacle"}
     assert 0.0 <= summary["min_clearance_at"]["time_s"] <= summary["duration_s"]
     safety = summary["safety"]
-    assert set(safety) == {"clearance_m", "self_clearance_m", "pipe_swing_deg",
-                           "pipe_swing_allowance_m", "exempt"}
+    assert set(safety) == {"pipe_swing_deg", "pipe_swing_allowance_m", "exempt"}
     assert safety["pipe_swing_allowance_m"] == pytest.approx(0.01747, abs=1e-5)
     pairs = {tuple(e["pair"]): e["where"] for e in safety["exempt"]}
     assert set(pairs) == {("column", "vehicle"), ("gripper", "grasp_pipe"),

@@ -19,6 +19,7 @@ from asdtrrt_ompl.cli.main import main
 from asdtrrt_ompl.collision.carry import pipe_tilt_batch
 from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.errors import SegmentError
+from asdtrrt_ompl.outputs.summary import current_summary
 from asdtrrt_ompl.outputs.trajectory_csv import csv_columns, read_trajectory_csv
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.task.planned import plan_segment
@@ -96,10 +97,10 @@ def test_rest_at_start_grasp_and_release(plans, world, retime):
 def test_targets(plans):
     toppra, quintic = plans["toppra"], plans["quintic"]
     assert toppra.ee_path_length_mm <= 6280
-    assert toppra.operation_time <= 0.5 * 142
-    assert toppra.operation_time <= 0.8 * quintic.operation_time
+    assert toppra.duration_s <= 0.5 * 142
+    assert toppra.duration_s <= 0.8 * quintic.duration_s
     # The same path: the two retimers' alternatives agree with each other's results.
-    assert toppra.plan.alternative["duration_s"] == pytest.approx(quintic.operation_time,
+    assert toppra.plan.alternative["duration_s"] == pytest.approx(quintic.duration_s,
                                                                    rel=1e-6)
 
 
@@ -120,11 +121,33 @@ def test_plan_command_writes_a_result(tmp_path, capsys):
         assert key in summary, key
     assert [s["name"] for s in summary["segments"]] == ["a1-c1", "c2-a2", "a2-f", "f-d", "d-e"]
     assert summary["max_velocity_ratio"] <= 1.0 and summary["max_pipe_tilt_deg"] <= 0.5
+    # Written in the current shape only; the committed plan of this very command, written
+    # before each key appeared once, reads as the same values (its run's times aside).
+    assert current_summary(summary) == summary
+    committed = json.loads((ROOT / "results" / "roadway-plan" / "toppra" / "summary.json")
+                           .read_text())
+    assert _timeless(current_summary(committed)) == _timeless(summary)
     for png in ("joint_curves.png", "ee_path_3d.png", "key_poses.png"):
         assert (out / png).stat().st_size > 10_000
     err = capsys.readouterr().err
     assert "segment a2-f" in err and "segment d-e" in err
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+#: What differs between two runs of one plan command: its times and where the file was.
+RUN_KEYS = {"planning_time_s", "wall_time_s", "retime_time_s", "certify_time_s",
+            "problem_path"}
+
+
+def _timeless(doc):
+    """``doc`` without :data:`RUN_KEYS` and without the planners' counters (the planners'
+    own vocabulary, read by their own names)."""
+    if isinstance(doc, dict):
+        return {k: _timeless(v) for k, v in doc.items()
+                if k not in RUN_KEYS and k != "planner_counters"}
+    if isinstance(doc, list):
+        return [_timeless(v) for v in doc]
+    return doc
 
 
 def test_failed_segment_exits_nonzero_and_writes_nothing(tmp_path, capsys):
