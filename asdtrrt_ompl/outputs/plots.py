@@ -40,15 +40,19 @@ def save_claimed(fig, path: Path, claim: Callable[[Path], Path], dpi: int = 120)
 
 
 def save_png(fig, out_png, dpi: int = 130) -> Path:
-    """Write ``fig`` as PNG atomically (a temporary name, then a rename)."""
+    """Write ``fig`` as PNG atomically (a temporary name, then a rename) and close it,
+    also when writing fails."""
     out = Path(out_png)
-    tmp = atomic_target(out, ".png")
     try:
-        fig.savefig(tmp, format="png", dpi=dpi)
-        make_public_file(tmp)
-        os.replace(tmp, out)
+        tmp = atomic_target(out, ".png")
+        try:
+            fig.savefig(tmp, format="png", dpi=dpi)
+            make_public_file(tmp)
+            os.replace(tmp, out)
+        finally:
+            tmp.unlink(missing_ok=True)
     finally:
-        tmp.unlink(missing_ok=True)
+        agg_pyplot().close(fig)
     return out
 
 
@@ -153,10 +157,7 @@ def plot_joint_curves(
             ax.legend(fontsize=7, loc="best")
     if title:
         fig.suptitle(title)
-    try:
-        return save_png(fig, out_png)
-    finally:
-        plt.close(fig)
+    return save_png(fig, out_png)
 
 
 def clip_polyline(points: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> list[np.ndarray]:
@@ -271,10 +272,7 @@ def plot_ee_path_3d(
     ax.legend(loc="upper left", fontsize=8)
     if title:
         ax.set_title(title)
-    try:
-        return save_png(fig, out_png)
-    finally:
-        plt.close(fig)
+    return save_png(fig, out_png)
 
 
 __all__ = ["agg_pyplot", "clip_polyline", "plot_ee_path_3d", "plot_joint_curves", "save_png"]

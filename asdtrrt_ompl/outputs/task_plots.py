@@ -252,10 +252,7 @@ def plot_key_poses(world, poses: Sequence[tuple[str, np.ndarray, bool]], out_png
         ax.tick_params(labelsize=6)
     if title:
         fig.suptitle(title)
-    try:
-        return save_png(fig, out_png, dpi=110)
-    finally:
-        plt.close(fig)
+    return save_png(fig, out_png, dpi=110)
 
 
 __all__ = ["BODY_COLORS", "arm_faces", "plot_key_poses", "scene_outline"]

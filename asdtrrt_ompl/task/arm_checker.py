@@ -34,9 +34,10 @@ import ompl.base as ob
 import ompl.geometric as og
 import pinocchio as pin
 
-from asdtrrt_ompl.ompl_bridge.convert import bounded_space, new_state
+from asdtrrt_ompl.ompl_bridge.convert import bounded_space
 from asdtrrt_ompl.task.arm_models import ArmModel
 from asdtrrt_ompl.task.arm_scenes import SceneLayout
+from asdtrrt_ompl.task.experiment import checked_setup
 
 #: Validity resolution: OMPL's longest valid segment as a fraction of the space's extent.
 RESOLUTION = 0.005
@@ -177,8 +178,6 @@ class ArmClearanceChecker(ArmValidityChecker):
 #: The checker variants by the name the benchmark's experiments carry.
 CHECKERS = {"isvalid": ArmValidityChecker, "clearance": ArmClearanceChecker}
 
-_KEEP_ALIVE: list = []  # Python checkers handed to C++ must outlive their setups
-
 
 def make_arm_setup(world: ArmWorld, start, goal, checker: str = "isvalid",
                    resolution: float = RESOLUTION) -> og.SimpleSetup:
@@ -197,13 +196,7 @@ def make_arm_setup(world: ArmWorld, start, goal, checker: str = "isvalid",
             raise ValueError(f"{what} has {len(q)} values, the arm {world.dimension} joints")
     space = bounded_space(world.arm.lower, world.arm.upper)
     space.setLongestValidSegmentFraction(float(resolution))
-    ss = og.SimpleSetup(space)
-    si = ss.getSpaceInformation()
-    validity = CHECKERS[checker](si, world)
-    _KEEP_ALIVE.append(validity)
-    ss.setStateValidityChecker(validity)
-    ss.setStartAndGoalStates(new_state(si, start), new_state(si, goal))
-    si.setup()
+    ss, validity = checked_setup(space, lambda si: CHECKERS[checker](si, world), start, goal)
     ss._arm_checker = validity
     return ss
 

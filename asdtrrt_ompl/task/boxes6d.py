@@ -17,8 +17,7 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 
-from asdtrrt_ompl.ompl_bridge.convert import new_state
-from asdtrrt_ompl.task.experiment import Experiment
+from asdtrrt_ompl.task.experiment import Experiment, checked_setup
 
 DIM = 6
 START = np.array([0.1, 0.2, 0.5, 0.5, 0.5, 0.5])
@@ -55,9 +54,6 @@ class BoxesValidityChecker(ob.StateValidityChecker):
         return not np.any(np.all((q > self._lows) & (q < self._highs), axis=1))
 
 
-_KEEP_ALIVE: list = []  # Python checkers handed to C++ must outlive their setups
-
-
 def make_setup(boxes) -> og.SimpleSetup:
     """The SimpleSetup of the query over ``boxes``."""
     space = ob.RealVectorStateSpace(DIM)
@@ -65,14 +61,7 @@ def make_setup(boxes) -> og.SimpleSetup:
     bounds.setLow(0.0)
     bounds.setHigh(1.0)
     space.setBounds(bounds)
-    ss = og.SimpleSetup(space)
-    si = ss.getSpaceInformation()
-    checker = BoxesValidityChecker(si, boxes)
-    _KEEP_ALIVE.append(checker)
-    ss.setStateValidityChecker(checker)
-    ss.setStartAndGoalStates(new_state(si, START), new_state(si, GOAL))
-    si.setup()
-    return ss
+    return checked_setup(space, lambda si: BoxesValidityChecker(si, boxes), START, GOAL)[0]
 
 
 def load_boxes6d(argument: str = "1"):

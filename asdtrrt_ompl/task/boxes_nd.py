@@ -21,9 +21,9 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 
-from asdtrrt_ompl.ompl_bridge.convert import bounded_space, new_state, path_values
+from asdtrrt_ompl.ompl_bridge.convert import bounded_space, path_values
 from asdtrrt_ompl.task.circles2d import clipping_segments
-from asdtrrt_ompl.task.experiment import Experiment
+from asdtrrt_ompl.task.experiment import Experiment, checked_setup
 
 #: Smallest distance of a random box to the corridor polyline (which holds start and goal).
 CORRIDOR_CLEARANCE = 0.05
@@ -158,21 +158,12 @@ class BoxValidityChecker(ob.StateValidityChecker):
         return self._world.signed_distance(self._point(state))
 
 
-_KEEP_ALIVE: list = []  # Python checkers handed to C++ must outlive their setups
-
-
 def make_setup(world: BoxWorld) -> og.SimpleSetup:
     """The SimpleSetup of ``world``'s query: OMPL's default resolution and motion validator."""
     dim = world.dimension
-    space = bounded_space(np.zeros(dim), np.ones(dim))
-    ss = og.SimpleSetup(space)
-    si = ss.getSpaceInformation()
-    checker = BoxValidityChecker(si, world)
-    _KEEP_ALIVE.append(checker)
-    ss.setStateValidityChecker(checker)
-    ss.setStartAndGoalStates(new_state(si, world.start), new_state(si, world.goal))
-    si.setup()
-    return ss
+    return checked_setup(bounded_space(np.zeros(dim), np.ones(dim)),
+                         lambda si: BoxValidityChecker(si, world), world.start,
+                         world.goal)[0]
 
 
 def boxes_experiment(world: BoxWorld, name: str) -> Experiment:

@@ -23,8 +23,8 @@ import ompl.base as ob
 import ompl.geometric as og
 from scipy import ndimage
 
-from asdtrrt_ompl.ompl_bridge.convert import bounded_space, new_state, path_values
-from asdtrrt_ompl.task.experiment import Experiment
+from asdtrrt_ompl.ompl_bridge.convert import bounded_space, path_values
+from asdtrrt_ompl.task.experiment import Experiment, checked_setup
 
 #: Smallest distance of a disc to the start and the goal, and the clearance a free grid cell
 #: needs in the solvability check.
@@ -132,20 +132,11 @@ class CircleValidityChecker(ob.StateValidityChecker):
         return self._world.signed_distance(self._p)
 
 
-_KEEP_ALIVE: list = []  # Python checkers handed to C++ must outlive their setups
-
-
 def make_setup(world: CircleWorld) -> og.SimpleSetup:
     """The SimpleSetup of ``world``'s query: OMPL's default resolution and motion validator."""
-    space = bounded_space([0.0, 0.0], [1.0, 1.0])
-    ss = og.SimpleSetup(space)
-    si = ss.getSpaceInformation()
-    checker = CircleValidityChecker(si, world)
-    _KEEP_ALIVE.append(checker)
-    ss.setStateValidityChecker(checker)
-    ss.setStartAndGoalStates(new_state(si, world.start), new_state(si, world.goal))
-    si.setup()
-    return ss
+    return checked_setup(bounded_space([0.0, 0.0], [1.0, 1.0]),
+                         lambda si: CircleValidityChecker(si, world), world.start,
+                         world.goal)[0]
 
 
 def clipping_segments(segment_free, pts: np.ndarray) -> int:

@@ -3,15 +3,22 @@
 The task modules (:mod:`asdtrrt_ompl.task.roadway` for the roadway arm,
 :mod:`asdtrrt_ompl.task.plane2d` for the paper's 2-D map, :mod:`asdtrrt_ompl.task.boxes6d`
 for a 6-D box problem) turn a problem into :class:`Experiment` objects; the benchmark
-(:mod:`asdtrrt_ompl.bench`) knows nothing else about a problem.
+(:mod:`asdtrrt_ompl.bench`) knows nothing else about a problem.  :func:`checked_setup` makes
+the setup of a query whose validity checker is written in Python.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+import ompl.base as ob
 import ompl.geometric as og
+
+from asdtrrt_ompl.ompl_bridge.convert import new_state
+
+#: Python checkers handed to C++ must outlive their setups.
+_KEEP_ALIVE: list = []
 
 
 @dataclass(frozen=True)
@@ -57,3 +64,20 @@ class Experiment:
     run_started: Callable[[og.SimpleSetup], None] = field(default=lambda setup: None)
     run_metrics: Callable[[og.SimpleSetup], dict[str, float]] = field(
         default=lambda setup: {})
+
+
+def checked_setup(space: ob.StateSpace,
+                  make_checker: Callable[[ob.SpaceInformation], ob.StateValidityChecker],
+                  start: Sequence[float], goal: Sequence[float]
+                  ) -> tuple[og.SimpleSetup, ob.StateValidityChecker]:
+    """A set-up ``SimpleSetup`` on ``space`` for the query ``start -> goal``, with the
+    validity checker ``make_checker(si)`` (kept alive as long as the process: C++ holds
+    it) and OMPL's default motion validator; returns the setup and its checker."""
+    ss = og.SimpleSetup(space)
+    si = ss.getSpaceInformation()
+    checker = make_checker(si)
+    _KEEP_ALIVE.append(checker)
+    ss.setStateValidityChecker(checker)
+    ss.setStartAndGoalStates(new_state(si, start), new_state(si, goal))
+    si.setup()
+    return ss, checker

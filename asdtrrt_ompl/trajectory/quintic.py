@@ -11,11 +11,10 @@ import math
 
 import numpy as np
 
-from asdtrrt_ompl.trajectory.limits import positive_vector
 from asdtrrt_ompl.trajectory.trajectory import (
     Trajectory,
     constant_trajectory,
-    prepare_waypoints,
+    retimer_inputs,
 )
 
 #: Peak speed of the rest-to-rest quintic h(x) = 10x³ - 15x⁴ + 6x⁵: max h' = 15/8 at x = 1/2.
@@ -61,10 +60,8 @@ def retime_quintic(waypoints, v_max, a_max) -> Trajectory:
     Trajectory
         Degree-5 pieces; ``knot_times`` gives the arrival time at every given waypoint.
     """
-    w, rep = prepare_waypoints(waypoints)
+    w, rep, v, a = retimer_inputs(waypoints, v_max, a_max)
     dof = w.shape[1]
-    v = positive_vector(v_max, "v_max", dof)
-    a = positive_vector(a_max, "a_max", dof)
     if w.shape[0] == 1:
         return constant_trajectory(w[0], rep.size, "quintic")
     disp = np.diff(w, axis=0)

@@ -27,12 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asdtrrt_ompl.trajectory.limits import positive_vector
 from asdtrrt_ompl.trajectory.quintic import quintic_segment_duration
 from asdtrrt_ompl.trajectory.trajectory import (
     Trajectory,
     constant_trajectory,
-    prepare_waypoints,
+    retimer_inputs,
 )
 
 #: Displacements at or below this (rad or m) do not move a group (no phase for it).
@@ -99,10 +98,8 @@ def retime_staggered(waypoints, v_max, a_max, groups: Sequence[Sequence[int]] | 
 
     Parameters
     ----------
-    waypoints : array_like, shape (N, dof)
-        Joint waypoints [rad or m]; consecutive duplicates are dropped.
-    v_max, a_max : array_like, shape (dof,)
-        Velocity and acceleration limits (already derated by eq (22) if carrying).
+    waypoints, v_max, a_max
+        As :func:`~asdtrrt_ompl.trajectory.quintic.retime_quintic`.
     groups : sequence of sequences of int, optional
         The joints that move together, in the order they move; they must partition the
         joints.  Default: every joint alone, in index order.
@@ -116,10 +113,8 @@ def retime_staggered(waypoints, v_max, a_max, groups: Sequence[Sequence[int]] | 
         The trajectory's pieces are the phases; ``knot_times`` gives the arrival at every
         given waypoint, ``segment_times`` is ``[0, T]``.
     """
-    w, rep = prepare_waypoints(waypoints)
+    w, rep, v, a = retimer_inputs(waypoints, v_max, a_max)
     dof = w.shape[1]
-    v = positive_vector(v_max, "v_max", dof)
-    a = positive_vector(a_max, "a_max", dof)
     groups = check_groups(groups if groups is not None else [(j,) for j in range(dof)], dof)
     if w.shape[0] == 1:
         return (constant_trajectory(w[0], rep.size, "quintic-staggered"),

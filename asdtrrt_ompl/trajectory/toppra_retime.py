@@ -30,11 +30,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from asdtrrt_ompl.errors import RetimingError
-from asdtrrt_ompl.trajectory.limits import positive_vector
 from asdtrrt_ompl.trajectory.trajectory import (
     Trajectory,
     constant_trajectory,
-    prepare_waypoints,
+    retimer_inputs,
 )
 
 logger = logging.getLogger(__name__)
@@ -218,10 +217,7 @@ def retime_toppra(
     RetimingError
         If TOPP-RA fails or the trajectory is still invalid after ``max_repairs`` rounds.
     """
-    w, rep = prepare_waypoints(waypoints)
-    dof = w.shape[1]
-    v = positive_vector(v_max, "v_max", dof)
-    a = positive_vector(a_max, "a_max", dof)
+    w, rep, v, a = retimer_inputs(waypoints, v_max, a_max)
     if w.shape[0] == 1:
         return constant_trajectory(w[0], rep.size, "toppra")
     if not check_dt > 0.0:

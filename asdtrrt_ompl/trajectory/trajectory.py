@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from asdtrrt_ompl.trajectory.limits import positive_vector
+
 #: Largest limit ratio above 1.0 that any check of a retimed trajectory may find (rounding).
 RATIO_TOLERANCE = 1e-6
 
@@ -343,6 +345,16 @@ def polyline_distance(polyline: np.ndarray, q: np.ndarray) -> np.ndarray:
     return d if np.ndim(q) > 1 else float(d[0])
 
 
+def retimer_inputs(waypoints, v_max, a_max
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A retimer's inputs, validated: the distinct waypoints and every given waypoint's
+    representative (:func:`prepare_waypoints`), and the velocity and acceleration limits,
+    finite, positive and one per joint."""
+    w, rep = prepare_waypoints(waypoints)
+    dof = w.shape[1]
+    return w, rep, positive_vector(v_max, "v_max", dof), positive_vector(a_max, "a_max", dof)
+
+
 def constant_trajectory(q: np.ndarray, n_knots: int, method: str) -> Trajectory:
     """A zero-duration trajectory resting at ``q`` (a path of one distinct waypoint)."""
     c = np.asarray(q, dtype=float).reshape(1, 1, -1)
@@ -356,4 +368,5 @@ def constant_trajectory(q: np.ndarray, n_knots: int, method: str) -> Trajectory:
 
 
 __all__ = ["DUPLICATE_TOLERANCE", "RATIO_TOLERANCE", "Trajectory", "concatenate",
-           "constant_trajectory", "limit_ratios", "polyline_distance", "prepare_waypoints"]
+           "constant_trajectory", "limit_ratios", "polyline_distance", "prepare_waypoints",
+           "retimer_inputs"]
