@@ -101,7 +101,7 @@ class PlanResult:
         """``(times, q, pipe_attached)`` every ``dt`` seconds (trajectory.csv's rows)."""
         plan = self.task.plan
         times, q, _, _ = plan.trajectory.sample_uniform(dt)
-        return times, q, times >= plan.grasp_time - 1e-9
+        return times, q, times >= plan.grasp_time_s - 1e-9
 
 
 def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime: str = "toppra",

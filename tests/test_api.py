@@ -4,6 +4,7 @@ shows itself inline in Jupyter."""
 from __future__ import annotations
 
 import html
+import json
 import re
 import subprocess
 import sys
@@ -12,6 +13,8 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+#: A plan directory written by ``plan --seed 1`` before summary.json had each key once.
+COMMITTED = ROOT / "results" / "roadway-plan" / "toppra"
 
 
 def _readme_example() -> str:
@@ -34,12 +37,18 @@ def test_the_readme_example_runs(tmp_path):
 def test_plan_task_gives_what_plan_writes_and_a_replay_of_it():
     from asdtrrt_ompl import Replay, load_problem, plan_task, replay
     from asdtrrt_ompl.cli.plan import problem_sha256
+    from asdtrrt_ompl.outputs.summary import current_summary
 
     problem = load_problem(ROOT / "problems" / "roadway.yaml")
     plan = plan_task(problem, planner="ASDTRRT", seed=1)
     assert plan.planner == "ASDTRRT" and plan.summary["collision_free"] is True
     assert plan.summary["problem_sha256"] == problem_sha256(problem.file)
     assert plan.duration_s == pytest.approx(plan.trajectory.duration)
+    # The summary as plan writes it now, with the targets of the committed plan of this
+    # seed, which was written before each key appeared once.
+    assert current_summary(plan.summary) == plan.summary
+    committed = json.loads((COMMITTED / "summary.json").read_text())
+    assert plan.summary["targets"] == current_summary(committed)["targets"]
     times, q, attached = plan.samples(0.1)
     assert q.shape == (len(times), 6) and attached.any() and not attached.all()
     page = replay(plan)
@@ -91,3 +100,7 @@ def test_replay_of_a_plan_directory_is_the_view_commands_page(tmp_path):
         replay(tmp_path / "missing")
     with pytest.raises(UsageError, match="summary.json: not found"):
         replay(tmp_path)
+    # A committed directory, its summary.json written before each key appeared once: the
+    # page plan wrote then, byte for byte.
+    page = replay(COMMITTED, problem=ROOT / "problems" / "roadway.yaml")
+    assert page.html.encode() == (COMMITTED / "replay.html").read_bytes()

@@ -67,7 +67,7 @@ def write_outputs(out_dir: Path, result: TaskResult, world: World, summary: dict
     traj, robot = plan.trajectory, world.robot
     times, q, qd, qdd = traj.sample_uniform(CONTROL_DT)
     ee = robot.fk_batch(q)[:, :3, 3]
-    attached = times >= plan.grasp_time - 1e-9
+    attached = times >= plan.grasp_time_s - 1e-9
     write_trajectory_csv(out_dir / "trajectory.csv", times, q, qd, qdd, ee, attached)
     write_atomic(out_dir / "joint_trajectory.json",
                  json.dumps(joint_trajectory_msg(times, q, qd, qdd, robot.joint_names),
@@ -83,10 +83,10 @@ def write_outputs(out_dir: Path, result: TaskResult, world: World, summary: dict
                  clearance=clearance_from_summary(summary))
     tf = np.append(np.arange(0.0, traj.duration, 0.02), traj.duration)
     qf, qdf, qddf = traj.sample(tf)
-    att_f = tf >= plan.grasp_time - 1e-9
+    att_f = tf >= plan.grasp_time_s - 1e-9
     vl = np.where(att_f[:, None], plan.v_limits[1], plan.v_limits[0])
     al = np.where(att_f[:, None], plan.a_limits[1], plan.a_limits[0])
-    events = {"grasp": plan.grasp_time}
+    events = {"grasp": plan.grasp_time_s}
     knots = _segment_end_times(plan)
     for name, t in knots.items():
         events[name] = t

@@ -50,7 +50,7 @@ def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit:
     c = plan.checks
     duration = plan.trajectory.duration
     segs = [{"name": s.name, "kind": s.kind, "pipe_attached": s.pipe_attached,
-             "planning_time_s": s.planning_time, "wall_time_s": s.wall_time, **s.info}
+             "planning_time_s": s.planning_time_s, "wall_time_s": s.wall_time_s, **s.info}
             for s in plan.segments]
     problem = world.problem
     return {
@@ -58,9 +58,9 @@ def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit:
         "planner": config.display_name,
         "planner_algorithm": config.planner, "retime": retime, "seed": seed,
         "time_limit_per_segment_s": time_limit,
-        "planning_time_s": result.planning_time, "wall_time_s": result.wall_time,
+        "planning_time_s": result.planning_time_s, "wall_time_s": result.wall_time_s,
         "ee_path_length_mm": c["ee_path_length_mm"], "duration_s": duration,
-        "grasp_time_s": plan.grasp_time,
+        "grasp_time_s": plan.grasp_time_s,
         "max_velocity_ratio": c["max_velocity_ratio"],
         "max_acceleration_ratio": c["max_acceleration_ratio"],
         "max_pipe_tilt_deg": c["max_pipe_tilt_deg"],

@@ -50,7 +50,7 @@ class TaskPlan:
 
     trajectory: Trajectory
     segments: tuple[SegmentResult, ...]
-    grasp_time: float
+    grasp_time_s: float
     v_limits: np.ndarray     # (2, 6): free phase, carried phase
     a_limits: np.ndarray
     retime: str
@@ -69,7 +69,7 @@ class TaskResult:
         Duration of the final trajectory [s] (nan on failure).
     ee_path_length_mm : float
         TCP path length of the final trajectory [mm] (nan on failure).
-    planning_time : float
+    planning_time_s : float
         Sum of the planners' solve times over the planned segments [s].
     message : str
         Empty on success, else names the failed segment.
@@ -79,7 +79,7 @@ class TaskResult:
     failed_status : str
         The planner's status when a planned segment failed (``Timeout``; ``Exact solution``
         for a path that does not join the segment's ends), else empty.
-    wall_time : float
+    wall_time_s : float
         Everything, retiming and checks included [s].
     plan : TaskPlan or None
     """
@@ -87,10 +87,10 @@ class TaskResult:
     success: bool
     duration_s: float
     ee_path_length_mm: float
-    planning_time: float
+    planning_time_s: float
     message: str = ""
     failed_segment: str = ""
-    wall_time: float = 0.0
+    wall_time_s: float = 0.0
     plan: TaskPlan | None = field(default=None, repr=False, compare=False)
     failed_status: str = ""
 
@@ -129,11 +129,11 @@ def plan_task(world: World, config, seed: int, time_limit: float, retime: str = 
         segments.append(res)
         q_prev = res.waypoints[-1]
         if report is not None:
-            extra = (f", planner {res.planning_time:.2f} s, {res.info['states_raw']} -> "
+            extra = (f", planner {res.planning_time_s:.2f} s, {res.info['states_raw']} -> "
                      f"{res.info['states_simplified']} states" if kind == "planned" else "")
             report(f"segment {name} ({kind}, pipe {'attached' if attached else 'free'}): "
                    f"{len(res.waypoints)} waypoints{extra}, "
-                   f"{res.info['ee_path_length_mm']:.0f} mm TCP, {res.wall_time:.2f} s")
+                   f"{res.info['ee_path_length_mm']:.0f} mm TCP, {res.wall_time_s:.2f} s")
     if report is not None:
         report(f"retiming ({retime}) and proving the trajectory keeps its clearance")
     try:
@@ -186,7 +186,7 @@ def run_task(problem: Problem, config, seed: int, time_limit: float | None = Non
         status = re.search(r"\(status: ([^)]*)\)", str(exc))
         return TaskResult(False, math.nan, math.nan, 0.0, str(exc), exc.segment,
                           time.perf_counter() - t0, failed_status=status[1] if status else "")
-    planning = sum(s.planning_time for s in plan.segments)
+    planning = sum(s.planning_time_s for s in plan.segments)
     ok = plan.checks["collision_free"] and plan.checks["max_pipe_tilt_deg"] <= math.degrees(
         MAX_TILT) + 1e-9
     message = "" if ok else "the final trajectory failed the dense re-check"

@@ -58,9 +58,9 @@ class SegmentResult:
     pipe_attached : bool
     waypoints : numpy.ndarray
         Certified joint polyline (K, 6).
-    planning_time : float
+    planning_time_s : float
         Solve time of the planner [s] (0 for straight segments).
-    wall_time : float
+    wall_time_s : float
         Everything for this segment (planning, simplification, densification, checks) [s].
     info : dict
         Per-segment facts for the summary.
@@ -70,8 +70,8 @@ class SegmentResult:
     kind: str
     pipe_attached: bool
     waypoints: np.ndarray
-    planning_time: float
-    wall_time: float
+    planning_time_s: float
+    wall_time_s: float
     info: dict = field(default_factory=dict)
 
 

@@ -93,6 +93,13 @@ def test_view_recreates_the_replay_byte_for_byte_and_never_replaces_a_file(plan_
                                                        "trajectory.csv"]
 
 
+def test_view_reads_a_committed_plan_written_before_each_key_appeared_once(tmp_path):
+    committed = ROOT / "results" / "roadway-plan" / "quintic"
+    again = tmp_path / "again.html"
+    assert main(["view", str(committed), "--problem", str(ROADWAY), "--out", str(again)]) == 0
+    assert again.read_bytes() == (committed / "replay.html").read_bytes()
+
+
 def test_view_refuses_bad_directories_with_one_line(plan_dir, tmp_path, capsys):
     out, _ = plan_dir
     assert main(["view", str(tmp_path / "nothing")]) == 2

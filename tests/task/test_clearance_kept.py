@@ -131,7 +131,7 @@ def test_a_recheck_that_measures_no_clearance_checks_the_same(task_plans, roadwa
     from asdtrrt_ompl.task.retiming import task_spans
 
     plan = task_plans["toppra"].plan
-    args = (roadway_world, plan.trajectory, plan.grasp_time, plan.v_limits, plan.a_limits,
+    args = (roadway_world, plan.trajectory, plan.grasp_time_s, plan.v_limits, plan.a_limits,
             task_spans(roadway_world, plan.segments, plan.trajectory))
     measured, unmeasured = check_trajectory(*args), check_trajectory(*args, False)
     assert unmeasured["collision_free"] == measured["collision_free"] is True

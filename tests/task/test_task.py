@@ -57,7 +57,7 @@ def test_limits_hold_between_control_cycles(plans, world, retime):
     plan = plans[retime].plan
     traj = plan.trajectory
     assert np.array_equal(traj.segment_times[[0, -1]], [0.0, traj.duration])
-    assert traj.segment_times[1] == pytest.approx(plan.grasp_time)
+    assert traj.segment_times[1] == pytest.approx(plan.grasp_time_s)
     mass, cap = world.problem.pipe.mass, world.problem.robot.payload_capacity
     np.testing.assert_allclose(plan.v_limits[1], plan.v_limits[0] * (1 - mass / cap))
     vr, ar = limit_ratios(traj, plan.v_limits, plan.a_limits, dt=0.001)
@@ -72,7 +72,7 @@ def test_pipe_level_and_no_collision_dense(plans, world, checkers, retime):
     free, carried = checkers
     t = np.append(np.arange(0.0, traj.duration, 0.004), traj.duration)
     q, _, _ = traj.sample(t)
-    held = t >= plan.grasp_time
+    held = t >= plan.grasp_time_s
     tilt = pipe_tilt_batch(world.robot, q[held], world.carry_axis)
     assert math.degrees(tilt.max()) <= 0.5
     for ti, qi, h in zip(t, q, held, strict=True):
@@ -83,11 +83,11 @@ def test_pipe_level_and_no_collision_dense(plans, world, checkers, retime):
 def test_rest_at_start_grasp_and_release(plans, world, retime):
     plan = plans[retime].plan
     traj = plan.trajectory
-    times = np.array([0.0, plan.grasp_time, traj.duration])
+    times = np.array([0.0, plan.grasp_time_s, traj.duration])
     q, qd, _ = traj.sample(times)
     assert np.max(np.abs(qd)) < 1e-9
     # Just before the grasp and just after it the arm moves slowly (it was at rest).
-    _, qd_near, _ = traj.sample(np.array([plan.grasp_time - 1e-4, plan.grasp_time + 1e-4]))
+    _, qd_near, _ = traj.sample(np.array([plan.grasp_time_s - 1e-4, plan.grasp_time_s + 1e-4]))
     assert np.max(np.abs(qd_near)) < 1e-2
     np.testing.assert_allclose(q[0], world.q("a1"), atol=1e-9)
     np.testing.assert_allclose(q[1], world.q("c1"), atol=1e-9)
