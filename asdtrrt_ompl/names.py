@@ -30,8 +30,10 @@ joined by ``/`` (``checks/repairs``).  ``*`` stands for every element of a list
 object (``targets/duration_vs_paper``).  A name without ``/`` is a top-level key or a
 column; in a column name ``*`` stands for a joint's number (``j*_vel``).  :data:`OLD_NAMES`
 uses the same paths: ``"checks/min_clearance_m": "min_clearance_m"`` says that the key
-moved from under ``checks`` to the top level.  An old path with ``*`` keeps its new path's
-keys up to the ``*``: the key moves within each element.
+moved from under ``checks`` to the top level.  An old path with ``*`` and its new path share
+their keys up to the ``*``: the key moves within each element.  A summary.json of any
+version is read in the current shape through
+:func:`asdtrrt_ompl.outputs.summary.current_summary`.
 """
 
 from __future__ import annotations
