@@ -101,7 +101,7 @@ class PlanResult:
         """``(times, q, pipe_attached)`` every ``dt`` seconds (trajectory.csv's rows)."""
         plan = self.task.plan
         times, q, _, _ = plan.trajectory.sample_uniform(dt)
-        return times, q, times >= plan.grasp_time - 1e-9
+        return times, q, times >= plan.grasp_time_s - 1e-9
 
 
 def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime: str = "toppra",
@@ -137,7 +137,7 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
     """
     from asdtrrt_ompl.cli.plan import planner_config_or_refuse, problem_sha256
     from asdtrrt_ompl.collision.world import build_world
-    from asdtrrt_ompl.outputs.plan_outputs import summary_dict
+    from asdtrrt_ompl.outputs.summary import summary_dict
     from asdtrrt_ompl.task.plan import run_task
 
     if retime not in ("toppra", "quintic"):

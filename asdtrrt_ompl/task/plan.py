@@ -32,12 +32,12 @@ from asdtrrt_ompl.problem.roadway import MM, Problem
 from asdtrrt_ompl.task.planned import plan_segment
 from asdtrrt_ompl.task.recheck import check_trajectory
 from asdtrrt_ompl.task.retiming import retime_task, task_spans
-from asdtrrt_ompl.task.segments import SegmentResult, task_segments, tcp_length
+from asdtrrt_ompl.task.segments import SegmentResult, ee_path_length, task_segments
 from asdtrrt_ompl.task.straight import straight_segment
 from asdtrrt_ompl.trajectory import Trajectory
 
 #: Paper's values the targets compare with (Table 3 / §4.2).
-PAPER_OPERATION_TIME_S = 142.0
+PAPER_DURATION_S = 142.0
 PAPER_EE_PATH_MM = 6280.0
 
 #: Pipe tilt budget [rad] of the final trajectory (≤ 0.5°).
@@ -50,7 +50,7 @@ class TaskPlan:
 
     trajectory: Trajectory
     segments: tuple[SegmentResult, ...]
-    grasp_time: float
+    grasp_time_s: float
     v_limits: np.ndarray     # (2, 6): free phase, carried phase
     a_limits: np.ndarray
     retime: str
@@ -65,11 +65,11 @@ class TaskResult:
     Attributes
     ----------
     success : bool
-    operation_time : float
+    duration_s : float
         Duration of the final trajectory [s] (nan on failure).
     ee_path_length_mm : float
         TCP path length of the final trajectory [mm] (nan on failure).
-    planning_time : float
+    planning_time_s : float
         Sum of the planners' solve times over the planned segments [s].
     message : str
         Empty on success, else names the failed segment.
@@ -79,18 +79,18 @@ class TaskResult:
     failed_status : str
         The planner's status when a planned segment failed (``Timeout``; ``Exact solution``
         for a path that does not join the segment's ends), else empty.
-    wall_time : float
+    wall_time_s : float
         Everything, retiming and checks included [s].
     plan : TaskPlan or None
     """
 
     success: bool
-    operation_time: float
+    duration_s: float
     ee_path_length_mm: float
-    planning_time: float
+    planning_time_s: float
     message: str = ""
     failed_segment: str = ""
-    wall_time: float = 0.0
+    wall_time_s: float = 0.0
     plan: TaskPlan | None = field(default=None, repr=False, compare=False)
     failed_status: str = ""
 
@@ -125,15 +125,15 @@ def plan_task(world: World, config, seed: int, time_limit: float, retime: str = 
         else:
             res = plan_segment(world, name, q_start, q_goal, attached, config,
                                derive_seed(seed, "task segment", index), time_limit)
-        res.info["tcp_length_mm"] = tcp_length(world.robot, res.waypoints) / MM
+        res.info["ee_path_length_mm"] = ee_path_length(world.robot, res.waypoints) / MM
         segments.append(res)
         q_prev = res.waypoints[-1]
         if report is not None:
-            extra = (f", planner {res.planning_time:.2f} s, {res.info['states_raw']} -> "
+            extra = (f", planner {res.planning_time_s:.2f} s, {res.info['states_raw']} -> "
                      f"{res.info['states_simplified']} states" if kind == "planned" else "")
             report(f"segment {name} ({kind}, pipe {'attached' if attached else 'free'}): "
                    f"{len(res.waypoints)} waypoints{extra}, "
-                   f"{res.info['tcp_length_mm']:.0f} mm TCP, {res.wall_time:.2f} s")
+                   f"{res.info['ee_path_length_mm']:.0f} mm TCP, {res.wall_time_s:.2f} s")
     if report is not None:
         report(f"retiming ({retime}) and proving the trajectory keeps its clearance")
     try:
@@ -186,7 +186,7 @@ def run_task(problem: Problem, config, seed: int, time_limit: float | None = Non
         status = re.search(r"\(status: ([^)]*)\)", str(exc))
         return TaskResult(False, math.nan, math.nan, 0.0, str(exc), exc.segment,
                           time.perf_counter() - t0, failed_status=status[1] if status else "")
-    planning = sum(s.planning_time for s in plan.segments)
+    planning = sum(s.planning_time_s for s in plan.segments)
     ok = plan.checks["collision_free"] and plan.checks["max_pipe_tilt_deg"] <= math.degrees(
         MAX_TILT) + 1e-9
     message = "" if ok else "the final trajectory failed the dense re-check"
@@ -213,5 +213,5 @@ def find_planner_config(name: str, directory: Path | None = None):
     return PlannerConfig(display_name=name, planner=name)
 
 
-__all__ = ["MAX_TILT", "PAPER_EE_PATH_MM", "PAPER_OPERATION_TIME_S", "TaskPlan", "TaskResult",
+__all__ = ["MAX_TILT", "PAPER_DURATION_S", "PAPER_EE_PATH_MM", "TaskPlan", "TaskResult",
            "find_planner_config", "plan_task", "run_task"]

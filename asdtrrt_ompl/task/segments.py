@@ -1,4 +1,5 @@
-"""The task's segments: their order, the record of a planned or straight segment, TCP length.
+"""The task's segments: their order, the record of a planned or straight segment, the
+end-effector path length.
 
 The task
 --------
@@ -57,9 +58,9 @@ class SegmentResult:
     pipe_attached : bool
     waypoints : numpy.ndarray
         Certified joint polyline (K, 6).
-    planning_time : float
+    planning_time_s : float
         Solve time of the planner [s] (0 for straight segments).
-    wall_time : float
+    wall_time_s : float
         Everything for this segment (planning, simplification, densification, checks) [s].
     info : dict
         Per-segment facts for the summary.
@@ -69,16 +70,16 @@ class SegmentResult:
     kind: str
     pipe_attached: bool
     waypoints: np.ndarray
-    planning_time: float
-    wall_time: float
+    planning_time_s: float
+    wall_time_s: float
     info: dict = field(default_factory=dict)
 
 
-def tcp_length(robot, Q: np.ndarray) -> float:
-    """Length [m] of the TCP polyline through FK of the rows of ``Q``."""
+def ee_path_length(robot, Q: np.ndarray) -> float:
+    """Length [m] of the end-effector (TCP) polyline through FK of the rows of ``Q``."""
     P = robot.fk_batch(np.atleast_2d(Q))[:, :3, 3]
     return float(np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1)))
 
 
-__all__ = ["LINE_CHECKERS", "LINE_NAMES", "SegmentResult", "segment_checker_name",
-           "task_segments", "tcp_length"]
+__all__ = ["LINE_CHECKERS", "LINE_NAMES", "SegmentResult", "ee_path_length",
+           "segment_checker_name", "task_segments"]
