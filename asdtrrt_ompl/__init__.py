@@ -24,7 +24,7 @@ _PUBLIC = {
     "load_planner_configs": "asdtrrt_ompl.planners.configs",
     "PlannerConfig": "asdtrrt_ompl.planners.configs",
     "PostProcessed": "asdtrrt_ompl.planners.pipeline",
-    "shorten": "asdtrrt_ompl.planners.corner_cutting",
+    "shorten": "asdtrrt_ompl.planners.cuts",
     "load_problem": "asdtrrt_ompl.problem.roadway",
     "plan_task": "asdtrrt_ompl.api",
     "replay": "asdtrrt_ompl.api",

@@ -57,6 +57,9 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("cut_motion_checks", "1", "motion checks a solve's cuts asked for"),
     Quantity("check_ratio", "1",
              "a solve's checks over the checks that verify its returned path once"),
+    Quantity("clearance_guidance_share", "1",
+             "guidance by clearance()'s share of a solve's work, as clearance_share bounds it"),
+    Quantity("clearance_guidance_seconds", "s", "a solve's seconds in guidance by clearance()"),
     # --- plan outputs: summary.json, trajectory.csv ---
     Quantity("duration_s", "s", "the retimed trajectory's duration"),
     Quantity("ee_path_length_mm", "mm", "the end-effector (tool centre point) path length"),

@@ -20,6 +20,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from asdtrrt_ompl.names import current_name
+
 
 def build_database(db_path: str | Path, log_files: Iterable[str | Path],
                    claim: Callable[[Path], Path] | None = None) -> Path:
@@ -112,12 +114,13 @@ def table_columns(conn: sqlite3.Connection, table: str) -> list[str]:
 
 
 def read_runs(db_path: str | Path) -> pd.DataFrame:
-    """Every run with its experiment and planner names (columns as in the DB).
+    """Every run with its experiment and planner names (columns as in the DB, an old
+    column under its current name: :func:`asdtrrt_ompl.names.current_name`).
 
     Works on any OMPL benchmark database; adds ``experiment`` and ``planner`` columns.
     """
     with sqlite3.connect(db_path) as conn:
-        runs = pd.read_sql_query("SELECT * FROM runs", conn)
+        runs = pd.read_sql_query("SELECT * FROM runs", conn).rename(columns=current_name)
         exps = pd.read_sql_query("SELECT id, name FROM experiments", conn)
         planners = pd.read_sql_query("SELECT id, name FROM plannerConfigs", conn)
     runs = runs.merge(exps.rename(columns={"id": "experimentid", "name": "experiment"}),

@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench.summary import is_pipeline, repeats
+from asdtrrt_ompl.names import current_name
 from asdtrrt_ompl.outputs.plots import agg_pyplot, save_claimed
 
 # Known spellings (OMPL first, then MoveIt's) of what the box plots show.
@@ -81,7 +82,8 @@ def _named(runs: pd.DataFrame, conn: sqlite3.Connection, tables: set[str], table
 
 
 def read_database(db: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Runs (with ``experiment`` and ``planner`` names) and progress rows of a database.
+    """Runs (with ``experiment`` and ``planner`` names; an old column under its current
+    name, :func:`asdtrrt_ompl.names.current_name`) and progress rows of a database.
 
     Raises
     ------
@@ -95,7 +97,7 @@ def read_database(db: str | Path) -> tuple[pd.DataFrame, pd.DataFrame]:
         tables = _tables(conn)
         if "runs" not in tables:
             raise ValueError(f"{db}: not an OMPL benchmark database (no 'runs' table)")
-        runs = pd.read_sql_query("SELECT * FROM runs", conn)
+        runs = pd.read_sql_query("SELECT * FROM runs", conn).rename(columns=current_name)
         runs = _named(runs, conn, tables, "experiments", "experimentid", "experiment")
         runs = _named(runs, conn, tables, "plannerConfigs", "plannerid", "planner")
         runs["planner"] = runs["planner"].map(_short)

@@ -5,7 +5,7 @@ Besides OMPL's ``checkMotion`` (the swept certificate: the whole motion, not sam
 motion validators of this package offer what a lazy planner needs (see
 :class:`~asdtrrt_ompl.planners.asdtrrt.ASDTRRT`'s ``lazy``):
 
-* ``exact = True``: ``checkMotion`` judges the whole motion, so a shortcutting planner
+* ``exact = True``: ``checkMotion`` judges the whole motion, so a planner that cuts paths
   cannot slip through gaps between samples;
 * ``precheck(a, b)`` on coordinate arrays: a cheap *necessary* condition — collision checks
   of configurations along the motion (at most :data:`PRECHECK_STEP` apart in the reach-bound

@@ -54,7 +54,7 @@ class Plane2DMotionValidator(ob.MotionValidator):
     ----------
     exact : bool
         False: the motion is judged at samples (``collision_resolution`` apart), not as a
-        whole; a shortcutting planner must not exploit the gaps between samples.
+        whole; a planner that cuts paths must not exploit the gaps between samples.
     """
 
     exact = False
@@ -88,7 +88,7 @@ class Plane2DMotionValidator(ob.MotionValidator):
         """The whole segment tested against the obstacles exactly (no samples); it implies
         :meth:`checkMotion` (every sample lies on the segment).
 
-        For motions a shortcutting planner creates (see
+        For motions a planner that cuts paths creates (see
         :mod:`asdtrrt_ompl.planners.motion_checks`): they must not slip
         between the samples of the ordinary check past an obstacle's corner.
         """

@@ -2,9 +2,9 @@
 
 The table is :class:`~asdtrrt_ompl.planners.asdtrrt.ASDTRRT`'s ``PARAMS``: its constructor
 keywords, the attributes of the same names, the planner files' checks and the benchmark's
-recorded settings all come from it (:mod:`~asdtrrt_ompl.planners.params`).  The corner
-cutting switch was once called ``simplify``; that name now means only OMPL's
-PathSimplifier, so the old keyword is refused with a hint naming ``cut_corners``.
+recorded settings all come from it (:mod:`~asdtrrt_ompl.planners.params`).  The cuts'
+switch was once called ``simplify`` (a name that now means only OMPL's PathSimplifier) and
+their rounds ``shortcut_rounds``: the old keywords are refused with a hint naming the new.
 """
 
 from __future__ import annotations
@@ -58,8 +58,8 @@ PARAMS = declare(
             "walls, measured).", low_open=True, high=1.0),
     numeric("goal_bias", 0.05, "Probability that x_rand is one of the other tree's roots.",
             high=1.0),
-    switch("cut_corners", True, "Cut corners after the first solution "
-           "(planners.corner_cutting; False: return the raw path)."),
+    switch("cut_corners", True, "Cut the first solution's corners (planners.cuts; False: "
+           "return the raw path)."),
     anything("environment", "Source of F_rep and N_obs (an environment.Environment); "
              "None: the validity checker's clearance() where it is meaningful and "
              "auto_environment is on (ClearanceEnvironment), else NoEnvironment (F_rep = 0, "
@@ -91,12 +91,12 @@ PARAMS = declare(
     numeric("rep_limit", 1.0, "Cap on |F_rep| as a multiple of |F_rand + F_att| (inf: eq (8) "
             "uncapped, which doubled nodes and motion checks on problems/plane2d.yaml).",
             allow_inf=True),
-    integer("shortcut_rounds", 3, "Rounds of corner cuts after the far-visible-node pass "
-            "(each costs about one more check of the path's length)."),
-    switch("lazy", True, "Lazy certification (planners.motion_checks): the search and the "
-           "corner cutting ask the cheap check (the arm's pre-check; the validator's own "
+    integer("cut_rounds", 3, "Rounds of corner cuts after the jumps (planners.cuts; each "
+            "costs about one more check of the path's length)."),
+    switch("lazy", True, "Lazy motion checks (planners.motion_checks): the search and the "
+           "cuts ask the cheap check (the arm's pre-check; the validator's own "
            "samples), only the returned path's motions get the full check (the swept "
            "certificate; 4x denser samples), and nothing is checked twice; failures are "
            "remembered and repaired.  False: every motion gets the full check."),
-    renamed={"simplify": "cut_corners"},
+    renamed={"simplify": "cut_corners", "shortcut_rounds": "cut_rounds"},
 )

@@ -6,10 +6,10 @@ properties (see ``docs/ompl-2.0.1-notes.md``).  :class:`PythonPlanner` gives eve
 here the same behaviour instead:
 
 * its own ``ompl.util.RNG`` seeded from a ``seed`` parameter (default: a draw from OMPL's
-  global RNG), so an explicit seed repeats a run exactly in any process;
+  global RNG), so an explicit seed repeats a solve exactly in any process;
 * exceptions raised while solving become a ``CRASH`` status with the message logged,
   because an exception escaping ``solve`` aborts OMPL's whole Benchmark;
-* counters (``self.counters``) readable after a run, which the benchmark records as run
+* counters (``self.counters``) readable after a solve, which the benchmark records as run
   properties;
 * the problem checked before any search, as OMPL's RRTConnect does: a goal that is not a
   ``GoalSampleableRegion`` is ``UNRECOGNIZED_GOAL_TYPE``, a goal whose states are all out of
@@ -292,7 +292,7 @@ class WrappingPlanner(ob.Planner):
     It forwards the problem definition, ``setup`` and ``clear`` to the inner planner.  It
     cannot forward ``getPlannerData`` (a Python override aborts the process, see
     ``docs/ompl-2.0.1-notes.md``), so callers that want the graph size read it from
-    :attr:`inner` after a run.
+    :attr:`inner` after a solve.
     """
 
     def __init__(self, inner: ob.Planner, name: str | None = None):

@@ -41,7 +41,7 @@ The transition test on a motion cost ``c`` at temperature ``T`` (the order is OM
 
 Acceptance is the deterministic "transition probability above one half" rule that OMPL's
 BiTRRT applies (read from its source for the order of the tests), not the random draw of
-the 2010 T-RRT, so a run of this planner and of the stock one judge a motion alike; their
+the 2010 T-RRT, so a solve of this planner and one of the stock one judge a motion alike; their
 random streams and nearest-neighbour structures differ, so their trees do not.  As in
 OMPL, the tested cost is the objective's *motion* cost from the tree node to the new state
 in both trees: with mechanical work that is the climb, with a cost integral it is the
@@ -191,7 +191,7 @@ class BiTRRT(PythonPlanner):
     Attributes
     ----------
     counters : dict
-        After a run: ``iterations``, ``start tree size``, ``goal tree size``, ``nodes``,
+        After a solve: ``iterations``, ``start tree size``, ``goal tree size``, ``nodes``,
         ``collision checks`` (``isValid`` and ``checkMotion`` calls), ``transition tests``,
         ``transition test failures``, ``temperature`` (final), ``frontier nodes``,
         ``nonfrontier nodes``, ``connect attempts``.  They accumulate until :meth:`clear`.

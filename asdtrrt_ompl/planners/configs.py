@@ -86,7 +86,7 @@ class PlannerConfig:
     postprocess : str, optional
         A post-processor run on the planner's solution inside its solve
         (:class:`~asdtrrt_ompl.planners.pipeline.PostProcessed`: ``"simplify"`` = OMPL's
-        PathSimplifier, ``"cut"`` = :func:`~asdtrrt_ompl.planners.corner_cutting.shorten`), so
+        PathSimplifier, ``"cut"`` = :func:`~asdtrrt_ompl.planners.cuts.shorten`), so
         the pipeline is timed and recorded as one planner.
     post_budget : float
         Seconds given to the post-processor.

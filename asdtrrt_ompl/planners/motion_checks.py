@@ -1,7 +1,7 @@
 """One motion-check service per solve: a cheap check and a full check, nothing checked twice.
 
 A planner that cuts corners asks the same question many times: is the straight motion
-``a -> b`` free?  The search, the corner cutting and the final check of the returned path
+``a -> b`` free?  The search, the cuts and the final check of the returned path
 all ask one :class:`MotionChecks` object (made by :func:`motion_checks` for a space):
 
 * **Two levels.**  The *cheap* check rejects what it can at a low cost; the *full* check is
@@ -20,7 +20,7 @@ all ask one :class:`MotionChecks` object (made by :func:`motion_checks` for a sp
   - any other validator: cheap is ``si.checkMotion``, full adds a dense check.
 
 * **Lazy or eager**, one setting: lazy, the search and the cutting ask the cheap check and
-  only the returned motions get the full one (:meth:`MotionChecks.certify`); eager, every
+  only the returned motions get the full one (:meth:`MotionChecks.full`); eager, every
   question gets the full check.
 * **Never twice.**  Every answer is remembered per motion (either direction) with the level
   it reached; a motion is never checked again at that level or below, and a full check
@@ -40,7 +40,6 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import ompl.base as ob
@@ -108,46 +107,14 @@ def _key(a: np.ndarray, b: np.ndarray) -> bytes:
     return ka + kb if ka <= kb else kb + ka
 
 
-@dataclass(frozen=True)
-class Levels:
-    """What the two levels of a :class:`MotionChecks` are (:func:`motion_checks`).
-
-    Attributes
-    ----------
-    kind : str
-        One of :data:`KINDS`.
-    cheap : callable or None
-        ``cheap(a, b) -> bool``, a necessary condition of the full check; None under OMPL's
-        discrete validator (the service samples the motion itself).
-    stricter : callable or None
-        What the full check adds after the cheap one passed; None under OMPL's discrete
-        validator (the denser samples).
-    pieces_inherit : bool
-        Whether the check covers the whole straight motion, so that a piece of a checked
-        motion is checked at the same level (its new end state aside).
-    margin : float
-        How far corner cuts back off from the deepest cut the cheap check accepts, state
-        units: one longest valid segment wherever the cheap check samples (a sampling
-        validator, the arm's pre-check: the deepest accepted cut is the one that slips
-        between samples past a corner, or grazes what the full check refuses), 0 where the
-        cheap check judges whole motions.
-    """
-
-    kind: str
-    cheap: Callable[[np.ndarray, np.ndarray], bool] | None
-    stricter: Callable[[np.ndarray, np.ndarray], bool] | None
-    pieces_inherit: bool
-    margin: float
-
-
 class MotionChecks:
     """The motion checks of one solve or one shortening (module docstring).
 
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-    levels : Levels
-        What the cheap and the full check are.
+    kind : str
+        What the two levels are: one of :data:`KINDS` (:func:`motion_checks`).
     lazy : bool
         Lazy: :meth:`__call__` answers with the cheap check where the full answer is not
         known.  Eager: with the full check.
@@ -155,6 +122,21 @@ class MotionChecks:
         What the validity checker's ``clearance()`` was found to be (or ``NOT_PROBED``).
     advancement : AdvancementCheck or None
         The clearance certificate, when it is the cheap level.
+    cheap : callable or None
+        ``cheap(a, b) -> bool``, a necessary condition of the full check; None under OMPL's
+        discrete validator (the service samples the motion itself).
+    full_rest : callable or None
+        What the full check adds after the cheap one passed; None under OMPL's discrete
+        validator (the denser samples).
+    pieces_inherit : bool
+        Whether the check covers the whole straight motion, so that a piece of a checked
+        motion is checked at the same level (its new end state aside).
+    margin : float
+        How far cuts back off from the deepest cut the cheap check accepts, state units:
+        one longest valid segment wherever the cheap check samples (a sampling validator,
+        the arm's pre-check: the deepest accepted cut is the one that slips between samples
+        past a corner, or grazes what the full check refuses), 0 where the cheap check
+        judges whole motions.
 
     Attributes
     ----------
@@ -168,11 +150,18 @@ class MotionChecks:
         sample count of each motion, an estimate of the ``isValid`` calls inside.
     """
 
-    def __init__(self, si: ob.SpaceInformation, levels: Levels, lazy: bool,
+    def __init__(self, si: ob.SpaceInformation, kind: str, lazy: bool, *,
                  probe: ClearanceProbe = NOT_PROBED, advancement: AdvancementCheck | None = None,
-                 limit: int = SEEN_LIMIT):
-        self.levels = levels
+                 cheap: Callable[[np.ndarray, np.ndarray], bool] | None = None,
+                 full_rest: Callable[[np.ndarray, np.ndarray], bool] | None = None,
+                 pieces_inherit: bool = True, margin: float = 0.0, limit: int = SEEN_LIMIT):
+        if kind not in KINDS:
+            raise ValueError(f"motion check kind must be one of {KINDS}, got {kind!r}")
+        self.kind = kind
         self.lazy = bool(lazy)
+        self._cheap_check, self._full_rest = cheap, full_rest
+        self.pieces_inherit = bool(pieces_inherit)
+        self.margin = float(margin)
         self.probe = probe
         self.advancement = advancement
         self._limit = int(limit)
@@ -194,11 +183,6 @@ class MotionChecks:
         """``isValid`` calls of the motion checks so far (:attr:`opaque_samples` estimated):
         what guidance by ``clearance()`` is rationed against."""
         return self.validity_checks + self.opaque_samples
-
-    @property
-    def margin(self) -> float:
-        """How far corner cuts back off (:attr:`Levels.margin`)."""
-        return self.levels.margin
 
     def __call__(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Whether ``a -> b`` is free: the full answer where known, else the cheap check
@@ -230,31 +214,30 @@ class MotionChecks:
                 self._store(key, BLOCKED, True)
                 return False
         self.full_calls += 1
-        ok = self._stricter(a, b, own)
+        ok = self._rest_of_full(a, b, own)
         self._store(key, FULL if ok else BLOCKED, own)
         return ok
-
-    #: The full check under the name the returned path's motions are certified by.
-    certify = full
 
     def level(self, a: np.ndarray, b: np.ndarray) -> int:
         """What is known of ``a -> b``: BLOCKED, UNKNOWN, CHEAP or FULL."""
         seen = self._seen.get(_key(a, b))
         return UNKNOWN if seen is None else seen[0]
 
-    def remember(self, a: np.ndarray, b: np.ndarray, level: int = CHEAP, *,
-                 given: bool = False) -> None:
+    def remember(self, a: np.ndarray, b: np.ndarray, level: int = CHEAP) -> None:
         """Record ``a -> b`` at ``level`` without checking (a tree edge, a checked path);
-        a recorded level never lowers a known one, except BLOCKED, which always wins.
-        ``given``: taken on another planner's word (its returned path): the motion itself
-        counts at ``level``, a piece of it only as cheaply checked (:meth:`add_piece`)."""
+        a recorded level never lowers a known one, except BLOCKED, which always wins."""
         key = _key(a, b)
         seen = self._seen.get(key)
         if seen is None or level == BLOCKED or level > seen[0] >= UNKNOWN:
             self._store(key, level, True)
-        if given:
-            self._given.add(key)
         self._valid_states.add(b.tobytes())
+
+    def remember_given(self, a: np.ndarray, b: np.ndarray) -> None:
+        """Record ``a -> b`` as fully checked on another planner's word (a motion of its
+        returned path): the motion itself counts as FULL, a piece of it only as CHEAP
+        (:meth:`add_piece`), since how the other planner checked it is unknown."""
+        self.remember(a, b, FULL)
+        self._given.add(_key(a, b))
 
     def add_valid_state(self, x: np.ndarray) -> None:
         """``x`` is known valid (a tree node, a checked path's vertex)."""
@@ -267,13 +250,13 @@ class MotionChecks:
         inherits the parent's level (with OMPL's discrete validator its new end ``b`` is
         checked first, and its own denser samples are the full check's); elsewhere it
         stays unknown."""
-        if not self.levels.pieces_inherit:
+        if not self.pieces_inherit:
             return
         parent_key = _key(parent_a, parent_b)
         parent = self._seen.get(parent_key)
         if parent is None or parent[0] < CHEAP or self._seen.get(_key(a, b)) is not None:
             return
-        if self.levels.cheap is None and not self._state_valid(b):
+        if self._cheap_check is None and not self._state_valid(b):
             self._store(_key(a, b), BLOCKED, True)
             return
         level = CHEAP if parent_key in self._given else parent[0]
@@ -284,7 +267,7 @@ class MotionChecks:
         """Checks that verifying ``path`` once at the full level costs: under OMPL's discrete
         validator, the ``isValid`` calls of every motion at :data:`FINE_DENSITY` (the start
         included); otherwise one motion check per segment."""
-        if self.levels.cheap is not None:
+        if self._cheap_check is not None:
             return max(len(path) - 1, 0)
         return 1 + sum(FINE_DENSITY * self._segments(a, b)
                        for a, b in zip(path[:-1], path[1:], strict=True))
@@ -298,19 +281,19 @@ class MotionChecks:
 
     def _cheap(self, a: np.ndarray, b: np.ndarray) -> bool:
         self.cheap_calls += 1
-        if self.levels.cheap is not None:
+        if self._cheap_check is not None:
             self.opaque_samples += self._segments(a, b)
-            ok = bool(self.levels.cheap(a, b))
+            ok = bool(self._cheap_check(a, b))
         else:
             ok = self._sampled(a, b, 1, skip_own=False)
         if ok:
             self._valid_states.add(b.tobytes())
         return ok
 
-    def _stricter(self, a: np.ndarray, b: np.ndarray, own: bool) -> bool:
-        if self.levels.stricter is not None:
+    def _rest_of_full(self, a: np.ndarray, b: np.ndarray, own: bool) -> bool:
+        if self._full_rest is not None:
             self.opaque_samples += self._segments(a, b)
-            return bool(self.levels.stricter(a, b))
+            return bool(self._full_rest(a, b))
         return self._sampled(a, b, FINE_DENSITY, skip_own=own)
 
     def _segments(self, a: np.ndarray, b: np.ndarray) -> int:
@@ -380,25 +363,25 @@ def motion_checks(si: ob.SpaceInformation, lazy: bool = True, *,
             # validator: the deepest cut it accepts grazes an obstacle, and the certificate
             # refuses a graze (measured on the roadway approach: lazy repairs per solve
             # 2, 12, 3, 6, 6, 9 -> 0, 6, 1, 1, 5, 9 over seeds 1-6, the same path lengths).
-            levels = Levels("whole-motion", precheck, sampled, True, margin)
-        else:
-            levels = Levels("whole-motion", sampled, lambda a, b: True, True, 0.0)
-            lazy = False
-        return MotionChecks(si, levels, lazy, probe)
+            return MotionChecks(si, "whole-motion", lazy, probe=probe, cheap=precheck,
+                                full_rest=sampled, margin=margin)
+        return MotionChecks(si, "whole-motion", False, probe=probe, cheap=sampled,
+                            full_rest=lambda a, b: True)
     own = getattr(validator, "check_fine", None)
     if callable(own):
-        return MotionChecks(si, Levels("exact-segment", sampled, own, True, margin), lazy, probe)
+        return MotionChecks(si, "exact-segment", lazy, probe=probe, cheap=sampled,
+                            full_rest=own, margin=margin)
     discrete = type(validator) is ob.MotionValidator  # OMPL's default, not a Python subclass
     if clearance_lipschitz > 0.0 and not probe.lipschitz_refuted:
         advance = AdvancementCheck(field or ClearanceField(si), margin, COVER_DENSITY,
                                    lipschitz=clearance_lipschitz)
-        levels = Levels("clearance-certificate", advance, sampled, True, 0.0)
-        return MotionChecks(si, levels, lazy, probe, advance)
+        return MotionChecks(si, "clearance-certificate", lazy, probe=probe, advancement=advance,
+                            cheap=advance, full_rest=sampled)
     if discrete:
-        return MotionChecks(si, Levels("discrete", None, None, True, margin), lazy, probe)
-    levels = Levels("sampled", sampled, dense_check(si, FINE_DENSITY,
-                                                    skip_validator_samples=True), False, margin)
-    return MotionChecks(si, levels, lazy, probe)
+        return MotionChecks(si, "discrete", lazy, probe=probe, margin=margin)
+    return MotionChecks(si, "sampled", lazy, probe=probe, cheap=sampled,
+                        full_rest=dense_check(si, FINE_DENSITY, skip_validator_samples=True),
+                        pieces_inherit=False, margin=margin)
 
 
 def dense_check(si: ob.SpaceInformation, density: int, *, skip_validator_samples: bool = False
@@ -426,5 +409,5 @@ def dense_check(si: ob.SpaceInformation, density: int, *, skip_validator_samples
     return check
 
 
-__all__ = ["BLOCKED", "CHEAP", "COVER_DENSITY", "FINE_DENSITY", "FULL", "KINDS", "Levels",
+__all__ = ["BLOCKED", "CHEAP", "COVER_DENSITY", "FINE_DENSITY", "FULL", "KINDS",
            "MotionChecks", "UNKNOWN", "dense_check", "motion_checks"]

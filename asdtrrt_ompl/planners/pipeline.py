@@ -14,8 +14,8 @@ Post-processors (:data:`POSTPROCESSORS`):
   the budget only between passes, and with long swept motion checks a pass can take far
   longer than a small budget, so the real elapsed time is what the benchmark records (it
   times ``solve``), and what :attr:`PostProcessed.post_time` holds.
-* ``"cut"`` — :func:`asdtrrt_ompl.planners.corner_cutting.shorten`, AS-DTRRT's corner cutting
-  applied to any path, stopping within the budget (a motion check in progress finishes).
+* ``"cut"`` — :func:`asdtrrt_ompl.planners.cuts.shorten`, AS-DTRRT's cuts applied to
+  any path, stopping within the budget (a motion check in progress finishes).
 
 Both accept a change only where ``si.checkMotion`` (the problem's strongest validator, the
 swept certificate on the arm) accepts the new motions, so the post-processed path is exactly
@@ -34,22 +34,23 @@ import ompl.geometric as og
 
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.planners.base import WrappingPlanner, crash_status, termination_condition
-from asdtrrt_ompl.planners.corner_cutting import shorten
+from asdtrrt_ompl.planners.cuts import shorten
 
 
-def _simplify(si: ob.SpaceInformation, path: og.PathGeometric, budget: float, ptc
+def _simplify(si: ob.SpaceInformation, path: og.PathGeometric, budget: float
               ) -> og.PathGeometric:
     out = og.PathGeometric(path)
     og.PathSimplifier(si).simplify(out, float(budget))
     return out
 
 
-def _cut(si: ob.SpaceInformation, path: og.PathGeometric, budget: float, ptc
+def _cut(si: ob.SpaceInformation, path: og.PathGeometric, budget: float
          ) -> og.PathGeometric:
     return shorten(si, path, time_budget=budget)
 
 
-#: Post-processors by name: ``post(si, path, budget_s, ptc) -> new path``.
+#: Post-processors by name: ``post(si, path, budget_s) -> new path`` (the budget alone bounds
+#: them: the planner's ``ptc`` has already fired or been met when they start).
 POSTPROCESSORS: dict[str, Callable] = {"simplify": _simplify, "cut": _cut}
 
 
@@ -115,7 +116,7 @@ class PostProcessed(WrappingPlanner):
         t0 = time.perf_counter()
         kept = False
         try:
-            after = POSTPROCESSORS[self.method](si, before, self.budget, ptc)
+            after = POSTPROCESSORS[self.method](si, before, self.budget)
             dim = si.getStateDimension()
             ends_ok = (after.getStateCount() >= 2
                        and (path_values(after, dim)[[0, -1]]

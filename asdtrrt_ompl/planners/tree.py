@@ -15,7 +15,7 @@ import numpy as np
 
 @dataclass(frozen=True)
 class TreeSnapshot:
-    """One search tree after a run: ``states[i]`` has parent ``parents[i]`` (-1 for roots)."""
+    """One search tree after a solve: ``states[i]`` has parent ``parents[i]`` (-1 for roots)."""
 
     states: np.ndarray
     parents: np.ndarray

@@ -104,7 +104,8 @@ def fig7_captures(experiment, configs: list[PlannerConfig], protocol: RunProtoco
     out = []
     for config in configs:
         planner, _, _ = replay_run(experiment, config, protocol, run)
-        trees = tuple(t.edges() for t in (planner.start_tree, planner.goal_tree)
+        record = planner.last_solve
+        trees = tuple(t.edges() for t in (record.start_tree, record.goal_tree)
                       if t is not None)
         recorded: dict = {}
         if runs is not None:
@@ -115,7 +116,7 @@ def fig7_captures(experiment, configs: list[PlannerConfig], protocol: RunProtoco
                             for k in ("time", "nodes", "solution_length") if k in rec}
         counters = dict(planner.counters)
         out.append(Capture(config.display_name, run, int(planner.seed), trees,
-                           float(counters.get("S0", math.nan)), planner.raw_path, planner.path,
+                           float(counters.get("S0", math.nan)), record.raw_path, record.path,
                            counters, recorded))
     return out
 

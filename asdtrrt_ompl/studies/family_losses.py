@@ -25,7 +25,7 @@ PEER, RAW = "RRTConnect", f"{ASDTRRT}-raw"
 COUNTERS = (("iterations", "iterations"), ("start_tree_size", "start tree"),
             ("goal_tree_size", "goal tree"), ("path_states_raw", "raw path states"),
             ("search_motion_checks", "search checks"),
-            ("shortcut_motion_checks", "cutting checks"))
+            ("cut_motion_checks", "cut checks"))
 
 
 def loss_table(runs: pd.DataFrame, gaps: dict[str, float]) -> pd.DataFrame:

@@ -218,15 +218,16 @@ def first_run_trees(experiment, configs: list[PlannerConfig], protocol: RunProto
         if config.planner != "ASDTRRT":
             continue
         planner, _, _ = replay_run(experiment, config, protocol, run)
-        snapshots = [t for t in (planner.start_tree, planner.goal_tree) if t is not None]
+        record = planner.last_solve
+        snapshots = [t for t in (record.start_tree, record.goal_tree) if t is not None]
         trees = tuple(t.edges() for t in snapshots)
         nodes = sum(len(t) for t in snapshots)
-        path = planner.path
+        path = record.path
         length = (float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
                   if path is not None and len(path) > 1 else math.nan)
         seed = (run_seed(protocol.seed, experiment.name, config.seed_name, run)
                 if hasattr(planner, "seed") else None)
-        out[config.display_name] = RunTrees(run, seed, trees, nodes, path, planner.raw_path,
+        out[config.display_name] = RunTrees(run, seed, trees, nodes, path, record.raw_path,
                                            length)
         if runs is not None:
             _compare(runs, config.display_name, run, length)

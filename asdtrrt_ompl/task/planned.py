@@ -3,7 +3,7 @@
 Planned carried segments (a2→f, f→d): an ``og.SimpleSetup`` over the reduced space
 s = (θ1, θ2, d3, φ) of :mod:`asdtrrt_ompl.collision.carry` (pipe level on every state and
 motion, eqs (15)-(18) made exact), solved by the chosen planner, corner-cut by
-:func:`asdtrrt_ompl.planners.corner_cutting.shorten` (the same post-processing for every planner,
+:func:`asdtrrt_ompl.planners.cuts.shorten` (the same post-processing for every planner,
 fully checked by the segment's swept validator), mapped to joints and densified by bisection
 in s until every joint chord keeps the pipe within
 :data:`~asdtrrt_ompl.task.straight.DENSIFY_TILT` of level and within
@@ -191,14 +191,14 @@ def make_environment(world: World, attached: bool, seg: SegmentSetup | None):
 
 def corner_cut_states(seg: SegmentSetup, S: np.ndarray, time_budget: float | None = None
                       ) -> tuple[np.ndarray, bool]:
-    """The planner's path corner-cut by :func:`asdtrrt_ompl.planners.corner_cutting.shorten`.
+    """The planner's path corner-cut by :func:`asdtrrt_ompl.planners.cuts.shorten`.
 
     The same post-processing for every planner's path, fully checked by the segment's
     motion validator (the swept certificate) and deterministic: OMPL's PathSimplifier
     draws from the process-wide RNG, so two runs with the same seeds in one process
     would simplify differently.  Returns (states, whether the cutting changed the path).
     """
-    from asdtrrt_ompl.planners.corner_cutting import shorten
+    from asdtrrt_ompl.planners.cuts import shorten
 
     si = seg.setup.getSpaceInformation()
     out = path_values(shorten(si, make_path(si, S), time_budget=time_budget), S.shape[1])

@@ -108,7 +108,7 @@ def assert_valid_path(ss, planner=None):
     assert ss.getProblemDefinition().getGoal().isSatisfied(states[-1])
     if planner is not None:
         got = np.array([[s[i] for i in range(si.getStateDimension())] for s in states])
-        np.testing.assert_allclose(got, planner.path)
+        np.testing.assert_allclose(got, planner.last_solve.path)
         assert not si.checkMotion(states[0], states[-1]) or n == 2
 
 
@@ -121,14 +121,15 @@ def test_solves_point_problems_with_point_cloud(dim):
     assert ss.haveExactSolutionPath()
     assert_valid_path(ss, planner)
     c = planner.counters
-    assert c["start tree size"] == len(planner.start_tree) >= 1
-    assert c["goal tree size"] == len(planner.goal_tree) >= 1
+    assert c["start tree size"] == len(planner.last_solve.start_tree) >= 1
+    assert c["goal tree size"] == len(planner.last_solve.goal_tree) >= 1
     assert c["collision checks"] == c["validity checks"] + c["motion checks"] > 0
     n_bins = len(STEP_HIST_EDGES) - 1
-    assert sum(c[f"step hist {i}"] for i in range(n_bins)) == c["steps"] == len(planner.step_sizes)
+    steps = planner.last_solve.step_sizes
+    assert sum(c[f"step hist {i}"] for i in range(n_bins)) == c["steps"] == len(steps)
     # eq (10): every step lies in (0, 2 S0]
-    assert 0 < min(planner.step_sizes) and max(planner.step_sizes) <= 2 * c["S0"] + 1e-9
-    edges = planner.start_tree.edges()
+    assert 0 < min(steps) and max(steps) <= 2 * c["S0"] + 1e-9
+    edges = planner.last_solve.start_tree.edges()
     assert edges.shape[1:] == (2, dim)
 
 
@@ -165,7 +166,7 @@ def test_same_seed_same_path_and_other_seed_differs():
         planner = ASDTRRT(ss.getSpaceInformation(), seed=seed, environment=env)
         ss.setPlanner(planner)
         assert ss.solve(5.0)
-        paths.append((planner.raw_path.copy(), planner.counters["iterations"]))
+        paths.append((planner.last_solve.raw_path.copy(), planner.counters["iterations"]))
     np.testing.assert_array_equal(paths[0][0], paths[1][0])
     assert paths[0][1] == paths[1][1]
     assert paths[0][0].shape != paths[2][0].shape or not np.array_equal(paths[0][0], paths[2][0])
@@ -248,7 +249,7 @@ def test_ablation_all_off_is_a_plain_dual_tree_rrt():
     assert_valid_path(ss, planner)
     c = planner.counters
     assert c["environment queries"] == 0 and c["shrink retries"] == 0
-    assert max(planner.step_sizes) <= c["S0"] + 1e-9
+    assert max(planner.last_solve.step_sizes) <= c["S0"] + 1e-9
 
 
 def test_fixed_step_and_shrink_retry_are_separate_switches():
@@ -258,13 +259,14 @@ def test_fixed_step_and_shrink_retry_are_separate_switches():
     ss.setPlanner(fixed)
     assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
     assert fixed.counters["shrink retries"] > 0
-    assert max(fixed.step_sizes) <= fixed.counters["S0"] + 1e-9
+    assert max(fixed.last_solve.step_sizes) <= fixed.counters["S0"] + 1e-9
     ss2, env2 = point_problem(2)
     no_retry = ASDTRRT(ss2.getSpaceInformation(), seed=9, shrink_retry=False, environment=env2)
     ss2.setPlanner(no_retry)
     assert ss2.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
     assert no_retry.counters["shrink retries"] == 0
-    assert max(no_retry.step_sizes) > no_retry.counters["S0"]  # the adaptive step still acts
+    # the adaptive step still acts
+    assert max(no_retry.last_solve.step_sizes) > no_retry.counters["S0"]
 
 
 def test_rho_forms_and_the_query_scaled_alpha():
@@ -279,7 +281,7 @@ def test_rho_forms_and_the_query_scaled_alpha():
         assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
         assert_valid_path(ss, p)
         start = np.array([ss.getSolutionPath().getState(0)[i] for i in range(2)])
-        goal = p.raw_path[-1]
+        goal = p.last_solve.raw_path[-1]
         assert p.counters["alpha"] == pytest.approx(math.log(10) / np.linalg.norm(goal - start))
         assert p.parameter_values()["alpha"] == pytest.approx(p.counters["alpha"])
         lengths[form] = p.counters["step mean"]
@@ -295,7 +297,7 @@ def test_adaptive_step_range_and_shrinks():
     assert ss.solve(5.0)
     c = planner.counters
     assert c["environment queries"] > 0
-    assert max(planner.step_sizes) > 1.2 * c["S0"]  # open space: delta * rho near 1
+    assert max(planner.last_solve.step_sizes) > 1.2 * c["S0"]  # open space: delta * rho near 1
     assert c["shrink retries"] > 0  # the blocked-step retry of §3.1.2 happened
 
 
@@ -425,10 +427,10 @@ def test_no_motion_is_checked_twice_and_path_is_valid_under_a_python_validator()
     # returned motions were certified by the validator
     # (the calls after those are assert_valid_path's)
     assert c["clearance certificate"] == 1.0
-    planner_calls = mv.calls[: int(c["certified motions"])]
+    planner_calls = mv.calls[: int(c["full motion checks"])]
     unordered = [frozenset(m) for m in planner_calls]
     assert len(unordered) == len(set(unordered)) > 0, "a motion was checked twice"
-    assert (c["search motion checks"] + c["shortcut motion checks"] + c["certified motions"]
+    assert (c["search motion checks"] + c["cut motion checks"] + c["full motion checks"]
             == c["motion checks"])
 
 
@@ -444,13 +446,13 @@ def test_corner_cuts_shorten_beyond_vertex_shortcuts():
         for rounds in (0, 3):
             ss, env = point_problem(2)
             planner = ASDTRRT(
-                ss.getSpaceInformation(), seed=seed, environment=env, shortcut_rounds=rounds
+                ss.getSpaceInformation(), seed=seed, environment=env, cut_rounds=rounds
             )
             ss.setPlanner(planner)
             assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
             assert_valid_path(ss, planner)
-            assert _length(planner.path) <= _length(planner.raw_path) + 1e-9
-            lengths[rounds] = (_length(planner.path), planner.raw_path.copy())
+            assert _length(planner.last_solve.path) <= _length(planner.last_solve.raw_path) + 1e-9
+            lengths[rounds] = (_length(planner.last_solve.path), planner.last_solve.raw_path.copy())
         np.testing.assert_array_equal(lengths[0][1], lengths[3][1])  # same search
         assert lengths[3][0] <= lengths[0][0] + 1e-9
         ratios.append(lengths[3][0] / lengths[0][0])
@@ -490,7 +492,7 @@ def test_attract_to_root_solves_and_bad_choice_is_rejected():
     ss.setPlanner(planner)
     assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
     assert_valid_path(ss, planner)
-    for bad in ({"attract_to": "goal"}, {"rep_limit": -1.0}, {"shortcut_rounds": -1}):
+    for bad in ({"attract_to": "goal"}, {"rep_limit": -1.0}, {"cut_rounds": -1}):
         with pytest.raises(ValueError):
             ASDTRRT(si, **bad)
 
@@ -501,15 +503,15 @@ def test_cut_corners_false_returns_the_raw_path_and_the_old_name_is_refused():
     raw = ASDTRRT(si, seed=4, environment=env, cut_corners=False)
     ss.setPlanner(raw)
     assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
-    np.testing.assert_array_equal(raw.path, raw.raw_path)
-    assert raw.counters["shortcut motion checks"] == 0.0
+    np.testing.assert_array_equal(raw.last_solve.path, raw.last_solve.raw_path)
+    assert raw.counters["cut motion checks"] == 0.0
     # "simplify" now means only OMPL's PathSimplifier: the old keyword names the new one.
     hint = r"^ASDTRRT: simplify: renamed to cut_corners$"
     with pytest.raises(PlannerParamError, match=hint):
         ASDTRRT(si, simplify=False)
     with pytest.raises(PlannerParamError, match=hint):
         make_planner("ASDTRRT", si, simplify=False)
-    assert ASDTRRT.PARAMS.renamed == {"simplify": "cut_corners"}
+    assert ASDTRRT.PARAMS.renamed == {"simplify": "cut_corners", "shortcut_rounds": "cut_rounds"}
     assert "simplify" not in ASDTRRT.PARAMS
 
 

@@ -93,16 +93,16 @@ def test_a_motion_inside_the_joint_space_free_ball_that_ends_in_collision_is_ref
     planner = ASDTRRT(si, seed=1)
     ss.setPlanner(planner)
     assert ss.solve(10.0) == ob.PlannerStatus.EXACT_SOLUTION
-    assert planner.environment_source.startswith("clearance")
+    assert planner.last_solve.environment_source.startswith("clearance")
     assert planner.counters["clearance certificate"] == 0.0
     checks = motion_checks(si, lazy=True, probe=probe_clearance(si))
-    assert checks.levels.kind == "discrete"
-    assert not checks(q0, q1) and not checks.certify(q0, q1)
+    assert checks.kind == "discrete"
+    assert not checks(q0, q1) and not checks.full(q0, q1)
     # a true bound (a point of the arm moves at most 2 (l1 + l2) |dq| per joint-space
     # metre) certifies soundly, and refuses the motion too
     bounded = motion_checks(si, lazy=True, probe=probe_clearance(si, 4.0),
                             clearance_lipschitz=4.0)
-    assert bounded.levels.kind == "clearance-certificate"
+    assert bounded.kind == "clearance-certificate"
     assert not bounded(q0, q1)
 
 
@@ -114,7 +114,8 @@ def test_the_probe_verdict_is_the_same_for_every_planner_seed():
                           max_iterations=1)
         ss.setPlanner(planner)
         ss.solve(1.0)
-        verdicts.add((planner.environment_source, planner.counters["clearance certificate"]))
+        verdicts.add((planner.last_solve.environment_source,
+                      planner.counters["clearance certificate"]))
     # one verdict: the clearance guides, and the wrong bound (1 m per radian) is refuted
     assert verdicts == {("clearance", 0.0)}
 
@@ -125,4 +126,5 @@ def test_auto_environment_off_asks_clearance_nothing():
     ss.setPlanner(planner)
     assert ss.solve(10.0) == ob.PlannerStatus.EXACT_SOLUTION
     assert checker.clearance_calls == 0
-    assert planner.environment_source == "none" and planner.counters["clearance calls"] == 0.0
+    assert planner.last_solve.environment_source == "none"
+    assert planner.counters["clearance calls"] == 0.0

@@ -87,7 +87,7 @@ def solve(ss: og.SimpleSetup, **params) -> ASDTRRT:
 
 def test_a_meaningful_clearance_guides_by_default():
     planner = solve(setup("sdf"))
-    assert planner.environment_source == "clearance"
+    assert planner.last_solve.environment_source == "clearance"
     c = planner.counters
     assert c["clearance guidance"] == 1.0 and c["environment queries"] > 0
     # without a stated Lipschitz bound it certifies nothing
@@ -101,7 +101,7 @@ def test_a_meaningful_clearance_guides_by_default():
 @pytest.mark.parametrize("kind", ["python-no-clearance", "ompl-function"])
 def test_no_clearance_means_no_guidance(kind):
     planner = solve(setup(kind))
-    assert planner.environment_source == "none"
+    assert planner.last_solve.environment_source == "none"
     assert planner.counters["clearance guidance"] == 0.0
     assert planner.counters["clearance certificate"] == 0.0
 
@@ -112,15 +112,15 @@ def test_an_explicit_environment_wins():
                             for t in [np.linspace(0, 2 * math.pi, 40, endpoint=False)]])
     for env in (NoEnvironment(), PointCloudEnvironment(cloud, cell=0.1)):
         planner = solve(setup("sdf"), environment=env)
-        assert planner.environment_source == "given"
+        assert planner.last_solve.environment_source == "given"
         assert planner.counters["clearance guidance"] == 0.0
     planner = solve(setup("sdf"), auto_environment=False)
-    assert planner.environment_source == "none"
+    assert planner.last_solve.environment_source == "none"
 
 
 def test_the_same_seed_gives_the_same_path_with_automatic_guidance():
     a, b = solve(setup("sdf")), solve(setup("sdf"))
-    np.testing.assert_array_equal(a.path, b.path)
+    np.testing.assert_array_equal(a.last_solve.path, b.last_solve.path)
 
 
 def test_the_probe_refutes_a_wrong_lipschitz_bound():
@@ -153,7 +153,7 @@ def test_the_probe_refutes_a_wrong_lipschitz_bound():
     planner = ASDTRRT(ss.getSpaceInformation(), seed=3)
     ss.setPlanner(planner)
     assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
-    assert planner.environment_source == "none"
+    assert planner.last_solve.environment_source == "none"
 
 
 def exact_segment_free(a, b) -> bool:
@@ -198,7 +198,7 @@ def test_every_returned_path_passes_the_exact_audit():
             planner = ASDTRRT(ss.getSpaceInformation(), seed=seed, **params)
             ss.setPlanner(planner)
             assert ss.solve(5.0) == ob.PlannerStatus.EXACT_SOLUTION
-            path = planner.path
+            path = planner.last_solve.path
             assert all(exact_segment_free(a, b) for a, b in zip(path[:-1], path[1:],
                                                                  strict=True)), (params, seed)
             assert planner.counters["check ratio"] >= 1.0

@@ -66,13 +66,13 @@ def space_information(validator: bool):
 def test_lazy_checks_precheck_and_certify_once():
     si, mv, _ = space_information(validator=True)
     checks = motion_checks(si, lazy=True)
-    assert checks.lazy and checks.levels.kind == "whole-motion"
+    assert checks.lazy and checks.kind == "whole-motion"
     # cuts decided by the sampling pre-check back off by one sample spacing
     assert checks.margin == si.getStateSpace().getLongestValidSegmentLength()
     a, b = np.array([0.1, 0.1]), np.array([0.7, 0.1])
     assert checks(a, b) and checks(b, a)  # pre-check, remembered both ways
     assert (mv.pre, mv.full) == (1, 0)
-    assert not checks.certify(a, b)  # the full check refuses it ...
+    assert not checks.full(a, b)  # the full check refuses it ...
     assert not checks(a, b)  # ... and the search never proposes it again
     assert (mv.pre, mv.full, checks.full_calls) == (1, 1, 1)
 
@@ -87,7 +87,7 @@ def test_eager_checks_are_the_full_check():
     # question gets the denser check.
     si, _, checker = space_information(validator=False)
     checks = motion_checks(si, lazy=False)
-    assert checks.levels.kind == "discrete"
+    assert checks.kind == "discrete"
     assert checks.margin == si.getStateSpace().getLongestValidSegmentLength()
     assert checks(a, b) and checks.level(a, b) == FULL
 
@@ -110,7 +110,7 @@ def test_no_state_or_motion_is_checked_twice():
     checks = motion_checks(si, lazy=True)
     a, b, c = np.array([0.1, 0.1]), np.array([0.9, 0.15]), np.array([0.1, 0.9])
     checks.add_valid_state(a)
-    assert checks(a, b) and checks(b, a) and checks.certify(b, a) and checks.certify(a, b)
+    assert checks(a, b) and checks(b, a) and checks.full(b, a) and checks.full(a, b)
     assert checks(a, c) and checks(c, a)
     n = si.getStateSpace().validSegmentCount
     sa, sb, sc = (si.allocState() for _ in range(3))
@@ -132,7 +132,7 @@ def test_a_blocked_motion_fails_early_and_stays_blocked():
     assert not checks(a, b)
     asked = len(checker.asked)
     assert asked <= 3  # the end, then the middle: in the disc
-    assert not checks(b, a) and not checks.certify(a, b)
+    assert not checks(b, a) and not checks.full(a, b)
     assert len(checker.asked) == asked
 
 
@@ -140,16 +140,16 @@ def test_a_piece_of_a_checked_motion_is_known_and_its_new_end_checked_once():
     si, _, checker = space_information(validator=False)
     checks = motion_checks(si, lazy=True)
     a, b = np.array([0.1, 0.1]), np.array([0.9, 0.15])
-    assert checks.certify(a, b)
+    assert checks.full(a, b)
     before = len(checker.asked)
     mid = a + 0.3 * (b - a)
     checks.add_piece(a, mid, a, b)
     assert len(checker.asked) == before + 1  # only the piece's new end
-    assert checks.level(a, mid) == FULL and checks(a, mid) and checks.certify(a, mid)
+    assert checks.level(a, mid) == FULL and checks(a, mid) and checks.full(a, mid)
     assert len(checker.asked) == before + 1
     # a piece of a motion only checked cheaply is cheap; its full check samples it all
     c = np.array([0.1, 0.9])
     assert checks(a, c)
     piece = a + 0.5 * (c - a)
     checks.add_piece(a, piece, a, c)
-    assert checks.level(a, piece) == CHEAP and checks.certify(a, piece)
+    assert checks.level(a, piece) == CHEAP and checks.full(a, piece)

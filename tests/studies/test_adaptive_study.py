@@ -63,8 +63,9 @@ def test_seeds_are_paired_and_raw_and_cut_variants_grow_the_same_trees(plane2d_p
         by_name[config.display_name] = planner
     raw, cut = by_name["AS-printed-query"], by_name["AS-printed-query+cut"]
     assert raw.counters["nodes"] == cut.counters["nodes"]
-    np.testing.assert_array_equal(raw.raw_path, cut.raw_path)
-    np.testing.assert_array_equal(raw.path, raw.raw_path)  # corner cutting off: the raw path
+    np.testing.assert_array_equal(raw.last_solve.raw_path, cut.last_solve.raw_path)
+    # cut_corners off: the raw path
+    np.testing.assert_array_equal(raw.last_solve.path, raw.last_solve.raw_path)
     assert cut.counters["path length"] <= cut.counters["path length raw"]
     # Same seed, another step rule: the fixed step's steps never exceed S0.
     fixed = by_name["AS-fixed"]

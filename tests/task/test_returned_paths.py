@@ -19,7 +19,7 @@ from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
 from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.ompl_bridge.convert import path_values
 from asdtrrt_ompl.planners.asdtrrt import ASDTRRT
-from asdtrrt_ompl.planners.corner_cutting import shorten
+from asdtrrt_ompl.planners.cuts import shorten
 from asdtrrt_ompl.problem.plane2d import Plane2DGeometry, load_plane2d
 from asdtrrt_ompl.task.circles2d import clipping_segments
 from asdtrrt_ompl.task.generic_worlds import FAMILY_SPECS, family_rng

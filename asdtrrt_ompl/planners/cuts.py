@@ -1,33 +1,33 @@
-"""Corner cutting: shorten a valid path by straight shortcuts that the motion validator accepts.
+"""Cuts: shorten a valid path by straight motions that pass the full check.
 
-AS-DTRRT cuts the corners of its first solution (this is not in the paper: it is what turns
-the raw dual-tree path into a short one), and :func:`shorten` offers the same
-post-processing for any planner's path, so that every planner of a comparison can get it.
+AS-DTRRT cuts its first solution (the corner cutting of §3.1.2, in none of the paper's
+equations: it turns the raw dual-tree path into a short one), and :func:`shorten` cuts any
+other planner's path the same way, so that every planner of a comparison can get it.
 
 The cutting, on a polyline ``p_0 … p_n`` whose segments are all valid motions:
 
-a. **A far visible node**: from each kept node, jump to the path's end if the motion there
-   is valid, else to the node a bisection over the later nodes finds visible (O(log n)
+a. **Jumps** (:func:`jump_cut`): from each kept node, jump to the path's end if the motion
+   there is free, else to the node a bisection over the later nodes finds free (O(log n)
    checks per kept node; a full scan pays up to n long checks, each as costly as its length
    under a swept validator).
-b. Up to ``rounds`` rounds of **cuts at the corners**: a vertex ``v`` between ``p`` and ``n``
-   is dropped when ``p`` sees ``n``, otherwise replaced by the deepest visible cut
-   ``a = v + t (p - v)``, ``b = v + t (n - v)`` (``t`` bisected :data:`CUT_BISECTIONS` times).
-   The cut points lie on the path's segments, so the path can tighten around obstacle
-   corners that no node sits on.  Vertices whose removal would gain less than
-   :data:`CUT_MIN_GAIN` × ``step`` are skipped, and rounds stop when one gains nothing.
-   With a validator that samples motions (OMPL's discrete one), the deepest accepted cut is
-   the one that slips between samples past a corner, so cuts are backed off by one sample
-   spacing (:attr:`~asdtrrt_ompl.planners.motion_checks.Levels.margin`), and so are cuts
-   decided by the arm's sampling pre-check (the deepest one grazes what the swept
-   certificate refuses); a cheap check that judges whole motions needs none.
+b. Up to ``rounds`` rounds of **cuts at the corners** (:func:`cut_round`): a vertex ``v``
+   between ``p`` and ``n`` is dropped when ``p -> n`` is free, otherwise replaced by the
+   deepest free cut ``a = v + t (p - v)``, ``b = v + t (n - v)`` (``t`` bisected
+   :data:`CUT_BISECTIONS` times).  The cut points lie on the path's segments, so the path
+   can tighten around obstacle corners that no node sits on.  Vertices whose removal would
+   gain less than :data:`CUT_MIN_GAIN` × ``step`` are skipped, and rounds stop when one
+   gains nothing.  Where the cheap check samples motions (OMPL's discrete validator, the
+   arm's pre-check), the deepest accepted cut is the one that slips between samples past a
+   corner (or grazes what the swept certificate refuses), so cuts back off by
+   :attr:`~asdtrrt_ompl.planners.motion_checks.MotionChecks.margin`; a cheap check that
+   judges whole motions needs none.
 c. The pieces a cut leaves of the old segments (``p -> a``, ``b -> n``) lie on checked
    motions: where the checks cover whole motions they are known checked (a discrete
    validator's new end state checked once); any other final segment not checked exactly as
    it stands is checked once at the end, and if one fails, the result of (a) is returned.
 
 Every motion goes through one :class:`~asdtrrt_ompl.planners.motion_checks.MotionChecks`
-(lazy or eager), so none is checked twice.
+(lazy or eager, :func:`checked_cut`), so none is checked twice.
 """
 
 from __future__ import annotations
@@ -43,9 +43,9 @@ import ompl.geometric as og
 
 from asdtrrt_ompl.ompl_bridge.convert import make_path, path_values
 from asdtrrt_ompl.planners.clearance import NOT_PROBED, probe_clearance
-from asdtrrt_ompl.planners.motion_checks import CHEAP, FULL, MotionChecks, motion_checks
+from asdtrrt_ompl.planners.motion_checks import CHEAP, MotionChecks, motion_checks
 
-#: Bisection steps of the cut depth ``t`` per vertex in one corner-cutting round.
+#: Bisection steps of the cut depth ``t`` per vertex in one round of corner cuts.
 CUT_BISECTIONS = 4
 
 #: A vertex is only cut when dropping it would shorten the path by this fraction of the step.
@@ -55,23 +55,18 @@ CUT_MIN_GAIN = 0.025
 #: than :data:`CUT_MIN_GAIN` of it): this fraction of the space's maximum extent.
 DEFAULT_STEP_FRACTION = 0.05
 
-#: Lazy certification: re-cuts of the raw path after a cut motion failed its full check,
-#: before the raw path's own edges are certified and cut with full checks only.
+#: Lazy cutting: cuts of the raw path decided by the cheap check, each tried at the full
+#: level, before the service turns eager and the raw path is cut with full checks only.
 LAZY_REPAIRS = 4
 
 
 @dataclass(frozen=True)
 class CutResult:
-    """Outcome of :func:`certified_cut`.
+    """Outcome of :func:`checked_cut`: the path, or the raw edge that failed.
 
-    Attributes
-    ----------
-    path : numpy.ndarray or None
-        The polyline, every motion fully checked; None when a raw edge failed.
-    failed_edge : int or None
-        Index ``k`` of the raw edge ``pts[k] -> pts[k+1]`` that failed its full check.
-    repairs : int
-        Re-cuts made after failed certifications (and 1 for a failed raw edge).
+    ``path`` is the polyline with every motion fully checked, or None when a raw edge failed
+    (``failed_edge``: the index ``k`` of ``pts[k] -> pts[k+1]``) or ``stop()`` turned true;
+    ``repairs`` counts the cuts whose full check failed (and 1 for a failed raw edge).
     """
 
     path: np.ndarray | None
@@ -79,60 +74,58 @@ class CutResult:
     repairs: int = 0
 
 
-def certified_cut(pts: np.ndarray, checks: MotionChecks, step: float,
-                  stop: Callable[[], bool], *, rounds: int = 3, cut: bool = True,
-                  raw_certified: bool = False) -> CutResult:
-    """Corner-cut ``pts`` and return a polyline whose every motion passed the full check.
+def checked_cut(pts: np.ndarray, checks: MotionChecks, step: float,
+                stop: Callable[[], bool], *, rounds: int = 3, cut: bool = True,
+                given: bool = False) -> CutResult:
+    """Cut ``pts`` and return a polyline whose every motion passed the full check.
 
-    Eager (``checks.lazy`` off) this is :func:`cut_corners` with full checks.  Lazy: the
-    cut path's motions were only checked cheaply, so they are certified now (what their
-    cheap checks covered is not checked again); one that fails is remembered as blocked and
-    the raw path is cut again (at most :data:`LAZY_REPAIRS` times); then the raw path's own
-    edges are certified and it is cut with full checks only.  A raw edge that fails ends
-    it: ``failed_edge`` says which, so a planner can prune its tree there and search on.
-    With ``raw_certified`` the raw edges count as certified (another planner's path,
-    already checked).  ``stop()`` turning true before the path is certified gives
-    ``path=None``.  With ``cut=False`` the raw path is only certified, not cut.
+    Eager (``checks.lazy`` off) this is :func:`cut_path`, every cut fully checked.  Lazy,
+    up to :data:`LAZY_REPAIRS` times: cut with the cheap check, then fully check the cut
+    path (what the cheap checks covered is not checked again); a motion that fails is
+    remembered as blocked, so the next cut avoids it.  Then the raw path's own edges are
+    fully checked, ``checks`` turns eager and the raw path is cut with full checks.  A raw
+    edge that fails ends it: ``failed_edge`` says which, so a planner can prune its tree
+    there and search on.  ``given``: ``pts`` is another planner's returned path, its
+    motions taken as fully checked (:meth:`MotionChecks.remember_given`).  With
+    ``cut=False`` the raw path is only fully checked, not cut.
     """
-    def cutter(full: bool) -> np.ndarray:
-        if not cut:
-            return pts
-        return cut_corners(pts, checks, step, stop, rounds, full=full)
-
-    for a, b in zip(pts[:-1], pts[1:], strict=True):
-        checks.remember(a, b, FULL if raw_certified else CHEAP, given=raw_certified)
-    if not checks.lazy:
-        return CutResult(cutter(True))
-    raw_edges = {a.tobytes() + b.tobytes(): k
-                 for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True))}
+    edges = list(zip(pts[:-1], pts[1:], strict=True))
+    for a, b in edges:
+        if given:
+            checks.remember_given(a, b)
+        else:
+            checks.remember(a, b, CHEAP)
     repairs = 0
-    if cut:
+    if cut and checks.lazy:
+        raw_edges = {a.tobytes() + b.tobytes(): k for k, (a, b) in enumerate(edges)}
         for _ in range(LAZY_REPAIRS):
-            candidate = cutter(False)
-            failed = _first_uncertified(candidate, checks, stop)
+            candidate = cut_path(pts, checks, step, stop, rounds)
+            failed = _first_failing_full(candidate, checks, stop)
             if failed is None:
                 return CutResult(candidate, repairs=repairs)
             repairs += 1
             if stop():
                 return CutResult(None, repairs=repairs)
-            edge = raw_edges.get(failed)
-            if edge is not None:  # a raw edge failed: no cut of this raw path can do
-                return CutResult(None, failed_edge=edge, repairs=repairs)
-    for k, (a, b) in enumerate(zip(pts[:-1], pts[1:], strict=True)):
-        if stop():
-            return CutResult(None, repairs=repairs)
-        if not checks.certify(a, b):
-            return CutResult(None, failed_edge=k, repairs=repairs + 1)
-    return CutResult(cutter(True), repairs=repairs)
+            if failed in raw_edges:  # a raw edge failed: no cut of this raw path can do
+                return CutResult(None, failed_edge=raw_edges[failed], repairs=repairs)
+    if checks.lazy:
+        for k, (a, b) in enumerate(edges):
+            if stop():
+                return CutResult(None, repairs=repairs)
+            if not checks.full(a, b):
+                return CutResult(None, failed_edge=k, repairs=repairs + 1)
+        checks.lazy = False  # the raw path holds: from here on every cut is fully checked
+    return CutResult(cut_path(pts, checks, step, stop, rounds) if cut else pts,
+                     repairs=repairs)
 
 
-def _first_uncertified(path: np.ndarray, checks: MotionChecks, stop: Callable[[], bool]
-                       ) -> bytes | None:
+def _first_failing_full(path: np.ndarray, checks: MotionChecks, stop: Callable[[], bool]
+                        ) -> bytes | None:
     """The key (``a.tobytes() + b.tobytes()``) of the first motion of ``path`` that fails
     its full check, or None when all pass (also the key of the motion where ``stop()``
     turned true)."""
     for a, b in zip(path[:-1], path[1:], strict=True):
-        if stop() or not checks.certify(a, b):
+        if stop() or not checks.full(a, b):
             return a.tobytes() + b.tobytes()
     return None
 
@@ -147,41 +140,41 @@ def _dist(a: np.ndarray, b: np.ndarray) -> float:
     return math.sqrt(float(d @ d))
 
 
-def cut_corners(pts: np.ndarray, checks: MotionChecks, step: float, stop: Callable[[], bool],
-                rounds: int = 3, *, full: bool = False) -> np.ndarray:
-    """The corner-cut polyline of ``pts`` (module docstring, steps a-c).
+def cut_path(pts: np.ndarray, checks: MotionChecks, step: float, stop: Callable[[], bool],
+             rounds: int = 3) -> np.ndarray:
+    """The cut polyline of ``pts`` (module docstring, steps a-c).
 
-    ``pts``' own segments must be valid motions (they are remembered as such).  Shortcuts
-    are asked of ``checks`` (its cheap check where lazy), or of its full check with
-    ``full``; every cut backs off by ``checks.margin`` (see :func:`cut_round`).  When
-    ``stop()`` turns true midway the best fully checked polyline so far is returned.
+    ``pts``' own segments must be valid motions (they are remembered as such).  Every cut
+    is asked of ``checks`` (its cheap check where lazy, its full check where eager) and
+    backs off by ``checks.margin`` (see :func:`cut_round`).  When ``stop()`` turns true
+    midway the best checked polyline so far is returned.
     """
-    visible = checks.full if full else checks
     for a, b in zip(pts[:-1], pts[1:], strict=True):
         checks.remember(a, b, CHEAP)
-    pts = farthest_visible(pts, visible, stop)
+    pts = jump_cut(pts, checks, stop)
     checked = pts
     for _ in range(rounds):
         if len(pts) < 3 or stop():
             break
         before = polyline_length(pts)
-        pts = cut_round(pts, visible, step, stop, checks.margin, checks)
+        pts = cut_round(pts, checks, step, stop, checks.margin, checks)
         if polyline_length(pts) >= before - 1e-9 * max(before, 1.0):
             break
     if pts is checked:
         return pts
     for a, b in zip(pts[:-1], pts[1:], strict=True):
-        if stop() or not visible(a, b):
+        if stop() or not checks(a, b):
             return checked
     return pts
 
 
-def farthest_visible(pts: np.ndarray, visible: Callable[[np.ndarray, np.ndarray], bool],
-                     stop: Callable[[], bool]) -> np.ndarray:
-    """From each kept node, jump to a far later node it sees (module docstring, step a).
+def jump_cut(pts: np.ndarray, free: Callable[[np.ndarray, np.ndarray], bool],
+             stop: Callable[[], bool]) -> np.ndarray:
+    """The nodes of ``pts`` kept by jumping from each kept node to a later node it reaches
+    by a ``free`` motion, that node found by bisection (module docstring, step a).
 
-    Visibility along a path is not monotone, so the jump is to a far visible node, not
-    always the farthest; the corner cuts that follow tighten the rest.
+    Freedom along a path is not monotone, so the node jumped to is far, not always the
+    farthest; the corner cuts that follow tighten the rest.
     """
     keep = [0]
     i, last = 0, len(pts) - 1
@@ -189,11 +182,11 @@ def farthest_visible(pts: np.ndarray, visible: Callable[[np.ndarray, np.ndarray]
         lo, hi = i + 1, last
         if stop():
             hi = lo  # keep the rest of the path: its own, checked segments
-        elif visible(pts[i], pts[hi]):
+        elif free(pts[i], pts[hi]):
             lo = hi
         while hi - lo > 1 and not stop():
             mid = (lo + hi) // 2
-            if visible(pts[i], pts[mid]):
+            if free(pts[i], pts[mid]):
                 lo = mid
             else:
                 hi = mid
@@ -202,7 +195,7 @@ def farthest_visible(pts: np.ndarray, visible: Callable[[np.ndarray, np.ndarray]
     return pts[keep]
 
 
-def cut_round(pts: np.ndarray, visible: Callable[[np.ndarray, np.ndarray], bool], step: float,
+def cut_round(pts: np.ndarray, free: Callable[[np.ndarray, np.ndarray], bool], step: float,
               stop: Callable[[], bool], margin: float = 0.0,
               checks: MotionChecks | None = None) -> np.ndarray:
     """One pass over the interior vertices (module docstring, step b).
@@ -223,19 +216,19 @@ def cut_round(pts: np.ndarray, visible: Callable[[np.ndarray, np.ndarray], bool]
         if _dist(a0, v) + _dist(v, b0) - _dist(a0, b0) < min_gain:
             j += 1  # nearly straight: even dropping the vertex would gain too little
             continue
-        if visible(a0, b0):
+        if free(a0, b0):
             del out[j]
             continue
         lo, hi = 0.0, 1.0
         for _ in range(CUT_BISECTIONS):
             t = 0.5 * (lo + hi)
-            if visible(v + t * (a0 - v), v + t * (b0 - v)):
+            if free(v + t * (a0 - v), v + t * (b0 - v)):
                 lo = t
             else:
                 hi = t
         if lo > 0.0 and margin > 0.0:
             lo = _backed_off(a0, v, b0, lo, margin)
-            if lo > 0.0 and not visible(v + lo * (a0 - v), v + lo * (b0 - v)):
+            if lo > 0.0 and not free(v + lo * (a0 - v), v + lo * (b0 - v)):
                 lo = 0.0
         if lo > 0.0:
             cut_a, cut_b = v + lo * (a0 - v), v + lo * (b0 - v)
@@ -268,14 +261,14 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
             time_budget: float | None = None, step: float | None = None,
             rounds: int = 3, lazy: bool = True, clearance_lipschitz: float = 0.0
             ) -> og.PathGeometric:
-    """Corner-cut ``path`` (a valid path in a real-vector space) with ``si.checkMotion``.
+    """Cut another planner's ``path`` (a valid path in a real-vector space).
 
-    The same cutting as AS-DTRRT's, for any planner's path.
+    The same cuts as AS-DTRRT's, every new motion accepted by ``si.checkMotion``.
 
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        Whose motion validator judges every shortcut (the swept certificate on the arm).
+        Whose motion validator judges every cut (the swept certificate on the arm).
     path : ompl.geometric.PathGeometric
         A valid path (its motions pass ``si.checkMotion``); it is not modified.
     ptc : ompl.base.PlannerTerminationCondition or callable, optional
@@ -288,13 +281,13 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
         Length scale of the cuts (vertices gaining less than 2.5 % of it are kept); default
         5 % of the space's maximum extent.
     rounds : int
-        Rounds of corner cuts after the far-visible-node pass.
+        Rounds of corner cuts after the jumps.
     lazy : bool
-        Decide shortcuts with the cheap check (the arm's pre-check, the validator's own
-        samples) and fully check only the result (:func:`certified_cut`).
+        Decide cuts with the cheap check (the arm's pre-check, the validator's own
+        samples) and fully check only the result (:func:`checked_cut`).
     clearance_lipschitz : float
         A Lipschitz bound of the validity checker's ``clearance()`` in the state space's
-        metric, which lets it certify motions (:mod:`~asdtrrt_ompl.planners.clearance`);
+        metric, which makes it the cheap check (:mod:`~asdtrrt_ompl.planners.clearance`);
         0: no bound known, ``clearance()`` is not called.
 
     Returns
@@ -317,5 +310,5 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
     scale = step if step is not None else DEFAULT_STEP_FRACTION * si.getMaximumExtent()
     probe = probe_clearance(si, clearance_lipschitz) if clearance_lipschitz > 0 else NOT_PROBED
     checks = motion_checks(si, lazy, probe=probe, clearance_lipschitz=clearance_lipschitz)
-    result = certified_cut(pts, checks, scale, stop, rounds=rounds, raw_certified=True)
+    result = checked_cut(pts, checks, scale, stop, rounds=rounds, given=True)
     return make_path(si, result.path if result.path is not None else pts)
