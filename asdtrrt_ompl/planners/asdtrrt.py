@@ -157,17 +157,17 @@ class ASDTRRT(PythonPlanner):
                 break
             tree, other = trees[solve.iterations % 2], trees[(solve.iterations + 1) % 2]
             solve.iterations += 1
-            i_new = self._extend(solve, tree, other)
+            i_new = self._extend(solve, tree, other)  # steps 1-4
             if i_new is None:
                 continue
-            j = self._connect(solve, other, tree.states[i_new], ptc)
+            j = self._connect(solve, other, tree.states[i_new], ptc)  # step 5
             if j is None:
                 continue
             if solve.search_checks is None:
                 solve.search_checks = solve.checks.cheap_calls
             pts, owners = joined_path(tree, tree.branch(i_new), other, other.branch(j),
                                       start_tree)
-            solve.raw_path = pts
+            solve.raw_path = pts  # step 6
             path = cut_or_prune(solve, pts, owners, ptc, rounds=self.cut_rounds,
                                 cut=self.cut_corners)
             if path is not None:
@@ -175,7 +175,7 @@ class ASDTRRT(PythonPlanner):
         return ob.PlannerStatus.TIMEOUT, None
 
     def _extend(self, solve: Solve, tree: GuidedTree, other: GuidedTree) -> int | None:
-        """One guided extension of ``tree`` (steps 1-5 of the module docstring)."""
+        """One guided extension of ``tree`` (steps 1-4 of the module docstring)."""
         rng = self.rng
         if self.goal_bias > 0 and rng.uniform01() < self.goal_bias:
             x_rand = other.states[other.roots[int(rng.uniformInt(0, len(other.roots) - 1))]]
@@ -216,7 +216,8 @@ class ASDTRRT(PythonPlanner):
         return tree.add(moved[0], i_near)
 
     def _connect(self, solve: Solve, tree: GuidedTree, x_target: np.ndarray, ptc) -> int | None:
-        """Greedy connect of ``tree`` toward ``x_target``; index of the node reaching it."""
+        """Greedy connect of ``tree`` toward ``x_target`` (step 5); index of the node
+        reaching it."""
         i = tree.nearest(x_target)
         while True:
             x = tree.states[i]

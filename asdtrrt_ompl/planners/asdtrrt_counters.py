@@ -86,7 +86,7 @@ def search_counters(solve: Solve, start: GuidedTree, goal: GuidedTree) -> dict[s
         "iteration limit": float(solve.iteration_limit),
         "motion check kind": float(KINDS.index(checks.kind)),
         "clearance guidance": float(env is not None),
-        "clearance certificate": float(checks.advancement is not None),
+        "clearance certificate": float(checks.clearance_certificate is not None),
         "clearance calls": float(solve.clearances.calls + checks.probe.calls),
         "clearance seconds": float(solve.clearances.seconds),
         "clearance guidance share": _share(env.units, work) if env is not None else 0.0,
@@ -96,8 +96,8 @@ def search_counters(solve: Solve, start: GuidedTree, goal: GuidedTree) -> dict[s
         "clearance guidance skipped": float(env.skipped) if env is not None else 0.0,
         "clearance cost ratio": float(checks.probe.cost_ratio),
     }
-    if checks.advancement is not None:
-        out["clearance certificate refusals"] = float(checks.advancement.exhausted)
+    if checks.clearance_certificate is not None:
+        out["clearance certificate refusals"] = float(checks.clearance_certificate.exhausted)
     out.update({f"step hist {i}": float(c) for i, c in enumerate(hist)})
     return out
 

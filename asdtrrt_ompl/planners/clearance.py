@@ -21,7 +21,7 @@ metric) is known.  The user states it (AS-DTRRT's ``clearance_lipschitz``): ``L 
 point robot whose clearance is the distance in the state's own units, the arm's reach for
 an arm whose clearance is in metres (a bound, not a guess).  Then a state with clearance
 ``c`` has a free ball of radius ``c / L`` in configuration space, and a segment covered by
-such balls is free (:class:`AdvancementCheck`, conservative advancement).  The probe can
+such balls is free (:class:`ClearanceCertificate`, conservative advancement).  The probe can
 refute a stated bound (a pair of probes that changes faster than ``L`` times the distance
 moved, or a clearance whose sign disagrees with ``isValid``), never prove it: a refuted
 bound certifies nothing, and the probe's word is never a certificate.
@@ -248,7 +248,7 @@ class ClearanceField:
         return c
 
 
-class AdvancementCheck:
+class ClearanceCertificate:
     """A segment certified by covering it with free balls of a Lipschitz clearance.
 
     With the bound ``|clearance(x) - clearance(y)| <= L |x - y|``, a state at clearance
@@ -288,9 +288,8 @@ class AdvancementCheck:
         self._inv_l = 1.0 / float(lipschitz)
         self._longest = float(longest)
         self._density = int(density)
-        # the balls of the last refused segment: (its start's bytes, direction, positions,
-        # clearances), for a retry from the same start
-        self._last: tuple[bytes, np.ndarray, list[float], list[float]] | None = None
+        # the balls of the last refused segment, for a retry from the same start
+        self._last: RefusedBalls | None = None
         self.exhausted = 0
 
     @property
@@ -308,7 +307,7 @@ class AdvancementCheck:
         if c_a > length:  # b lies inside a's free ball
             return True
         last, self._last = self._last, None
-        if last is None or last[0] != a.tobytes():  # the common case: nothing known
+        if last is None or last.start != a.tobytes():  # the common case: nothing known
             c_b = field.at(b) * inv_l
             if c_b > 0.0 and c_a + c_b > length:
                 return True
@@ -316,7 +315,7 @@ class AdvancementCheck:
             ts, cs = [0.0, length], [c_a, c_b]
             if c_b > 0.0 and self._cover(a, u, length, [(c_a, length - c_b)], ts, cs):
                 return True
-            self._last = (a.tobytes(), u, ts, cs)
+            self._last = RefusedBalls(a.tobytes(), u, ts, cs)
             return False
         u = d / length
         covered: list[tuple[float, float]] = [(-c_a, c_a)]
@@ -330,14 +329,14 @@ class AdvancementCheck:
             ts.append(length)
             cs.append(c_b)
             if not c_b > 0.0:
-                self._last = (a.tobytes(), u, ts, cs)
+                self._last = RefusedBalls(a.tobytes(), u, ts, cs)
                 return False
             if c_a + c_b > length:
                 return True
             covered.append((length - c_b, length + c_b))
         if self._cover(a, u, length, _uncovered(length, covered), ts, cs):
             return True
-        self._last = (a.tobytes(), u, ts, cs)
+        self._last = RefusedBalls(a.tobytes(), u, ts, cs)
         return False
 
     def _cover(self, a: np.ndarray, u: np.ndarray, length: float,
@@ -365,14 +364,27 @@ class AdvancementCheck:
         return True
 
 
-def _along_ray(last: tuple, u: np.ndarray, length: float) -> list[tuple[float, float]] | None:
-    """What a refused segment's balls (``last``: its start, direction, positions and
-    clearances) say about a segment from the same start: the stretches its free balls
+@dataclass(frozen=True, eq=False)
+class RefusedBalls:
+    """The balls asked along a segment :class:`ClearanceCertificate` refused: its start (as
+    bytes), unit direction, the positions along it and the clearances there (divided by
+    ``L``)."""
+
+    start: bytes
+    direction: np.ndarray
+    positions: list[float]
+    clearances: list[float]
+
+
+def _along_ray(last: RefusedBalls, u: np.ndarray, length: float
+               ) -> list[tuple[float, float]] | None:
+    """What a refused segment's balls say about a segment from the same start: the
+    stretches its free balls
     cover, or None when one of its obstacle balls (clearance ``c < 0``: everything within
     ``-c`` of it is inside an obstacle) meets it.  Empty unless the two run along the same
     ray, as a shrunk retry of a blocked step does (§3.1.2)."""
-    _, u_last, ts, cs = last
-    off = float(np.max(np.abs(u - u_last)))
+    ts, cs = last.positions, last.clearances
+    off = float(np.max(np.abs(u - last.direction)))
     if off > 1e-9:  # another direction (the rays of one step differ by rounding only)
         return []
     slack = 2.0 * off * max(length, 1.0)  # how far apart the two rays can be here
@@ -400,5 +412,5 @@ def _uncovered(length: float, covered: list[tuple[float, float]]) -> list[tuple[
     return [(lo, hi) for lo, hi in gaps if hi > lo]
 
 
-__all__ = ["NOT_PROBED", "AdvancementCheck", "ClearanceField", "ClearanceProbe",
+__all__ = ["NOT_PROBED", "ClearanceCertificate", "ClearanceField", "ClearanceProbe",
            "probe_clearance", "probe_states"]

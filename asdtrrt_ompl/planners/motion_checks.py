@@ -14,7 +14,7 @@ all ask one :class:`MotionChecks` object (made by :func:`motion_checks` for a sp
     cheap is ``si.checkMotion``, full adds ``check_fine``;
   - a sampling validator and a stated ``clearance_lipschitz``: cheap is the
     clearance certificate (free balls, :class:`~asdtrrt_ompl.planners.clearance.
-    AdvancementCheck`), full adds the validator's samples;
+    ClearanceCertificate`), full adds the validator's samples;
   - OMPL's discrete validator: cheap is its samples (taken here, in its order), full is
     :data:`FINE_DENSITY` times as dense;
   - any other validator: cheap is ``si.checkMotion``, full adds a dense check.
@@ -47,7 +47,7 @@ import ompl.base as ob
 from asdtrrt_ompl.ompl_bridge.convert import motion_checker
 from asdtrrt_ompl.planners.clearance import (
     NOT_PROBED,
-    AdvancementCheck,
+    ClearanceCertificate,
     ClearanceField,
     ClearanceProbe,
 )
@@ -120,8 +120,6 @@ class MotionChecks:
         known.  Eager: with the full check.
     probe : ClearanceProbe
         What the validity checker's ``clearance()`` was found to be (or ``NOT_PROBED``).
-    advancement : AdvancementCheck or None
-        The clearance certificate, when it is the cheap level.
     cheap : callable or None
         ``cheap(a, b) -> bool``, a necessary condition of the full check; None under OMPL's
         discrete validator (the service samples the motion itself).
@@ -151,7 +149,7 @@ class MotionChecks:
     """
 
     def __init__(self, si: ob.SpaceInformation, kind: str, lazy: bool, *,
-                 probe: ClearanceProbe = NOT_PROBED, advancement: AdvancementCheck | None = None,
+                 probe: ClearanceProbe = NOT_PROBED,
                  cheap: Callable[[np.ndarray, np.ndarray], bool] | None = None,
                  full_rest: Callable[[np.ndarray, np.ndarray], bool] | None = None,
                  pieces_inherit: bool = True, margin: float = 0.0, limit: int = SEEN_LIMIT):
@@ -163,7 +161,6 @@ class MotionChecks:
         self.pieces_inherit = bool(pieces_inherit)
         self.margin = float(margin)
         self.probe = probe
-        self.advancement = advancement
         self._limit = int(limit)
         self._seen: dict[bytes, tuple[int, bool]] = {}  # key -> (level, own samples)
         self._given: set[bytes] = set()  # motions taken on another planner's word
@@ -178,6 +175,13 @@ class MotionChecks:
         self._is_valid = si.isValid
 
     # -- what the planners ask ------------------------------------------------------------
+    @property
+    def clearance_certificate(self) -> ClearanceCertificate | None:
+        """The cheap check when it is the clearance certificate (kind
+        ``"clearance-certificate"``), else None."""
+        cheap = self._cheap_check
+        return cheap if isinstance(cheap, ClearanceCertificate) else None
+
     @property
     def work(self) -> int:
         """``isValid`` calls of the motion checks so far (:attr:`opaque_samples` estimated):
@@ -347,7 +351,7 @@ def motion_checks(si: ob.SpaceInformation, lazy: bool = True, *,
       ``si.checkMotion``, full adds ``check_fine``.
     * A sampling validator with ``clearance_lipschitz = L > 0`` (the user's bound
       ``|clearance(x) - clearance(y)| <= L |x - y|``) not refuted by ``probe``: cheap is the
-      clearance certificate (:class:`~asdtrrt_ompl.planners.clearance.AdvancementCheck`,
+      clearance certificate (:class:`~asdtrrt_ompl.planners.clearance.ClearanceCertificate`,
       free balls of radius ``clearance / L``, over ``field``), full adds ``si.checkMotion``.
     * OMPL's discrete validator otherwise: the service samples motions itself, cheap at the
       validator's density and order, full at :data:`FINE_DENSITY` times it.
@@ -373,10 +377,10 @@ def motion_checks(si: ob.SpaceInformation, lazy: bool = True, *,
                             full_rest=own, margin=margin)
     discrete = type(validator) is ob.MotionValidator  # OMPL's default, not a Python subclass
     if clearance_lipschitz > 0.0 and not probe.lipschitz_refuted:
-        advance = AdvancementCheck(field or ClearanceField(si), margin, COVER_DENSITY,
-                                   lipschitz=clearance_lipschitz)
-        return MotionChecks(si, "clearance-certificate", lazy, probe=probe, advancement=advance,
-                            cheap=advance, full_rest=sampled)
+        certificate = ClearanceCertificate(field or ClearanceField(si), margin, COVER_DENSITY,
+                                           lipschitz=clearance_lipschitz)
+        return MotionChecks(si, "clearance-certificate", lazy, probe=probe, cheap=certificate,
+                            full_rest=sampled)
     if discrete:
         return MotionChecks(si, "discrete", lazy, probe=probe, margin=margin)
     return MotionChecks(si, "sampled", lazy, probe=probe, cheap=sampled,

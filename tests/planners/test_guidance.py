@@ -19,7 +19,7 @@ import pytest
 
 from asdtrrt_ompl import ASDTRRT
 from asdtrrt_ompl.planners.clearance import (
-    AdvancementCheck,
+    ClearanceCertificate,
     ClearanceField,
     probe_clearance,
 )
@@ -167,7 +167,7 @@ def test_the_clearance_certificate_never_accepts_a_clipping_segment():
     ss = setup("sdf")
     si = ss.getSpaceInformation()
     si.setup()
-    check = AdvancementCheck(ClearanceField(si), 0.01, density=4)
+    check = ClearanceCertificate(ClearanceField(si), 0.01, density=4)
     rng = np.random.default_rng(5)
     accepted = 0
     for _ in range(400):
