@@ -108,7 +108,7 @@ def _key(a: np.ndarray, b: np.ndarray) -> bytes:
 
 
 class MotionChecks:
-    """The motion checks of one solve or one shortening (module docstring).
+    """The motion checks of one solve or one :func:`~asdtrrt_ompl.planners.cuts.shorten` call.
 
     Parameters
     ----------
