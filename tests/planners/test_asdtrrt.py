@@ -438,7 +438,7 @@ def _length(pts):
     return float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum())
 
 
-def test_corner_cuts_shorten_beyond_vertex_shortcuts():
+def test_corner_cuts_shorten_beyond_cuts_between_tree_nodes():
     """Rounds of cuts at the corners beat cutting only between tree nodes (same search)."""
     ratios = []
     for seed in range(1, 7):

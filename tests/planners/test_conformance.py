@@ -131,7 +131,7 @@ def test_ours_solve_in_seconds_and_without_setup(name):
 
 
 @pytest.mark.parametrize("name", OURS)
-def test_ours_repeat_a_run_from_a_seed(name):
+def test_ours_repeat_a_solve_from_a_seed(name):
     paths = []
     for _ in range(2):
         ss = setup()

@@ -63,7 +63,7 @@ def space_information(validator: bool):
     return si, mv, checker
 
 
-def test_lazy_checks_precheck_and_certify_once():
+def test_lazy_checks_cheap_then_full_once_each():
     si, mv, _ = space_information(validator=True)
     checks = motion_checks(si, lazy=True)
     assert checks.lazy and checks.kind == "whole-motion"
