@@ -71,6 +71,9 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("cut_motion_checks", "1", "motion checks a solve's cuts asked for"),
     Quantity("check_ratio", "1",
              "a solve's checks over the checks that verify its returned path once"),
+    Quantity("clearance_guidance_share", "1",
+             "guidance by clearance()'s share of a solve's work, as clearance_share bounds it"),
+    Quantity("clearance_guidance_seconds", "s", "a solve's seconds in guidance by clearance()"),
     # --- plan outputs: summary.json, trajectory.csv ---
     Quantity("problem", "", "the problem file's name"),
     Quantity("problem_path", "", "the problem file planned, which view rebuilds the replay from"),
