@@ -114,8 +114,10 @@ def test_the_probe_verdict_is_the_same_for_every_planner_seed():
                           max_iterations=1)
         ss.setPlanner(planner)
         ss.solve(1.0)
-        verdicts.add((planner.last_solve.environment_source,
-                      planner.counters["clearance certificate"]))
+        # Whether guidance is then rationed depends on the measured (wall-clock) cost of
+        # clearance() against isValid, not on the probe's verdict, so it is left out here.
+        source = planner.last_solve.environment_source.removesuffix("-rationed")
+        verdicts.add((source, planner.counters["clearance certificate"]))
     # one verdict: the clearance guides, and the wrong bound (1 m per radian) is refuted
     assert verdicts == {("clearance", 0.0)}
 

@@ -89,8 +89,8 @@ def test_plane2d_paths_do_not_slip_between_the_validators_samples(plane2d_path):
 def test_generic_world_paths_pass_the_exact_segment_test(family):
     """OMPL's discrete validator samples motions; a user's checker with a signed-distance
     clearance, stated 1-Lipschitz (a point robot), lets AS-DTRRT judge them exactly: no
-    returned segment clips an obstacle, and the same holds for the corner cutting run on
-    another planner's path."""
+    returned segment clips an obstacle, and the same holds for ``shorten`` on another
+    planner's path when it is given the same bound."""
     spec = FAMILY_SPECS[family]
     worlds = [spec.draw(family_rng(11, family)) for _ in range(2)]
     for k, world in enumerate(worlds):
@@ -111,7 +111,7 @@ def test_generic_world_paths_pass_the_exact_segment_test(family):
         dim = si.getStateDimension()
         raw = path_values(ss.getSolutionPath(), dim)
         edges = {(tuple(a), tuple(b)) for a, b in zip(raw[:-1], raw[1:], strict=True)}
-        cut = path_values(shorten(si, ss.getSolutionPath()), dim)
+        cut = path_values(shorten(si, ss.getSolutionPath(), clearance_lipschitz=1.0), dim)
         for a, b in zip(cut[:-1], cut[1:], strict=True):
             if (tuple(a), tuple(b)) not in edges:  # RRTConnect's own edges are its business
                 assert world.segment_free(a, b), f"{family} {k}: a shortcut clips"
