@@ -3,7 +3,7 @@
 * :func:`table_rows`, :func:`table_lines` — ``table.md`` / ``table.csv``
   (:func:`~asdtrrt_ompl.studies.tables.write_tables`): Table 2's columns (mean time, mean
   path, successes) plus medians, standard deviations and nodes;
-* :data:`PLANE2D_TARGETS`, :func:`plane2d_targets`, :func:`write_targets` — ``targets.md``:
+* :data:`TABLE2_TARGETS`, :func:`plane2d_targets`, :func:`write_targets` — ``targets.md``:
   the targets (fixed in advance, never tuned) as ratios, PASS, MISS or N/A;
 * :func:`first_run_trees`, :func:`draw_trees` — ``trees.png``: both trees and the path of
   each AS-DTRRT variant's first run, as the paper's Fig 7/8.  The database cannot hold a
@@ -121,8 +121,8 @@ def table_lines(rows: list[dict]) -> list[str]:
 
 
 # -- the targets --------------------------------------------------------------------------
-#: The 2-D map's targets, each with its wording (the table's first column).
-PLANE2D_TARGETS = (
+#: Table 2's targets on the 2-D map, each with its wording (the first column of targets.md).
+TABLE2_TARGETS = (
     Target("median time s", "RRTConnect", 1.5, unit=" s", label="median time <= 1.5 x "
            "RRTConnect's (AS-DTRRT's corner cutting included)"),
     Target("median time s", "RRTConnect", unit=" s", label="median time <= RRTConnect's "
@@ -163,7 +163,7 @@ def plane2d_targets(rows: list[dict]) -> list[Verdict]:
     def measured(t: Target, mine: float, peer: float) -> str:
         return f"{mine:.4g}{t.unit} / {peer:.4g}{t.unit} = {ratio(mine, peer):.3f}"
 
-    return [first, *check_targets(PLANE2D_TARGETS, median, measured, missing_join=", ")]
+    return [first, *check_targets(TABLE2_TARGETS, median, measured, missing_join=", ")]
 
 
 def write_targets(out: Path, verdicts: list[Verdict], command: str) -> list[str]:
