@@ -84,10 +84,10 @@ def trial_row(problem, config, trial: int, seed: int, time_limit: float) -> dict
     success = bool(result.success)
     return {
         "planner": config.display_name, "trial": trial, "seed": seed, "success": success,
-        "duration_s": float(result.operation_time) if success else math.nan,
+        "duration_s": float(result.duration_s) if success else math.nan,
         "ee_path_length_mm": float(result.ee_path_length_mm) if success else math.nan,
         **_quintic(result, success),
-        "planning_time": float(result.planning_time),
+        "planning_time": float(result.planning_time_s),
         "failure_stage": "" if success else _stage(result.failed_segment),
         "failure_status": "" if success else result.failed_status,
         "failure": "" if success else result.message,
