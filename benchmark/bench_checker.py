@@ -10,11 +10,11 @@ Prints and writes (Markdown), per measurement, calls per second of the package (
 of :mod:`asdtrrt_ompl.collision.reference` ("old": the same answers, computed as before) and
 their ratio: state checks on uniform random configurations within the joint limits (what a
 planner's sampler draws) and on valid ones only, clearances, swept joint-space motion checks
-with the joint steps a planner takes (and the joint-space pre-check, which ``checkMotion``
+with the joint steps a planner takes (and the joint-space cheap check, which ``checkMotion``
 does not run first: it would only add to the certificate), carried motion checks in the
 reduced space (``CarryMotionValidator.checkMotion``) of the protocol's step (0.0271) and long
 shortcuts of 10-77 steps, the carry map ``state_to_q`` (one state at a time, and a motion's
-samples at once) and the carried motion pre-check.  Motions start at valid states.
+samples at once) and the carried motion cheap check.  Motions start at valid states.
 
 A second table times the package's checker with the problem's safety section (every pair
 keeping its required distance, :mod:`asdtrrt_ompl.collision.safety`) against the same
@@ -43,10 +43,10 @@ from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
 from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.collision.world import build_world
 from asdtrrt_ompl.ompl_bridge.arm import (
-    PRECHECK_STEP,
+    CHEAP_CHECK_STEP,
     bisection_order,
+    cheap_check_configurations,
     joint_samples,
-    precheck_configurations,
 )
 from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
 from asdtrrt_ompl.problem.roadway import load_problem
@@ -83,8 +83,8 @@ def _nothing():
     return None
 
 
-def _old_precheck(checker, Q) -> bool:
-    """The pre-check's collision checks of ``Q`` in bisection order, as before."""
+def _old_cheap_check(checker, Q) -> bool:
+    """The cheap check's collision checks of ``Q`` in bisection order, as before."""
     return all(ref.is_valid(checker, Q[i]) for i in bisection_order(len(Q)).tolist())
 
 
@@ -158,12 +158,12 @@ def main(argv=None) -> int:
             len(pairs), lambda p=pairs: [cert.check_motion(a, b) for a, b in p],
             lambda p=pairs: [new.check_motion(a, b) for a, b in p], R, cold_old, cold_new))
         if step == 0.05:
-            # The joint-space pre-check (not run by checkMotion: compare with the row above).
+            # The joint-space cheap check (not run by checkMotion: compare with the row above).
             samples = [joint_samples(new, a, b) for a, b in pairs]
             rows.append(_compare(
-                f"joint-space pre-check (SweptMotionValidator.precheck), joint step {step}",
-                len(pairs), lambda m=samples: [_old_precheck(old, Qs) for Qs in m],
-                lambda m=samples: [precheck_configurations(new, Qs) for Qs in m], R,
+                f"joint-space cheap check (SweptMotionValidator.cheap_check), joint step {step}",
+                len(pairs), lambda m=samples: [_old_cheap_check(old, Qs) for Qs in m],
+                lambda m=samples: [cheap_check_configurations(new, Qs) for Qs in m], R,
                 _nothing, cold_new))
 
     # -- the reduced carrying space ------------------------------------------------------
@@ -198,10 +198,10 @@ def main(argv=None) -> int:
             lambda m=M: [ref.carry_check_motion(cert, old_carry, a, b) for a, b in m],
             lambda st=states: [si.checkMotion(a, b) for a, b in st], R, cold_old, cold_carry))
     rows.append(_compare(
-        f"carried motion pre-check, one step ({len(short)} motions)", len(short),
-        lambda: [ref.carry_precheck(old, old_carry, a, b, PRECHECK_STEP, bisection_order)
+        f"carried motion cheap check, one step ({len(short)} motions)", len(short),
+        lambda: [ref.carry_cheap_check(old, old_carry, a, b, CHEAP_CHECK_STEP, bisection_order)
                  for a, b in short],
-        lambda: [mv.precheck(a, b) for a, b in short], R, _nothing, cold_carry))
+        lambda: [mv.cheap_check(a, b) for a, b in short], R, _nothing, cold_carry))
     Sm = S[:2000]
     rows.append(_compare("state_to_q, one state at a time", len(Sm),
                          lambda: [old_carry.state_to_q(s) for s in Sm],

@@ -2,7 +2,7 @@
 # base problem perturbed within the ranges below, drawn from the seed, and written as an
 # ordinary roadway problem file (`python -m asdtrrt_ompl family problems/roadway-family.yaml
 # --out DIR`; `check`, `plan` and `view` take any of them).  Units: mm, kg per metre, points.
-# Each range is [low, high]; a range left out takes its default (the README lists them all,
+# Each range is [low, high]; a range left out takes its default (docs/roadway-family.md lists them all,
 # with why each is realistic).  `python benchmark/run.py problems/roadway-family.yaml` runs
 # the family benchmark.
 name: roadway-family

@@ -15,11 +15,13 @@ from collections.abc import Callable
 import ompl.base as ob
 import ompl.geometric as og
 
+from asdtrrt_ompl.planners.motion_checks import validator_hook
+
 
 class CountingMotionValidator(ob.MotionValidator):
     """A Python motion validator's checks, counted while :attr:`armed`.
 
-    Everything else (``exact``, ``precheck``, ``check_fine``, ...) is the wrapped
+    Everything else (``exact``, ``cheap_check``, ``full_check``, ...) is the wrapped
     validator's; ``check_values`` (the array form our planners call instead of
     ``si.checkMotion``) is counted like ``checkMotion``.
     """
@@ -30,20 +32,20 @@ class CountingMotionValidator(ob.MotionValidator):
         self.calls = 0
         self.valid = 0
         self.armed = False
-        #: Called after every check and pre-check (the progress recorder's ``tick``).
+        #: Called after every check and cheap check (the progress recorder's ``tick``).
         self.on_check: Callable[[], None] = lambda: None
         direct = getattr(inner, "check_values", None)
         if callable(direct):
             def check_values(a, b):
                 return self._count(direct(a, b))
             self.check_values = check_values
-        cheap = getattr(inner, "precheck", None)
+        cheap = validator_hook(inner, "cheap_check")
         if callable(cheap):
-            def precheck(a, b):
+            def cheap_check(a, b):
                 ok = cheap(a, b)
                 self.on_check()
                 return ok
-            self.precheck = precheck
+            self.cheap_check = cheap_check
 
     def __getattr__(self, name):
         if name.startswith("__") or name == "_inner":

@@ -10,7 +10,7 @@ planner: it fails with ``svddc failed``, and with very few rows the process cras
 :class:`ProgressRecorder` samples the validator's counters densely whatever the run's length:
 
 * a sample is taken at each of the first :data:`EAGER_ROWS` validator calls (full check
-  or cheap pre-check), then at the first call after the current spacing has passed since
+  or cheap cheap check), then at the first call after the current spacing has passed since
   the last sample, and by a thread at that spacing while
   the planner runs Python code (so a stretch without validator calls is covered; the
   thread wakes at most every :data:`THREAD_SPACING`, so it costs the planner little);

@@ -34,7 +34,7 @@ Speed.  The samples of a motion are mapped together (:meth:`CarrySpace.states_to
 batched closed form of :mod:`asdtrrt_ompl.model.wrist_batch`, equal row by row to
 ``state_to_q``), and mapped states are remembered (a bounded LRU keyed by the state's
 bytes: a planner maps its tree nodes again and again), as are the samples of the last
-motion (the validator's pre-check and its certificate look at the same motion).
+motion (the validator's cheap check and its certificate look at the same motion).
 """
 
 from __future__ import annotations

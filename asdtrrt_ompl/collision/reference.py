@@ -11,10 +11,10 @@ These are verbatim copies (the loops, the operation order, the one-state wrist) 
 functions the speed-up replaced: the state check, the self distances, a body's level-1
 refinement, the clearance, the swept-motion certificate (``MotionCertificate``), the carry
 map (``CarrySpace.state_to_q``, ``motion_samples``, ``map_path``, ``check_motion``) and the
-carried motion validator's pre-check and ``checkMotion``.  They run on a live
+carried motion validator's cheap check and ``checkMotion``.  They run on a live
 :class:`~asdtrrt_ompl.collision.checker.CollisionChecker` (its geometry, pairs and cheap
-bounds, which the speed-up did not change).  The pre-check belongs to the OMPL bridge, a
-layer above this one: its sample spacing and order (``PRECHECK_STEP``,
+bounds, which the speed-up did not change).  The cheap check belongs to the OMPL bridge, a
+layer above this one: its sample spacing and order (``CHEAP_CHECK_STEP``,
 ``bisection_order`` of :mod:`asdtrrt_ompl.ompl_bridge.arm`) are passed in.  Do not edit
 them except to follow a rename; a deliberate change of the checker's answers changes this
 file and says so.
@@ -361,16 +361,16 @@ class ReferenceCarrySpace:
             return False
 
 
-def carry_precheck(checker, carry: ReferenceCarrySpace, a, b, precheck_step: float,
+def carry_cheap_check(checker, carry: ReferenceCarrySpace, a, b, cheap_check_step: float,
                    bisection_order: Callable[[int], np.ndarray]) -> bool:
-    """``CarryMotionValidator.precheck`` (``precheck_step`` and ``bisection_order``: those
+    """``CarryMotionValidator.cheap_check`` (``cheap_check_step`` and ``bisection_order``: those
     of :mod:`asdtrrt_ompl.ompl_bridge.arm`)."""
     Q = carry.motion_samples(a, b)
     if Q is None:
         return False
     keep, last = [0], Q[0]
     for k in range(1, len(Q) - 1):
-        if checker.reach_bound(Q[k] - last) >= precheck_step:
+        if checker.reach_bound(Q[k] - last) >= cheap_check_step:
             keep.append(k)
             last = Q[k]
     keep.append(len(Q) - 1)
@@ -385,4 +385,4 @@ def carry_check_motion(certificate: ReferenceCertificate, carry: ReferenceCarryS
 
 
 __all__ = ["ReferenceCarrySpace", "ReferenceCertificate", "bound_state", "carry_check_motion",
-           "carry_precheck", "clearance", "in_limits", "is_valid", "refine", "self_distances"]
+           "carry_cheap_check", "clearance", "in_limits", "is_valid", "refine", "self_distances"]

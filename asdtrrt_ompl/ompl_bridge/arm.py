@@ -7,19 +7,19 @@ motion validators of this package offer what a lazy planner needs (see
 
 * ``exact = True``: ``checkMotion`` judges the whole motion, so a planner that cuts paths
   cannot slip through gaps between samples;
-* ``precheck(a, b)`` on coordinate arrays: a cheap *necessary* condition — collision checks
-  of configurations along the motion (at most :data:`PRECHECK_STEP` apart in the reach-bound
+* ``cheap_check(a, b)`` on coordinate arrays: a cheap *necessary* condition — collision checks
+  of configurations along the motion (at most :data:`CHEAP_CHECK_STEP` apart in the reach-bound
   metric), midpoint first, stopping at the first collision.  False means the motion is
   certainly invalid; True means only that no sample collides, and ``checkMotion`` must
   still certify what a planner returns.
 
-A validator whose ``precheck_first`` is True runs the pre-check inside ``checkMotion`` before
+A validator whose ``cheap_check_first`` is True runs the cheap check inside ``checkMotion`` before
 the certificate and returns False at its first collision.  The carried motion validator
 does (its certificate takes the chords of the mapped curve from one end, so a collision in
-the middle is met last, and the pre-check's samples are mapped anyway); the joint-space one
-does not: most joint-space motions pass the pre-check, and on those it rejects the
+the middle is met last, and the cheap check's samples are mapped anyway); the joint-space one
+does not: most joint-space motions pass the cheap check, and on those it rejects the
 certificate (which starts at the ends and then the middle) fails about as soon, so the
-pre-check's dense samples only add to the time (``benchmark/bench_checker.py`` times both).
+cheap check's dense samples only add to the time (``benchmark/bench_checker.py`` times both).
 """
 
 from __future__ import annotations
@@ -35,12 +35,12 @@ from asdtrrt_ompl.collision.checker import CollisionChecker
 from asdtrrt_ompl.ompl_bridge.convert import bounded_space, state_values
 
 #: Largest displacement [m] of any point of the robot between two configurations of a
-#: pre-check (a tenth of the protocol's 100 mm step; the certificate closes the gaps).
-PRECHECK_STEP = 0.02
+#: cheap check (a tenth of the protocol's 100 mm step; the certificate closes the gaps).
+CHEAP_CHECK_STEP = 0.02
 
-#: Most segments of the joint-space pre-check: its ends, middle and quarter points.  A
+#: Most segments of the joint-space cheap check: its ends, middle and quarter points.  A
 #: joint-space certificate is cheap (clearances let it skip free space), so a dense
-#: pre-check costs more than it saves; a few samples catch a motion through an obstacle
+#: cheap check costs more than it saves; a few samples catch a motion through an obstacle
 #: (measured on the roadway approach: 4 segments 0.090 s, 8: 0.106 s, 20 mm spacing:
 #: 0.135 s, median AS-DTRRT solve).
 JOINT_PRECHECK_SEGMENTS = 4
@@ -76,14 +76,14 @@ def _bisection_tuple(n: int) -> tuple[int, ...]:
     return tuple(bisection_order(n).tolist())
 
 
-def precheck_configurations(checker: CollisionChecker, Q: np.ndarray) -> bool:
+def cheap_check_configurations(checker: CollisionChecker, Q: np.ndarray) -> bool:
     """Whether no configuration of ``Q`` (K, 6) collides, checked in bisection order."""
     is_valid = checker.is_valid
     return all(is_valid(Q[i]) for i in _bisection_tuple(len(Q)))
 
 
 def joint_samples(checker: CollisionChecker, qa: np.ndarray, qb: np.ndarray,
-                  step: float = PRECHECK_STEP, most: int | None = None) -> np.ndarray:
+                  step: float = CHEAP_CHECK_STEP, most: int | None = None) -> np.ndarray:
     """Configurations on the straight joint-space motion qa -> qb, at most ``step`` apart
     in the reach-bound metric (both ends included), or ``most + 1`` evenly spaced ones if
     that is fewer."""
@@ -144,8 +144,8 @@ class SweptMotionValidator(ob.MotionValidator):
 
     exact = True
 
-    #: Run :meth:`precheck` before certifying in :meth:`checkMotion` (module docstring).
-    precheck_first = False
+    #: Run :meth:`cheap_check` before certifying in :meth:`checkMotion` (module docstring).
+    cheap_check_first = False
 
     def __init__(self, si, checker: CollisionChecker,
                  state_to_q: Callable[[object], np.ndarray] | None = None,
@@ -155,11 +155,11 @@ class SweptMotionValidator(ob.MotionValidator):
         self.state_to_q = state_to_q or _default_state_to_q
         self.interpolate = interpolate
 
-    def precheck(self, a: np.ndarray, b: np.ndarray) -> bool:
+    def cheap_check(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Cheap necessary condition of the joint-space motion a -> b (module docstring)."""
         if self.interpolate is not None or self.state_to_q is not _default_state_to_q:
             return True  # a custom map: nothing cheap to say, the certificate decides
-        return precheck_configurations(self.checker, joint_samples(
+        return cheap_check_configurations(self.checker, joint_samples(
             self.checker, a, b, most=JOINT_PRECHECK_SEGMENTS))
 
     def checkMotion(self, s1, s2) -> bool:  # noqa: N802 (OMPL's name)
@@ -168,7 +168,7 @@ class SweptMotionValidator(ob.MotionValidator):
         q1, q2 = self.state_to_q(s1), self.state_to_q(s2)
         if q1 is None or q2 is None:
             return False
-        if self.precheck_first and not self.precheck(q1, q2):
+        if self.cheap_check_first and not self.cheap_check(q1, q2):
             return False                          # a sampled configuration collides
         return self.checker.check_motion(q1, q2)
 
@@ -193,5 +193,5 @@ def setup_space(checker: CollisionChecker, robot) -> tuple[object, object]:
     return space, si
 
 
-__all__ = ["PRECHECK_STEP", "ArmValidityChecker", "SweptMotionValidator", "bisection_order",
-           "joint_samples", "precheck_configurations", "setup_space"]
+__all__ = ["CHEAP_CHECK_STEP", "ArmValidityChecker", "SweptMotionValidator", "bisection_order",
+           "joint_samples", "cheap_check_configurations", "setup_space"]

@@ -1,9 +1,9 @@
 """OMPL adapters of the pipe-level carrying space: its motion validator and state space.
 
 The motion validator is exact (the mapped curve is swept-certified) and offers the cheap
-``precheck`` of :mod:`asdtrrt_ompl.ompl_bridge.arm`: the continuity test of the mapped motion
+``cheap_check`` of :mod:`asdtrrt_ompl.ompl_bridge.arm`: the continuity test of the mapped motion
 (itself exact: a wrist that has no solution or jumps makes the motion invalid), then
-collision checks of the mapped samples, midpoint first.  ``checkMotion`` runs that pre-check
+collision checks of the mapped samples, midpoint first.  ``checkMotion`` runs that cheap check
 first and certifies only the motions that pass it (the samples are mapped once for both).
 """
 
@@ -14,9 +14,9 @@ from ompl import base as ob
 
 from asdtrrt_ompl.collision.carry import DIM, CarrySpace, continuity_parameters
 from asdtrrt_ompl.ompl_bridge.arm import (
-    PRECHECK_STEP,
+    CHEAP_CHECK_STEP,
     ArmValidityChecker,
-    precheck_configurations,
+    cheap_check_configurations,
 )
 from asdtrrt_ompl.ompl_bridge.convert import bounded_space, state_values
 
@@ -34,30 +34,30 @@ class CarryMotionValidator(ob.MotionValidator):
 
     exact = True
 
-    #: :meth:`checkMotion` runs :meth:`precheck` first (see :mod:`asdtrrt_ompl.ompl_bridge.arm`).
-    precheck_first = True
+    #: :meth:`checkMotion` runs :meth:`cheap_check` first (see :mod:`asdtrrt_ompl.ompl_bridge.arm`).
+    cheap_check_first = True
 
     def __init__(self, si, checker, carry: CarrySpace):
         super().__init__(si)
         self.checker = checker
         self.carry = carry
 
-    def precheck(self, a: np.ndarray, b: np.ndarray) -> bool:
+    def cheap_check(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Cheap necessary condition of the carried motion a -> b (module docstring)."""
         Q = self.carry.motion_samples(a, b)
         if Q is None:
             return False
-        return precheck_configurations(self.checker, Q[spaced_samples(self.checker, Q)])
+        return cheap_check_configurations(self.checker, Q[spaced_samples(self.checker, Q)])
 
     def checkMotion(self, s1, s2) -> bool:  # noqa: N802 (OMPL's name)
         a, b = state_values(s1, DIM), state_values(s2, DIM)
         self._map_ahead(a, b)
-        if self.precheck_first and not self.precheck(a, b):
+        if self.cheap_check_first and not self.cheap_check(a, b):
             return False                          # no wrist, a jump, or a sample collides
         return self.carry.check_motion(self.checker, a, b)
 
     def _map_ahead(self, a: np.ndarray, b: np.ndarray) -> None:
-        """Map together (and so remember) the states of a -> b the pre-check and the
+        """Map together (and so remember) the states of a -> b the cheap check and the
         certificate will ask for first: the continuity samples and the curve's first
         samples (``MotionCertificate.path_parameters``)."""
         d = b - a
@@ -68,10 +68,10 @@ class CarryMotionValidator(ob.MotionValidator):
             self.carry.states_to_q(a + t[:, None] * d)
 
 
-def spaced_samples(checker, Q: np.ndarray, step: float = PRECHECK_STEP) -> list[int]:
+def spaced_samples(checker, Q: np.ndarray, step: float = CHEAP_CHECK_STEP) -> list[int]:
     """Indices of the rows of ``Q`` kept at least ``step`` apart (reach-bound metric): the
     first, each next one at least ``step`` from the last kept, and the last (the
-    continuity samples are denser than the pre-check needs)."""
+    continuity samples are denser than the cheap check needs)."""
     n = len(Q)
     keep, last = [0], 0
     # Look a window ahead at a time (the next kept row is usually near).

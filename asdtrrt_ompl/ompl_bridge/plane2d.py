@@ -84,7 +84,7 @@ class Plane2DMotionValidator(ob.MotionValidator):
         """The motion check on two coordinate arrays."""
         return bool(self._geometry.free_mask(self.motion_points(a, b)).all())
 
-    def check_fine(self, a: np.ndarray, b: np.ndarray) -> bool:
+    def full_check(self, a: np.ndarray, b: np.ndarray) -> bool:
         """The whole segment tested against the obstacles exactly (no samples); it implies
         :meth:`checkMotion` (every sample lies on the segment).
 

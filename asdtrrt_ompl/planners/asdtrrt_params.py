@@ -94,7 +94,7 @@ PARAMS = declare(
     integer("cut_rounds", 3, "Rounds of corner cuts after the jumps (planners.cuts; each "
             "costs about one more check of the path's length)."),
     switch("lazy", True, "Lazy motion checks (planners.motion_checks): the search and the "
-           "cuts ask the cheap check (the arm's pre-check; the validator's own "
+           "cuts ask the cheap check (the arm's sampled configurations; the validator's own "
            "samples), only the returned path's motions get the full check (the swept "
            "certificate; 4x denser samples), and nothing is checked twice; failures are "
            "remembered and repaired.  False: every motion gets the full check."),

@@ -17,8 +17,8 @@ b. Up to ``rounds`` rounds of **cuts at the corners** (:func:`cut_round`): a ver
    can tighten around obstacle corners that no node sits on.  Vertices whose removal would
    gain less than :data:`CUT_MIN_GAIN` × ``step`` are skipped, and rounds stop when one
    gains nothing.  Where the cheap check samples motions (OMPL's discrete validator, the
-   arm's pre-check), the deepest accepted cut is the one that slips between samples past a
-   corner (or grazes what the swept certificate refuses), so cuts back off by
+   arm's sampled configurations), the deepest accepted cut is the one that slips between
+   samples past a corner (or grazes what the swept certificate refuses), so cuts back off by
    :attr:`~asdtrrt_ompl.planners.motion_checks.MotionChecks.margin`; a cheap check that
    judges whole motions needs none.
 c. The pieces a cut leaves of the old segments (``p -> a``, ``b -> n``) lie on checked
@@ -283,7 +283,7 @@ def shorten(si: ob.SpaceInformation, path: og.PathGeometric, ptc=None, *,
     rounds : int
         Rounds of corner cuts after the jumps.
     lazy : bool
-        Decide cuts with the cheap check (the arm's pre-check, the validator's own
+        Decide cuts with the cheap check (the arm's sampled configurations, the validator's own
         samples) and fully check only the result (:func:`checked_cut`).
     clearance_lipschitz : float
         A Lipschitz bound of the validity checker's ``clearance()`` in the state space's

@@ -9,9 +9,9 @@ all ask one :class:`MotionChecks` object (made by :func:`motion_checks` for a sp
   What the levels are depends on the motion validator (:func:`motion_checks`):
 
   - a validator that judges whole motions (``exact``, the arm's swept certificate): cheap
-    is its ``precheck``, full is ``si.checkMotion``;
-  - a sampling validator with an exact segment test (``check_fine``, the 2-D map's):
-    cheap is ``si.checkMotion``, full adds ``check_fine``;
+    is its ``cheap_check``, full is ``si.checkMotion``;
+  - a sampling validator with an exact segment test (``full_check``, the 2-D map's):
+    cheap is ``si.checkMotion``, full adds ``full_check``;
   - a sampling validator and a stated ``clearance_lipschitz``: cheap is the
     clearance certificate (free balls, :class:`~asdtrrt_ompl.planners.clearance.
     ClearanceCertificate`), full adds the validator's samples;
@@ -132,7 +132,7 @@ class MotionChecks:
     margin : float
         How far cuts back off from the deepest cut the cheap check accepts, state units:
         one longest valid segment wherever the cheap check samples (a sampling validator,
-        the arm's pre-check: the deepest accepted cut is the one that slips between samples
+        the arm's cheap check: the deepest accepted cut is the one that slips between samples
         past a corner, or grazes what the full check refuses), 0 where the cheap check
         judges whole motions.
 
@@ -144,7 +144,7 @@ class MotionChecks:
     cheap_calls, full_calls : int
         Motion checks of each level really made (remembered answers are not counted).
     opaque_samples : int
-        For checks made by a callable (``si.checkMotion``, a pre-check): the validator's
+        For checks made by a callable (``si.checkMotion``, a cheap check): the validator's
         sample count of each motion, an estimate of the ``isValid`` calls inside.
     """
 
@@ -340,15 +340,26 @@ class MotionChecks:
         return True
 
 
+#: The validator hooks' earlier names, still read so that a user's validator written for them
+#: keeps its cheap and full checks.
+OLD_HOOK_NAMES = {"cheap_check": "precheck", "full_check": "check_fine"}
+
+
+def validator_hook(validator, name: str):
+    """The validator's hook ``name`` (or its old name), ``None`` when it has neither."""
+    hook = getattr(validator, name, None)
+    return hook if hook is not None else getattr(validator, OLD_HOOK_NAMES[name], None)
+
+
 def motion_checks(si: ob.SpaceInformation, lazy: bool = True, *,
                   probe: ClearanceProbe = NOT_PROBED, clearance_lipschitz: float = 0.0,
                   field: ClearanceField | None = None) -> MotionChecks:
     """The motion-check service for ``si`` (its levels: the module docstring's table).
 
-    * A validator that judges whole motions (``exact = True``): cheap is its ``precheck``
+    * A validator that judges whole motions (``exact = True``): cheap is its ``cheap_check``
       (eager without one), full is ``si.checkMotion``.
-    * A sampling validator with an exact segment test (``check_fine``): cheap is
-      ``si.checkMotion``, full adds ``check_fine``.
+    * A sampling validator with an exact segment test (``full_check``): cheap is
+      ``si.checkMotion``, full adds ``full_check``.
     * A sampling validator with ``clearance_lipschitz = L > 0`` (the user's bound
       ``|clearance(x) - clearance(y)| <= L |x - y|``) not refuted by ``probe``: cheap is the
       clearance certificate (:class:`~asdtrrt_ompl.planners.clearance.ClearanceCertificate`,
@@ -361,17 +372,17 @@ def motion_checks(si: ob.SpaceInformation, lazy: bool = True, *,
     sampled = motion_checker(si)
     margin = float(si.getStateSpace().getLongestValidSegmentLength())
     if getattr(validator, "exact", False):
-        precheck = getattr(validator, "precheck", None)
-        if callable(precheck):
-            # The pre-check samples, so cuts decided by it back off as under a sampling
+        cheap_check = validator_hook(validator, "cheap_check")
+        if callable(cheap_check):
+            # The cheap check samples, so cuts decided by it back off as under a sampling
             # validator: the deepest cut it accepts grazes an obstacle, and the certificate
             # refuses a graze (measured on the roadway approach: lazy repairs per solve
             # 2, 12, 3, 6, 6, 9 -> 0, 6, 1, 1, 5, 9 over seeds 1-6, the same path lengths).
-            return MotionChecks(si, "whole-motion", lazy, probe=probe, cheap=precheck,
+            return MotionChecks(si, "whole-motion", lazy, probe=probe, cheap=cheap_check,
                                 full_rest=sampled, margin=margin)
         return MotionChecks(si, "whole-motion", False, probe=probe, cheap=sampled,
                             full_rest=lambda a, b: True)
-    own = getattr(validator, "check_fine", None)
+    own = validator_hook(validator, "full_check")
     if callable(own):
         return MotionChecks(si, "exact-segment", lazy, probe=probe, cheap=sampled,
                             full_rest=own, margin=margin)
@@ -413,5 +424,5 @@ def dense_check(si: ob.SpaceInformation, density: int, *, skip_validator_samples
     return check
 
 
-__all__ = ["BLOCKED", "CHEAP", "COVER_DENSITY", "FINE_DENSITY", "FULL", "KINDS",
-           "MotionChecks", "UNKNOWN", "dense_check", "motion_checks"]
+__all__ = ["BLOCKED", "CHEAP", "COVER_DENSITY", "FINE_DENSITY", "FULL", "KINDS", "OLD_HOOK_NAMES",
+           "MotionChecks", "UNKNOWN", "dense_check", "motion_checks", "validator_hook"]

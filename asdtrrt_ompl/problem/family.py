@@ -5,7 +5,7 @@ the generator (:mod:`asdtrrt_ompl.problem.family_draw`, validated draws in
 :mod:`asdtrrt_ompl.task.family`) draws every scene from.  Every range is ``[low, high]`` in
 the file's units (mm, kg per metre, points) and must lie inside the envelope of
 :data:`RANGES`; a range the file leaves out takes its default, the one documented there
-and in the README.  Each error is one line naming the file, the field and what was wrong.
+and in docs/roadway-family.md.  Each error is one line naming the file, the field and what was wrong.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from asdtrrt_ompl.problem.limits import MAX_RUNS, MAX_TIME_LIMIT
 @dataclass(frozen=True)
 class RangeRule:
     """One drawn quantity: its default range, the envelope a file's range must lie in, and
-    why the default is realistic (the README repeats it)."""
+    why the default is realistic (docs/roadway-family.md repeats it)."""
 
     default: tuple[float, float]
     envelope: tuple[float, float]

@@ -4,7 +4,7 @@ The reference is :mod:`asdtrrt_ompl.collision.reference`, the code before the sp
 
 States (``is_valid``, ``clearance``), swept joint-space motions (``check_motion``, with the
 same number of distance evaluations, i.e. the same computation), the carry map (batched
-against one state at a time) and the carried motion validator (pre-check, ``checkMotion``)
+against one state at a time) and the carried motion validator (cheap check, ``checkMotion``)
 on random states and motions of the benchmark's step and of long shortcuts.
 """
 
@@ -19,7 +19,7 @@ import pytest
 from asdtrrt_ompl.collision import reference as ref
 from asdtrrt_ompl.collision.carry import CarrySpace, WristBranch
 from asdtrrt_ompl.collision.checker import CollisionChecker
-from asdtrrt_ompl.ompl_bridge.arm import PRECHECK_STEP, bisection_order
+from asdtrrt_ompl.ompl_bridge.arm import CHEAP_CHECK_STEP, bisection_order
 from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
 
 #: The protocol's step in the reduced space (benchmark initial step over the lever arm).
@@ -144,14 +144,14 @@ def test_carried_motions_match_the_reference(carried):
         assert (got is None) == (want is None)
         if want is not None:
             np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
-    pre = [mv.precheck(a, b) for a, b in motions]
-    assert pre == [ref.carry_precheck(old, old_carry, a, b, PRECHECK_STEP, bisection_order)
+    pre = [mv.cheap_check(a, b) for a, b in motions]
+    assert pre == [ref.carry_cheap_check(old, old_carry, a, b, CHEAP_CHECK_STEP, bisection_order)
                    for a, b in motions]
     new.certificate.clear_cache()
     got = [si.checkMotion(_state(si, a), _state(si, b)) for a, b in motions]
     want = [ref.carry_check_motion(cert, old_carry, a, b) for a, b in motions]
     assert got == want
-    # Both outcomes, and rejections by the pre-check and by the certificate alone.
+    # Both outcomes, and rejections by the cheap check and by the certificate alone.
     assert 0 < sum(got) < len(got)
     assert any(not p for p in pre) and any(p and not g for p, g in zip(pre, got, strict=True))
     # The certificate alone (CarrySpace.check_motion) is the reference's, with the same work.

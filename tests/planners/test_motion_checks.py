@@ -17,8 +17,8 @@ _ALIVE: list = []  # Python validators handed to C++ must outlive their setups
 
 
 class PrecheckValidator(ob.MotionValidator):
-    """Whole-motion validator (``exact``) with a cheap ``precheck``: the full check refuses
-    every motion that ends beyond x = 0.5, the pre-check only those beyond x = 0.8."""
+    """Whole-motion validator (``exact``) with a cheap ``cheap_check``: the full check refuses
+    every motion that ends beyond x = 0.5, the cheap check only those beyond x = 0.8."""
 
     exact = True
 
@@ -30,7 +30,7 @@ class PrecheckValidator(ob.MotionValidator):
         self.full += 1
         return s2[0] <= 0.5
 
-    def precheck(self, a, b) -> bool:
+    def cheap_check(self, a, b) -> bool:
         self.pre += 1
         return b[0] <= 0.8
 
@@ -67,10 +67,10 @@ def test_lazy_checks_cheap_then_full_once_each():
     si, mv, _ = space_information(validator=True)
     checks = motion_checks(si, lazy=True)
     assert checks.lazy and checks.kind == "whole-motion"
-    # cuts decided by the sampling pre-check back off by one sample spacing
+    # cuts decided by the sampling cheap check back off by one sample spacing
     assert checks.margin == si.getStateSpace().getLongestValidSegmentLength()
     a, b = np.array([0.1, 0.1]), np.array([0.7, 0.1])
-    assert checks(a, b) and checks(b, a)  # pre-check, remembered both ways
+    assert checks(a, b) and checks(b, a)  # cheap check, remembered both ways
     assert (mv.pre, mv.full) == (1, 0)
     assert not checks.full(a, b)  # the full check refuses it ...
     assert not checks(a, b)  # ... and the search never proposes it again

@@ -78,7 +78,7 @@ def test_the_setup_is_a_plain_ompl_problem(family):
     ss = spec.experiment(world, "w").make_setup()
     si = ss.getSpaceInformation()
     # OMPL's own motion validator; the checker's clearance() is the signed distance
-    assert not hasattr(si.getMotionValidator(), "check_fine")
+    assert not hasattr(si.getMotionValidator(), "full_check")
     checker = si.getStateValidityChecker()
     state = new_state(si, world.start)
     assert checker.clearance(state) == pytest.approx(world.signed_distance(world.start))

@@ -1,6 +1,6 @@
 """Whatever AS-DTRRT returns has passed the strongest validator the problem has.
 
-Lazy certification decides most motions with a cheap pre-check; the returned path must still
+Lazy certification decides most motions with a cheap cheap check; the returned path must still
 be fully certified.  Every returned path of a few roadway runs (lazy and eager) is re-checked
 here with a fresh checker — the swept certificate of each motion and a dense collision
 check of its mapped samples — and on the 2-D map and the generic benchmark's worlds, whose
