@@ -16,7 +16,7 @@ from asdtrrt_ompl.planners.motion_checks import (
 _ALIVE: list = []  # Python validators handed to C++ must outlive their setups
 
 
-class PrecheckValidator(ob.MotionValidator):
+class CheapCheckValidator(ob.MotionValidator):
     """Whole-motion validator (``exact``) with a cheap ``cheap_check``: the full check refuses
     every motion that ends beyond x = 0.5, the cheap check only those beyond x = 0.8."""
 
@@ -56,7 +56,7 @@ def space_information(validator: bool):
     si.setStateValidityChecker(checker)
     mv = None
     if validator:
-        mv = PrecheckValidator(si)
+        mv = CheapCheckValidator(si)
         _ALIVE.append(mv)
         si.setMotionValidator(mv)
     si.setup()
@@ -153,3 +153,45 @@ def test_a_piece_of_a_checked_motion_is_known_and_its_new_end_checked_once():
     piece = a + 0.5 * (c - a)
     checks.add_piece(a, piece, a, c)
     assert checks.level(a, piece) == CHEAP and checks.full(a, piece)
+
+
+class OldNamedValidator(CheapCheckValidator):
+    """A user's validator written for the hooks' earlier names (``precheck``, ``check_fine``)."""
+
+    cheap_check = None
+
+    def precheck(self, a, b) -> bool:
+        self.pre += 1
+        return b[0] <= 0.8
+
+
+def test_the_hooks_earlier_names_are_still_read():
+    space = ob.RealVectorStateSpace(2)
+    space.setBounds(0.0, 1.0)
+    si = ob.SpaceInformation(space)
+    mv = OldNamedValidator(si)
+    _ALIVE.append(mv)
+    si.setMotionValidator(mv)
+    si.setup()
+    checks = motion_checks(si, lazy=True)
+    assert checks.kind == "whole-motion"
+    assert checks(np.array([0.1, 0.1]), np.array([0.7, 0.1])) and mv.pre == 1
+
+    class ExactSegmentTest(ob.MotionValidator):
+        def checkMotion(self, s1, s2):  # noqa: N802 - OMPL's name
+            return True
+
+        def check_fine(self, a, b) -> bool:
+            return b[1] <= 0.5
+
+    space_b = ob.RealVectorStateSpace(2)
+    space_b.setBounds(0.0, 1.0)
+    si_b = ob.SpaceInformation(space_b)
+    si_b.setStateValidityChecker(CountingChecker(si_b))
+    own = ExactSegmentTest(si_b)
+    _ALIVE.extend([own, si_b.getStateValidityChecker()])
+    si_b.setMotionValidator(own)
+    si_b.setup()
+    checks_b = motion_checks(si_b, lazy=True)
+    assert checks_b.kind == "exact-segment"
+    assert not checks_b.full(np.array([0.1, 0.9]), np.array([0.1, 0.8]))
