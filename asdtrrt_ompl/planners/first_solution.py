@@ -52,13 +52,52 @@ class FirstSolution(WrappingPlanner):
     """Runs a planner until its first exact solution (or the caller's limit).
 
     ``solve`` ORs the caller's condition with an exact-solution condition.
+
+    It also repairs a defect of AORRTC in ompl 2.0.1: when the start and the goal are joined
+    by one valid motion, AORRTC's first search connects them at once, but the path it keeps
+    holds the goal twice (``[goal, goal]``, length 0), and AORRTC then reports "Zero-length
+    path found. May have a common start/goal" and ``INVALID_GOAL``.  The same happens on an
+    empty 2-D plane with plain OMPL (``docs/upstream-limitations.md`` has the reproduction).
+    On that status, with a zero-length solution and a start that is not the goal, the
+    direct motion it found is checked with ``si.checkMotion`` and, if valid, returned as the
+    exact solution ``[start, goal]``; :attr:`repaired` counts the solves it repaired.
     """
+
+    def __init__(self, inner: ob.Planner, name: str | None = None):
+        super().__init__(inner, name)
+        self.repaired = 0
 
     def solve(self, ptc):
         pdef = self.getProblemDefinition()
         self.inner.setProblemDefinition(pdef)
         stop = ob.plannerOrTerminationCondition(ptc, ob.exactSolnPlannerTerminationCondition(pdef))
-        return self.inner.solve(stop)
+        status = self.inner.solve(stop)
+        if status == ob.PlannerStatus.INVALID_GOAL and self._direct_path_lost(pdef):
+            self.repaired += 1
+            return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+        return status
+
+    def _direct_path_lost(self, pdef) -> bool:
+        """Replace a zero-length solution by the valid direct motion it stands for."""
+        if not pdef.hasSolution() or pdef.getSolutionPath().length() != 0.0:
+            return False
+        if pdef.getStartStateCount() != 1 or not isinstance(pdef.getGoal(), ob.GoalState):
+            return False
+        si = self.getSpaceInformation()
+        # Read through PlannerInputStates: getStartState(i) hands Python a state OMPL owns.
+        states = ob.PlannerInputStates()
+        states.use(pdef)
+        start = states.nextStart()
+        end = states.nextGoal(ob.timedPlannerTerminationCondition(1.0))
+        if (start is None or end is None or si.distance(start, end) == 0.0
+                or not si.checkMotion(start, end)):
+            return False
+        path = og.PathGeometric(si)
+        path.append(start)
+        path.append(end)
+        pdef.clearSolutionPaths()
+        pdef.addSolutionPath(path, False, 0.0, self.getName())
+        return True
 
 
 def first_solution_planner(planner: ob.Planner, algorithm: str) -> tuple[ob.Planner, str]:
