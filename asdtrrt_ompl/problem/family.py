@@ -5,7 +5,8 @@ the generator (:mod:`asdtrrt_ompl.problem.family_draw`, validated draws in
 :mod:`asdtrrt_ompl.task.family`) draws every scene from.  Every range is ``[low, high]`` in
 the file's units (mm, kg per metre, points) and must lie inside the envelope of
 :data:`RANGES`; a range the file leaves out takes its default, the one documented there
-and in docs/roadway-family.md.  Each error is one line naming the file, the field and what was wrong.
+and in docs/roadway-family.md.  Each error is one line naming the file, the field and what
+was wrong.
 """
 
 from __future__ import annotations
