@@ -85,3 +85,23 @@ def motion_checker(si: ob.SpaceInformation) -> Callable[[np.ndarray, np.ndarray]
         return bool(si.checkMotion(sa, sb))
 
     return check
+
+
+class ArrayStateChecker(ob.StateValidityChecker):
+    """A Python validity checker that reads each state into one reused array.
+
+    Subclasses call :meth:`values` in ``isValid`` / ``clearance``: no array is allocated per
+    call, which matters for a checker asked thousands of times per solve.
+    """
+
+    def __init__(self, si: ob.SpaceInformation, dimension: int):
+        super().__init__(si)
+        self._buffer = np.empty(dimension)
+
+    def values(self, state) -> np.ndarray:
+        """The state's first ``dimension`` values (the array is reused: copy to keep it)."""
+        out = self._buffer
+        for i in range(len(out)):
+            out[i] = state[i]
+        return out
+

@@ -92,21 +92,16 @@ class RobotSpec:
     payload_capacity: float
     urdf: UrdfArm | None = None
 
-    @property
-    def lower(self) -> np.ndarray:
-        return np.array([j.lower for j in self.joints])
+    def joint_values(self, field: str) -> np.ndarray:
+        """One field of every joint, in joint order (``"lower"``, ``"max_velocity"``, ...)."""
+        return np.array([getattr(j, field) for j in self.joints])
 
-    @property
-    def upper(self) -> np.ndarray:
-        return np.array([j.upper for j in self.joints])
-
-    @property
-    def max_velocity(self) -> np.ndarray:
-        return np.array([j.max_velocity for j in self.joints])
-
-    @property
-    def max_acceleration(self) -> np.ndarray:
-        return np.array([j.max_acceleration for j in self.joints])
+    lower = property(lambda self: self.joint_values("lower"), doc="Lower joint limits.")
+    upper = property(lambda self: self.joint_values("upper"), doc="Upper joint limits.")
+    max_velocity = property(lambda self: self.joint_values("max_velocity"),
+                            doc="Joint velocity limits.")
+    max_acceleration = property(lambda self: self.joint_values("max_acceleration"),
+                                doc="Joint acceleration limits.")
 
 
 __all__ = ["ArmGeometry", "DHRow", "JointSpec", "RobotSpec", "UrdfArm"]

@@ -34,7 +34,7 @@ import ompl.base as ob
 import ompl.geometric as og
 import pinocchio as pin
 
-from asdtrrt_ompl.ompl_bridge.convert import bounded_space
+from asdtrrt_ompl.ompl_bridge.convert import ArrayStateChecker, bounded_space
 from asdtrrt_ompl.task.arm_models import ArmModel
 from asdtrrt_ompl.task.arm_scenes import SceneLayout
 from asdtrrt_ompl.task.experiment import checked_setup
@@ -127,25 +127,18 @@ class ArmWorld:
         return pin.updateFramePlacement(self.model, self.data, fid).translation.copy()
 
 
-class ArmValidityChecker(ob.StateValidityChecker):
+class ArmValidityChecker(ArrayStateChecker):
     """Valid = no pair of the world collides; ``isValid`` only (OMPL's ``clearance()``
     stays the default, 0)."""
 
     def __init__(self, si: ob.SpaceInformation, world: ArmWorld):
-        super().__init__(si)
+        super().__init__(si, world.dimension)
         self._world = world
-        self._dim = world.dimension
-        self._q = np.empty(world.dimension)
         self.validity_calls = 0
-
-    def _values(self, state) -> np.ndarray:
-        for i in range(self._dim):
-            self._q[i] = state[i]
-        return self._q
 
     def isValid(self, state) -> bool:  # noqa: N802 - OMPL's name
         self.validity_calls += 1
-        return not self._world.collides(self._values(state))
+        return not self._world.collides(self.values(state))
 
     def reset_counts(self) -> None:
         self.validity_calls = 0
@@ -165,7 +158,7 @@ class ArmClearanceChecker(ArmValidityChecker):
 
     def clearance(self, state) -> float:
         self.clearance_calls += 1
-        return self._world.min_distance(self._values(state))
+        return self._world.min_distance(self.values(state))
 
     def reset_counts(self) -> None:
         super().reset_counts()

@@ -21,7 +21,7 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 
-from asdtrrt_ompl.ompl_bridge.convert import bounded_space, path_values
+from asdtrrt_ompl.ompl_bridge.convert import ArrayStateChecker, bounded_space, path_values
 from asdtrrt_ompl.task.circles2d import clipping_segments
 from asdtrrt_ompl.task.experiment import Experiment, checked_setup
 
@@ -133,29 +133,22 @@ def random_world(rng: np.random.Generator, dim: int, n_boxes: int, side: float) 
                     np.vstack([wall_high, np.array(highs)]), start, goal)
 
 
-class BoxValidityChecker(ob.StateValidityChecker):
+class BoxValidityChecker(ArrayStateChecker):
     """Valid = outside every closed box; ``clearance`` = the signed distance to the nearest.
 
     ``calls`` counts ``isValid`` and ``clearance`` calls, as the circle worlds' checker does."""
 
     def __init__(self, si: ob.SpaceInformation, world: BoxWorld):
-        super().__init__(si)
+        super().__init__(si, world.dimension)
         self._world = world
-        self._dim = world.dimension
-        self._p = np.empty(world.dimension)
         self.calls = 0
-
-    def _point(self, state) -> np.ndarray:
-        for i in range(self._dim):
-            self._p[i] = state[i]
-        return self._p
 
     def isValid(self, state) -> bool:  # noqa: N802 - OMPL's name
         return self.clearance(state) > 0.0
 
     def clearance(self, state) -> float:
         self.calls += 1
-        return self._world.signed_distance(self._point(state))
+        return self._world.signed_distance(self.values(state))
 
 
 def make_setup(world: BoxWorld) -> og.SimpleSetup:
