@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Callable
 
 #: First spacing of the samples [s].
 FIRST_SPACING = 0.00025
@@ -63,11 +64,14 @@ class ProgressRecorder:
 
     ``counter`` has ``calls``, ``valid`` and ``armed`` (the runner's counting validator);
     without one, only the run's end is recorded.  :meth:`tick` is what the validator calls
-    after each check; :meth:`start` and :meth:`stop` bracket the solve.
+    after each check; :meth:`start` and :meth:`stop` bracket the solve.  ``clock`` gives
+    seconds (``time.perf_counter``, the clock OMPL's run times are compared with; a test
+    passes its own).
     """
 
-    def __init__(self, counter=None):
+    def __init__(self, counter=None, clock: Callable[[], float] = time.perf_counter):
         self.counter = counter
+        self.clock = clock
         self.samples: list[tuple[float, int, int]] = []
         self.spacing = FIRST_SPACING
         self.t0 = 0.0
@@ -87,14 +91,14 @@ class ProgressRecorder:
             self.counter.armed = True
         # After the thread has started (that takes milliseconds): OMPL starts the run's clock
         # when this pre-run event returns.
-        self.t0 = time.perf_counter()
+        self.t0 = self.clock()
         self._running = self.counter is not None
 
     def tick(self) -> None:
         """Take a sample if the spacing has passed since the last one (cheap otherwise)."""
         if not self._running:
             return
-        t = time.perf_counter() - self.t0
+        t = self.clock() - self.t0
         if t < self._next and len(self.samples) >= EAGER_ROWS:
             return
         with self._lock:

@@ -3,11 +3,11 @@ short its runs; checked with Planner Arena's own loading code and fit where it i
 
 from __future__ import annotations
 
+import itertools
 import sqlite3
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
@@ -29,12 +29,14 @@ class _Counter:
 
 
 def test_the_recorder_samples_a_short_run_densely():
+    # A clock that advances 1 µs per reading: the same rows however busy the machine is.
+    ticks = itertools.count()
     counter = _Counter()
-    rec = ProgressRecorder(counter)
+    rec = ProgressRecorder(counter, clock=lambda: 1e-6 * next(ticks))
     counter_on = rec.tick
     rec.start()
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < 0.01:          # 10 ms of validator calls
+    t0 = rec.clock()
+    while rec.clock() - t0 < 0.01:          # 10 ms of validator calls
         counter.calls += 1
         counter_on()
     rec.stop()
