@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 import pytest
+from counted_stop import CountedStop
 
 from asdtrrt_ompl import ASDTRRT
 from asdtrrt_ompl.errors import PlannerParamError
@@ -196,12 +195,12 @@ def test_ptc_honoured_on_impossible_problem():
     ss = walled_goal_problem()
     planner = ASDTRRT(ss.getSpaceInformation(), seed=1)
     ss.setPlanner(planner)
-    t0 = time.monotonic()
-    status = ss.solve(0.5)
-    elapsed = time.monotonic() - t0
+    stop = CountedStop(after=300)
+    status = ss.solve(stop.ptc)
     assert status == ob.PlannerStatus.TIMEOUT
     assert not ss.haveSolutionPath()
-    assert 0.5 <= elapsed < 0.5 + 0.15  # OMPL checks the limit every 0.1 s; a little slack
+    # counted, not timed: it ran until the condition turned true, and stopped at once
+    assert stop.calls > stop.after and stop.asked_after_stop <= 2
     assert planner.counters["iterations"] > 100
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import ompl.base as ob
@@ -11,6 +10,7 @@ import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 import pytest
+from counted_stop import CountedStop
 
 from asdtrrt_ompl.planners.bitrrt import PARAM_DEFAULTS, BiTRRT, MechanicalWorkObjective
 
@@ -128,12 +128,12 @@ def test_honours_ptc_on_unsolvable_problem():
     ss, _, _ = box_setup(2, boxes=seal)
     planner = BiTRRT(ss.getSpaceInformation(), seed=1)
     ss.setPlanner(planner)
-    t0 = time.perf_counter()
-    status = ss.solve(0.5)
-    elapsed = time.perf_counter() - t0
+    stop = CountedStop(after=300)
+    status = ss.solve(stop.ptc)
     assert status == ob.PlannerStatus.TIMEOUT
     assert not ss.haveExactSolutionPath()
-    assert elapsed < 0.5 + 0.3
+    # counted, not timed: it ran until the condition turned true, and stopped at once
+    assert stop.calls > stop.after and stop.asked_after_stop <= 2
     assert planner.counters["iterations"] > 100
 
 

@@ -11,13 +11,13 @@ exactly from a seed, and turn an exception into a CRASH status.
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 import ompl.util as ou
 import pytest
+from counted_stop import CountedStop
 
 from asdtrrt_ompl.errors import PlannerParamError
 from asdtrrt_ompl.planners.registry import make_planner, planner_names
@@ -105,16 +105,17 @@ def test_solve_clear_resolve(name):
 
 
 @pytest.mark.parametrize("name", every_planner())
-def test_time_limit_honoured_on_an_impossible_problem(name):
+def test_termination_condition_honoured_on_an_impossible_problem(name):
+    """Counted, not timed: the planner stops soon after its condition turns true (ours
+    return at once: no goal state is valid; OMPL's wait for one until the condition)."""
     ss = setup(impossible=True)
     planner = make_planner(name, ss.getSpaceInformation())
     ss.setPlanner(planner)
     ss.setup()
-    t0 = time.perf_counter()
-    ss.solve(0.3)
-    elapsed = time.perf_counter() - t0
+    stop = CountedStop(after=300)
+    ss.solve(stop.ptc)
     assert not ss.haveExactSolutionPath(), name
-    assert elapsed < 3.0, f"{name} took {elapsed:.2f} s for a 0.3 s limit"
+    assert stop.asked_after_stop <= 10, f"{name} asked {stop.asked_after_stop} more times"
 
 
 @pytest.mark.parametrize("name", OURS)
