@@ -9,8 +9,9 @@ one verdict):
 
 * **meaningful** (guidance): finite at every probe, positive at some valid one, and not the
   same value everywhere;
-* **its cost**: the seconds per ``clearance()`` call and per ``isValid`` call at the probes,
-  so a planner can keep guidance within a share of its solve.
+* **its cost**: the seconds of the fastest ``clearance()`` and ``isValid`` call at the
+  probes (load only slows a call down), so a planner can keep guidance within a share of
+  its solve.
 
 **What a clearance proves.**  A clearance is usually a *workspace* distance (metres between
 the robot's bodies and the obstacles, often with self pairs), and a workspace distance is
@@ -59,8 +60,8 @@ class ClearanceProbe:
         Why it is not meaningful or why the bound is refuted, in a few words ("" when
         neither).
     clearance_s, valid_s : float
-        Mean seconds of one ``clearance()`` and one ``isValid`` call at the probes (0 when
-        not probed).
+        Seconds of the fastest ``clearance()`` and the fastest ``isValid`` call at the
+        probes (0 when not probed).
     calls : int
         ``clearance()`` calls the probe made.
     """
@@ -126,7 +127,9 @@ def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int 
         step = 0.01 * float(space.getMaximumExtent())
     checker = si.getStateValidityChecker()
     state = si.allocState()
-    seconds = [0.0, 0.0]  # isValid, clearance
+    # The fastest call of each kind: on a busy machine a call is only ever slowed down, so
+    # the least time is the checker's own cost (a mean would follow the machine's load).
+    fastest = [math.inf, math.inf]  # isValid, clearance
 
     def at(x: np.ndarray) -> tuple[bool, float]:
         for i in range(dim):
@@ -135,8 +138,8 @@ def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int 
         v = bool(checker.isValid(state))
         t1 = time.perf_counter()
         c = float(checker.clearance(state))
-        seconds[0] += t1 - t0
-        seconds[1] += time.perf_counter() - t1
+        fastest[0] = min(fastest[0], t1 - t0)
+        fastest[1] = min(fastest[1], time.perf_counter() - t1)
         return v, c
 
     values, valid, steep, sign_ok = [], [], False, True
@@ -162,7 +165,8 @@ def probe_clearance(si: ob.SpaceInformation, lipschitz: float = 0.0, count: int 
             if abs(cy - cx) > lipschitz * moved * (1.0 + LIPSCHITZ_SLACK) + 1e-12 * step:
                 steep = True
     calls = len(values)
-    cost = {"clearance_s": seconds[1] / calls, "valid_s": seconds[0] / calls, "calls": calls}
+    cost = {"clearance_s": fastest[1] if calls else 0.0, "valid_s": fastest[0] if calls else 0.0,
+            "calls": calls}
     values_arr = np.array(values)
     valid_arr = np.array(valid)
     refuted = lipschitz > 0.0

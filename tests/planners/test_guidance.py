@@ -87,7 +87,9 @@ def solve(ss: og.SimpleSetup, **params) -> ASDTRRT:
 
 def test_a_meaningful_clearance_guides_by_default():
     planner = solve(setup("sdf"))
-    assert planner.last_solve.environment_source == "clearance"
+    # Guided: in full, or rationed where the measured (wall-clock) cost of clearance() says
+    # it costs 8 isValid calls or more; that cost is the machine's, not the verdict's.
+    assert planner.last_solve.environment_source in ("clearance", "clearance-rationed")
     c = planner.counters
     assert c["clearance guidance"] == 1.0 and c["environment queries"] > 0
     # without a stated Lipschitz bound it certifies nothing
