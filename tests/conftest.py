@@ -2,12 +2,18 @@
 
 The test folders mirror the package's subpackages (``tests/model`` tests
 ``asdtrrt_ompl/model``, ...).  The roadway problem, its robot, scene and world are built
-once per session here (building the world's distance grids takes about a second).
+once per session here (building the world's distance grids takes about a second), and so
+is the whole task's plan at seed 1, both as objects and as the ``plan`` command's output
+directory (planning takes seconds).
+
+Tiers: ``python -m pytest -m "not slow"`` leaves out the tests marked ``slow`` (whole
+benchmarks, subprocess campaigns, long fuzzing); ``python -m pytest`` runs everything.
 """
 
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -53,6 +59,14 @@ def plane2d_path() -> Path:
     return REPO / "problems" / "plane2d.yaml"
 
 
+@pytest.fixture
+def roadway_data(roadway_path) -> dict:
+    """The content of ``problems/roadway.yaml``, parsed afresh for each test (edit it)."""
+    import yaml
+
+    return yaml.safe_load(roadway_path.read_text())
+
+
 @pytest.fixture(scope="session")
 def roadway_problem(roadway_path):
     from asdtrrt_ompl.problem.roadway import load_problem
@@ -76,6 +90,49 @@ def roadway_robot(roadway_world):
 @pytest.fixture(scope="session")
 def roadway_scene(roadway_world):
     return roadway_world.scene
+
+
+@pytest.fixture(scope="session")
+def roadway_plan(roadway_problem):
+    """The whole task planned once for the session, as ``plan --seed 1`` plans it:
+    :func:`asdtrrt_ompl.plan_task` with AS-DTRRT, seed 1, TOPP-RA, the problem's time limit
+    (a :class:`~asdtrrt_ompl.api.PlanResult`; its ``task`` is the ``run_task`` result).
+    Tests that only read a plan share it; planning takes seconds."""
+    from asdtrrt_ompl import plan_task
+
+    return plan_task(roadway_problem, planner="ASDTRRT", seed=1)
+
+
+@pytest.fixture(scope="session")
+def task_plans(roadway_problem, roadway_plan):
+    """``run_task`` results of the whole task with AS-DTRRT, seed 1, at the problem's own
+    safety section and time limit, under both retimers: ``roadway_plan``'s and the same
+    path retimed by the quintic law."""
+    from asdtrrt_ompl.task.plan import find_planner_config, run_task
+
+    quintic = run_task(roadway_problem, find_planner_config("ASDTRRT"), 1,
+                       roadway_problem.benchmark.time_limit, "quintic")
+    assert quintic.success, quintic.message
+    return {"toppra": roadway_plan.task, "quintic": quintic}
+
+
+@pytest.fixture(scope="session")
+def roadway_plan_dir(tmp_path_factory, roadway_path):
+    """``python -m asdtrrt_ompl plan problems/roadway.yaml --seed 1 --out DIR`` run once for
+    the session as a user runs it: ``(DIR, everything it printed)``.  A subprocess: OMPL
+    logs from C++ straight to the file descriptors.  Tests read it (and copy it to damage
+    it); none writes into it.  Under the usual umask 022: the modes it writes are tested."""
+    out = tmp_path_factory.mktemp("roadway-plan") / "plan"
+    umask = os.umask(0o022)
+    try:
+        done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "plan", str(roadway_path),
+                               "--seed", "1", "--out", str(out)],
+                              capture_output=True, text=True, timeout=900, cwd=REPO)
+    finally:
+        os.umask(umask)
+    printed = done.stdout + done.stderr
+    assert done.returncode == 0, printed
+    return out, printed
 
 
 class IndependentDistances:

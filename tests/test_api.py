@@ -31,12 +31,11 @@ def test_the_readme_example_runs(tmp_path):
     assert "'robot.srdf'" in lines[1] and "'scene.scene'" in lines[1]
 
 
-def test_plan_task_gives_what_plan_writes_and_a_replay_of_it():
-    from asdtrrt_ompl import Replay, load_problem, plan_task, replay
+def test_plan_task_gives_what_plan_writes_and_a_replay_of_it(roadway_problem, roadway_plan):
+    from asdtrrt_ompl import Replay, replay
     from asdtrrt_ompl.cli.plan import problem_sha256
 
-    problem = load_problem(ROOT / "problems" / "roadway.yaml")
-    plan = plan_task(problem, planner="ASDTRRT", seed=1)
+    problem, plan = roadway_problem, roadway_plan    # plan_task(problem, "ASDTRRT", seed=1)
     assert plan.planner == "ASDTRRT" and plan.summary["collision_free"] is True
     assert plan.summary["problem_sha256"] == problem_sha256(problem.file)
     assert plan.duration_s == pytest.approx(plan.trajectory.duration)
@@ -56,14 +55,14 @@ def test_the_api_names_are_exported():
         assert getattr(asdtrrt_ompl, name) is getattr(api, name)
 
 
-def test_a_wrong_planner_name_fails_before_any_work(monkeypatch):
+def test_a_wrong_planner_name_fails_before_any_work(monkeypatch, roadway_path):
     import asdtrrt_ompl.task.plan as task_plan
     from asdtrrt_ompl import plan_task
     from asdtrrt_ompl.errors import UnknownPlannerError
 
     monkeypatch.setattr(task_plan, "run_task", lambda *a, **k: pytest.fail("planned"))
     with pytest.raises(UnknownPlannerError, match="did you mean DTRRT"):
-        plan_task(ROOT / "problems" / "roadway.yaml", planner="DTRR")
+        plan_task(roadway_path, planner="DTRR")
 
 
 def test_a_replay_shows_inline_and_saves_once(tmp_path):

@@ -225,13 +225,13 @@ def test_plot_py_never_replaces_a_file_it_did_not_draw(tmp_path):
     assert (other / "plane2d_time.png").read_bytes() == b"the user's own figure"
 
 
-def test_plan_refuses_a_busy_out_before_planning(tmp_path, capsys):
+def test_plan_refuses_a_busy_out_before_planning(tmp_path, capsys, roadway_path):
     from asdtrrt_ompl.cli.main import main
 
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "thesis.tex").write_text("chapter 1")
-    problem = str(ROOT / "problems" / "roadway.yaml")
+    problem = str(roadway_path)
     t0 = time.monotonic()
     assert main(["plan", problem, "--out", str(mine)]) == 2
     assert main(["plan", problem, "--out", str(mine / "thesis.tex")]) == 2
@@ -242,21 +242,17 @@ def test_plan_refuses_a_busy_out_before_planning(tmp_path, capsys):
     assert (mine / "thesis.tex").read_text() == "chapter 1"
 
 
-def test_plan_writes_normal_modes_and_never_over_an_earlier_plan(tmp_path, capsys):
+def test_plan_writes_normal_modes_and_never_over_an_earlier_plan(roadway_plan_dir, capsys,
+                                                                   roadway_path):
     from asdtrrt_ompl.cli.main import main
 
-    out = tmp_path / "plan"
-    old = os.umask(0o022)
-    try:
-        assert main(["plan", str(ROOT / "problems" / "roadway.yaml"), "--out", str(out)]) == 0
-    finally:
-        os.umask(old)
+    out, _ = roadway_plan_dir        # planned under umask 022
     modes = {p.name: stat.S_IMODE(p.stat().st_mode) for p in out.iterdir()}
     assert stat.S_IMODE(out.stat().st_mode) == 0o755
     assert "trajectory.csv" in modes and set(modes.values()) == {0o644}, modes
     assert MANIFEST in modes
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    assert main(["plan", str(ROOT / "problems" / "roadway.yaml"), "--out", str(out)]) == 2
+    assert main(["plan", str(roadway_path), "--out", str(out)]) == 2
     assert "not empty" in capsys.readouterr().err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 

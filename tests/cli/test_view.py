@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,23 +13,11 @@ import yaml
 from asdtrrt_ompl.cli.main import main
 from asdtrrt_ompl.outputs.trajectory_csv import read_trajectory_csv
 
-ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
-
 
 @pytest.fixture(scope="module")
-def plan_dir(tmp_path_factory):
-    """One plan of the roadway task, run as a user runs it, and everything it printed.
-
-    A subprocess: OMPL logs from C++ straight to the file descriptors.
-    """
-    out = tmp_path_factory.mktemp("view") / "plan"
-    done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "plan", str(ROADWAY),
-                           "--seed", "1", "--out", str(out)],
-                          capture_output=True, text=True, timeout=600)
-    printed = done.stdout + done.stderr
-    assert done.returncode == 0, printed
-    return out, printed
+def plan_dir(roadway_plan_dir):
+    """One plan of the roadway task, run as a user runs it, and everything it printed."""
+    return roadway_plan_dir
 
 
 def test_plan_prints_progress_but_no_ompl_info_lines(plan_dir):
@@ -40,7 +26,7 @@ def test_plan_prints_progress_but_no_ompl_info_lines(plan_dir):
     assert "Info:" not in printed
 
 
-def test_plan_writes_replay_and_joint_trajectory(plan_dir):
+def test_plan_writes_replay_and_joint_trajectory(plan_dir, roadway_path):
     out, _ = plan_dir
     page = (out / "replay.html").read_text()
     assert 0.5e6 < len(page) < 5e6 and "MeshCat.Viewer" in page
@@ -59,12 +45,13 @@ def test_plan_writes_replay_and_joint_trajectory(plan_dir):
     assert all(p["effort"] == [] for p in msg["points"])
     assert yaml.safe_load((out / "joint_trajectory.json").read_text()) == msg   # YAML too
     summary = json.loads((out / "summary.json").read_text())
-    assert Path(summary["problem_path"]) == ROADWAY.resolve()
+    assert Path(summary["problem_path"]) == roadway_path.resolve()
 
 
 def test_view_recreates_the_replay_byte_for_byte_and_never_replaces_a_file(plan_dir,
                                                                            tmp_path, capsys,
-                                                                           monkeypatch):
+                                                                           monkeypatch,
+                                                                           roadway_path):
     out, _ = plan_dir
     before = (out / "replay.html").read_bytes()
     assert main(["view", str(out)]) == 2                  # replay.html is there: refused
@@ -87,13 +74,14 @@ def test_view_recreates_the_replay_byte_for_byte_and_never_replaces_a_file(plan_
     assert main(["view", str(moved)]) == 2
     err = capsys.readouterr().err
     assert "problem_path" in err and "--problem" in err
-    assert main(["view", str(moved), "--problem", str(ROADWAY)]) == 0
+    assert main(["view", str(moved), "--problem", str(roadway_path)]) == 0
     assert (moved / "replay.html").read_bytes() == before
     assert sorted(p.name for p in moved.iterdir()) == ["replay.html", "summary.json",
                                                        "trajectory.csv"]
 
 
-def test_view_refuses_bad_directories_with_one_line(plan_dir, tmp_path, capsys):
+def test_view_refuses_bad_directories_with_one_line(plan_dir, tmp_path, capsys,
+                                                    roadway_path):
     out, _ = plan_dir
     assert main(["view", str(tmp_path / "nothing")]) == 2
     assert "not a directory" in capsys.readouterr().err
@@ -103,7 +91,7 @@ def test_view_refuses_bad_directories_with_one_line(plan_dir, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "summary.json: not found" in err[0]
     # A problem whose arm stands elsewhere: the trajectory is not its plan.
-    data = yaml.safe_load(ROADWAY.read_text())
+    data = yaml.safe_load(roadway_path.read_text())
     data["robot"]["mount"]["xyz"] = [2800, -2000, 1000]
     other = tmp_path / "other.yaml"
     other.write_text(yaml.safe_dump(data, sort_keys=False))

@@ -10,8 +10,6 @@ from __future__ import annotations
 import io
 import json
 import shutil
-import subprocess
-import sys
 from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
@@ -20,18 +18,10 @@ import yaml
 
 from asdtrrt_ompl.cli.main import main
 
-ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
-
 
 @pytest.fixture(scope="module")
-def plan_dir(tmp_path_factory):
-    out = tmp_path_factory.mktemp("damaged") / "plan"
-    done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "plan", str(ROADWAY),
-                           "--time", "5", "--out", str(out)], capture_output=True, text=True,
-                          timeout=900, cwd=ROOT)
-    assert done.returncode == 0, done.stdout + done.stderr
-    return out
+def plan_dir(roadway_plan_dir):
+    return roadway_plan_dir[0]
 
 
 def _copy(plan_dir: Path, tmp_path: Path) -> Path:
@@ -99,14 +89,15 @@ def test_a_binary_trajectory_is_one_line_about_the_file(plan_dir, tmp_path):
 
 
 def test_summary_records_the_problem_hash_and_view_warns_on_another_problem(plan_dir,
-                                                                          tmp_path):
+                                                                          tmp_path,
+                                                                          roadway_path):
     import hashlib
 
     summary = json.loads((plan_dir / "summary.json").read_text())
-    assert summary["problem_sha256"] == hashlib.sha256(ROADWAY.read_bytes()).hexdigest()
+    assert summary["problem_sha256"] == hashlib.sha256(roadway_path.read_bytes()).hexdigest()
     copy = _copy(plan_dir, tmp_path)
     # The same arm and scene, another pipe: the trajectory still fits the kinematics.
-    data = yaml.safe_load(ROADWAY.read_text())
+    data = yaml.safe_load(roadway_path.read_text())
     data["pipe"]["length"] = 6500
     other = tmp_path / "other.yaml"
     other.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -116,7 +107,7 @@ def test_summary_records_the_problem_hash_and_view_warns_on_another_problem(plan
     assert len(warnings) == 1 and str(other) in warnings[0] and "differs" in warnings[0]
     # The very file planned, under another name: no warning.
     same = tmp_path / "same.yaml"
-    same.write_bytes(ROADWAY.read_bytes())
+    same.write_bytes(roadway_path.read_bytes())
     code, err = _view([str(copy), "--problem", str(same), "--out", str(tmp_path / "b.html")])
     assert code == 0 and not [line for line in err if line.startswith("warning:")], err
 

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import ompl.base as ob
@@ -24,9 +23,6 @@ from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.task.planned import plan_segment
 from asdtrrt_ompl.task.roadway import roadway_experiments
 from asdtrrt_ompl.trajectory import limit_ratios
-
-ROOT = Path(__file__).resolve().parents[2]
-PROBLEM = ROOT / "problems" / "roadway.yaml"
 
 
 @pytest.fixture(scope="module")
@@ -103,11 +99,8 @@ def test_targets(plans):
                                                                    rel=1e-6)
 
 
-def test_plan_command_writes_a_result(tmp_path, capsys):
-    out = tmp_path / "plan"
-    rc = main(["plan", str(PROBLEM), "--planner", "ASDTRRT", "--retime", "toppra",
-               "--seed", "1", "--out", str(out)])
-    assert rc == 0
+def test_plan_command_writes_a_result(roadway_plan_dir):
+    out, err = roadway_plan_dir    # plan --seed 1: AS-DTRRT and TOPP-RA are the defaults
     table = read_trajectory_csv(out / "trajectory.csv")
     header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
     assert header == csv_columns(6)
@@ -122,14 +115,13 @@ def test_plan_command_writes_a_result(tmp_path, capsys):
     assert summary["max_velocity_ratio"] <= 1.0 and summary["max_pipe_tilt_deg"] <= 0.5
     for png in ("joint_curves.png", "ee_path_3d.png", "key_poses.png"):
         assert (out / png).stat().st_size > 10_000
-    err = capsys.readouterr().err
     assert "segment a2-f" in err and "segment d-e" in err
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert not [p for p in out.parent.iterdir() if p.name.startswith(".")]
 
 
-def test_failed_segment_exits_nonzero_and_writes_nothing(tmp_path, capsys):
+def test_failed_segment_exits_nonzero_and_writes_nothing(tmp_path, capsys, roadway_path):
     out = tmp_path / "fail"
-    rc = main(["plan", str(PROBLEM), "--planner", "RRTConnect", "--time", "1e-9",
+    rc = main(["plan", str(roadway_path), "--planner", "RRTConnect", "--time", "1e-9",
                "--out", str(out)])
     assert rc == 1
     err = capsys.readouterr().err
