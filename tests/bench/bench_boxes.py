@@ -5,7 +5,8 @@ take ``"/abs/path/bench_boxes.py:name"``), so everything here is module level.
 
 * :func:`boxes_experiments` — a unit square with a wall that leaves a gap at the top;
   argument ``"walled"`` adds ``boxes-walled`` (the goal sealed in a box: no planner can
-  reach it), ``"pymv"`` adds ``boxes-pymv`` (motions checked by a Python validator);
+  reach it), ``"pymv"`` adds ``boxes-pymv`` (motions checked by a Python validator),
+  ``"broken"`` adds ``boxes-broken`` (its validity checker raises after 400 calls);
 * :class:`ViaPointPlanner` — start → random via point → goal, seeded, with counters;
 * :class:`SegfaultPlanner` — a ViaPoint planner that crashes its process natively on the
   run whose seed is :data:`CRASH_SEED`;
@@ -13,7 +14,9 @@ take ``"/abs/path/bench_boxes.py:name"``), so everything here is module level.
   :data:`SLEEP_SEED`;
 * :class:`RaisingPlanner` — one whose solve raises a Python exception out of OMPL's
   ``benchmark()`` on the run whose seed is :data:`RAISE_SEED`
-  (:class:`SetupRaisingPlanner`: its setup, on :data:`SETUP_RAISE_SEED`).
+  (:class:`SetupRaisingPlanner`: its setup, on :data:`SETUP_RAISE_SEED`;
+  :class:`AlwaysRaisingPlanner`: its solve, on every run);
+* :func:`campaign` and :func:`runs_table` — a campaign of them, and its runs as a table.
 """
 
 from __future__ import annotations
@@ -42,6 +45,20 @@ _KEEP: list = []
 
 def _valid(x: float, y: float) -> bool:
     return not (0.45 <= x <= 0.55 and y <= 0.75)
+
+
+def _breaking(after: int):
+    """The boxes rule, from a checker that raises after its first ``after`` calls (a bug
+    in a Python validity checker)."""
+    calls = [0]
+
+    def valid(x: float, y: float) -> bool:
+        calls[0] += 1
+        if calls[0] > after:
+            raise ValueError("validity checker broke")
+        return _valid(x, y)
+
+    return valid
 
 
 def _sealed(x: float, y: float) -> bool:
@@ -100,6 +117,9 @@ def boxes_experiments(argument: str = ""):
     if argument == "pymv":
         experiments.append(Experiment("boxes-pymv",
                                       lambda: boxes_setup(python_validator=True),
+                                      path_metrics=_length_mm))
+    if argument == "broken":
+        experiments.append(Experiment("boxes-broken", lambda: boxes_setup(_breaking(400)),
                                       path_metrics=_length_mm))
     return defaults, experiments
 
@@ -191,12 +211,53 @@ class SetupRaisingPlanner(ViaPointPlanner):
         super().setup()
 
 
+class AlwaysRaisingPlanner(ob.Planner):
+    """A Python planner whose solve always raises, uncaught."""
+
+    def __init__(self, si):
+        super().__init__(si, "AlwaysRaising")
+
+    def solve(self, ptc):
+        raise RuntimeError("this planner always raises")
+
+    def clear(self):
+        super().clear()
+
+    def setup(self):
+        super().setup()
+
+
 def spec(name: str) -> PlannerConfig:
     """A test planner by name, or a registry planner."""
-    if name in ("ViaPoint", "Segfault", "Sleepy", "Raising", "SetupRaising"):
+    if name in ("ViaPoint", "Segfault", "Sleepy", "Raising", "SetupRaising", "AlwaysRaising"):
         return PlannerConfig(name, name, factory=f"{HERE}:{name}Planner")
     return PlannerConfig(name, name)
 
 
 def source(argument: str = "") -> ExperimentSource:
     return ExperimentSource(f"{HERE}:boxes_experiments", argument)
+
+
+def campaign(out: Path, planners, runs: int = 3, arg: str = "", experiments=("boxes",),
+             time_limit: float = 1.0, seed: int = SEED, **kw):
+    """A :class:`~asdtrrt_ompl.bench.campaign.Campaign` of ``planners`` (names for
+    :func:`spec`, or configs) on the boxes experiments, writing to ``out``."""
+    from asdtrrt_ompl.bench.campaign import Campaign
+
+    configs = tuple(p if isinstance(p, PlannerConfig) else spec(p) for p in planners)
+    protocol = RunProtocol(runs=runs, time_limit=time_limit, max_iterations=2000, seed=seed)
+    return Campaign(source=source(arg), experiments=experiments, planners=configs,
+                    protocol=protocol, out_dir=str(out), **kw)
+
+
+def runs_table(db):
+    """Every run of the database ``db`` with its planner's and experiment's names."""
+    import sqlite3
+
+    import pandas as pd
+
+    with sqlite3.connect(db) as conn:
+        return pd.read_sql_query(
+            "SELECT r.*, p.name AS planner_name, e.name AS experiment_name FROM runs r "
+            "JOIN plannerConfigs p ON r.plannerid = p.id "
+            "JOIN experiments e ON r.experimentid = e.id", conn)

@@ -1,6 +1,6 @@
-"""The benchmark machinery end to end, on a 2-D boxes problem defined here.
+"""The benchmark machinery end to end, on the 2-D boxes problem of ``bench_boxes.py``.
 
-The problem and two Python planners live in this file; workers (spawned processes, a Dask
+The problem and the Python planners live there; workers (spawned processes, a Dask
 LocalCluster) import it by path through ``ExperimentSource`` / ``PlannerConfig.factory``.
 """
 
@@ -19,164 +19,37 @@ import numpy as np
 import ompl.base as ob
 import ompl.geometric as og
 import ompl.tools as ot
-import ompl.util as ou
 import pandas as pd
 import pytest
+from bench_boxes import boxes_experiments, boxes_setup, campaign, spec
+from bench_boxes import runs_table as _runs
 
-from asdtrrt_ompl.bench.campaign import Campaign, StopSignal, run_campaign
+from asdtrrt_ompl.bench.campaign import StopSignal, run_campaign
 from asdtrrt_ompl.bench.database import build_database, read_runs
 from asdtrrt_ompl.bench.equal_time import run_equal_time
 from asdtrrt_ompl.bench.plots import make_plots
 from asdtrrt_ompl.bench.runner import replay_run
-from asdtrrt_ompl.bench.spec import ExperimentSource, ProtocolDefaults, RunProtocol
+from asdtrrt_ompl.bench.spec import RunProtocol
 from asdtrrt_ompl.bench.summary import check_targets, planner_summary
 from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
-from asdtrrt_ompl.task.experiment import Experiment
 
 ROOT = Path(__file__).resolve().parents[2]
-HERE = str(Path(__file__).resolve())
 OMPL_STATUS_CRASH = 7
 OMPL_STATUS_EXACT = 6
 
 
-# -- the test problem: a unit square with a wall that leaves a gap at the top ------------
-def _valid(state) -> bool:
-    return not (0.45 <= state[0] <= 0.55 and state[1] <= 0.75)
-
-
-def _boxes_setup(broken_after: int | None = None) -> og.SimpleSetup:
-    space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0.0)
-    bounds.setHigh(1.0)
-    space.setBounds(bounds)
-    ss = og.SimpleSetup(space)
-    calls = [0]
-
-    def valid(state):
-        calls[0] += 1
-        if broken_after is not None and calls[0] > broken_after:
-            raise ValueError("validity checker broke")
-        return _valid(state)
-
-    ss.setStateValidityChecker(valid)
-    start, goal = space.allocState(), space.allocState()
-    start[0], start[1], goal[0], goal[1] = 0.1, 0.1, 0.9, 0.1
-    ss.setStartAndGoalStates(start, goal)
-    return ss
-
-
-def _length_mm(setup, path) -> dict[str, float]:
-    return {"ee path length mm REAL": 1000.0 * path.length()}
-
-
-def boxes_experiments(argument: str = ""):
-    """ExperimentSource loader: the boxes query, and one whose checker raises (argument
-    ``"broken"``) after its first runs."""
-    defaults = ProtocolDefaults(RunProtocol(runs=3, time_limit=1.0, max_iterations=2000,
-                                            seed=0),
-                                initial_step=0.05, quick_runs=2, quick_time_limit=0.5)
-    experiments = [Experiment("boxes", _boxes_setup, path_metrics=_length_mm)]
-    if argument == "broken":
-        experiments.append(Experiment("boxes-broken", lambda: _boxes_setup(broken_after=400),
-                                      path_metrics=_length_mm))
-    return defaults, experiments
-
-
-class ViaPointPlanner(ob.Planner):
-    """start → random via point → goal, checked by ``si.checkMotion``: a real planner that
-    solves the wall-with-a-gap map, with its own seeded RNG and counters."""
-
-    def __init__(self, si, seed: int = 1, max_iterations: int = 0):
-        super().__init__(si, "ViaPoint")
-        self.si_ = si
-        self.seed = seed
-        self.max_iterations = max_iterations
-        self.counters: dict[str, float] = {}
-
-    @property
-    def seed(self) -> int:
-        return self._seed
-
-    @seed.setter
-    def seed(self, value: int) -> None:
-        self._seed = int(value)
-        self.rng = ou.RNG(self._seed)
-
-    def clear(self):
-        super().clear()
-        self.counters = {}
-
-    def setup(self):
-        super().setup()
-
-    def solve(self, ptc):
-        pdef = self.getProblemDefinition()
-        pis = self.getPlannerInputStates()
-        start = pis.nextStart()
-        goal = pdef.getGoal().getState()
-        via = self.si_.allocState()
-        checks = 0
-        iterations = 0
-        while not ptc():
-            if self.max_iterations and iterations >= self.max_iterations:
-                break
-            iterations += 1
-            via[0], via[1] = self.rng.uniformReal(0, 1), self.rng.uniformReal(0, 1)
-            checks += 2
-            if self.si_.checkMotion(start, via) and self.si_.checkMotion(via, goal):
-                path = og.PathGeometric(self.si_)
-                for s in (start, via, goal):
-                    path.append(s)
-                pdef.addSolutionPath(path)
-                self.counters = {"iterations": iterations, "collision checks": checks}
-                return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
-        self.counters = {"iterations": iterations, "collision checks": checks}
-        return ob.PlannerStatus(ob.PlannerStatus.TIMEOUT)
-
-
-class RaisingPlanner(ob.Planner):
-    """A Python planner whose solve raises, uncaught."""
-
-    def __init__(self, si):
-        super().__init__(si, "Raising")
-
-    def solve(self, ptc):
-        raise RuntimeError("this planner always raises")
-
-    def clear(self):
-        super().clear()
-
-    def setup(self):
-        super().setup()
-
-
 def _spec(name: str) -> PlannerConfig:
-    if name == "ViaPoint":
-        return PlannerConfig("ViaPoint", "ViaPoint", factory=f"{HERE}:ViaPointPlanner")
+    """:func:`bench_boxes.spec`; ``Raising`` here is the planner whose every solve raises."""
     if name == "Raising":
-        return PlannerConfig("Raising", "Raising", factory=f"{HERE}:RaisingPlanner")
-    return PlannerConfig(name, name)
+        return dataclasses.replace(spec("AlwaysRaising"), display_name="Raising")
+    return spec(name)
 
 
-def _campaign(out: Path, planners=("RRTConnect", "RRT", "ViaPoint"), runs=3, **kw) -> Campaign:
-    protocol = RunProtocol(runs=runs, time_limit=kw.pop("time_limit", 1.0), max_iterations=2000,
-                           seed=kw.pop("seed", 11))
-    return Campaign(source=ExperimentSource(f"{HERE}:boxes_experiments", kw.pop("arg", "")),
-                    experiments=kw.pop("experiments", ("boxes",)),
-                    planners=tuple(p if isinstance(p, PlannerConfig) else _spec(p)
-                                   for p in planners),
-                    protocol=protocol, out_dir=str(out), **kw)
-
-
-def _runs(db) -> pd.DataFrame:
-    with sqlite3.connect(db) as conn:
-        return pd.read_sql_query(
-            "SELECT r.*, p.name AS planner_name, e.name AS experiment_name FROM runs r "
-            "JOIN plannerConfigs p ON r.plannerid = p.id "
-            "JOIN experiments e ON r.experimentid = e.id", conn)
+def _campaign(out: Path, planners=("RRTConnect", "RRT", "ViaPoint"), runs=3, **kw):
+    return campaign(out, tuple(_spec(p) if isinstance(p, str) else p for p in planners), runs,
+                    **kw)
 
 
 # -- tests --------------------------------------------------------------------------------
@@ -263,7 +136,7 @@ def test_planner_config_carries_a_factory():
     with pytest.raises(dataclasses.FrozenInstanceError):
         config.display_name = "other"
     planner = dataclasses.replace(config, display_name="Via2").make(
-        _boxes_setup().getSpaceInformation(), seed=5)
+        boxes_setup().getSpaceInformation(), seed=5)
     assert type(planner).__name__ == "ViaPointPlanner"
     assert planner.getName() == "Via2" and planner.seed == 5
     assert not config.optimizing
@@ -377,7 +250,7 @@ def test_dask_local_cluster(tmp_path):
 
 def test_plot_py_on_a_plain_ompl_database(tmp_path):
     # A log from a plain ot.Benchmark (no machinery of ours), turned into a DB by OMPL.
-    ss = _boxes_setup()
+    ss = boxes_setup()
     si = ss.getSpaceInformation()
     bench = ot.Benchmark(ss, "plain")
     bench.addPlanner(og.RRTConnect(si))
@@ -468,9 +341,9 @@ def test_run_py_quick_plane2d(tmp_path):
     assert "## Targets" in (out / "summary.md").read_text()
 
 
-def test_run_py_quick_roadway(tmp_path):
+def test_run_py_quick_roadway(tmp_path, roadway_path):
     out = tmp_path / "roadway"
-    done = _run_py(str(ROOT / "problems" / "roadway.yaml"), "--quick", "--out", str(out),
+    done = _run_py(str(roadway_path), "--quick", "--out", str(out),
                    timeout=1800)
     assert done.returncode == 0, done.stderr[-3000:]
     runs = _runs(out / "benchmark.db")

@@ -11,31 +11,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from bench_boxes import CRASH_SEED, SEED, SLEEP_SEED, source, spec
+from bench_boxes import CRASH_SEED, SLEEP_SEED
+from bench_boxes import campaign as _campaign
+from bench_boxes import runs_table as _runs
 
-from asdtrrt_ompl.bench.campaign import Campaign, run_campaign
-from asdtrrt_ompl.bench.spec import RunProtocol
+from asdtrrt_ompl.bench.campaign import run_campaign
 from asdtrrt_ompl.bench.supervisor import Watchdog, global_seed
 from asdtrrt_ompl.planners.configs import PlannerConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 CRASH, TIMEOUT, EXACT = 7, 4, 6
-
-
-def _campaign(out: Path, planners, runs=3, arg="", experiments=("boxes",), **kw) -> Campaign:
-    configs = tuple(p if isinstance(p, PlannerConfig) else spec(p) for p in planners)
-    protocol = RunProtocol(runs=runs, time_limit=kw.pop("time_limit", 1.0),
-                           max_iterations=2000, seed=SEED)
-    return Campaign(source=source(arg), experiments=experiments, planners=configs,
-                    protocol=protocol, out_dir=str(out), **kw)
-
-
-def _runs(db) -> pd.DataFrame:
-    with sqlite3.connect(db) as conn:
-        return pd.read_sql_query(
-            "SELECT r.*, p.name AS planner_name, e.name AS experiment_name FROM runs r "
-            "JOIN plannerConfigs p ON r.plannerid = p.id "
-            "JOIN experiments e ON r.experimentid = e.id", conn)
 
 
 def _settings(db) -> dict[str, dict[str, str]]:
