@@ -144,7 +144,11 @@ def test_every_public_name_of_bench_resolves():
     import asdtrrt_ompl.bench as bench
 
     for name in bench.__all__:
-        assert getattr(bench, name) is not None, name
+        value = getattr(bench, name)
+        # bench's own functions and classes (nothing of another layer passed on), or a
+        # constant of it (a file or manifest key name).
+        assert isinstance(value, str) or value.__module__.startswith("asdtrrt_ompl.bench."), \
+            name
 
 
 def test_the_contract_catches_a_violation(tmp_path, monkeypatch):

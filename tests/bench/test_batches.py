@@ -58,6 +58,8 @@ def test_a_batch_describes_the_space_once_and_records_every_run(monkeypatch):
 
 
 def test_an_exception_out_of_benchmark_costs_its_run_only():
+    handler = ou.getOutputHandler()
+    assert handler is not None
     task = _task(["Raising", "RRTConnect"])
     _, records = _run(task)
     by_key = {(r.run, r.planner): r for r, _ in records}
@@ -68,7 +70,7 @@ def test_an_exception_out_of_benchmark_costs_its_run_only():
     assert "a bug in the planner's validity checker" in crashed.props["crash message VARCHAR"]
     # The run after it in the same batch, and the later batches, ran as usual.
     assert all(int(r.props["status ENUM"]) == EXACT for k, r in by_key.items() if k != (1, 0))
-    assert ou.getOutputHandler() is not None  # OMPL's messages are back on
+    assert ou.getOutputHandler() is handler  # OMPL's messages are back on, to the same place
 
 
 def test_an_exception_in_a_planners_setup_costs_its_run_only():
@@ -86,6 +88,8 @@ def test_an_exception_in_a_planners_setup_costs_its_run_only():
 
 
 def test_a_stop_request_ends_a_batch_before_its_next_run():
+    handler = ou.getOutputHandler()
+    assert handler is not None
     task = _task(["ViaPoint", "RRTConnect", "BiTRRT"])
     seen = []
 
@@ -98,4 +102,4 @@ def test_a_stop_request_ends_a_batch_before_its_next_run():
                      on_record=lambda record, header: (records.append(record),
                                                        seen.append(record)))
     assert [(r.run, r.planner) for r in records] == [(0, 0), (0, 1)]
-    assert ou.getOutputHandler() is not None
+    assert ou.getOutputHandler() is handler

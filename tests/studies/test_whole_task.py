@@ -3,16 +3,19 @@
 from __future__ import annotations
 
 import math
+import sys
 
 import pandas as pd
 
 from asdtrrt_ompl.bench import Job, JobRequest, RunProtocol
+from asdtrrt_ompl.bench.job import FinishedJob
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.studies.whole_task import (
     TRIALS_KEY,
     TaskTrials,
     WholeTask,
+    run_whole_task,
     task_planners,
     task_table,
 )
@@ -54,3 +57,50 @@ def test_the_follow_up_runs_for_roadway_campaigns_and_continues_its_seeds(tmp_pa
                     for k in (0, 2))
     assert 1 <= first.global_seed < 2**31 - 1 and first.global_seed != later.global_seed
     assert follow_up.files == ("task_runs.csv",)
+
+
+class _Outputs:
+    """The two things the follow-up does with the job's output directory."""
+
+    def __init__(self, root):
+        self.root, self.meta = root, {}
+
+    def write_text(self, rel, text):
+        (self.root / rel).write_text(text)
+
+    def set_meta(self, **entries):
+        self.meta.update(entries)
+
+
+def test_a_resumed_campaigns_follow_up_continues_the_trials_and_their_seeds(tmp_path,
+                                                                            monkeypatch,
+                                                                            roadway_path):
+    """Two trials done (the manifest says so, task_runs.csv holds them): the follow-up of a
+    4-run campaign runs trials 2 and 3 with the seeds a fresh campaign gives them, and keeps
+    the first two."""
+    planned = []
+
+    def trials(items, *args, **kwargs):
+        planned.extend(items)
+        return pd.DataFrame([{"planner": c.display_name, "trial": k, "seed": s, "success": True,
+                              "operation_time": 10.0, "ee_path_mm": 900.0, "problem": path}
+                             for path, c, k, s in items])
+
+    monkeypatch.setattr(sys.modules[run_whole_task.__module__], "run_trials", trials)
+    seeds = [derive_seed(3, "whole task", k) for k in range(4)]
+    pd.DataFrame({"planner": ["ASDTRRT"] * 2, "trial": [0, 1], "seed": seeds[:2],
+                  "success": [True, True], "operation_time": [11.0, 12.0],
+                  "ee_path_mm": [800.0, 1000.0]}).to_csv(tmp_path / "task_runs.csv", index=False)
+    outputs = _Outputs(tmp_path)
+    done = FinishedJob(request=JobRequest(problem=roadway_path),
+                       job=Job((PlannerConfig("ASDTRRT", "ASDTRRT"),),
+                               RunProtocol(runs=4, time_limit=1.0, max_iterations=0, seed=3)),
+                       outputs=outputs, meta={TRIALS_KEY: 2}, should_stop=lambda: False,
+                       say=lambda line: None)
+    text = WholeTask().run(done)
+    assert [(k, s) for _, _, k, s in planned] == [(2, seeds[2]), (3, seeds[3])]
+    assert all(path == str(roadway_path.resolve()) for path, _, _, _ in planned)
+    written = pd.read_csv(tmp_path / "task_runs.csv")
+    assert list(written["trial"]) == [0, 1, 2, 3] and list(written["seed"]) == seeds
+    assert outputs.meta == {TRIALS_KEY: 4}
+    assert "| ASDTRRT | 10.75 ± 0.96 | 900.0 ± 81.6 | 4/4 |" in text   # the old trials too

@@ -167,7 +167,9 @@ def test_experiments_record_the_audit_and_the_checker_calls(toy, tmp_path):
         assert ("checker clearance calls REAL" in counts) == e.name.endswith("clearance")
         metrics = e.path_metrics(ss, ss.getSolutionPath())
         assert metrics["dense audit states REAL"] > ss.getSolutionPath().getStateCount()
-        assert metrics["dense audit clipping segments REAL"] >= 0
+        clipping = metrics["dense audit clipping segments REAL"]  # of the returned segments
+        assert clipping == int(clipping)
+        assert 0 <= clipping < ss.getSolutionPath().getStateCount()
         assert metrics["ee path length m REAL"] > 0
         e.run_started(ss)
         assert e.run_metrics(ss)["checker validity calls REAL"] == 0
