@@ -15,7 +15,6 @@ from asdtrrt_ompl.cli.main import build_parser as asdtrrt_parser
 
 ROOT = Path(__file__).resolve().parents[2]
 PLANE2D = str(ROOT / "problems" / "plane2d.yaml")
-ROADWAY = ROOT / "problems" / "roadway.yaml"
 
 
 def _options(parser) -> dict[str, str | None]:
@@ -45,8 +44,8 @@ def test_asdtrrt_bench_runs_as_an_installed_command(tmp_path):
     assert "leaked" not in done.stderr
 
 
-def test_an_unreachable_key_pose_is_one_line_and_writes_nothing(tmp_path):
-    data = yaml.safe_load(ROADWAY.read_text())
+def test_an_unreachable_key_pose_is_one_line_and_writes_nothing(tmp_path, roadway_path):
+    data = yaml.safe_load(roadway_path.read_text())
     data["task"]["key_poses"]["e"]["tcp"] = [2400, 2720, 4500]  # above reach, under roof
     bad = tmp_path / "unreachable.yaml"
     bad.write_text(yaml.safe_dump(data, sort_keys=False))

@@ -19,9 +19,9 @@ ROOT = Path(__file__).resolve().parents[2]
 FAMILY = ROOT / "problems" / "roadway-family.yaml"
 
 
-def test_family_benchmark_smoke(tmp_path):
+def test_family_benchmark_smoke(tmp_path, roadway_path):
     data = yaml.safe_load(FAMILY.read_text())
-    data["family"]["base"] = str(ROOT / "problems" / "roadway.yaml")
+    data["family"]["base"] = str(roadway_path)
     data["family"]["count"] = 1
     data["benchmark"]["quick"]["scenes"] = 1
     data["benchmark"]["task_trials"] = 1     # the whole task in the scene after the campaign
@@ -55,9 +55,9 @@ def test_family_benchmark_smoke(tmp_path):
     assert "| RRTConnect | operation time | 1 |" in section
 
 
-def test_no_task_leaves_the_family_whole_task_out(tmp_path):
+def test_no_task_leaves_the_family_whole_task_out(tmp_path, roadway_path):
     data = yaml.safe_load(FAMILY.read_text())
-    data["family"]["base"] = str(ROOT / "problems" / "roadway.yaml")
+    data["family"]["base"] = str(roadway_path)
     data["family"]["count"] = 1
     data["benchmark"]["quick"] = {"scenes": 1, "task_trials": 0}
     family = tmp_path / "fam.yaml"

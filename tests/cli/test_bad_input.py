@@ -18,15 +18,14 @@ from asdtrrt_ompl.cli.main import main
 HANG = 10.0
 
 ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
 PLANE2D = ROOT / "problems" / "plane2d.yaml"
 
 
-def _bomb(tmp_path: Path) -> Path:
+def _bomb(tmp_path: Path, roadway_path: Path) -> Path:
     lines = ["a0: &a0 [x, x, x, x, x, x, x, x, x, x]"]
     lines += [f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]" for i in range(1, 9)]
     path = tmp_path / "bomb.yaml"
-    path.write_text(ROADWAY.read_text() + "\n".join(lines) + "\nextra: *a8\n")
+    path.write_text(roadway_path.read_text() + "\n".join(lines) + "\nextra: *a8\n")
     return path
 
 
@@ -69,8 +68,8 @@ def test_roadway_commands_on_a_2d_map_say_so_in_one_line(tmp_path, capsys, comma
     assert not (tmp_path / "out").exists()
 
 
-def test_check_on_a_heavy_pipe_is_refused_not_derated_below_zero(tmp_path, capsys):
-    data = yaml.safe_load(ROADWAY.read_text())
+def test_check_on_a_heavy_pipe_is_refused_not_derated_below_zero(tmp_path, capsys, roadway_path):
+    data = yaml.safe_load(roadway_path.read_text())
     data["pipe"]["mass"] = 1000
     heavy = tmp_path / "heavy.yaml"
     heavy.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -80,8 +79,8 @@ def test_check_on_a_heavy_pipe_is_refused_not_derated_below_zero(tmp_path, capsy
     assert "pipe.mass: 1000 kg is not below" in captured.err
 
 
-def test_an_alias_bomb_through_check_and_plan_is_one_short_line(tmp_path, capsys):
-    bomb = _bomb(tmp_path)
+def test_an_alias_bomb_through_check_and_plan_is_one_short_line(tmp_path, capsys, roadway_path):
+    bomb = _bomb(tmp_path, roadway_path)
     for argv in (["check", str(bomb)], ["plan", str(bomb), "--out", str(tmp_path / "o")]):
         start = time.monotonic()
         assert main(argv) == 2
@@ -107,8 +106,8 @@ BAD_FLAGS = [
 
 
 @pytest.mark.parametrize("flags, expected", BAD_FLAGS, ids=[" ".join(f)[:40] for f, _ in BAD_FLAGS])
-def test_bad_flags_get_argparse_one_line_error(tmp_path, capsys, flags, expected):
-    argv = [flags[0], str(ROADWAY), *flags[1:], "--out", str(tmp_path / "out")]
+def test_bad_flags_get_argparse_one_line_error(tmp_path, capsys, flags, expected, roadway_path):
+    argv = [flags[0], str(roadway_path), *flags[1:], "--out", str(tmp_path / "out")]
     with pytest.raises(SystemExit) as info:
         main(argv)
     assert info.value.code == 2
@@ -123,10 +122,10 @@ def _module(*args, timeout=60):
                           text=True, timeout=timeout)
 
 
-def test_subprocess_bomb_and_binary_files_exit_2_with_one_line(tmp_path):
+def test_subprocess_bomb_and_binary_files_exit_2_with_one_line(tmp_path, roadway_path):
     binary = tmp_path / "photo.yaml"
     binary.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR" + bytes(range(256)))
-    for path, words in ((_bomb(tmp_path), "aliases are expanded"),
+    for path, words in ((_bomb(tmp_path, roadway_path), "aliases are expanded"),
                         (binary, "not a text file")):
         start = time.monotonic()
         done = _module("check", str(path))
@@ -160,7 +159,8 @@ def test_impossible_2d_maps_through_check(tmp_path, capsys):
         assert line.startswith(f"error: {path}: ") and words in line, line
 
 
-def test_plan_refuses_a_wrong_planner_name_before_any_work(tmp_path, capsys, monkeypatch):
+def test_plan_refuses_a_wrong_planner_name_before_any_work(tmp_path, capsys, monkeypatch,
+                                                           roadway_path):
     # The problem is never loaded: a wrong name costs no straight-line or planning work.
     import asdtrrt_ompl.problem.roadway as roadway
 
@@ -169,7 +169,7 @@ def test_plan_refuses_a_wrong_planner_name_before_any_work(tmp_path, capsys, mon
 
     monkeypatch.setattr(roadway, "load_problem", fail)
     out = tmp_path / "plan"
-    assert main(["plan", str(ROADWAY), "--planner", "DTRR", "--out", str(out)]) == 2
+    assert main(["plan", str(roadway_path), "--planner", "DTRR", "--out", str(out)]) == 2
     line = _one_error_line(capsys)
     assert "unknown planner 'DTRR' (did you mean DTRRT?)" in line
     # Display names of the planner files and registry names are both listed.

@@ -14,7 +14,6 @@ import yaml
 from asdtrrt_ompl.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
 #: "Within a few seconds" on a loaded 2-core machine (the work is a file read).
 FEW_SECONDS = 20.0
 
@@ -27,12 +26,14 @@ def _run(*argv, timeout=120):
 
 
 @pytest.mark.parametrize("argv", [
-    ["-m", "asdtrrt_ompl", "plan", str(ROADWAY), "--clearance", "3000", "--out", "OUT"],
-    ["-m", "asdtrrt_ompl", "check", str(ROADWAY), "--clearance", "3000"],
-    [str(ROOT / "benchmark" / "run.py"), str(ROADWAY), "--clearance", "3000", "--out", "OUT"],
+    ["-m", "asdtrrt_ompl", "plan", "PROBLEM", "--clearance", "3000", "--out", "OUT"],
+    ["-m", "asdtrrt_ompl", "check", "PROBLEM", "--clearance", "3000"],
+    [str(ROOT / "benchmark" / "run.py"), "PROBLEM", "--clearance", "3000", "--out", "OUT"],
 ])
-def test_an_impossible_clearance_is_refused_in_one_line_within_seconds(tmp_path, argv):
-    argv = [str(tmp_path / "out") if a == "OUT" else a for a in argv]
+def test_an_impossible_clearance_is_refused_in_one_line_within_seconds(tmp_path, argv,
+                                                                       roadway_path):
+    argv = [{"OUT": str(tmp_path / "out"), "PROBLEM": str(roadway_path)}.get(a, a)
+            for a in argv]
     done, seconds = _run(*argv)
     assert done.returncode == 2, done.stderr
     lines = done.stderr.strip().splitlines()
@@ -43,8 +44,8 @@ def test_an_impossible_clearance_is_refused_in_one_line_within_seconds(tmp_path,
     assert not (tmp_path / "out").exists()
 
 
-def test_check_prints_each_key_pose_and_line_with_its_clearance(capsys):
-    assert main(["check", str(ROADWAY)]) == 0
+def test_check_prints_each_key_pose_and_line_with_its_clearance(capsys, roadway_path):
+    assert main(["check", str(roadway_path)]) == 0
     out = capsys.readouterr().out
     assert "safety   clearance 50 mm, self clearance 10 mm, pipe swing 0.5 deg" in out
     for name in ("home", "a1", "c1", "c2", "a2", "f", "d", "e"):
@@ -58,16 +59,16 @@ def test_check_prints_each_key_pose_and_line_with_its_clearance(capsys):
         assert f"line     {line}" in out
 
 
-def test_check_names_the_pose_body_obstacle_and_distance_that_fall_short(capsys):
-    assert main(["check", str(ROADWAY), "--clearance", "300"]) == 1
+def test_check_names_the_pose_body_obstacle_and_distance_that_fall_short(capsys, roadway_path):
+    assert main(["check", str(roadway_path), "--clearance", "300"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
     assert err[0].startswith("check failed: key pose c1: outer_boom is 125 mm from "
                              "bin_side_near (safety.clearance 300 mm"), err[0]
 
 
-def test_plan_refuses_a_key_pose_closer_than_the_clearance_at_once(tmp_path, capsys):
-    data = yaml.safe_load(ROADWAY.read_text())
+def test_plan_refuses_a_key_pose_closer_than_the_clearance_at_once(tmp_path, capsys, roadway_path):
+    data = yaml.safe_load(roadway_path.read_text())
     data["task"]["key_poses"]["f"]["tcp"][2] = 2120   # the pipe 45 mm above the drill mast
     path = tmp_path / "tight.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -80,9 +81,9 @@ def test_plan_refuses_a_key_pose_closer_than_the_clearance_at_once(tmp_path, cap
     assert not (tmp_path / "out").exists()
 
 
-def test_plan_records_the_clearance_it_kept(tmp_path, capsys):
+def test_plan_records_the_clearance_it_kept(tmp_path, capsys, roadway_path):
     out = tmp_path / "plan"
-    assert main(["plan", str(ROADWAY), "--clearance", "25", "--seed", "2",
+    assert main(["plan", str(roadway_path), "--clearance", "25", "--seed", "2",
                  "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())
     assert summary["safety_clearance_m"] == pytest.approx(0.025)

@@ -20,29 +20,29 @@ from asdtrrt_ompl.model.scene import Scene
 from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
 EXPORT_FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml",
                 "pipe.urdf", "joint_limits.yaml", "joint_limits_pipe_attached.yaml",
                 "scene.json", "scene.scene", "scene_points.npy", "scene_points.pcd")
 
 
-def test_check_passes_on_the_shipped_problem(capsys):
-    assert main(["check", str(ROADWAY)]) == 0
+def test_check_passes_on_the_shipped_problem(capsys, roadway_path):
+    assert main(["check", str(roadway_path)]) == 0
     out = capsys.readouterr().out
     for name in ("a1", "c1", "c2", "a2", "f", "d", "e"):
         assert f"task     {name}" in out
     assert "check passed" in out
 
 
-def test_check_as_a_module_exits_zero_and_prints_no_library_noise():
-    done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "check", str(ROADWAY)],
+def test_check_as_a_module_exits_zero_and_prints_no_library_noise(roadway_path):
+    done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "check", str(roadway_path)],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert "leaked" not in done.stderr
 
 
-def test_check_fails_with_one_line_naming_an_unreachable_key_pose(tmp_path, capsys):
-    data = yaml.safe_load(ROADWAY.read_text())
+def test_check_fails_with_one_line_naming_an_unreachable_key_pose(tmp_path, capsys,
+                                                                  roadway_path):
+    data = yaml.safe_load(roadway_path.read_text())
     data["task"]["key_poses"]["e"]["tcp"] = [2400, 2720, 4500]   # above reach, under roof
     bad = tmp_path / "unreachable.yaml"
     bad.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -51,8 +51,8 @@ def test_check_fails_with_one_line_naming_an_unreachable_key_pose(tmp_path, caps
     assert len(err) == 1 and err[0].startswith("check failed: key pose e:")
 
 
-def test_bad_problem_file_exits_2_with_one_line(tmp_path, capsys):
-    data = yaml.safe_load(ROADWAY.read_text())
+def test_bad_problem_file_exits_2_with_one_line(tmp_path, capsys, roadway_path):
+    data = yaml.safe_load(roadway_path.read_text())
     data["pipe"]["length"] = -1
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -96,9 +96,10 @@ def _third_party_world(directory: Path):
     return model, gmodel
 
 
-def test_export_rebuilds_the_same_collision_world_with_pinocchio_and_coal_alone(tmp_path):
+def test_export_rebuilds_the_same_collision_world_with_pinocchio_and_coal_alone(tmp_path,
+                                                                                roadway_path):
     out = tmp_path / "export"
-    assert main(["export", str(ROADWAY), "--out", str(out)]) == 0
+    assert main(["export", str(roadway_path), "--out", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == sorted(EXPORT_FILES)
     for name in EXPORT_FILES:
         assert (out / name).stat().st_size > 0
@@ -110,7 +111,7 @@ def test_export_rebuilds_the_same_collision_world_with_pinocchio_and_coal_alone(
     model, gmodel = _third_party_world(out)
     assert model.nq == 6
     data, gdata = model.createData(), pin.GeometryData(gmodel)
-    problem = load_problem(ROADWAY)
+    problem = load_problem(roadway_path)
     robot = Robot(problem.robot, problem.pipe)
     checker = CollisionChecker(robot, Scene.from_spec(problem.scene, problem.pipe),
                                pipe_attached=False)
@@ -128,31 +129,31 @@ def test_export_rebuilds_the_same_collision_world_with_pinocchio_and_coal_alone(
     assert agree_free > 10 and agree_hit > 10
 
 
-def test_workspace_writes_picture_and_csv(tmp_path):
+def test_workspace_writes_picture_and_csv(tmp_path, roadway_path):
     out = tmp_path / "ws"
-    assert main(["workspace", str(ROADWAY), "--samples", "400", "--out", str(out)]) == 0
+    assert main(["workspace", str(roadway_path), "--samples", "400", "--out", str(out)]) == 0
     assert (out / "workspace.png").stat().st_size > 10_000
     lines = (out / "workspace.csv").read_text().splitlines()
     assert lines[0] == "set,x,y,z" and len(lines) > 400
 
 
-@pytest.mark.parametrize("argv", [["workspace", str(ROADWAY), "--samples", "0", "--out", "x"]])
-def test_bad_arguments_exit_2(argv):
+@pytest.mark.parametrize("argv", [["workspace", "{problem}", "--samples", "0", "--out", "x"]])
+def test_bad_arguments_exit_2(argv, roadway_path):
     with pytest.raises(SystemExit) as info:
-        main(argv)
+        main([a.format(problem=roadway_path) for a in argv])
     assert info.value.code == 2
 
 
-def test_export_and_workspace_never_replace_a_file(tmp_path, capsys):
+def test_export_and_workspace_never_replace_a_file(tmp_path, capsys, roadway_path):
     out = tmp_path / "ros"
     out.mkdir()
     (out / "notes.txt").write_text("mine")
-    assert main(["export", str(ROADWAY), "--out", str(out)]) == 0   # beside a user's file
+    assert main(["export", str(roadway_path), "--out", str(out)]) == 0   # beside a user's file
     assert (out / "notes.txt").read_text() == "mine"
     (out / "robot.srdf").write_text("edited by hand")
     stamp = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
     capsys.readouterr()
-    assert main(["export", str(ROADWAY), "--out", str(out)]) == 2
+    assert main(["export", str(roadway_path), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "exists" in err[0] and "never overwrites" in err[0]
     assert (out / "robot.srdf").read_text() == "edited by hand"
@@ -160,7 +161,7 @@ def test_export_and_workspace_never_replace_a_file(tmp_path, capsys):
     ws = tmp_path / "ws"
     ws.mkdir()
     (ws / "workspace.png").write_bytes(b"not ours")
-    assert main(["workspace", str(ROADWAY), "--samples", "10", "--out", str(ws)]) == 2
+    assert main(["workspace", str(roadway_path), "--samples", "10", "--out", str(ws)]) == 2
     assert (ws / "workspace.png").read_bytes() == b"not ours"
     assert not (ws / "workspace.csv").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ros", "ws"]   # no temp dirs left

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,16 +13,12 @@ from asdtrrt_ompl.collision.carry import (
     phi_of,
     pipe_tilt_batch,
 )
-from asdtrrt_ompl.collision.world import build_world
 from asdtrrt_ompl.ompl_bridge.carry import setup_carry_space
-from asdtrrt_ompl.problem.roadway import load_problem
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def world():
-    return build_world(load_problem(ROOT / "problems" / "roadway.yaml"))
+def world(roadway_world):
+    return roadway_world
 
 
 @pytest.fixture(scope="module")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import coal
 import numpy as np
@@ -19,15 +18,13 @@ from asdtrrt_ompl.model.robot import Robot
 from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
 from asdtrrt_ompl.model.scene_io import export_scene, load_exported_scene
 from asdtrrt_ompl.ompl_bridge.arm import ArmValidityChecker, SweptMotionValidator, setup_space
-from asdtrrt_ompl.problem.roadway import load_problem
 
-ROADWAY = Path(__file__).resolve().parents[2] / "problems" / "roadway.yaml"
 DEG = math.pi / 180
 
 
 @pytest.fixture(scope="module")
-def problem():
-    return load_problem(ROADWAY)
+def problem(roadway_problem):
+    return roadway_problem
 
 
 @pytest.fixture(scope="module")

@@ -9,14 +9,10 @@ import io
 import os
 import signal
 from contextlib import redirect_stderr, redirect_stdout
-from pathlib import Path
 
 import pytest
 
 from asdtrrt_ompl.cli.main import main
-
-ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = str(ROOT / "problems" / "roadway.yaml")
 
 
 def _signalling(original, signum):
@@ -38,7 +34,8 @@ STAGES = {
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 @pytest.mark.parametrize("command", sorted(STAGES))
 def test_a_signal_inside_a_command_is_one_line_and_leaves_nothing(tmp_path, monkeypatch,
-                                                                  command, signum):
+                                                                  command, signum,
+                                                                  roadway_path):
     import importlib
 
     argv, module, name = STAGES[command]
@@ -48,7 +45,7 @@ def test_a_signal_inside_a_command_is_one_line_and_leaves_nothing(tmp_path, monk
     err = io.StringIO()
     before = signal.getsignal(signal.SIGTERM)
     with redirect_stdout(io.StringIO()), redirect_stderr(err):
-        code = main([command, ROADWAY, *[a.format(out=out) for a in argv]])
+        code = main([command, str(roadway_path), *[a.format(out=out) for a in argv]])
     assert signal.getsignal(signal.SIGTERM) == before  # handlers restored
     lines = err.getvalue().strip().splitlines()
     assert code == 128 + signum

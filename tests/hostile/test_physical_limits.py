@@ -10,7 +10,6 @@ different capacity) fails too.
 
 from __future__ import annotations
 
-import copy
 import io
 import math
 from contextlib import redirect_stderr, redirect_stdout
@@ -24,9 +23,6 @@ from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.roadway import load_problem
 from asdtrrt_ompl.problem.roadway_rules import MIN_SPEED
 
-REPO = Path(__file__).resolve().parents[2]
-DATA = yaml.safe_load((REPO / "problems" / "roadway.yaml").read_text())
-
 
 def _write(tmp_path: Path, data: dict, name: str = "p.yaml") -> Path:
     path = tmp_path / name
@@ -34,8 +30,8 @@ def _write(tmp_path: Path, data: dict, name: str = "p.yaml") -> Path:
     return path
 
 
-def _with(mass=None, capacity=None, joint=None, key=None, value=None) -> dict:
-    data = copy.deepcopy(DATA)
+def _with(data: dict, mass=None, capacity=None, joint=None, key=None, value=None) -> dict:
+    """``data`` (the roadway problem's content) with the values given."""
     if mass is not None:
         data["pipe"]["mass"] = mass
     if capacity is not None:
@@ -52,8 +48,8 @@ def _run(argv) -> tuple[int, str, str]:
     return code, out.getvalue(), err.getvalue()
 
 
-def test_a_pipe_of_799_9_kg_is_refused_at_load_in_one_line(tmp_path):
-    path = _write(tmp_path, _with(mass=799.9))
+def test_a_pipe_of_799_9_kg_is_refused_at_load_in_one_line(tmp_path, roadway_data):
+    path = _write(tmp_path, _with(roadway_data, mass=799.9))
     out = tmp_path / "out"
     code, _, err = _run(["plan", str(path), "--out", str(out)])
     assert code == 2
@@ -63,16 +59,16 @@ def test_a_pipe_of_799_9_kg_is_refused_at_load_in_one_line(tmp_path):
     assert not out.exists()
 
 
-def test_a_pipe_of_760_kg_is_accepted(tmp_path):
-    load_problem(_write(tmp_path, _with(mass=760)))
+def test_a_pipe_of_760_kg_is_accepted(tmp_path, roadway_data):
+    load_problem(_write(tmp_path, _with(roadway_data, mass=760)))
 
 
 @pytest.mark.parametrize("joint, key, value", [(0, "max_velocity", 0.1),
                                                (2, "max_velocity", 1.0),
                                                (4, "max_acceleration", 0.01)])
-def test_an_unusably_slow_joint_is_refused(tmp_path, joint, key, value):
+def test_an_unusably_slow_joint_is_refused(tmp_path, joint, key, value, roadway_data):
     with pytest.raises(ProblemError, match=rf"robot\.joints\[{joint}\]\.{key}"):
-        load_problem(_write(tmp_path, _with(joint=joint, key=key, value=value)))
+        load_problem(_write(tmp_path, _with(roadway_data, joint=joint, key=key, value=value)))
 
 
 def _expected_ok(data: dict) -> bool:
@@ -94,8 +90,8 @@ def _expected_ok(data: dict) -> bool:
     (0, 800), (200, 800), (760, 800), (779.9, 800), (780.1, 800), (790, 800), (799.9, 800),
     (799.999, 800), (0.5, 1), (0.97, 1), (0.99, 1), (1e-3, 1e-3 * 1.001), (5000, 1e5),
     (99_000, 1e5), (800, 800), (801, 800)])
-def test_the_loader_follows_the_rule_everywhere(tmp_path, mass, capacity):
-    data = _with(mass=mass, capacity=capacity)
+def test_the_loader_follows_the_rule_everywhere(tmp_path, mass, capacity, roadway_data):
+    data = _with(roadway_data, mass=mass, capacity=capacity)
     assert "dh" in data["robot"] and len(data["robot"]["dh"]) == len(data["robot"]["joints"])
     path = _write(tmp_path, data)
     try:
@@ -107,16 +103,16 @@ def test_the_loader_follows_the_rule_everywhere(tmp_path, mass, capacity):
     assert accepted == _expected_ok(data), (mass, capacity)
 
 
-def test_the_rule_is_about_the_slowest_derated_joint():
+def test_the_rule_is_about_the_slowest_derated_joint(roadway_data):
     # The shipped arm's slowest revolute joint is 20 deg/s: the heaviest usable pipe of an
     # 800 kg arm leaves it MIN_SPEED["revolute"].
-    slowest = min(j["max_velocity"] for j in DATA["robot"]["joints"])
+    slowest = min(j["max_velocity"] for j in roadway_data["robot"]["joints"])
     heaviest = 800 * (1 - MIN_SPEED["revolute"] / slowest)
     assert math.isclose(heaviest, 780.0)
 
 
-def test_a_point_cloud_seed_beyond_32_bits_is_refused(tmp_path):
-    data = copy.deepcopy(DATA)
+def test_a_point_cloud_seed_beyond_32_bits_is_refused(tmp_path, roadway_data):
+    data = roadway_data
     assert "seed" in data["scene"]["point_cloud"]
     data["scene"]["point_cloud"]["seed"] = 2**32
     with pytest.raises(ProblemError, match=r"point_cloud\.seed"):

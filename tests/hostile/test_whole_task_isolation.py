@@ -9,16 +9,15 @@ from pathlib import Path
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.studies.whole_task import failure_table, run_whole_task
 
-ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 
 
-def test_a_native_crash_costs_one_trial_and_every_failure_says_why():
+def test_a_native_crash_costs_one_trial_and_every_failure_says_why(roadway_path):
     configs = [PlannerConfig("Crash", "RRTConnect",
                              factory=f"{HERE / 'crashing_planner.py'}:CrashPlanner"),
                PlannerConfig("AORRTC", "AORRTC"), PlannerConfig("ASDTRRT", "ASDTRRT")]
     lines: list[str] = []
-    table = run_whole_task(str(ROOT / "problems" / "roadway.yaml"), configs, trials=1, seed=1,
+    table = run_whole_task(str(roadway_path), configs, trials=1, seed=1,
                            time_limit=5.0, report=lines.append)
     rows = {r["planner"]: r for r in table.to_dict("records")}
     assert set(rows) == {"Crash", "AORRTC", "ASDTRRT"}  # the crash did not end the stage

@@ -6,7 +6,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-from pathlib import Path
 
 import coal
 import numpy as np
@@ -15,19 +14,6 @@ import pytest
 
 from asdtrrt_ompl.model.kinematics import dh_transform, pipe_level_rotation, pose_matrix
 from asdtrrt_ompl.model.robot import Robot
-
-ROOT = Path(__file__).resolve().parents[2]
-PROBLEM = ROOT / "problems" / "roadway.yaml"
-
-
-@pytest.fixture(scope="module")
-def problem(roadway_problem):
-    return roadway_problem
-
-
-@pytest.fixture(scope="module")
-def robot(roadway_robot):
-    return roadway_robot
 
 
 def _wrap(a):

@@ -19,18 +19,6 @@ from asdtrrt_ompl.problem.roadway import PointCloudSpec
 #: 30-40 s seen before (not a speed test; the work takes a fraction of a second).
 HANG = 10.0
 
-ROADWAY = Path(__file__).resolve().parents[2] / "problems" / "roadway.yaml"
-
-
-@pytest.fixture(scope="module")
-def problem(roadway_problem):
-    return roadway_problem
-
-
-@pytest.fixture(scope="module")
-def scene(roadway_scene):
-    return roadway_scene
-
 
 def test_shell_lies_just_outside_the_free_volume(problem, scene):
     s = problem.scene

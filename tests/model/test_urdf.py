@@ -8,7 +8,6 @@ yourdfpy, a second URDF parser, agrees on the kinematics.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import coal
 import numpy as np
@@ -29,14 +28,6 @@ from asdtrrt_ompl.model.urdf import (
     export_urdf,
     pipe_grasp_placement,
 )
-
-ROOT = Path(__file__).resolve().parents[2]
-PROBLEM = ROOT / "problems" / "roadway.yaml"
-
-
-@pytest.fixture(scope="module")
-def robot(roadway_robot):
-    return roadway_robot
 
 
 def _load(path):

@@ -3,21 +3,12 @@
 from __future__ import annotations
 
 import csv
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
 from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
-
-ROOT = Path(__file__).resolve().parents[2]
-PROBLEM = ROOT / "problems" / "roadway.yaml"
-
-
-@pytest.fixture(scope="module")
-def robot(roadway_robot):
-    return roadway_robot
 
 
 def test_free_sampling(robot):

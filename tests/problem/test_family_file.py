@@ -15,9 +15,9 @@ REPO = Path(__file__).resolve().parents[2]
 FAMILY = REPO / "problems" / "roadway-family.yaml"
 
 
-def _write(tmp_path: Path, edit) -> Path:
+def _write(tmp_path: Path, roadway_path: Path, edit) -> Path:
     data = yaml.safe_load(FAMILY.read_text())
-    data["family"]["base"] = str(REPO / "problems" / "roadway.yaml")
+    data["family"]["base"] = str(roadway_path)
     edit(data)
     path = tmp_path / "fam.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
@@ -67,8 +67,8 @@ def _set(path: list, value):
     (_set(["benchmark", "planners"], "ASDTRRT"), "benchmark.planners", "list of planner"),
     (_set(["benchmark", "speed"], 3), "benchmark.speed", "unknown field"),
 ])
-def test_bad_family_file_one_line(tmp_path, edit, field, words):
-    path = _write(tmp_path, edit)
+def test_bad_family_file_one_line(tmp_path, edit, field, words, roadway_path):
+    path = _write(tmp_path, roadway_path, edit)
     with pytest.raises(ProblemError) as info:
         load_family(path)
     text = str(info.value)
@@ -77,14 +77,15 @@ def test_bad_family_file_one_line(tmp_path, edit, field, words):
     assert words in text
 
 
-def test_pipe_heavier_than_the_load_share_is_refused(tmp_path):
-    path = _write(tmp_path, _set(["family", "ranges", "pipe", "linear_mass"], [40, 120]))
+def test_pipe_heavier_than_the_load_share_is_refused(tmp_path, roadway_path):
+    path = _write(tmp_path, roadway_path,
+                  _set(["family", "ranges", "pipe", "linear_mass"], [40, 120]))
     with pytest.raises(ProblemError, match=r"family.ranges.pipe.linear_mass: .* payload"):
         read_base(load_family(path))
 
 
-def test_base_that_is_not_a_roadway_is_refused(tmp_path):
-    path = _write(tmp_path, _set(["family", "base"], str(REPO / "problems" / "plane2d.yaml")))
+def test_base_that_is_not_a_roadway_is_refused(tmp_path, plane2d_path, roadway_path):
+    path = _write(tmp_path, roadway_path, _set(["family", "base"], str(plane2d_path)))
     with pytest.raises(ProblemError, match=r"family.base: plane2d.yaml: not a roadway"):
         read_base(load_family(path))
 

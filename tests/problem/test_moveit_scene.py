@@ -20,9 +20,6 @@ from asdtrrt_ompl.problem.moveit_scene import (
 )
 from asdtrrt_ompl.problem.roadway import load_problem
 
-ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
-
 #: The example of MoveIt's planning_scene.h, older layout (no object pose, no subframes).
 OLD_FORMAT = """My PlanningScene
 * object
@@ -121,9 +118,9 @@ def test_a_capsule_is_written_as_three_shapes_and_read_back_as_one(tmp_path):
         np.testing.assert_allclose(back.size, mine.size, rtol=0, atol=0)
 
 
-def _problem_with(tmp_path: Path, scene_file: Path, mode: str | None, *, keep=True,
-                  contacts=True) -> Path:
-    data = yaml.safe_load(ROADWAY.read_text())
+def _problem_with(tmp_path: Path, roadway_path: Path, scene_file: Path, mode: str | None, *,
+                  keep=True, contacts=True) -> Path:
+    data = yaml.safe_load(roadway_path.read_text())
     if not keep:
         data["scene"]["obstacles"] = []
     if not contacts:  # the task's supports are obstacles a replacing scene may not hold
@@ -140,14 +137,15 @@ def _world_of(problem) -> dict[str, SceneObject]:
     return {o.name: o for o in Scene.from_spec(problem.scene, problem.pipe).objects}
 
 
-def test_export_then_import_gives_the_same_obstacles(tmp_path):
-    original = load_problem(ROADWAY)
+def test_export_then_import_gives_the_same_obstacles(tmp_path, roadway_path):
+    original = load_problem(roadway_path)
     mine = _world_of(original)
     exported = _scene_file(tmp_path, moveit_scene_text(Scene.from_spec(original.scene,
                                                                        original.pipe)))
     text = exported.read_text()
     assert all(f"* {name}\n" in text for name in mine) and text.endswith("\n.\n")
-    back = _world_of(load_problem(_problem_with(tmp_path, exported, "replace", keep=False)))
+    back = _world_of(load_problem(_problem_with(tmp_path, roadway_path, exported, "replace",
+                                                keep=False)))
     assert list(back) == list(mine)          # names and order (the problem's own first)
     for name, o in mine.items():
         b = back[name]
@@ -156,21 +154,21 @@ def test_export_then_import_gives_the_same_obstacles(tmp_path):
                                    atol=1e-12, err_msg=name)
 
 
-def test_add_mode_adds_and_refuses_a_name_used_twice(tmp_path):
+def test_add_mode_adds_and_refuses_a_name_used_twice(tmp_path, roadway_path):
     extra = _scene_file(tmp_path, "extra\n* crate\n2.0 0.0 2.0\n0 0 0 1\n1\nbox\n0.5 0.5 0.5\n"
                                   "0 0 0\n0 0 0 1\n0 0 0 0\n0\n.\n")
-    problem = load_problem(_problem_with(tmp_path, extra, None))
+    problem = load_problem(_problem_with(tmp_path, roadway_path, extra, None))
     names = [o.name for o in problem.scene.obstacles]
     assert names[-1] == "crate" and "drill_mast" in names
     clash = _scene_file(tmp_path, "clash\n* drill_mast\n2.0 0.0 2.0\n0 0 0 1\n1\nsphere\n0.5\n"
                                   "0 0 0\n0 0 0 1\n0 0 0 0\n0\n.\n", "clash.scene")
     with pytest.raises(ProblemError, match=r"clash\.scene: line 6: object 'drill_mast': the "
                                            r"name is used twice"):
-        load_problem(_problem_with(tmp_path, clash, "add"))
+        load_problem(_problem_with(tmp_path, roadway_path, clash, "add"))
     with pytest.raises(ProblemError, match=r"task\.contacts\.lift_support\[0\]: 'bin_floor' is "
                                            r"not an obstacle"):
-        load_problem(_problem_with(tmp_path, clash, "replace"))
-    replaced = load_problem(_problem_with(tmp_path, clash, "replace", contacts=False))
+        load_problem(_problem_with(tmp_path, roadway_path, clash, "replace"))
+    replaced = load_problem(_problem_with(tmp_path, roadway_path, clash, "replace", contacts=False))
     assert [o.name for o in replaced.scene.obstacles] == ["drill_mast"]
 
 
@@ -200,13 +198,13 @@ def test_bad_scene_files_get_one_line_naming_file_and_line(tmp_path, text, messa
     assert "\n" not in str(info.value)
 
 
-def test_an_imported_obstacle_outside_the_roadway_is_refused(tmp_path):
+def test_an_imported_obstacle_outside_the_roadway_is_refused(tmp_path, roadway_path):
     far = _scene_file(tmp_path, "far\n* rock\n0 40 2\n0 0 0 1\n1\nsphere\n0.5\n0 0 0\n0 0 0 1\n"
                                 "0 0 0 0\n0\n.\n", "far.scene")
     with pytest.raises(ProblemError, match=r"far\.scene: line 6: object 'rock': \[0.0, 40000.0, "
                                            r"2000.0\] mm is not inside the roadway"):
-        load_problem(_problem_with(tmp_path, far, "add"))
+        load_problem(_problem_with(tmp_path, roadway_path, far, "add"))
     with pytest.raises(ProblemError, match=r"scene\.moveit_scene\.mode: .*'nearby'"):
-        load_problem(_problem_with(tmp_path, far, "nearby"))
+        load_problem(_problem_with(tmp_path, roadway_path, far, "nearby"))
     with pytest.raises(ProblemError, match=r"scene\.moveit_scene: file not found"):
-        load_problem(_problem_with(tmp_path, tmp_path / "missing.scene", None))
+        load_problem(_problem_with(tmp_path, roadway_path, tmp_path / "missing.scene", None))

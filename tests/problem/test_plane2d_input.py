@@ -77,8 +77,8 @@ def test_the_shipped_map_passes_the_new_rules():
     assert cloud_size(p) == len(obstacle_cloud(p))
 
 
-def test_a_roadway_problem_given_to_the_map_loader_names_the_kind():
-    message = _refused(ROOT / "problems" / "roadway.yaml")
+def test_a_roadway_problem_given_to_the_map_loader_names_the_kind(roadway_path):
+    message = _refused(roadway_path)
     assert "this is a roadway problem" in message and "2-D map" in message
 
 

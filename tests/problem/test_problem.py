@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 import pytest
-import yaml
+from edited_problem import write_edited
 
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.roadway import load_problem
@@ -15,12 +15,9 @@ from asdtrrt_ompl.problem.roadway import load_problem
 #: 30-40 s seen before (not a speed test; the work takes a fraction of a second).
 HANG = 10.0
 
-ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
 
-
-def test_shipped_problem_loads_in_si_units():
-    p = load_problem(ROADWAY)
+def test_shipped_problem_loads_in_si_units(roadway_path):
+    p = load_problem(roadway_path)
     assert p.name == "roadway"
     assert p.robot.dh[0].d == pytest.approx(0.659)
     assert p.robot.dh[2].a == pytest.approx(0.025)
@@ -38,12 +35,8 @@ def test_shipped_problem_loads_in_si_units():
     assert set(p.task.key_poses) >= {"home", "a1", "c1", "f", "d", "e"}
 
 
-def _write_modified(tmp_path: Path, edit) -> Path:
-    data = yaml.safe_load(ROADWAY.read_text())
-    edit(data)
-    out = tmp_path / "bad.yaml"
-    out.write_text(yaml.safe_dump(data, sort_keys=False))
-    return out
+def _write_modified(tmp_path: Path, roadway_path: Path, edit) -> Path:
+    return write_edited(roadway_path, edit, tmp_path / "bad.yaml")
 
 
 def _set(path: str, value):
@@ -99,8 +92,8 @@ BAD = [
 
 @pytest.mark.parametrize("label, edit, expected", BAD, ids=[b[0] for b in BAD])
 def test_bad_problem_file_gets_one_line_error_naming_file_and_field(tmp_path, label, edit,
-                                                                   expected):
-    bad = _write_modified(tmp_path, edit)
+                                                                   expected, roadway_path):
+    bad = _write_modified(tmp_path, roadway_path, edit)
     with pytest.raises(ProblemError) as info:
         load_problem(bad)
     message = str(info.value)
@@ -144,22 +137,22 @@ def _alias_bomb(levels: int = 9) -> str:
     return "\n".join(lines) + f"\nname: *a{levels - 1}\n"
 
 
-def test_an_alias_bomb_is_refused_at_once_with_a_short_line(tmp_path):
+def test_an_alias_bomb_is_refused_at_once_with_a_short_line(tmp_path, roadway_path):
     bomb = tmp_path / "bomb.yaml"
-    bomb.write_text(ROADWAY.read_text() + _alias_bomb())
+    bomb.write_text(roadway_path.read_text() + _alias_bomb())
     assert bomb.stat().st_size < 12_000             # 10**9 values once expanded
     assert "aliases are expanded" in _refused(bomb)
 
 
-def test_values_in_messages_are_cut_to_about_80_characters(tmp_path):
-    bad = _write_modified(tmp_path, _set("name", list(range(10_000))))
+def test_values_in_messages_are_cut_to_about_80_characters(tmp_path, roadway_path):
+    bad = _write_modified(tmp_path, roadway_path, _set("name", list(range(10_000))))
     message = _refused(bad)
     assert "name: expected a string, got [0, 1, 2" in message and len(message) < len(
         str(bad)) + 120
 
 
-def test_aliases_and_merge_keys_still_work(tmp_path):
-    text = ROADWAY.read_text().replace("max_velocity: 20,  max_acceleration: 20}",
+def test_aliases_and_merge_keys_still_work(tmp_path, roadway_path):
+    text = roadway_path.read_text().replace("max_velocity: 20,  max_acceleration: 20}",
                                        "<<: *rate}", 1)
     text = text.replace("robot:\n", "rate: &rate {max_velocity: 20, max_acceleration: 20}\n"
                         "robot:\n", 1)
@@ -188,14 +181,14 @@ def test_unreadable_files_give_one_line(tmp_path, label, content, expected):
     assert expected in _refused(bad)
 
 
-def test_duplicate_keys_are_refused_naming_the_key(tmp_path):
-    text = ROADWAY.read_text().replace("  mass: 200 ", "  mass: 200\n  mass: 100 ", 1)
+def test_duplicate_keys_are_refused_naming_the_key(tmp_path, roadway_path):
+    text = roadway_path.read_text().replace("  mass: 200 ", "  mass: 200\n  mass: 100 ", 1)
     bad = tmp_path / "dup.yaml"
     bad.write_text(text)
     message = _refused(bad)
     assert "pipe.mass: duplicate key" in message and "line" in message
     flow = tmp_path / "dup_flow.yaml"
-    flow.write_text(ROADWAY.read_text().replace("{name: j1, lower: -180,",
+    flow.write_text(roadway_path.read_text().replace("{name: j1, lower: -180,",
                                                 "{name: j1, lower: -180, lower: -90,", 1))
     assert "robot.joints[0].lower: duplicate key" in _refused(flow)
 
@@ -246,8 +239,8 @@ IMPOSSIBLE = [
 
 
 @pytest.mark.parametrize("label, edit, expected", IMPOSSIBLE, ids=[b[0] for b in IMPOSSIBLE])
-def test_impossible_values_are_refused_at_load(tmp_path, label, edit, expected):
-    assert expected in _refused(_write_modified(tmp_path, edit))
+def test_impossible_values_are_refused_at_load(tmp_path, label, edit, expected, roadway_path):
+    assert expected in _refused(_write_modified(tmp_path, roadway_path, edit))
 
 
 def test_a_2d_map_given_to_the_roadway_loader_names_the_kind(plane2d_path):

@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 import pytest
-import yaml
+from edited_problem import write_edited
 
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.roadway import load_problem
@@ -19,16 +19,9 @@ from asdtrrt_ompl.problem.safety import (
     with_clearance,
 )
 
-ROOT = Path(__file__).resolve().parents[2]
-ROADWAY = ROOT / "problems" / "roadway.yaml"
 
-
-def _write(tmp_path: Path, edit) -> Path:
-    data = yaml.safe_load(ROADWAY.read_text())
-    edit(data)
-    out = tmp_path / "p.yaml"
-    out.write_text(yaml.safe_dump(data, sort_keys=False))
-    return out
+def _write(tmp_path: Path, roadway_path: Path, edit) -> Path:
+    return write_edited(roadway_path, edit, tmp_path / "p.yaml")
 
 
 def _refused(path: Path) -> str:
@@ -39,8 +32,8 @@ def _refused(path: Path) -> str:
     return message
 
 
-def test_the_shipped_section_in_si():
-    p = load_problem(ROADWAY)
+def test_the_shipped_section_in_si(roadway_path):
+    p = load_problem(roadway_path)
     assert p.safety.clearance == pytest.approx(0.05)
     assert p.safety.self_clearance == pytest.approx(0.010)
     assert p.safety.pipe_swing == pytest.approx(math.radians(0.5))
@@ -48,19 +41,20 @@ def test_the_shipped_section_in_si():
     assert p.task.contacts.place_support == ("bracket_arm_1", "bracket_arm_2")
 
 
-def test_a_file_without_the_section_gets_the_positive_defaults(tmp_path):
-    p = load_problem(_write(tmp_path, lambda d: d.pop("safety")))
+def test_a_file_without_the_section_gets_the_positive_defaults(tmp_path, roadway_path):
+    p = load_problem(_write(tmp_path, roadway_path, lambda d: d.pop("safety")))
     assert min(DEFAULT_CLEARANCE_MM, DEFAULT_SELF_CLEARANCE_MM, DEFAULT_PIPE_SWING_DEG) > 0
     assert p.safety.clearance == pytest.approx(DEFAULT_CLEARANCE_MM / 1000)
     assert p.safety.self_clearance == pytest.approx(DEFAULT_SELF_CLEARANCE_MM / 1000)
     assert p.safety.pipe_swing == pytest.approx(math.radians(DEFAULT_PIPE_SWING_DEG))
-    partial = load_problem(_write(tmp_path, lambda d: d.update(safety={"clearance": 30})))
+    partial = load_problem(_write(tmp_path, roadway_path,
+                                  lambda d: d.update(safety={"clearance": 30})))
     assert partial.safety.clearance == pytest.approx(0.03)
     assert partial.safety.self_clearance == pytest.approx(DEFAULT_SELF_CLEARANCE_MM / 1000)
 
 
-def test_zero_is_the_papers_setting(tmp_path):
-    p = load_problem(_write(tmp_path, lambda d: d.update(
+def test_zero_is_the_papers_setting(tmp_path, roadway_path):
+    p = load_problem(_write(tmp_path, roadway_path, lambda d: d.update(
         safety={"clearance": 0, "self_clearance": 0, "pipe_swing_deg": 0})))
     assert (p.safety.clearance, p.safety.self_clearance, p.safety.pipe_swing) == (0, 0, 0)
 
@@ -75,8 +69,8 @@ def test_zero_is_the_papers_setting(tmp_path):
     ({"clearence": 50}, "safety.clearence", "unknown field"),
     ({"clearance": 2400}, "safety.clearance", "cannot be kept anywhere in the roadway"),
 ])
-def test_bad_values_are_refused_naming_the_field(tmp_path, section, field, expected):
-    message = _refused(_write(tmp_path, lambda d: d.update(safety=section)))
+def test_bad_values_are_refused_naming_the_field(tmp_path, section, field, expected, roadway_path):
+    message = _refused(_write(tmp_path, roadway_path, lambda d: d.update(safety=section)))
     assert f"{field}: " in message and expected in message, message
 
 
@@ -88,13 +82,15 @@ def test_bad_values_are_refused_naming_the_field(tmp_path, section, field, expec
      "listed twice"),
     ({"grasp_support": []}, "task.contacts.grasp_support", "unknown field"),
 ])
-def test_bad_contacts_are_refused_naming_the_field(tmp_path, contacts, field, expected):
-    message = _refused(_write(tmp_path, lambda d: d["task"].update(contacts=contacts)))
+def test_bad_contacts_are_refused_naming_the_field(tmp_path, contacts, field, expected,
+                                                   roadway_path):
+    message = _refused(_write(tmp_path, roadway_path,
+                              lambda d: d["task"].update(contacts=contacts)))
     assert f"{field}: " in message and expected in message, message
 
 
-def test_clearance_override_is_validated_as_the_file_is():
-    p = load_problem(ROADWAY)
+def test_clearance_override_is_validated_as_the_file_is(roadway_path):
+    p = load_problem(roadway_path)
     q = with_clearance(p, 100)
     assert q.safety.clearance == pytest.approx(0.1) and q is not p
     assert q.safety.self_clearance == p.safety.self_clearance

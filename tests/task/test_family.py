@@ -93,10 +93,10 @@ def test_every_written_scene_passes_check(written, capsys):
     assert "check passed" in capsys.readouterr().out
 
 
-def test_bad_family_file_is_one_line_on_the_command_line(tmp_path, capsys):
+def test_bad_family_file_is_one_line_on_the_command_line(tmp_path, capsys, roadway_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(FAMILY.read_text().replace("seed: 1", "seed: -1").replace(
-        "base: roadway.yaml", f"base: {REPO / 'problems' / 'roadway.yaml'}"))
+        "base: roadway.yaml", f"base: {roadway_path}"))
     assert cli_main(["family", str(bad), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and f"{bad}: family.seed:" in err

@@ -179,10 +179,10 @@ def test_plane2d_py_report(tmp_path):
         "ASDTRRT", "ASDTRRT-fixedStep", "RRTstar", "RRTConnect", "RRTstar-sameTime")}
 
 
-def test_plane2d_py_bad_input_is_one_line(tmp_path):
+def test_plane2d_py_bad_input_is_one_line(tmp_path, roadway_path):
     bad = _plane2d_py("--planners", "ASDTRRT,Nope", "--out", str(tmp_path))
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
     assert "unknown planner(s) Nope" in bad.stderr
-    roadway = _plane2d_py("--problem", str(ROOT / "problems" / "roadway.yaml"),
+    roadway = _plane2d_py("--problem", str(roadway_path),
                           "--out", str(tmp_path))
     assert roadway.returncode == 2 and "not a 2-D map" in roadway.stderr
