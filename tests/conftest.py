@@ -6,8 +6,10 @@ once per session here (building the world's distance grids takes about a second)
 is the whole task's plan at seed 1, both as objects and as the ``plan`` command's output
 directory (planning takes seconds).
 
-Tiers: ``python -m pytest -m "not slow"`` leaves out the tests marked ``slow`` (whole
-benchmarks, subprocess campaigns, long fuzzing); ``python -m pytest`` runs everything.
+Tiers: ``python -m pytest -m "not slow"`` is the fast tier; it leaves out the tests marked
+``slow`` (pyproject.toml registers the marker): each of them took a CPU-second or more (a
+benchmark script, a campaign of worker processes, a plan of its own, long fuzzing).
+``python -m pytest`` runs everything.
 """
 
 from __future__ import annotations

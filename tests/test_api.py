@@ -20,6 +20,7 @@ def _readme_example() -> str:
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
+@pytest.mark.slow
 def test_the_readme_example_runs(tmp_path):
     script = tmp_path / "example.py"
     script.write_text(_readme_example())

@@ -68,6 +68,7 @@ def _graph() -> dict[str, set[str]]:
     return {_module_name(p): _imports(p) for p in PACKAGE.rglob("*.py")}
 
 
+@pytest.mark.slow
 def test_every_module_is_in_a_layer_or_the_base():
     for module in _graph():
         assert module in BASE or module == "asdtrrt_ompl.__main__" or _layer(module) is not None, \
@@ -87,6 +88,7 @@ def test_no_upward_import():
     assert not bad, "\n".join(sorted(bad))
 
 
+@pytest.mark.slow
 def test_no_import_cycle():
     graph = _graph()
     modules = set(graph)
@@ -119,6 +121,7 @@ def _in(module: str, package: str) -> bool:
     return module == package or module.startswith(package + ".")
 
 
+@pytest.mark.slow
 def test_bench_never_imports_the_studies():
     bad = [f"{m} imports {t}" for m, imports in _graph().items() if _in(m, "asdtrrt_ompl.bench")
            for t in imports if _in(t, "asdtrrt_ompl.studies")]

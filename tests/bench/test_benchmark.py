@@ -85,6 +85,7 @@ def test_end_to_end_database(tmp_path):
     assert (summary["successes"] == 3).all()
 
 
+@pytest.mark.slow
 def test_repeatable_from_seed(tmp_path):
     a = _runs(run_campaign(_campaign(tmp_path / "a", planners=("ViaPoint",)),
                            show_progress=False).database)
@@ -158,6 +159,7 @@ def test_replay_run_repeats_a_recorded_run(tmp_path):
                                                               rel=1e-5)
 
 
+@pytest.mark.slow
 def test_equal_time_gives_optimizing_peers_the_median(tmp_path):
     base = _campaign(tmp_path, planners=("ViaPoint", "RRTstar", "RRTConnect"), runs=2)
     result = run_equal_time(base, StopSignal(), show_progress=False, reference="ViaPoint")
@@ -197,6 +199,7 @@ def test_stop_request_keeps_finished_runs(tmp_path):
     assert 4 <= len(runs) == len(seen) <= 5
 
 
+@pytest.mark.slow
 def test_sigint_to_run_py_keeps_finished_runs(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, str(ROOT / "benchmark" / "run.py"), str(ROOT / "problems" /
@@ -234,6 +237,7 @@ def test_jobs_2_merges_into_one_database(tmp_path):
     assert sorted(via["run"]) == [0, 1, 2, 3] and via["seed"].nunique() == 4
 
 
+@pytest.mark.slow
 def test_dask_local_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
@@ -248,6 +252,7 @@ def test_dask_local_cluster(tmp_path):
     assert sorted(runs["shard"].unique()) == [0, 1]
 
 
+@pytest.mark.slow
 def test_plot_py_on_a_plain_ompl_database(tmp_path):
     # A log from a plain ot.Benchmark (no machinery of ours), turned into a DB by OMPL.
     ss = boxes_setup()
@@ -313,6 +318,7 @@ def _run_py(*args, timeout=240):
                           cwd=ROOT, capture_output=True, text=True, timeout=timeout)
 
 
+@pytest.mark.slow
 def test_run_py_bad_input_is_one_line():
     bad = _run_py(str(ROOT / "problems" / "plane2d.yaml"), "--planners", "ASDTRRT,Nope")
     assert bad.returncode == 2
@@ -324,6 +330,7 @@ def test_run_py_bad_input_is_one_line():
     assert numbers.returncode == 2 and "must be at least 1" in numbers.stderr
 
 
+@pytest.mark.slow
 def test_run_py_quick_plane2d(tmp_path):
     out = tmp_path / "plane2d"
     done = _run_py(str(ROOT / "problems" / "plane2d.yaml"), "--quick", "--out", str(out))
@@ -341,6 +348,7 @@ def test_run_py_quick_plane2d(tmp_path):
     assert "## Targets" in (out / "summary.md").read_text()
 
 
+@pytest.mark.slow
 def test_run_py_quick_roadway(tmp_path, roadway_path):
     out = tmp_path / "roadway"
     done = _run_py(str(roadway_path), "--quick", "--out", str(out),

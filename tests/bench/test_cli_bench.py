@@ -8,6 +8,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 import yaml
 
 from asdtrrt_ompl.cli.bench import build_parser
@@ -32,6 +33,7 @@ def test_asdtrrt_bench_has_exactly_run_py_options_each_with_help():
     assert [a.dest for a in positional] == ["problem"] and positional[0].help
 
 
+@pytest.mark.slow
 def test_asdtrrt_bench_runs_as_an_installed_command(tmp_path):
     out = tmp_path / "out"
     done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "bench", PLANE2D,
@@ -44,6 +46,7 @@ def test_asdtrrt_bench_runs_as_an_installed_command(tmp_path):
     assert "leaked" not in done.stderr
 
 
+@pytest.mark.slow
 def test_an_unreachable_key_pose_is_one_line_and_writes_nothing(tmp_path, roadway_path):
     data = yaml.safe_load(roadway_path.read_text())
     data["task"]["key_poses"]["e"]["tcp"] = [2400, 2720, 4500]  # above reach, under roof
@@ -60,6 +63,7 @@ def test_an_unreachable_key_pose_is_one_line_and_writes_nothing(tmp_path, roadwa
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_fails_fast_in_one_line(tmp_path):
     t0 = time.monotonic()
     done = subprocess.run([sys.executable, str(ROOT / "benchmark" / "run.py"), PLANE2D,
@@ -88,6 +92,7 @@ def _start(out: Path, *extra):
     return proc
 
 
+@pytest.mark.slow
 def test_sigterm_exits_143_and_keeps_the_finished_runs(tmp_path):
     proc = _start(tmp_path / "out")
     proc.send_signal(signal.SIGTERM)
@@ -97,6 +102,7 @@ def test_sigterm_exits_143_and_keeps_the_finished_runs(tmp_path):
     assert "leaked" not in err
 
 
+@pytest.mark.slow
 def test_a_double_signal_stops_at_once_and_leaves_no_temporary_file(tmp_path):
     out = tmp_path / "out"
     proc = _start(out, "--jobs", "2")

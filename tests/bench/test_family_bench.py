@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 import pandas as pd
+import pytest
 import yaml
 
 from asdtrrt_ompl.bench import read_runs
@@ -19,6 +20,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FAMILY = ROOT / "problems" / "roadway-family.yaml"
 
 
+@pytest.mark.slow
 def test_family_benchmark_smoke(tmp_path, roadway_path):
     data = yaml.safe_load(FAMILY.read_text())
     data["family"]["base"] = str(roadway_path)
@@ -55,6 +57,7 @@ def test_family_benchmark_smoke(tmp_path, roadway_path):
     assert "| RRTConnect | operation time | 1 |" in section
 
 
+@pytest.mark.slow
 def test_no_task_leaves_the_family_whole_task_out(tmp_path, roadway_path):
     data = yaml.safe_load(FAMILY.read_text())
     data["family"]["base"] = str(roadway_path)

@@ -71,6 +71,7 @@ def test_aorrtc_solving_to_timeout_again_and_again_does_not_crash(tmp_path):
     assert sorted(runs["run"]) == [0, 1, 2] and (runs["status"] == TIMEOUT).all()
 
 
+@pytest.mark.slow
 def test_run_py_quick_on_a_walled_off_goal_keeps_every_run(tmp_path):
     problem = tmp_path / "walled.yaml"
     problem.write_text(
@@ -123,6 +124,7 @@ def test_settings_tell_every_planner_setup_apart(tmp_path):
     assert pipeline["post_time"] >= 0 and pipeline["graph_states"] > 0
 
 
+@pytest.mark.slow
 def test_python_validators_get_a_true_valid_segment_fraction_and_progress(tmp_path):
     result = run_campaign(_campaign(tmp_path, ("ViaPoint", "RRTConnect", "RRTstar"), runs=2,
                                     arg="pymv", experiments=("boxes", "boxes-pymv"),
@@ -179,6 +181,7 @@ def _shards(c):
     return plan_shards(c)
 
 
+@pytest.mark.slow
 def test_dask_shards_record_their_own_seeds(tmp_path):
     distributed = pytest.importorskip("distributed")
     c = _campaign(tmp_path, ("ViaPoint", "RRTConnect"), runs=2, jobs=2)

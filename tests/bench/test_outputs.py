@@ -118,6 +118,7 @@ def test_a_killed_writer_leaves_its_files_recognisable(tmp_path):
 
 
 # -- run.py -------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_run_py_refuses_unusable_outputs_before_any_work(tmp_path):
     mine = tmp_path / "mine"
     mine.mkdir()
@@ -134,6 +135,7 @@ def test_run_py_refuses_unusable_outputs_before_any_work(tmp_path):
     assert (mine / "thesis.tex").read_text() == "chapter 1"
 
 
+@pytest.mark.slow
 def test_run_py_force_replaces_only_its_own_outputs(tmp_path):
     out = tmp_path / "out"
     first = _run_py(PLANE2D, *FAST, "--jobs", "2", "--out", str(out))
@@ -154,6 +156,7 @@ def test_run_py_force_replaces_only_its_own_outputs(tmp_path):
     assert (out / "command.txt").read_text().count("\n") == 1
 
 
+@pytest.mark.slow
 def test_run_py_resume_after_sigkill_continues_the_campaign(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, str(ROOT / "benchmark" / "run.py"), PLANE2D, "--planners",
@@ -185,6 +188,7 @@ def test_run_py_resume_after_sigkill_continues_the_campaign(tmp_path):
     assert len((out / "command.txt").read_text().splitlines()) == 2
 
 
+@pytest.mark.slow
 def test_run_py_quick_writes_a_scratch_directory_not_results(tmp_path):
     results = ROOT / "results" / "plane2d"
     before = sorted((p.name, p.stat().st_mtime) for p in results.iterdir()) \
@@ -206,6 +210,7 @@ def test_run_py_quick_writes_a_scratch_directory_not_results(tmp_path):
 
 
 # -- plot.py and plan ---------------------------------------------------------------------
+@pytest.mark.slow
 def test_plot_py_never_replaces_a_file_it_did_not_draw(tmp_path):
     out = tmp_path / "out"
     assert _run_py(PLANE2D, *FAST, "--runs", "1", "--out", str(out)).returncode == 0

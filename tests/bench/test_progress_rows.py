@@ -150,6 +150,7 @@ ARENA_SCRIPT = textwrap.dedent('''
 ''')
 
 
+@pytest.mark.slow
 def test_a_planner_running_to_its_limit_keeps_ompls_progress_beside_ours(full_time_db):
     with sqlite3.connect(full_time_db) as conn:
         columns = [c[1] for c in conn.execute("PRAGMA table_info(progress)")]

@@ -136,6 +136,7 @@ def test_subprocess_bomb_and_binary_files_exit_2_with_one_line(tmp_path, roadway
         assert lines[0].startswith(f"error: {path}: ") and words in lines[0]
 
 
+@pytest.mark.slow
 def test_subprocess_plan_on_a_2d_map_exits_2_with_one_line(tmp_path):
     done = _module("plan", str(PLANE2D), "--time", "1", "--out", str(tmp_path / "out"))
     assert done.returncode == 2

@@ -25,6 +25,7 @@ def _run(*argv, timeout=120):
     return done, time.monotonic() - start
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("argv", [
     ["-m", "asdtrrt_ompl", "plan", "PROBLEM", "--clearance", "3000", "--out", "OUT"],
     ["-m", "asdtrrt_ompl", "check", "PROBLEM", "--clearance", "3000"],
@@ -44,6 +45,7 @@ def test_an_impossible_clearance_is_refused_in_one_line_within_seconds(tmp_path,
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_check_prints_each_key_pose_and_line_with_its_clearance(capsys, roadway_path):
     assert main(["check", str(roadway_path)]) == 0
     out = capsys.readouterr().out
@@ -81,6 +83,7 @@ def test_plan_refuses_a_key_pose_closer_than_the_clearance_at_once(tmp_path, cap
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.slow
 def test_plan_records_the_clearance_it_kept(tmp_path, capsys, roadway_path):
     out = tmp_path / "plan"
     assert main(["plan", str(roadway_path), "--clearance", "25", "--seed", "2",

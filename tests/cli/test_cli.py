@@ -25,6 +25,7 @@ EXPORT_FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.ya
                 "scene.json", "scene.scene", "scene_points.npy", "scene_points.pcd")
 
 
+@pytest.mark.slow
 def test_check_passes_on_the_shipped_problem(capsys, roadway_path):
     assert main(["check", str(roadway_path)]) == 0
     out = capsys.readouterr().out
@@ -33,6 +34,7 @@ def test_check_passes_on_the_shipped_problem(capsys, roadway_path):
     assert "check passed" in out
 
 
+@pytest.mark.slow
 def test_check_as_a_module_exits_zero_and_prints_no_library_noise(roadway_path):
     done = subprocess.run([sys.executable, "-m", "asdtrrt_ompl", "check", str(roadway_path)],
                           capture_output=True, text=True, timeout=120)

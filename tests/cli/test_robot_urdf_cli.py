@@ -25,6 +25,7 @@ def exported(roadway_problem, tmp_path_factory) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_check_with_the_exported_arm_passes(exported, capsys, roadway_path):
     assert main(["check", str(roadway_path), "--robot-urdf", str(exported / "robot.urdf")]) == 0
     out = capsys.readouterr().out

@@ -132,6 +132,7 @@ def _carried_motions(carry, new, rng, n_short, n_long):
     return out
 
 
+@pytest.mark.slow
 def test_carried_motions_match_the_reference(carried):
     new, old, carry, old_carry = carried
     _, si = setup_carry_space(new, carry)

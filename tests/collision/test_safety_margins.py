@@ -118,6 +118,7 @@ def test_a_state_is_valid_when_every_pair_keeps_its_distance(roadway_world, marg
     assert judged > 50 and 0 < kept < judged      # both answers occur
 
 
+@pytest.mark.slow
 def test_a_certified_motion_keeps_every_distance_between_its_ends(roadway_world,
                                                                  margin_checkers,
                                                                  independent_distances):

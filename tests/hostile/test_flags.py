@@ -46,12 +46,14 @@ def _type_name(value) -> str | None:
     return None
 
 
+@pytest.mark.slow
 def test_no_flag_takes_a_bare_int_or_float():
     bare = [f"{path}:{line} {flags}" for path, line, flags, kinds in _add_argument_calls()
             if "type" in kinds and _type_name(kinds["type"]) in ("int", "float")]
     assert not bare, "flags typed int/float (no range check): " + "; ".join(bare)
 
 
+@pytest.mark.slow
 def test_seed_planner_list_and_directory_flags_share_one_type():
     wrong = []
     for path, line, flags, kinds in _add_argument_calls():

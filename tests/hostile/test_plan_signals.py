@@ -31,6 +31,7 @@ def _leftovers(out) -> list[str]:
                   if p.name.startswith(STAGING_PREFIX) or p.name.startswith(LOCK))
 
 
+@pytest.mark.slow
 def test_a_second_plan_into_the_same_out_is_refused_while_the_first_runs(tmp_path):
     out = tmp_path / "plan"
     first = Command([*PLAN, "--out", str(out)])
@@ -51,6 +52,7 @@ def test_a_second_plan_into_the_same_out_is_refused_while_the_first_runs(tmp_pat
         first.kill()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("signum, marker", [
     (signal.SIGINT, r"^segment a2-f"),          # while planning
     (signal.SIGTERM, r"^retimed"),              # writing the outputs (pictures, replay)
@@ -131,6 +133,7 @@ def test_a_signal_at_every_step_of_writing_leaves_nothing_half_made(tmp_path, mo
     _assert_clean(out, existed)
 
 
+@pytest.mark.slow
 def test_force_clears_what_a_killed_plan_left(tmp_path):
     out = tmp_path / "plan"
     cmd = Command([*PLAN, "--out", str(out)])

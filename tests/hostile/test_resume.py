@@ -11,6 +11,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 PLANE2D = str(ROOT / "problems" / "plane2d.yaml")
 PLANNERS = ("RRTConnect", "ASDTRRT")
@@ -47,6 +49,7 @@ def _stopped_campaign(out: Path) -> None:
     assert proc.returncode == 143, err[-2000:]
 
 
+@pytest.mark.slow
 def test_resume_after_sigterm_fills_every_run_with_no_gap(tmp_path):
     out = tmp_path / "out"
     _stopped_campaign(out)
@@ -72,6 +75,7 @@ def test_resume_after_sigterm_fills_every_run_with_no_gap(tmp_path):
     assert f"{RUNS + 2} runs" in (out / "summary.md").read_text()
 
 
+@pytest.mark.slow
 def test_a_second_bench_into_a_running_campaign_is_refused(tmp_path):
     out = tmp_path / "out"
     first = subprocess.Popen(_bench("--planners", ",".join(PLANNERS), "--runs", "400",

@@ -6,12 +6,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.studies.whole_task import failure_table, run_whole_task
 
 HERE = Path(__file__).resolve().parent
 
 
+@pytest.mark.slow
 def test_a_native_crash_costs_one_trial_and_every_failure_says_why(roadway_path):
     configs = [PlannerConfig("Crash", "RRTConnect",
                              factory=f"{HERE / 'crashing_planner.py'}:CrashPlanner"),

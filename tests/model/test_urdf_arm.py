@@ -197,6 +197,7 @@ def test_changed_export_resolves_and_certifies_like_its_dh_arm(roadway_problem, 
 
 
 # -- a hand-written URDF: other link lengths, other joint axes ----------------------------
+@pytest.mark.slow
 def test_hand_written_arm_resolves_the_task_and_certifies_motions(roadway_path, tmp_path):
     problem = load_problem(hand_problem(tmp_path, roadway_path))
     world = build_world(problem)

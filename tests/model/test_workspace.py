@@ -45,6 +45,7 @@ def test_accept_filter_and_give_up(robot):
         sample_workspace(robot, 10, rng, True, accept=lambda q: False, max_attempts=200)
 
 
+@pytest.mark.slow
 def test_plot_and_csv(robot, tmp_path):
     rng = np.random.default_rng(4)
     free = sample_workspace(robot, 300, rng, False).points

@@ -52,6 +52,7 @@ def test_pipe_ends_are_half_a_pipe_either_side_of_the_tcp_along_the_pipe(roadway
     np.testing.assert_allclose((b - a)[:, 1:], 0.0, atol=0.02)
 
 
+@pytest.mark.slow
 def test_ee_path_shows_the_free_path_over_the_carried_one(tmp_path, roadway_world):
     # Down to the grasp and back up the same line: the free part is drawn last (dashed).
     w = roadway_world
@@ -75,6 +76,7 @@ def test_ee_path_shows_the_free_path_over_the_carried_one(tmp_path, roadway_worl
         plot_ee_path_3d(ee, {}, tmp_path / "x.png", pipe_ends=(ee[:3], ee[:3]))
 
 
+@pytest.mark.slow
 def test_key_poses_draw_the_bodies_as_solids(tmp_path, roadway_world):
     w = roadway_world
     faces, colors = arm_faces(w.robot, w.q("f"), pipe_attached=True)
@@ -99,6 +101,7 @@ def test_key_poses_draw_the_bodies_as_solids(tmp_path, roadway_world):
     assert counts.max() < 0.5 * len(body)
 
 
+@pytest.mark.slow
 def test_workspace_panel_a_shows_the_pipe_level_samples_over_the_free_ones(tmp_path):
     rng = np.random.default_rng(0)
     free = rng.normal(size=(4000, 3))

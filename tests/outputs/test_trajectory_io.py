@@ -67,6 +67,7 @@ def test_csv_rejects_bad_shapes_and_headers(tmp_path, samples):
         read_trajectory_csv(bad)
 
 
+@pytest.mark.slow
 def test_plots_written(tmp_path, samples):
     times, q, qd, qdd, ee, attached, traj = samples
     # Limits change over time (derated while carrying), drawn as steps.

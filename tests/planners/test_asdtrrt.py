@@ -143,6 +143,7 @@ def test_solves_6d_random_obstacles_with_clearance_environment():
     assert env.calls > 0
 
 
+@pytest.mark.slow
 def test_in_ompl_benchmark_2d_3d_6d():
     for ss, env in (point_problem(2), point_problem(3), (random_boxes_6d()[0], None)):
         b = ot.Benchmark(ss, "asdtrrt-test")

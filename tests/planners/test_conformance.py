@@ -84,6 +84,7 @@ def every_planner() -> list[str]:
     return planner_names()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", every_planner())
 def test_solve_clear_resolve(name):
     ss = setup()

@@ -288,6 +288,7 @@ PLANE2D_COMMANDS = st.sampled_from(["check", "check", "check", "plan"])
 
 
 # -- the fuzz tests -----------------------------------------------------------------------
+@pytest.mark.slow
 @settings(FUZZ, max_examples=60)      # a valid roadway file costs a world build (1-3 s)
 @given(mutation=field_mutations(ROADWAY_DATA, ROADWAY_PATHS, ROADWAY_OPTIONAL),
        command=COMMANDS)
@@ -296,6 +297,7 @@ def test_fuzzed_roadway_fields(workdir, mutation, command):
     _judge(workdir, _dump(data), bad, command, what)
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=90)
 @given(mutation=field_mutations(PLANE2D_DATA, PLANE2D_PATHS, PLANE2D_OPTIONAL),
        command=PLANE2D_COMMANDS)
@@ -304,6 +306,7 @@ def test_fuzzed_plane2d_fields(workdir, mutation, command):
     _judge(workdir, _dump(data), bad, command, what)
 
 
+@pytest.mark.slow
 @settings(FUZZ, max_examples=60)
 @given(source=st.sampled_from([ROADWAY, PLANE2D]), data=st.data(), command=COMMANDS)
 def test_fuzzed_yaml_text(workdir, source, data, command):

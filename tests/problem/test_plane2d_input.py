@@ -66,6 +66,7 @@ IMPOSSIBLE = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("label, edit, expected", IMPOSSIBLE, ids=[c[0] for c in IMPOSSIBLE])
 def test_impossible_maps_are_refused_at_load(tmp_path, label, edit, expected):
     assert expected in _refused(_write(tmp_path, edit))

@@ -238,6 +238,7 @@ IMPOSSIBLE = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("label, edit, expected", IMPOSSIBLE, ids=[b[0] for b in IMPOSSIBLE])
 def test_impossible_values_are_refused_at_load(tmp_path, label, edit, expected, roadway_path):
     assert expected in _refused(_write_modified(tmp_path, roadway_path, edit))

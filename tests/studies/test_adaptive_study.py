@@ -84,6 +84,7 @@ def _runs(planner: str, nodes, lengths, hist=(0, 0, 0, 5, 5, 0, 0, 0), experimen
     return rows
 
 
+@pytest.mark.slow
 def test_table_and_findings_follow_the_numbers():
     n = 12
     base = list(range(20, 20 + n))
@@ -159,6 +160,7 @@ def study_dir(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_script_writes_every_output_from_one_campaign(study_dir):
     for name in ("table.md", "table.csv", "steps.png", "fig7_trees.png", "findings.md",
                  "command.txt", "benchmark.db"):
@@ -173,6 +175,7 @@ def test_script_writes_every_output_from_one_campaign(study_dir):
         "python benchmark/adaptive_step.py --runs 3")
 
 
+@pytest.mark.slow
 def test_script_refuses_a_used_directory_and_bad_input_in_one_line(study_dir, tmp_path):
     done = _script("--runs", 1, "--out", study_dir)
     assert done.returncode == 2 and "not empty" in done.stderr
@@ -186,6 +189,7 @@ def test_script_refuses_a_used_directory_and_bad_input_in_one_line(study_dir, tm
     assert len(done.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_trend_cli_draws_every_experiment_of_a_database(study_dir, tmp_path):
     done = _script("--trend", study_dir / "benchmark.db", "--out", tmp_path / "trend")
     assert done.returncode == 0, done.stderr[-2000:]

@@ -71,6 +71,7 @@ def _script(*args):
                           capture_output=True, text=True, timeout=600)
 
 
+@pytest.mark.slow
 def test_script_runs_a_campaign_and_reports_from_its_database(tmp_path):
     out = tmp_path / "generic"
     done = _script("--runs", 2, "--time", 5, "--jobs", 1, "--worlds", "circles2d=1",
@@ -90,6 +91,7 @@ def test_script_runs_a_campaign_and_reports_from_its_database(tmp_path):
     assert clips == [(0.0, 1.0), (0.0, 1.0)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args,message", [
     (("--worlds", "spheres=2"), "--worlds: bad entry 'spheres=2'"),
     (("--worlds", "circles2d=0", "--no-plane2d", "--no-approach"), "nothing to run"),
@@ -101,6 +103,7 @@ def test_script_refuses_bad_input_in_one_line(tmp_path, args, message):
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_script_refuses_a_bad_number_with_the_shared_argument_type(tmp_path):
     done = _script("--runs", 0, "--out", tmp_path / "x")
     assert done.returncode == 2 and "argument --runs: must be at least 1" in done.stderr

@@ -106,6 +106,7 @@ def _assert_kept(problem, world, result, independent_distances, dt=DT):
                                                           env_where)
 
 
+@pytest.mark.slow
 def test_the_default_plan_keeps_the_default_clearance(task_plans, roadway_problem,
                                                       roadway_world, independent_distances):
     """Both retimings at the problem's own safety section."""
@@ -115,6 +116,7 @@ def test_the_default_plan_keeps_the_default_clearance(task_plans, roadway_proble
                      dt=DT if retime == "toppra" else 2.5 * DT)
 
 
+@pytest.mark.slow
 def test_clearance_100_keeps_100_mm(plan_100, independent_distances):
     from asdtrrt_ompl.collision.world import build_world
 

@@ -28,6 +28,7 @@ def written(tmp_path_factory) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_same_seed_same_bytes(written, tmp_path):
     again = tmp_path / "again"
     assert cli_main(["family", str(FAMILY), "--out", str(again), "--count", str(COUNT),
@@ -39,6 +40,7 @@ def test_same_seed_same_bytes(written, tmp_path):
         assert (written / name).read_bytes() == (again / name).read_bytes(), name
 
 
+@pytest.mark.slow
 def test_first_scenes_do_not_depend_on_the_count(written):
     spec = load_family(FAMILY)
     one = generate_family(spec, 1).scenes[0]
@@ -86,6 +88,7 @@ def test_ranges_respected(written):
         assert np.sign(ys[0]) == (1 if p["bracket_side"] == "+y" else -1)
 
 
+@pytest.mark.slow
 def test_every_written_scene_passes_check(written, capsys):
     index = json.loads((written / "family.json").read_text())
     for s in index["scenes"]:

@@ -194,6 +194,7 @@ def test_bad_input_is_refused_in_one_line(toy, tmp_path):
         load_arm(replace(spec, locked=(("thumb", 0.0),)))
 
 
+@pytest.mark.slow
 @needs_arms
 @pytest.mark.parametrize("name,dim", [("ur5", 6), ("panda", 7)])
 def test_the_published_arms_load_and_their_checkers_agree(name, dim):

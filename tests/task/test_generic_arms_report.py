@@ -109,6 +109,7 @@ def test_the_summary_shows_counters_it_has_and_names_those_it_lacks():
     assert check_rows(runs.iloc[:0].assign(arm=[], scene=[], checker=[]), []) == []
 
 
+@pytest.mark.slow
 def test_a_tiny_campaign_on_the_hand_written_arm_reports_from_its_database(tmp_path):
     argument = campaign_argument([toy_spec(tmp_path)], ["table"], ["isvalid", "clearance"],
                                  seed=5, queries=1)
@@ -141,6 +142,7 @@ def _script(*args):
                           capture_output=True, text=True, timeout=600)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args,message", [
     (("--arms", "ur5,kuka"), "--arms: unknown entry 'kuka'"),
     (("--checkers", "fast"), "--checkers: unknown entry 'fast'"),
@@ -167,6 +169,7 @@ def test_without_the_extra_the_script_says_how_to_install_it(tmp_path, monkeypat
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(robot_data_share() is None, reason="example-robot-data (the arms extra) "
                     "is not installed")
 def test_the_script_runs_a_published_arm(tmp_path):

@@ -41,6 +41,7 @@ def test_a_seed_fixes_every_world_and_families_draw_apart(family):
     assert [e.name for e in draw_worlds(spec, 2, family_rng(4, family))] == names
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("family", sorted(FAMILY_SPECS))
 def test_clearance_is_a_signed_distance_and_agrees_with_the_segment_test(family):
     world = FAMILY_SPECS[family].draw(family_rng(2, family))
@@ -60,6 +61,7 @@ def test_clearance_is_a_signed_distance_and_agrees_with_the_segment_test(family)
     assert world.signed_distance(world.start) > 0 and world.signed_distance(world.goal) > 0
 
 
+@pytest.mark.slow
 def test_every_world_has_a_solution():
     """Circle worlds are checked on a grid when drawn; box worlds keep a corridor free."""
     world = boxes_nd.random_world(np.random.default_rng(3), 7, 40, 0.45)

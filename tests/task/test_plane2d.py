@@ -152,6 +152,7 @@ def _plane2d_py(*args):
                           cwd=ROOT, capture_output=True, text=True, timeout=300)
 
 
+@pytest.mark.slow
 def test_plane2d_py_report(tmp_path):
     out = tmp_path / "report"
     done = _plane2d_py("--runs", "2", "--time", "2", "--seed", "3", "--out", str(out),
@@ -179,6 +180,7 @@ def test_plane2d_py_report(tmp_path):
         "ASDTRRT", "ASDTRRT-fixedStep", "RRTstar", "RRTConnect", "RRTstar-sameTime")}
 
 
+@pytest.mark.slow
 def test_plane2d_py_bad_input_is_one_line(tmp_path, roadway_path):
     bad = _plane2d_py("--planners", "ASDTRRT,Nope", "--out", str(tmp_path))
     assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1

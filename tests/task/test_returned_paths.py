@@ -42,6 +42,7 @@ def solve(experiment, seed: int, lazy: bool) -> np.ndarray:
     return path_values(ss.getSolutionPath(), ss.getSpaceInformation().getStateDimension())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("lazy,seed", [(True, 101), (True, 102), (False, 103)])
 def test_returned_transport_paths_pass_a_fresh_swept_check(roadway_world, experiments, lazy,
                                                            seed):

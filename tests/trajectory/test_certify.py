@@ -47,6 +47,7 @@ def _below(limit):
     return covers
 
 
+@pytest.mark.slow
 def test_a_trajectory_under_the_limit_is_proved_and_one_over_it_is_not():
     traj = retime_quintic(WAYPOINTS, V, A)
     peak = traj.sample(np.linspace(0, traj.duration, 20001))[0][:, 0].max()
