@@ -62,8 +62,11 @@ def test_clearance_is_a_signed_distance_and_agrees_with_the_segment_test(family)
 
 
 @pytest.mark.slow
-def test_every_world_has_a_solution():
+def test_every_world_has_a_solution(monkeypatch):
     """Circle worlds are checked on a grid when drawn; box worlds keep a corridor free."""
+    # An impossible circle world is refused the same way after any number of draws; three
+    # draws of 400 discs instead of a hundred keep the test to a second.
+    monkeypatch.setattr(circles2d, "MAX_DRAWS", 3)
     world = boxes_nd.random_world(np.random.default_rng(3), 7, 40, 0.45)
     path = boxes_nd.corridor(7, world.start, world.goal)
     assert all(world.segment_free(a, b) for a, b in zip(path[:-1], path[1:], strict=True))

@@ -112,7 +112,7 @@ def test_generic_world_paths_pass_the_exact_segment_test(family):
         dim = si.getStateDimension()
         raw = path_values(ss.getSolutionPath(), dim)
         edges = {(tuple(a), tuple(b)) for a, b in zip(raw[:-1], raw[1:], strict=True)}
-        cut = path_values(shorten(si, ss.getSolutionPath()), dim)
+        cut = path_values(shorten(si, ss.getSolutionPath(), clearance_lipschitz=1.0), dim)
         for a, b in zip(cut[:-1], cut[1:], strict=True):
             if (tuple(a), tuple(b)) not in edges:  # RRTConnect's own edges are its business
                 assert world.segment_free(a, b), f"{family} {k}: a shortcut clips"
