@@ -82,6 +82,15 @@ def _required(checker, pairs):
     return out
 
 
+def _carried_needs(independent_distances, world, checker):
+    """The oracle of the carrying arm, which of its pairs the checker keeps a distance for,
+    and those distances."""
+    oracle = independent_distances(world.robot, world.scene, True)
+    need = _required(checker, oracle.pairs)
+    checked = np.array([r is not None for r in need])
+    return oracle, checked, np.array([r if r is not None else 0.0 for r in need])[checked]
+
+
 @pytest.fixture(scope="module")
 def margin_checkers(roadway_world):
     w = roadway_world
@@ -123,10 +132,7 @@ def test_a_certified_motion_keeps_every_distance_between_its_ends(roadway_world,
                                                                  margin_checkers,
                                                                  independent_distances):
     w, checker = roadway_world, margin_checkers[True]
-    oracle = independent_distances(w.robot, w.scene, True)
-    need = _required(checker, oracle.pairs)
-    checked = np.array([r is not None for r in need])
-    need = np.array([r if r is not None else 0.0 for r in need])[checked]
+    oracle, checked, need = _carried_needs(independent_distances, w, checker)
     plain = CollisionChecker(w.robot, w.scene, True)
     rng = np.random.default_rng(11)
     starts = [q for q in w.robot.random_configuration(rng, 3000) if checker.is_valid(q)][:60]
@@ -148,10 +154,7 @@ def test_a_certified_motion_keeps_every_distance_between_its_ends(roadway_world,
 def test_a_proved_box_keeps_every_distance_inside_it(roadway_world, margin_checkers,
                                                      independent_distances):
     w, checker = roadway_world, margin_checkers[True]
-    oracle = independent_distances(w.robot, w.scene, True)
-    need = _required(checker, oracle.pairs)
-    checked = np.array([r is not None for r in need])
-    need = np.array([r if r is not None else 0.0 for r in need])[checked]
+    oracle, checked, need = _carried_needs(independent_distances, w, checker)
     rng = np.random.default_rng(5)
     centres = [q for q in w.robot.random_configuration(rng, 2000) if checker.is_valid(q)][:40]
     proved = 0

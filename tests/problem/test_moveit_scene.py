@@ -20,10 +20,8 @@ from asdtrrt_ompl.problem.moveit_scene import (
 )
 from asdtrrt_ompl.problem.roadway import load_problem
 
-#: The example of MoveIt's planning_scene.h, older layout (no object pose, no subframes).
-OLD_FORMAT = """My PlanningScene
-* object
-2
+#: The two shapes of the example of MoveIt's planning_scene.h (a box and a cylinder).
+SHAPES = """2
 box
 0.1 0.2 0.3
 0 1.0 0
@@ -34,31 +32,14 @@ cylinder
 0.5 0 0
 0 0 0 1
 0 0 1 0.5
-.
 """
 
+#: The example, older layout (no object pose, no subframes).
+OLD_FORMAT = "My PlanningScene\n* object\n" + SHAPES + ".\n"
+
 #: The same, current layout: the object at (1, 0, 0) turned 90 deg about z, one subframe.
-NEW_FORMAT = """My PlanningScene
-* object
-1 0 0
-0 0 0.7071067811865476 0.7071067811865476
-2
-box
-0.1 0.2 0.3
-0 1.0 0
-0 0 0 1
-1 0 0 0.5
-cylinder
-0.1 0.5
-0.5 0 0
-0 0 0 1
-0 0 1 0.5
-1
-tip
-0 0 0.1
-0 0 0 1
-.
-"""
+NEW_FORMAT = ("My PlanningScene\n* object\n1 0 0\n0 0 0.7071067811865476 0.7071067811865476\n"
+              + SHAPES + "1\ntip\n0 0 0.1\n0 0 0 1\n.\n")
 
 
 def _scene_file(tmp_path: Path, text: str, name: str = "s.scene") -> Path:
