@@ -118,6 +118,7 @@ def test_a_killed_writer_leaves_its_files_recognisable(tmp_path):
 
 
 # -- run.py -------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_run_py_refuses_unusable_outputs_before_any_work(tmp_path):
     mine = tmp_path / "mine"
     mine.mkdir()
@@ -134,6 +135,7 @@ def test_run_py_refuses_unusable_outputs_before_any_work(tmp_path):
     assert (mine / "thesis.tex").read_text() == "chapter 1"
 
 
+@pytest.mark.slow
 def test_run_py_force_replaces_only_its_own_outputs(tmp_path):
     out = tmp_path / "out"
     first = _run_py(PLANE2D, *FAST, "--jobs", "2", "--out", str(out))
@@ -154,6 +156,7 @@ def test_run_py_force_replaces_only_its_own_outputs(tmp_path):
     assert (out / "command.txt").read_text().count("\n") == 1
 
 
+@pytest.mark.slow
 def test_run_py_resume_after_sigkill_continues_the_campaign(tmp_path):
     out = tmp_path / "out"
     cmd = [sys.executable, str(ROOT / "benchmark" / "run.py"), PLANE2D, "--planners",
@@ -185,6 +188,7 @@ def test_run_py_resume_after_sigkill_continues_the_campaign(tmp_path):
     assert len((out / "command.txt").read_text().splitlines()) == 2
 
 
+@pytest.mark.slow
 def test_run_py_quick_writes_a_scratch_directory_not_results(tmp_path):
     results = ROOT / "results" / "plane2d"
     before = sorted((p.name, p.stat().st_mtime) for p in results.iterdir()) \
@@ -206,6 +210,7 @@ def test_run_py_quick_writes_a_scratch_directory_not_results(tmp_path):
 
 
 # -- plot.py and plan ---------------------------------------------------------------------
+@pytest.mark.slow
 def test_plot_py_never_replaces_a_file_it_did_not_draw(tmp_path):
     out = tmp_path / "out"
     assert _run_py(PLANE2D, *FAST, "--runs", "1", "--out", str(out)).returncode == 0
@@ -225,13 +230,13 @@ def test_plot_py_never_replaces_a_file_it_did_not_draw(tmp_path):
     assert (other / "plane2d_time.png").read_bytes() == b"the user's own figure"
 
 
-def test_plan_refuses_a_busy_out_before_planning(tmp_path, capsys):
+def test_plan_refuses_a_busy_out_before_planning(tmp_path, capsys, roadway_path):
     from asdtrrt_ompl.cli.main import main
 
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "thesis.tex").write_text("chapter 1")
-    problem = str(ROOT / "problems" / "roadway.yaml")
+    problem = str(roadway_path)
     t0 = time.monotonic()
     assert main(["plan", problem, "--out", str(mine)]) == 2
     assert main(["plan", problem, "--out", str(mine / "thesis.tex")]) == 2
@@ -242,21 +247,17 @@ def test_plan_refuses_a_busy_out_before_planning(tmp_path, capsys):
     assert (mine / "thesis.tex").read_text() == "chapter 1"
 
 
-def test_plan_writes_normal_modes_and_never_over_an_earlier_plan(tmp_path, capsys):
+def test_plan_writes_normal_modes_and_never_over_an_earlier_plan(roadway_plan_dir, capsys,
+                                                                   roadway_path):
     from asdtrrt_ompl.cli.main import main
 
-    out = tmp_path / "plan"
-    old = os.umask(0o022)
-    try:
-        assert main(["plan", str(ROOT / "problems" / "roadway.yaml"), "--out", str(out)]) == 0
-    finally:
-        os.umask(old)
+    out, _ = roadway_plan_dir        # planned under umask 022
     modes = {p.name: stat.S_IMODE(p.stat().st_mode) for p in out.iterdir()}
     assert stat.S_IMODE(out.stat().st_mode) == 0o755
     assert "trajectory.csv" in modes and set(modes.values()) == {0o644}, modes
     assert MANIFEST in modes
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    assert main(["plan", str(ROOT / "problems" / "roadway.yaml"), "--out", str(out)]) == 2
+    assert main(["plan", str(roadway_path), "--out", str(out)]) == 2
     assert "not empty" in capsys.readouterr().err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 

@@ -6,20 +6,22 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.studies.whole_task.table import failure_table
 from asdtrrt_ompl.studies.whole_task.trials import run_whole_task
 
-ROOT = Path(__file__).resolve().parents[2]
 HERE = Path(__file__).resolve().parent
 
 
-def test_a_native_crash_costs_one_trial_and_every_failure_says_why():
+@pytest.mark.slow
+def test_a_native_crash_costs_one_trial_and_every_failure_says_why(roadway_path):
     configs = [PlannerConfig("Crash", "RRTConnect",
                              factory=f"{HERE / 'crashing_planner.py'}:CrashPlanner"),
                PlannerConfig("AORRTC", "AORRTC"), PlannerConfig("ASDTRRT", "ASDTRRT")]
     lines: list[str] = []
-    table = run_whole_task(str(ROOT / "problems" / "roadway.yaml"), configs, trials=1, seed=1,
+    table = run_whole_task(str(roadway_path), configs, trials=1, seed=1,
                            time_limit=5.0, report=lines.append)
     rows = {r["planner"]: r for r in table.to_dict("records")}
     assert set(rows) == {"Crash", "AORRTC", "ASDTRRT"}  # the crash did not end the stage

@@ -3,21 +3,12 @@
 from __future__ import annotations
 
 import csv
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
 from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
-
-ROOT = Path(__file__).resolve().parents[2]
-PROBLEM = ROOT / "problems" / "roadway.yaml"
-
-
-@pytest.fixture(scope="module")
-def robot(roadway_robot):
-    return roadway_robot
 
 
 def test_free_sampling(robot):
@@ -54,6 +45,7 @@ def test_accept_filter_and_give_up(robot):
         sample_workspace(robot, 10, rng, True, accept=lambda q: False, max_attempts=200)
 
 
+@pytest.mark.slow
 def test_plot_and_csv(robot, tmp_path):
     rng = np.random.default_rng(4)
     free = sample_workspace(robot, 300, rng, False).points

@@ -66,6 +66,7 @@ IMPOSSIBLE = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("label, edit, expected", IMPOSSIBLE, ids=[c[0] for c in IMPOSSIBLE])
 def test_impossible_maps_are_refused_at_load(tmp_path, label, edit, expected):
     assert expected in _refused(_write(tmp_path, edit))
@@ -77,8 +78,8 @@ def test_the_shipped_map_passes_the_new_rules():
     assert cloud_size(p) == len(obstacle_cloud(p))
 
 
-def test_a_roadway_problem_given_to_the_map_loader_names_the_kind():
-    message = _refused(ROOT / "problems" / "roadway.yaml")
+def test_a_roadway_problem_given_to_the_map_loader_names_the_kind(roadway_path):
+    message = _refused(roadway_path)
     assert "this is a roadway problem" in message and "2-D map" in message
 
 

@@ -28,6 +28,7 @@ def written(tmp_path_factory) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_same_seed_same_bytes(written, tmp_path):
     again = tmp_path / "again"
     assert cli_main(["family", str(FAMILY), "--out", str(again), "--count", str(COUNT),
@@ -39,6 +40,7 @@ def test_same_seed_same_bytes(written, tmp_path):
         assert (written / name).read_bytes() == (again / name).read_bytes(), name
 
 
+@pytest.mark.slow
 def test_first_scenes_do_not_depend_on_the_count(written):
     spec = load_family(FAMILY)
     one = generate_family(spec, 1).scenes[0]
@@ -86,6 +88,7 @@ def test_ranges_respected(written):
         assert np.sign(ys[0]) == (1 if p["bracket_side"] == "+y" else -1)
 
 
+@pytest.mark.slow
 def test_every_written_scene_passes_check(written, capsys):
     index = json.loads((written / "family.json").read_text())
     for s in index["scenes"]:
@@ -93,10 +96,10 @@ def test_every_written_scene_passes_check(written, capsys):
     assert "check passed" in capsys.readouterr().out
 
 
-def test_bad_family_file_is_one_line_on_the_command_line(tmp_path, capsys):
+def test_bad_family_file_is_one_line_on_the_command_line(tmp_path, capsys, roadway_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(FAMILY.read_text().replace("seed: 1", "seed: -1").replace(
-        "base: roadway.yaml", f"base: {REPO / 'problems' / 'roadway.yaml'}"))
+        "base: roadway.yaml", f"base: {roadway_path}"))
     assert cli_main(["family", str(bad), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and f"{bad}: family.seed:" in err

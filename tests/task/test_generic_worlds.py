@@ -41,6 +41,7 @@ def test_a_seed_fixes_every_world_and_families_draw_apart(family):
     assert [e.name for e in draw_worlds(spec, 2, family_rng(4, family))] == names
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("family", sorted(FAMILY_SPECS))
 def test_clearance_is_a_signed_distance_and_agrees_with_the_segment_test(family):
     world = FAMILY_SPECS[family].draw(family_rng(2, family))
@@ -60,8 +61,12 @@ def test_clearance_is_a_signed_distance_and_agrees_with_the_segment_test(family)
     assert world.signed_distance(world.start) > 0 and world.signed_distance(world.goal) > 0
 
 
-def test_every_world_has_a_solution():
+@pytest.mark.slow
+def test_every_world_has_a_solution(monkeypatch):
     """Circle worlds are checked on a grid when drawn; box worlds keep a corridor free."""
+    # An impossible circle world is refused the same way after any number of draws; three
+    # draws of 400 discs instead of a hundred keep the test to a second.
+    monkeypatch.setattr(circles2d, "MAX_DRAWS", 3)
     world = boxes_nd.random_world(np.random.default_rng(3), 7, 40, 0.45)
     path = boxes_nd.corridor(7, world.start, world.goal)
     assert all(world.segment_free(a, b) for a, b in zip(path[:-1], path[1:], strict=True))
