@@ -32,12 +32,14 @@ All bounds are conservative: no configuration can make a point move farther.
 from __future__ import annotations
 
 import itertools
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import coal
 import numpy as np
 import pinocchio as pin
+
+from asdtrrt_ompl.errors import ProblemError, quoted
+from asdtrrt_ompl.problem.urdf_tree import read_robot_xml
 
 #: Random configurations deciding whether a pair's distance is invariant.
 INVARIANT_SAMPLES = 12
@@ -52,16 +54,16 @@ INVARIANT_SEED = 7
 def srdf_disabled_links(srdf: Path, links: set[str], urdf: Path) -> set[frozenset[str]]:
     """Link pairs an SRDF disables; raises ValueError (one line) for a bad file or name."""
     try:
-        root = ET.parse(srdf).getroot()
-    except (ET.ParseError, OSError) as exc:
-        raise ValueError(f"robot.srdf: {srdf}: not a readable SRDF ({exc})") from None
+        root = read_robot_xml(srdf)
+    except ProblemError as exc:
+        raise ValueError(f"robot.srdf: {exc}") from None
     out = set()
     for el in root.iter("disable_collisions"):
         a, b = el.get("link1"), el.get("link2")
         for name in (a, b):
             if name not in links:
-                raise ValueError(f"robot.srdf: {srdf}: disable_collisions names {name!r}, "
-                                 f"not a link of {urdf}")
+                raise ValueError(f"robot.srdf: {srdf}: disable_collisions names "
+                                 f"{quoted(name)}, not a link of {urdf}")
         out.add(frozenset((a, b)))
     return out
 

@@ -2,11 +2,15 @@
 
 :func:`load_chain` builds the Pinocchio model (``pin.buildModelFromUrdf``) and its collision
 geometry (``pin.buildGeomFromUrdf``, meshes looked up beside the URDF and one directory up for
-``package://``) and checks what the rest of the package relies on: six one-dimensional
-joints in a chain (joint k's parent is joint k - 1), named and limited as the problem read
-them.  :class:`ChainKinematics` is the same forward kinematics in numpy for many
-configurations at once: each joint is its fixed placement in its parent followed by a
-rotation about (or a translation along) a constant local axis.
+``package://``) and checks what the rest of the package relies on: a link tree within the
+bounds of :mod:`asdtrrt_ompl.problem.urdf_tree` (checked again before Pinocchio reads the
+file, which may have changed since the problem was read), six one-dimensional joints in a
+chain (joint k's parent is joint k - 1), named and limited as the problem read them, finite
+placements, and collision geometry that can be used
+(:func:`~asdtrrt_ompl.model.geometry_checks.geometry_fault`: a mesh with a NaN vertex would
+otherwise be "in collision" everywhere).  :class:`ChainKinematics` is the same forward
+kinematics in numpy for many configurations at once: each joint is its fixed placement in
+its parent followed by a rotation about (or a translation along) a constant local axis.
 
 Units are SI (m, rad).
 """
@@ -19,7 +23,10 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from asdtrrt_ompl.errors import ProblemError, quoted
+from asdtrrt_ompl.model.geometry_checks import geometry_fault, native_stderr_held
 from asdtrrt_ompl.model.kinematics import to_matrix
+from asdtrrt_ompl.problem.urdf_tree import link_tree, read_robot_xml
 
 #: Pinocchio joint models of one revolute / prismatic degree of freedom.
 REVOLUTE_MODELS = ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned")
@@ -38,38 +45,86 @@ def _first_line(exc: BaseException) -> str:
 def load_chain(urdf: Path, joint_names, where: str = "robot.urdf"):
     """Pinocchio model and collision geometry of a URDF arm, checked (module docstring).
 
+    What the C++ readers write to standard error while they read is held back, and dropped
+    when the file is refused (the one-line error says what was wrong).
+
     Raises
     ------
     ValueError
         One line starting ``<where>: <urdf>:``.
     """
     head = f"{where}: {urdf}"
+    try:                        # the tree Pinocchio's recursive reader would walk, bounded
+        root = read_robot_xml(Path(urdf))
+        link_tree(root)
+    except ProblemError as exc:
+        text = str(exc)
+        raise ValueError(f"{where}: {text}" if text.startswith(str(urdf)) else
+                         f"{head}: {text}") from None
+    with native_stderr_held() as held:
+        try:
+            model = _model(urdf, joint_names, head)
+            geometry = _geometry(model, urdf, head)
+            _check_geometry(root, model, geometry, head)
+        except ValueError:
+            held.drop()
+            raise
+    return model, geometry
+
+
+def _model(urdf: Path, joint_names, head: str) -> pin.Model:
     try:
         model = pin.buildModelFromUrdf(str(urdf))
     except (RuntimeError, ValueError) as exc:
         raise ValueError(f"{head}: Pinocchio cannot read it ({_first_line(exc)})") from None
+    if not all(np.isfinite(model.jointPlacements[k].homogeneous).all()
+               for k in range(model.njoints)):
+        raise ValueError(f"{head}: a joint's <origin> is not finite")
     if model.njoints != 7 or model.nq != 6 or model.nv != 6:
         raise ValueError(f"{head}: Pinocchio reads {model.njoints - 1} joints with "
                          f"{model.nq} position variables, expected 6 one-dimensional joints")
     for k in range(1, 7):
         if model.parents[k] != k - 1:
-            raise ValueError(f"{head}: joint {model.names[k]!r} does not follow joint "
-                             f"{model.names[k - 1]!r}: the joints must form one chain")
+            raise ValueError(f"{head}: joint {quoted(model.names[k])} does not follow joint "
+                             f"{quoted(model.names[k - 1])}: the joints must form one chain")
         kind = model.joints[k].shortname()
         if kind not in REVOLUTE_MODELS + PRISMATIC_MODELS:
-            raise ValueError(f"{head}: joint {model.names[k]!r} is a {kind}, expected a "
+            raise ValueError(f"{head}: joint {quoted(model.names[k])} is a {kind}, expected a "
                              "revolute or prismatic joint")
     names = tuple(model.names[k] for k in range(1, 7))
     if names != tuple(joint_names):
-        raise ValueError(f"{head}: Pinocchio orders the joints {list(names)}, the chain to "
-                         f"the TCP is {list(joint_names)}")
+        raise ValueError(f"{head}: Pinocchio orders the joints {quoted(list(names), 200)}, "
+                         f"the chain to the TCP is {quoted(list(joint_names), 200)}")
+    return model
+
+
+def _geometry(model: pin.Model, urdf: Path, head: str) -> pin.GeometryModel:
     dirs = [str(urdf.parent.parent), str(urdf.parent)]
     try:
-        geometry = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=dirs)
+        return pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=dirs)
     except (RuntimeError, ValueError, OSError) as exc:
         raise ValueError(f"{head}: a collision geometry cannot be loaded "
                          f"({_first_line(exc)})") from None
-    return model, geometry
+
+
+def _check_geometry(root, model: pin.Model, geometry: pin.GeometryModel, head: str) -> None:
+    """Every ``<collision>`` of the file read (urdfdom drops one it cannot parse, such as a
+    radius of "nan", with a line on standard error only), and each one usable."""
+    read: dict[str, int] = {}
+    for obj in geometry.geometryObjects:
+        link = model.frames[obj.parentFrame].name
+        read[link] = read.get(link, 0) + 1
+    for el in root.findall("link"):
+        given = len(el.findall("collision"))
+        name = el.get("name")
+        if read.get(name, 0) < given:
+            raise ValueError(f"{head}: link {quoted(name)}: {given - read.get(name, 0)} of its "
+                             f"{given} <collision> elements cannot be read (a size or "
+                             "<origin> that is not a number?)")
+    for obj in geometry.geometryObjects:
+        fault = geometry_fault(obj)
+        if fault is not None:
+            raise ValueError(f"{head}: {fault}")
 
 
 @dataclass(frozen=True)

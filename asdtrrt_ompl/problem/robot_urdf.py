@@ -25,19 +25,20 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.errors import ProblemError, quoted
 from asdtrrt_ompl.problem.fields import Fields, show
 from asdtrrt_ompl.problem.roadway_rules import MAX_MASS, MAX_RATE
 from asdtrrt_ompl.problem.robot_spec import JointSpec, RobotSpec, UrdfArm
 from asdtrrt_ompl.problem.units import DEG, MM
+from asdtrrt_ompl.problem.urdf_tree import MAX_ROBOT_XML_BYTES, link_tree, read_robot_xml
 
 #: Frame names of our own export (``asdtrrt export``: the link ``tcp`` is the clamp centre,
 #: the pipe is held by the link ``gripper``).
 DEFAULT_TCP_FRAME = "tcp"
 DEFAULT_GRASP_FRAME = "gripper"
 
-#: Largest URDF read [bytes] (a URDF of a six-joint arm is a few kB).
-MAX_URDF_BYTES = 4_000_000
+#: Largest URDF read [bytes] (a URDF of a six-joint arm is a few kB; the SRDF's limit too).
+MAX_URDF_BYTES = MAX_ROBOT_XML_BYTES
 
 ACTUATED = ("revolute", "prismatic")
 
@@ -56,8 +57,7 @@ def _origin(el: ET.Element | None) -> np.ndarray:
     T = np.eye(4)
     if el is None:
         return T
-    xyz = [float(v) for v in (el.get("xyz") or "0 0 0").split()]
-    r, p, y = [float(v) for v in (el.get("rpy") or "0 0 0").split()]
+    xyz, (r, p, y) = (_triple(el, key) for key in ("xyz", "rpy"))
     cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), \
         math.cos(y), math.sin(y)
     T[:3, :3] = np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
@@ -65,6 +65,18 @@ def _origin(el: ET.Element | None) -> np.ndarray:
                           [-sp, cp * sr, cp * cr]])
     T[:3, 3] = xyz
     return T
+
+
+def _triple(el: ET.Element, key: str) -> tuple[float, float, float]:
+    """Three finite numbers of an ``<origin>`` attribute (absent: zeros); ValueError."""
+    text = el.get(key) or "0 0 0"
+    try:
+        values = tuple(float(v) for v in text.split())
+    except ValueError:
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise ValueError(f"{key} = {quoted(text, 40)}: expected three finite numbers")
+    return values
 
 
 def mesh_candidates(filename: str, urdf_dir: Path) -> list[Path]:
@@ -90,54 +102,40 @@ def read_urdf_chain(urdf: Path, tcp_frame: str, grasp_frame: str) -> UrdfChain:
     def bad(message: str) -> ProblemError:
         return ProblemError(f"{urdf}: {message}")
 
-    try:
-        if urdf.stat().st_size > MAX_URDF_BYTES:
-            raise bad(f"larger than {MAX_URDF_BYTES} bytes")
-        root = ET.parse(urdf).getroot()
-    except ET.ParseError as exc:
-        raise bad(f"not XML ({exc})") from None
-    except OSError as exc:
-        raise bad(f"cannot be read ({exc.strerror or exc})") from None
+    root = read_robot_xml(urdf)
     if root.tag != "robot":
-        raise bad(f"the root element is <{root.tag}>, expected <robot>")
-    links = [el.get("name") for el in root.findall("link")]
-    joints = {el.get("name"): el for el in root.findall("joint")}
-    parent_of: dict[str, ET.Element] = {}
-    for name, el in joints.items():
-        child = el.find("child")
-        parent = el.find("parent")
-        if child is None or parent is None:
-            raise bad(f"joint {name!r} has no parent or child link")
-        parent_of[child.get("link")] = el
-    roots = [n for n in links if n not in parent_of]
-    if len(roots) != 1:
-        raise bad(f"expected one root link, found {len(roots)} ({', '.join(map(str, roots))})")
+        raise bad(f"the root element is {quoted(root.tag, 30)}, expected <robot>")
+    try:
+        tree = link_tree(root)
+    except ProblemError as exc:
+        raise bad(str(exc)) from None
+    links, joints = tree.links, tree.joints
     for key, frame in (("tcp_frame", tcp_frame), ("grasp_frame", grasp_frame)):
         if frame not in links:
-            shown = ", ".join(map(str, links[:12])) + (", ..." if len(links) > 12 else "")
-            raise ProblemError(f"{key}: {frame!r} is not a link of {urdf} (links: {shown})")
-    chain, link = [], tcp_frame
-    while link in parent_of:
-        chain.append(parent_of[link])
-        link = parent_of[link].find("parent").get("link")
-    chain.reverse()
+            shown = ", ".join(quoted(n, 30) for n in links[:12]) + (
+                ", ..." if len(links) > 12 else "")
+            raise ProblemError(f"{key}: {quoted(frame)} is not a link of {urdf} "
+                               f"(links: {shown})")
+    chain = tree.path_to(tcp_frame)
     actuated = [el for el in chain if el.get("type") != "fixed"]
     for el in actuated:
         kind = el.get("type")
         if kind == "continuous":
-            raise bad(f"joint {el.get('name')!r} is continuous (no limits): the planner "
+            raise bad(f"joint {quoted(el.get('name'))} is continuous (no limits): the planner "
                       "needs bounded joints (make it revolute with <limit lower upper>)")
         if kind not in ACTUATED:
-            raise bad(f"joint {el.get('name')!r} is {kind}: only revolute and prismatic "
+            shown = kind if kind and kind.isidentifier() and len(kind) <= 30 else quoted(kind)
+            raise bad(f"joint {quoted(el.get('name'))} is {shown}: only revolute and prismatic "
                       "joints can be planned")
     if len(actuated) != 6:
-        raise bad(f"the chain {roots[0]} -> {tcp_frame} has {len(actuated)} actuated joints, "
+        raise bad(f"the chain {quoted(tree.root)} -> {quoted(tcp_frame)} has {len(actuated)} "
+                  "actuated joints, "
                   "expected 6")
     on_chain = {el.get("name") for el in actuated}
     others = [n for n, el in joints.items() if el.get("type") != "fixed" and n not in on_chain]
     if others:
-        raise bad(f"joint {others[0]!r} is actuated but not on the chain {roots[0]} -> "
-                  f"{tcp_frame} (a six-joint arm only)")
+        raise bad(f"joint {quoted(others[0])} is actuated but not on the chain "
+                  f"{quoted(tree.root)} -> {quoted(tcp_frame)} (a six-joint arm only)")
     if any(el.find("mimic") is not None for el in actuated):
         raise bad("mimic joints are not supported")
     out = []
@@ -147,29 +145,29 @@ def read_urdf_chain(urdf: Path, tcp_frame: str, grasp_frame: str) -> UrdfChain:
             lo, hi = float(limit.get("lower")), float(limit.get("upper"))
             v = float(limit.get("velocity"))
         except (AttributeError, TypeError, ValueError):
-            raise bad(f"joint {name!r} has no <limit lower upper velocity>: every joint "
+            raise bad(f"joint {quoted(name)} has no <limit lower upper velocity>: every joint "
                       "needs position and velocity limits") from None
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-            raise bad(f"joint {name!r}: lower limit {lo:g} is not below upper limit {hi:g}")
+            raise bad(f"joint {quoted(name)}: lower limit {lo:g} is not below upper limit "
+                      f"{hi:g}")
         if not (math.isfinite(v) and v > 0.0):
-            raise bad(f"joint {name!r}: velocity limit {v:g} must be positive")
+            raise bad(f"joint {quoted(name)}: velocity limit {v:g} must be positive")
         out.append((name, el.get("type"), lo, hi, v))
     # The grasp frame must move with the sixth joint: the sixth joint is on its chain.
-    link, ancestors = grasp_frame, set()
-    while link in parent_of:
-        ancestors.add(parent_of[link].get("name"))
-        link = parent_of[link].find("parent").get("link")
-    if actuated[-1].get("name") not in ancestors:
-        raise ProblemError(f"grasp_frame: link {grasp_frame!r} of {urdf} does not move with "
-                           f"the last joint {actuated[-1].get('name')!r}")
+    if actuated[-1] not in tree.path_to(grasp_frame):
+        raise ProblemError(f"grasp_frame: link {quoted(grasp_frame)} of {urdf} does not move "
+                           f"with the last joint {quoted(actuated[-1].get('name'))}")
     for el in root.iter("mesh"):
         filename = el.get("filename") or ""
         if not any(p.is_file() for p in mesh_candidates(filename, urdf.parent)):
-            raise bad(f"mesh {filename!r} not found (looked beside the URDF and, for "
+            raise bad(f"mesh {quoted(filename)} not found (looked beside the URDF and, for "
                       "package://, one directory up)")
     T = np.eye(4)
     for el in chain:
-        T = T @ _origin(el.find("origin"))
+        try:
+            T = T @ _origin(el.find("origin"))
+        except ValueError as exc:
+            raise bad(f"joint {quoted(el.get('name'))}: <origin> {exc}") from None
         if el is actuated[0]:
             break
     return UrdfChain(name=root.get("name") or urdf.stem, joints=tuple(out),
@@ -188,6 +186,11 @@ def urdf_robot_section(f: Fields, base_dir: Path) -> RobotSpec:
     """The robot section's URDF form (``urdf`` given): see the module docstring."""
     urdf = f.file_path("urdf", base_dir)
     srdf = f.file_path("srdf", base_dir, None)
+    if srdf is not None:
+        try:
+            read_robot_xml(srdf)
+        except ProblemError as exc:
+            raise f.error("srdf", str(exc)) from None
     tcp = f.string("tcp_frame", DEFAULT_TCP_FRAME)
     grasp = f.string("grasp_frame", DEFAULT_GRASP_FRAME)
     try:
@@ -240,7 +243,13 @@ def with_robot_urdf(problem, urdf: str | Path):
                                f"the problem's arm has a {j.joint_type} joint ({j.name}): its "
                                "acceleration limit cannot carry over (use robot.urdf with "
                                "robot.max_acceleration in the problem file)")
-    robot = _spec(chain, UrdfArm(path, sibling_srdf(path), tcp, grasp),
+    srdf = sibling_srdf(path)
+    if srdf is not None:
+        try:
+            read_robot_xml(srdf)
+        except ProblemError as exc:
+            raise ProblemError(f"--robot-urdf: the SRDF beside it: {exc}") from None
+    robot = _spec(chain, UrdfArm(path, srdf, tcp, grasp),
                   [j.max_acceleration for j in old.joints], old.payload_capacity)
     for pose in problem.task.key_poses.values():
         if pose.joints is None:
