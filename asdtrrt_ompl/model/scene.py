@@ -27,7 +27,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.errors import ProblemError, quoted
 from asdtrrt_ompl.model.pointcloud import generate_point_cloud, load_points
 from asdtrrt_ompl.problem.roadway import PipeSpec, SceneSpec
 from asdtrrt_ompl.problem.roadway_rules import OCTREE_HALF_SPAN
@@ -83,11 +83,11 @@ class SceneObject:
 
     def __post_init__(self):
         if self.shape not in SHAPES:
-            raise ValueError(f"obstacle {self.name!r}: unknown shape {self.shape!r} "
+            raise ValueError(f"obstacle {quoted(self.name)}: unknown shape {quoted(self.shape)} "
                              f"(use one of {', '.join(SHAPES)})")
         if len(self.size) != _SIZE_LEN[self.shape] or not all(
                 math.isfinite(s) and s > 0 for s in self.size):
-            raise ValueError(f"obstacle {self.name!r}: a {self.shape} needs "
+            raise ValueError(f"obstacle {quoted(self.name)}: a {self.shape} needs "
                              f"{_SIZE_LEN[self.shape]} positive sizes, got {list(self.size)}")
         object.__setattr__(self, "size", tuple(float(s) for s in self.size))
         object.__setattr__(self, "xyz", tuple(float(v) for v in self.xyz))
@@ -151,7 +151,7 @@ class Scene:
         for o in self.objects:
             if o.name == name:
                 return o
-        raise KeyError(f"the scene has no object named {name!r}")
+        raise KeyError(f"the scene has no object named {quoted(name)}")
 
     @classmethod
     def from_spec(cls, spec: SceneSpec, pipe: PipeSpec) -> Scene:
@@ -174,8 +174,9 @@ class Scene:
         objects.append(SceneObject(VEHICLE, "box", spec.vehicle_size, spec.vehicle_xyz))
         for i, o in enumerate(spec.obstacles):
             if o.name in RESERVED_NAMES:
-                raise ProblemError(f"{source}scene.obstacles[{i}].name: the name {o.name!r} is "
-                                   f"reserved for the scene itself ({', '.join(RESERVED_NAMES)})")
+                raise ProblemError(f"{source}scene.obstacles[{i}].name: the name "
+                                   f"{quoted(o.name)} is reserved for the scene itself "
+                                   f"({', '.join(RESERVED_NAMES)})")
             objects.append(SceneObject(o.name, o.shape, o.size, o.xyz, o.rpy))
         objects.append(SceneObject(GRASP_PIPE, "cylinder", (pipe.radius, pipe.length),
                                    spec.grasp_pipe_xyz, spec.grasp_pipe_rpy))
@@ -209,7 +210,7 @@ class Scene:
         names = [o.name for o in objects]
         dup = next((n for n in names if names.count(n) > 1), None)
         if dup is not None:
-            raise ValueError(f"scene object name {dup!r} is used twice")
+            raise ValueError(f"scene object name {quoted(dup)} is used twice")
         points = np.array(points, dtype=float).reshape(-1, 3)
         points.setflags(write=False)
         octree = None

@@ -27,6 +27,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from asdtrrt_ompl.errors import quoted
 from asdtrrt_ompl.model.kinematics import (
     joint_vector,
     pipe_level_rotation,
@@ -141,7 +142,7 @@ class UrdfRobot(LoadDeratedLimits):
     def _object(self, name: str) -> pin.GeometryObject:
         gm = self.collision_model
         if not gm.existGeometryName(name):
-            raise KeyError(f"unknown body {name!r}: use one of {self.geometry_names}")
+            raise KeyError(f"unknown body {quoted(name)}: use one of {self.geometry_names}")
         return gm.geometryObjects[gm.getGeometryId(name)]
 
     def body_joint(self, name: str) -> int:

@@ -20,7 +20,7 @@ from typing import Any
 
 import ompl.base as ob
 
-from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.errors import ProblemError, quoted
 from asdtrrt_ompl.planners.first_solution import OPTIMIZING_PLANNERS
 from asdtrrt_ompl.planners.pipeline import POSTPROCESSORS, PostProcessed
 from asdtrrt_ompl.planners.registry import (
@@ -30,7 +30,7 @@ from asdtrrt_ompl.planners.registry import (
     planner_params,
     planner_table,
 )
-from asdtrrt_ompl.problem.fields import read_yaml
+from asdtrrt_ompl.problem.fields import read_yaml, show
 
 
 def default_planner_dir() -> Path:
@@ -157,11 +157,9 @@ def load_planner_config(path: str | Path) -> PlannerConfig:
     planner = fields.string("planner")
     known = planner_names()
     if planner not in known:
-        raise fields.error("planner", f"unknown planner {planner!r}; known planners: "
+        raise fields.error("planner", f"unknown planner {quoted(planner)}; known planners: "
                            + ", ".join(known))
-    display = fields.string("name", planner).strip()
-    if not display:
-        raise fields.error("name", "must not be empty")
+    display = fields.name("name", planner).strip()
     block = fields.sub("params", {})
     accepted = planner_params(planner)
     params = []
@@ -170,7 +168,8 @@ def load_planner_config(path: str | Path) -> PlannerConfig:
             raise block.error(str(key), "parameter names must be strings")
         value = block.raw(key)
         if not isinstance(value, bool | str | int | float):
-            raise block.error(key, f"expected a number, true/false or a string, got {value!r}")
+            raise block.error(key, f"expected a number, true/false or a string, got "
+                                   f"{show(value)}")
         if key == DISPLAY_NAME:
             raise block.error(key, "set the display name with the top-level 'name' field")
         table = planner_table(planner)
@@ -218,8 +217,8 @@ def load_planner_configs(directory_or_files: str | Path | Iterable[str | Path]
     for file in files:
         config = load_planner_config(file)
         if config.display_name in seen:
-            raise ProblemError(f"{file}: name: display name {config.display_name!r} is already "
-                               f"used by {seen[config.display_name]}")
+            raise ProblemError(f"{file}: name: display name {quoted(config.display_name)} is "
+                               f"already used by {seen[config.display_name]}")
         seen[config.display_name] = str(file)
         configs.append(config)
     return configs

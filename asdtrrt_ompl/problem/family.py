@@ -5,7 +5,8 @@ the generator (:mod:`asdtrrt_ompl.problem.family_draw`, validated draws in
 :mod:`asdtrrt_ompl.task.family`) draws every scene from.  Every range is ``[low, high]`` in
 the file's units (mm, kg per metre, points) and must lie inside the envelope of
 :data:`RANGES`; a range the file leaves out takes its default, the one documented there
-and in docs/roadway-family.md.  Each error is one line naming the file, the field and what was wrong.
+and in docs/roadway-family.md.  Each error is one line naming the file, the field and what
+was wrong.
 """
 
 from __future__ import annotations
@@ -188,7 +189,7 @@ def load_family(path: str | Path) -> FamilySpec:
         One line naming the file, the field and what was wrong.
     """
     top, base_dir = read_yaml(path)
-    name = top.string("name")
+    name = top.name("name")
     if not name or "/" in name or name.strip() != name:
         raise top.error("name", f"expected a plain name (no '/', no surrounding spaces), got "
                                 f"{show(name)}")

@@ -21,6 +21,7 @@ from typing import Any
 import yaml
 
 from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.problem.user_names import name_fault
 
 #: Largest problem or planner file read [bytes] (the shipped problems are ~10 kB).
 MAX_FILE_BYTES = 2 * 1024 * 1024
@@ -143,6 +144,14 @@ class Fields:
             raise self.error(key, f"expected a string, got {show(value)}")
         if choices is not None and value not in (choices := tuple(choices)):
             raise self.error(key, f"must be one of {', '.join(choices)}; got {show(value)}")
+        return value
+
+    def name(self, key: str, default: Any = ...) -> str:
+        """A name a user gives (:func:`asdtrrt_ompl.problem.user_names.name_fault`)."""
+        value = self.string(key, default)
+        fault = name_fault(value)
+        if fault is not None:
+            raise self.error(key, fault)
         return value
 
     def boolean(self, key: str, default: Any = ...) -> bool:

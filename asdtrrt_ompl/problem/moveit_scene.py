@@ -37,10 +37,11 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.errors import ProblemError, quoted
 from asdtrrt_ompl.problem.fields import Fields, show
 from asdtrrt_ompl.problem.roadway_rules import MAX_LENGTH_MM, centre_in_roadway
 from asdtrrt_ompl.problem.units import MM
+from asdtrrt_ompl.problem.user_names import name_fault
 
 #: Largest ``.scene`` file read [bytes] (a scene of primitives is a few kB per object).
 MAX_SCENE_BYTES = 8 * 2**20
@@ -135,19 +136,19 @@ class _Lines:
         parts = text.split()
         if len(parts) != count:
             raise self.error(f"expected {what} ({count} number{'s' * (count > 1)}), got "
-                             f"{text[:80]!r}")
+                             f"{quoted(text)}")
         try:
             values = tuple(float(p) for p in parts)
         except ValueError:
-            raise self.error(f"expected {what} as numbers, got {text[:80]!r}") from None
+            raise self.error(f"expected {what} as numbers, got {quoted(text)}") from None
         if not all(math.isfinite(v) for v in values):
-            raise self.error(f"{what}: every number must be finite, got {text[:80]!r}")
+            raise self.error(f"{what}: every number must be finite, got {quoted(text)}")
         return values
 
     def count(self, what: str) -> int:
         text = self.next(what)
         if not text.isdigit():
-            raise self.error(f"expected {what} (a whole number), got {text[:80]!r}")
+            raise self.error(f"expected {what} (a whole number), got {quoted(text)}")
         return int(text)
 
     def pose(self, what: str) -> tuple[np.ndarray, np.ndarray]:
@@ -189,24 +190,28 @@ def read_scene_shapes(path: str | Path) -> tuple[str, list[SceneShape]]:
             break
         if not marker.startswith("*"):
             raise lines.error(f"expected an object ('* name') or the end ('.'), got "
-                              f"{marker[:80]!r}")
+                              f"{quoted(marker)}")
         obj = marker[1:].strip()
         if not obj:
             raise lines.error("an object needs a name after '*'")
-        T_xyz, T_rot = (lines.pose(f"object {obj!r}") if current
+        fault = name_fault(obj)
+        if fault is not None:
+            raise lines.error(f"object name: {fault}")
+        shown = quoted(obj)
+        T_xyz, T_rot = (lines.pose(f"object {shown}") if current
                         else (np.zeros(3), np.eye(3)))
-        for _ in range(lines.count(f"the number of shapes of object {obj!r}")):
-            kind = lines.next(f"a shape type of object {obj!r}").lower()
+        for _ in range(lines.count(f"the number of shapes of object {shown}")):
+            kind = lines.next(f"a shape type of object {shown}").lower()
             kind_line = lines.last
             if kind in _REFUSED:
-                raise lines.error(f"object {obj!r}: {kind} shapes are not supported (box, "
+                raise lines.error(f"object {shown}: {kind} shapes are not supported (box, "
                                   "sphere, cylinder; a capsule as a cylinder and two spheres)")
             if kind not in _DIMS:
-                raise lines.error(f"object {obj!r}: unknown shape type {kind[:40]!r} (box, "
+                raise lines.error(f"object {shown}: unknown shape type {quoted(kind, 40)} (box, "
                                   "sphere, cylinder)")
             dims = lines.numbers(f"the {kind}'s dimensions", _DIMS[kind])
             if not all(d > 0 for d in dims):
-                raise lines.error(f"object {obj!r}: a {kind}'s dimensions must be positive")
+                raise lines.error(f"object {shown}: a {kind}'s dimensions must be positive")
             s_xyz, s_rot = lines.pose(f"{kind} shape")
             lines.numbers("the colour (r g b a)", 4)
             world_rot = T_rot @ s_rot
@@ -215,7 +220,7 @@ def read_scene_shapes(path: str | Path) -> tuple[str, list[SceneShape]]:
                                      tuple(tuple(float(v) for v in r) for r in world_rot),
                                      kind_line))
         if current:
-            for _ in range(lines.count(f"the number of subframes of object {obj!r}")):
+            for _ in range(lines.count(f"the number of subframes of object {shown}")):
                 lines.next("a subframe name")
                 lines.pose("subframe")
     rest = [(n, t) for n, t in lines.rows[lines.pos:] if t]

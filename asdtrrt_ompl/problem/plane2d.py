@@ -111,7 +111,7 @@ def load_plane2d(path: str | Path) -> Plane2DProblem:
     """
     top, _ = read_yaml(path)
     require_kind(top, "plane2d", "benchmark/plane2d.py takes only 2-D maps")
-    name = top.string("name")
+    name = top.name("name")
     bounds = top.sub("bounds")
     low = bounds.vector("low", 2, bound=MAX_COORDINATE)
     high = bounds.vector("high", 2, bound=MAX_COORDINATE)

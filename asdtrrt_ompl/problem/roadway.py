@@ -46,6 +46,7 @@ from asdtrrt_ompl.problem.robot_spec import ArmGeometry, DHRow, JointSpec, Robot
 from asdtrrt_ompl.problem.robot_urdf import urdf_robot_section, with_robot_urdf
 from asdtrrt_ompl.problem.safety import ContactSpec, SafetySpec, read_contacts, read_safety
 from asdtrrt_ompl.problem.units import DEG, MM
+from asdtrrt_ompl.problem.user_names import name_fault
 
 JOINT_TYPES = ("revolute", "prismatic")
 OBSTACLE_TYPES = ("box", "sphere", "cylinder", "capsule")
@@ -172,7 +173,7 @@ def load_problem(path: str | Path, data: dict | None = None, *,
                      else (Fields(data, str(path)), Path(path).parent))
     require_kind(top, "roadway", "plan, workspace and export take only roadway problems, "
                                   "check and benchmark/run.py both kinds")
-    name = top.string("name")
+    name = top.name("name")
     robot = _robot(top.sub("robot"), base_dir)
     pipe = _pipe(top.sub("pipe"))
     usable_limits(top, robot.joints, robot.payload_capacity, pipe.mass)
@@ -213,7 +214,7 @@ def _sizes(f: Fields, key: str, length: int) -> tuple[float, ...]:
 def _robot(f: Fields, base_dir: Path) -> RobotSpec:
     if f.has("urdf"):
         return urdf_robot_section(f, base_dir)
-    name = f.string("name")
+    name = f.name("name")
     mount = f.sub("mount")
     mount_xyz, mount_rpy = _xyz(mount, "xyz"), _rpy(mount, "rpy")
     mount.reject_unknown()
@@ -241,7 +242,7 @@ def _robot(f: Fields, base_dir: Path) -> RobotSpec:
         if lower >= upper:
             raise j.error("lower", f"lower limit {show(j.raw('lower'))} is not below upper "
                                    f"limit {show(j.raw('upper'))} (limits reversed?)")
-        joints.append(JointSpec(name=j.string("name"), joint_type=row.joint_type,
+        joints.append(JointSpec(name=j.name("name"), joint_type=row.joint_type,
                                 lower=lower, upper=upper,
                                 max_velocity=j.number("max_velocity", positive=True,
                                                       maximum=MAX_RATE) * scale,
@@ -285,7 +286,7 @@ def _pipe(f: Fields) -> PipeSpec:
 def _obstacle(f: Fields) -> Obstacle:
     shape = f.string("type", choices=OBSTACLE_TYPES)
     size = _sizes(f, "size", _OBSTACLE_SIZE_LEN[shape])
-    obstacle = Obstacle(name=f.string("name"), shape=shape, size=size,
+    obstacle = Obstacle(name=f.name("name"), shape=shape, size=size,
                         xyz=_xyz(f, "xyz"), rpy=_rpy(f, "rpy"))
     f.reject_unknown()
     return obstacle
@@ -372,6 +373,9 @@ def _task(f: Fields, n_joints: int, robot: RobotSpec, scene: SceneSpec) -> TaskS
     kp = f.sub("key_poses")
     poses: dict[str, KeyPose] = {}
     for name in list(kp.data):
+        fault = name_fault(str(name))
+        if fault is not None:
+            raise kp.error(name, fault)
         p = kp.sub(str(name))
         if p.has("joints"):
             values = p.vector("joints", n_joints, bound=MAX_LENGTH_MM)

@@ -31,6 +31,7 @@ from asdtrrt_ompl.problem.roadway_rules import MAX_MASS, MAX_RATE
 from asdtrrt_ompl.problem.robot_spec import JointSpec, RobotSpec, UrdfArm
 from asdtrrt_ompl.problem.units import DEG, MM
 from asdtrrt_ompl.problem.urdf_tree import MAX_ROBOT_XML_BYTES, link_tree, read_robot_xml
+from asdtrrt_ompl.problem.user_names import name_fault
 
 #: Frame names of our own export (``asdtrrt export``: the link ``tcp`` is the clamp centre,
 #: the pipe is held by the link ``gripper``).
@@ -139,6 +140,10 @@ def read_urdf_chain(urdf: Path, tcp_frame: str, grasp_frame: str) -> UrdfChain:
     if any(el.find("mimic") is not None for el in actuated):
         raise bad("mimic joints are not supported")
     out = []
+    for name in [el.get("name") for el in actuated] + [root.get("name") or urdf.stem]:
+        fault = name_fault(name)        # names that go into outputs (CSV headers, logs)
+        if fault is not None:
+            raise bad(f"name {quoted(name)}: {fault}")
     for el in actuated:
         name, limit = el.get("name"), el.find("limit")
         try:
@@ -203,7 +208,7 @@ def urdf_robot_section(f: Fields, base_dir: Path) -> RobotSpec:
     scaled = [a * (DEG if j[1] == "revolute" else MM) for a, j in zip(acc, chain.joints,
                                                                         strict=True)]
     capacity = f.number("payload_capacity", positive=True, maximum=MAX_MASS)
-    f.string("name", chain.name)                       # optional, informative only
+    f.name("name", chain.name)                         # optional, informative only
     f.reject_unknown()
     return _spec(chain, UrdfArm(urdf, srdf, tcp, grasp), scaled, capacity)
 
