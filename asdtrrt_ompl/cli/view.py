@@ -20,27 +20,119 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.errors import UsageError, quoted
+from asdtrrt_ompl.problem.user_names import name_fault
 
 #: Largest TCP difference [m] between trajectory.csv's ee columns and the problem's
 #: kinematics at its joint values: beyond it the trajectory is not this problem's.
 EE_TOLERANCE = 1e-3
 
 
+#: Largest summary.json read [bytes] (plan writes about 20 kB).
+MAX_SUMMARY_BYTES = 16 * 2**20
+
+
 def _summary(directory: Path) -> dict:
-    """The directory's summary.json, in the shape written now (an older plan's too)."""
+    """The directory's summary.json, in the shape written now (an older plan's too), with
+    every field ``view`` reads checked (:data:`SUMMARY_FIELDS`)."""
     from asdtrrt_ompl.outputs.summary import current_summary
 
     path = directory / "summary.json"
     if not path.is_file():
         raise UsageError(f"{path}: not found (view needs a directory written by plan)")
     try:
-        doc = json.loads(path.read_text())
-    except (OSError, ValueError) as exc:
+        size = path.stat().st_size
+        if size > MAX_SUMMARY_BYTES:
+            raise UsageError(f"{path}: file too large ({size} bytes; at most "
+                             f"{MAX_SUMMARY_BYTES}): not a summary written by plan")
+        doc = json.loads(path.read_bytes())
+    except (OSError, ValueError, RecursionError) as exc:
         raise UsageError(f"{path}: not valid JSON: {exc}") from None
     if not isinstance(doc, dict):
         raise UsageError(f"{path}: expected a JSON object")
-    return current_summary(doc)
+    summary = current_summary(doc)
+    check_summary_fields(summary, path)
+    return summary
+
+
+def _text(value) -> str | None:
+    if not isinstance(value, str):
+        return f"expected a string, got {_json_type(value)}"
+    fault = name_fault(value)
+    return None if fault is None else fault.replace("a name", "the text", 1)
+
+
+def _non_negative(value) -> str | None:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return f"expected a number, got {_json_type(value)}"
+    if not math.isfinite(value) or value < 0:
+        return f"expected a finite number at least 0, got {value!r}"
+    return None
+
+
+def _finite(value) -> str | None:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return f"expected a number, got {_json_type(value)}"
+    return None if math.isfinite(value) else f"expected a finite number, got {value!r}"
+
+
+def _seed(value) -> str | None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        return f"expected a whole number at least 0, got {_json_type(value)}"
+    return None
+
+
+def _sha256(value) -> str | None:
+    if not isinstance(value, str) or len(value) != 64 or \
+            not all(c in "0123456789abcdef" for c in value):
+        return f"expected 64 hexadecimal digits, got {_json_type(value)}"
+    return None
+
+
+def _place(value) -> str | None:
+    if not isinstance(value, dict):
+        return f"expected an object {{time_s, body, obstacle}}, got {_json_type(value)}"
+    for key, check in (("time_s", _non_negative), ("body", _text), ("obstacle", _text)):
+        fault = check(value.get(key)) if key in value else "missing"
+        if fault is not None:
+            return f"{key}: {fault}"
+    return None
+
+
+def _json_type(value) -> str:
+    """A JSON value named for a message (a short excerpt of a string)."""
+    if value is None:
+        return "null"
+    if isinstance(value, str):
+        return f"the string {quoted(value, 40)}"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int | float):
+        return repr(value) if isinstance(value, float) or abs(value) < 10**30 else "a big integer"
+    return "an object" if isinstance(value, dict) else "a list"
+
+
+#: Every field of summary.json that ``view`` reads, with its check (each may be absent:
+#: an older plan's summary lacks some) and whether null is accepted.
+SUMMARY_FIELDS = {
+    "problem": (_text, False), "problem_path": (_text, False), "robot_urdf": (_text, True),
+    "problem_sha256": (_sha256, False), "planner": (_text, False), "retime": (_text, False),
+    "seed": (_seed, False), "duration_s": (_non_negative, False),
+    "ee_path_length_mm": (_non_negative, False), "min_clearance_m": (_finite, True),
+    "min_clearance_at": (_place, True),
+}
+
+
+def check_summary_fields(summary: dict, path: Path) -> None:
+    """Raise one line naming ``path`` and the field for a field of the wrong type or out of
+    range (:data:`SUMMARY_FIELDS`)."""
+    for key, (check, nullable) in SUMMARY_FIELDS.items():
+        if key not in summary or (nullable and summary[key] is None):
+            continue
+        fault = check(summary[key])
+        if fault is not None:
+            raise UsageError(f"{path}: {key}: {fault} (not a summary written by plan; re-run "
+                             "plan)")
 
 
 def _problem_path(args, directory: Path, summary: dict) -> Path:
@@ -194,4 +286,5 @@ def view_command(args) -> int:
     return 0
 
 
-__all__ = ["replay_of_directory", "view_command"]
+__all__ = ["MAX_SUMMARY_BYTES", "SUMMARY_FIELDS", "check_summary_fields", "replay_of_directory",
+           "view_command"]
