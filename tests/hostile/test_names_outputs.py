@@ -202,3 +202,17 @@ def test_view_refuses_deeply_nested_json_in_one_line(tmp_path):
     (plan / "summary.json").write_text("[" * 200_000 + "]" * 200_000)
     code, err = _cli(["view", str(plan)])
     assert code == 2 and len(err) == 1 and "summary.json: not valid JSON" in err[0], err
+
+
+def test_bench_refuses_a_planner_dir_with_a_control_character_in_a_name(tmp_path):
+    """Before any run (the newline once broke the database build after every run)."""
+    planners = tmp_path / "planners"
+    planners.mkdir()
+    (planners / "fast.yaml").write_text(yaml.safe_dump({"planner": "RRTConnect",
+                                                        "name": "fast\nline"}))
+    out = tmp_path / "bench"
+    code, err = _cli(["bench", str(PLANE2D), "--quick", "--planner-dir", str(planners),
+                      "--out", str(out)])
+    assert code == 2 and len(err) == 1, err
+    assert f"{planners / 'fast.yaml'}: name: " in err[0] and "(U+000A)" in err[0], err[0]
+    assert not out.exists()

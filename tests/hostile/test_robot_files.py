@@ -243,3 +243,13 @@ def test_a_collision_element_that_cannot_be_read_is_refused_not_dropped(tmp_path
     assert old in HAND
     path = _problem(tmp_path, HAND.replace(old, new, 1))
     _refused(*_cli(["check", str(path)]), "robot.urdf: ", "<collision> elements cannot be read")
+
+
+@pytest.mark.parametrize("case", ["a cycle above the TCP", "a chain of 10,000 fixed links"])
+def test_bench_refuses_a_malformed_robot_urdf_before_any_run(tmp_path, case):
+    text, expected = TREES[case]
+    (tmp_path / "arm.urdf").write_text(text)
+    out = tmp_path / "bench"
+    _refused(*_cli(["bench", str(ROADWAY), "--quick", "--robot-urdf", str(tmp_path / "arm.urdf"),
+                    "--out", str(out)]), "--robot-urdf: ", expected)
+    assert not out.exists()
