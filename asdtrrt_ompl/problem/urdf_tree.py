@@ -135,24 +135,24 @@ def link_tree(root: ET.Element) -> LinkTree:
             raise ProblemError(f"link {quoted(child)} has two parents (joints "
                                f"{quoted(parent_joint[child].get('name'))} and {quoted(name)})")
         parent_joint[child] = el
-    tree = LinkTree(root="", links=tuple(links), parent_joint=parent_joint,
-                    joints=dict(zip(names, joint_elements, strict=True)))
+    parent_link = {child: el.find("parent").get("link") for child, el in parent_joint.items()}
     depth: dict[str, int] = {}
     for link in links:
-        _depth(tree, link, depth)
+        _measure(link, parent_link, depth)
     roots = [n for n in links if n not in parent_joint]
     if len(roots) != 1:
         raise ProblemError(f"expected one root link, found {len(roots)}"
                            + (f" ({_listed(roots)})" if roots else ""))
-    return LinkTree(root=roots[0], links=tree.links, parent_joint=parent_joint,
-                    joints=tree.joints)
+    return LinkTree(root=roots[0], links=tuple(links), parent_joint=parent_joint,
+                    joints=dict(zip(names, joint_elements, strict=True)))
 
 
-def _depth(tree: LinkTree, link: str, depth: dict[str, int]) -> int:
-    """Joints from the root to ``link``, memoised in ``depth``; raises on a cycle or too
-    deep a tree.  Iterative: a hostile chain must not exhaust Python's stack either."""
+def _measure(link: str, parent_link: dict[str, str], depth: dict[str, int]) -> None:
+    """Record in ``depth`` the joints from the root to ``link`` and to each link between;
+    raise on a cycle or too deep a tree.  Iterative and memoised: every link is walked
+    once, and a hostile chain cannot exhaust Python's stack either."""
     path, on_path = [], set()
-    while link not in depth and link in tree.parent_joint:
+    while link not in depth and link in parent_link:
         if link in on_path:
             cycle = path[path.index(link):] + [link]
             shown = " -> ".join(quoted(n, 30) for n in reversed(cycle[-_LISTED - 1:]))
@@ -160,15 +160,13 @@ def _depth(tree: LinkTree, link: str, depth: dict[str, int]) -> int:
                                + (", ..." if len(cycle) > _LISTED + 1 else "") + ")")
         path.append(link)
         on_path.add(link)
-        link = tree.parent_of(link)
-    base = depth.get(link, 0)
+        link = parent_link[link]
+    base = depth.setdefault(link, 0)             # a root, or a link measured before
     for k, name in enumerate(reversed(path), start=1):
-        depth[name] = base + k
         if base + k > MAX_URDF_DEPTH:
             raise ProblemError(f"link {quoted(name)} is {base + k} joints below the root "
                                f"(at most {MAX_URDF_DEPTH})")
-    depth.setdefault(link, base)
-    return depth[path[0]] if path else base
+        depth[name] = base + k
 
 
 __all__ = ["MAX_ROBOT_XML_BYTES", "MAX_URDF_DEPTH", "MAX_URDF_LINKS", "LinkTree",
