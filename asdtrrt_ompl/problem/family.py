@@ -189,7 +189,7 @@ def load_family(path: str | Path) -> FamilySpec:
         One line naming the file, the field and what was wrong.
     """
     top, base_dir = read_yaml(path)
-    name = top.string("name")
+    name = top.name("name")
     if not name or "/" in name or name.strip() != name:
         raise top.error("name", f"expected a plain name (no '/', no surrounding spaces), got "
                                 f"{show(name)}")
