@@ -86,11 +86,12 @@ def test_a_resumed_campaigns_follow_up_continues_the_trials_and_their_seeds(tmp_
     def trials(items, *args, **kwargs):
         planned.extend(items)
         return pd.DataFrame([{"planner": c.display_name, "trial": k, "seed": s, "success": True,
-                              "operation_time": 10.0, "ee_path_mm": 900.0, "problem": path}
+                              "duration_s": 10.0, "ee_path_length_mm": 900.0, "problem": path}
                              for path, c, k, s in items])
 
     monkeypatch.setattr(sys.modules[run_whole_task.__module__], "run_trials", trials)
     seeds = [derive_seed(3, "whole task", k) for k in range(4)]
+    # the trials done before, in the columns an earlier version wrote
     pd.DataFrame({"planner": ["ASDTRRT"] * 2, "trial": [0, 1], "seed": seeds[:2],
                   "success": [True, True], "operation_time": [11.0, 12.0],
                   "ee_path_mm": [800.0, 1000.0]}).to_csv(tmp_path / "task_runs.csv", index=False)
@@ -105,5 +106,6 @@ def test_a_resumed_campaigns_follow_up_continues_the_trials_and_their_seeds(tmp_
     assert all(path == str(roadway_path.resolve()) for path, _, _, _ in planned)
     written = pd.read_csv(tmp_path / "task_runs.csv")
     assert list(written["trial"]) == [0, 1, 2, 3] and list(written["seed"]) == seeds
+    assert "operation_time" not in written and list(written["duration_s"]) == [11, 12, 10, 10]
     assert outputs.meta == {TRIALS_KEY: 4}
     assert "| ASDTRRT | 10.75 ± 0.96 | 900.0 ± 81.6 | 4/4 |" in text   # the old trials too
