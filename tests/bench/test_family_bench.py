@@ -30,8 +30,10 @@ def test_family_benchmark_smoke(tmp_path, roadway_path):
     family = tmp_path / "fam.yaml"
     family.write_text(yaml.safe_dump(data, sort_keys=False))
     out = tmp_path / "out"
+    # A limit far above the runs' own time (well under a second each): the assertions below
+    # must not depend on how busy the machine is.
     status = bench_main([str(family), "--quick", "--planners", "ASDTRRT,RRTConnect",
-                         "--time", "5", "--out", str(out), "--quiet"])
+                         "--time", "60", "--out", str(out), "--quiet"])
     assert status in (0, 1)  # 1: a run failed (listed in the report); the job itself worked
     runs = read_runs(out / "benchmark.db")
     assert set(runs["experiment"]) == {"roadway-family-01-transport",
