@@ -25,3 +25,15 @@ class CountedStop:
     def asked_after_stop(self) -> int:
         """Evaluations after the condition first answered true."""
         return max(0, self.calls - self.after - 1)
+
+
+def assert_stops_searching(ss, planner, after: int = 300) -> None:
+    """``planner`` on ``ss`` (a problem with no solution) searches until its termination
+    condition turns true, then stops at once: TIMEOUT, no exact path, real work done."""
+    ss.setPlanner(planner)
+    stop = CountedStop(after)
+    assert ss.solve(stop.ptc) == ob.PlannerStatus.TIMEOUT
+    assert not ss.haveExactSolutionPath()
+    assert stop.calls > stop.after and stop.asked_after_stop <= 2
+    assert planner.counters["iterations"] > 100
+

@@ -8,7 +8,7 @@ import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 import pytest
-from counted_stop import CountedStop
+from counted_stop import assert_stops_searching
 
 from asdtrrt_ompl import ASDTRRT
 from asdtrrt_ompl.errors import PlannerParamError
@@ -194,15 +194,8 @@ def walled_goal_problem():
 
 def test_ptc_honoured_on_impossible_problem():
     ss = walled_goal_problem()
-    planner = ASDTRRT(ss.getSpaceInformation(), seed=1)
-    ss.setPlanner(planner)
-    stop = CountedStop(after=300)
-    status = ss.solve(stop.ptc)
-    assert status == ob.PlannerStatus.TIMEOUT
-    assert not ss.haveSolutionPath()
-    # counted, not timed: it ran until the condition turned true, and stopped at once
-    assert stop.calls > stop.after and stop.asked_after_stop <= 2
-    assert planner.counters["iterations"] > 100
+    assert_stops_searching(ss, ASDTRRT(ss.getSpaceInformation(), seed=1))
+    assert not ss.haveSolutionPath()  # not even an approximate one
 
 
 def test_max_iterations_gives_timeout_not_fake():

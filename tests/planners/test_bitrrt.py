@@ -10,7 +10,7 @@ import ompl.geometric as og
 import ompl.tools as ot
 import ompl.util as ou
 import pytest
-from counted_stop import CountedStop
+from counted_stop import assert_stops_searching
 
 from asdtrrt_ompl.planners.bitrrt import PARAM_DEFAULTS, BiTRRT, MechanicalWorkObjective
 
@@ -126,15 +126,7 @@ def test_honours_ptc_on_unsolvable_problem():
     # The goal is sealed inside a box: no solution exists.
     seal = [((0.8, 0.2), (1.0, 0.22)), ((0.8, 0.38), (1.0, 0.4)), ((0.8, 0.2), (0.82, 0.4))]
     ss, _, _ = box_setup(2, boxes=seal)
-    planner = BiTRRT(ss.getSpaceInformation(), seed=1)
-    ss.setPlanner(planner)
-    stop = CountedStop(after=300)
-    status = ss.solve(stop.ptc)
-    assert status == ob.PlannerStatus.TIMEOUT
-    assert not ss.haveExactSolutionPath()
-    # counted, not timed: it ran until the condition turned true, and stopped at once
-    assert stop.calls > stop.after and stop.asked_after_stop <= 2
-    assert planner.counters["iterations"] > 100
+    assert_stops_searching(ss, BiTRRT(ss.getSpaceInformation(), seed=1))
 
 
 def test_same_seed_same_path_other_seed_other_path():

@@ -47,7 +47,9 @@ class CountingChecker(ob.StateValidityChecker):
         return (state[0] - 0.5) ** 2 + (state[1] - 0.5) ** 2 > 0.04
 
 
-def space_information(validator: bool):
+def unit_square(validator_type=None):
+    """The unit square's SpaceInformation, a :class:`CountingChecker`, and a motion validator
+    of ``validator_type`` if given (set up)."""
     space = ob.RealVectorStateSpace(2)
     space.setBounds(0.0, 1.0)
     si = ob.SpaceInformation(space)
@@ -55,12 +57,16 @@ def space_information(validator: bool):
     _ALIVE.append(checker)
     si.setStateValidityChecker(checker)
     mv = None
-    if validator:
-        mv = CheapCheckValidator(si)
+    if validator_type is not None:
+        mv = validator_type(si)
         _ALIVE.append(mv)
         si.setMotionValidator(mv)
     si.setup()
     return si, mv, checker
+
+
+def space_information(validator: bool):
+    return unit_square(CheapCheckValidator if validator else None)
 
 
 def test_lazy_checks_cheap_then_full_once_each():
@@ -166,13 +172,7 @@ class OldNamedValidator(CheapCheckValidator):
 
 
 def test_the_hooks_earlier_names_are_still_read():
-    space = ob.RealVectorStateSpace(2)
-    space.setBounds(0.0, 1.0)
-    si = ob.SpaceInformation(space)
-    mv = OldNamedValidator(si)
-    _ALIVE.append(mv)
-    si.setMotionValidator(mv)
-    si.setup()
+    si, mv, _ = unit_square(OldNamedValidator)
     checks = motion_checks(si, lazy=True)
     assert checks.kind == "whole-motion"
     assert checks(np.array([0.1, 0.1]), np.array([0.7, 0.1])) and mv.pre == 1
@@ -184,14 +184,7 @@ def test_the_hooks_earlier_names_are_still_read():
         def check_fine(self, a, b) -> bool:
             return b[1] <= 0.5
 
-    space_b = ob.RealVectorStateSpace(2)
-    space_b.setBounds(0.0, 1.0)
-    si_b = ob.SpaceInformation(space_b)
-    si_b.setStateValidityChecker(CountingChecker(si_b))
-    own = ExactSegmentTest(si_b)
-    _ALIVE.extend([own, si_b.getStateValidityChecker()])
-    si_b.setMotionValidator(own)
-    si_b.setup()
+    si_b, _, _ = unit_square(ExactSegmentTest)
     checks_b = motion_checks(si_b, lazy=True)
     assert checks_b.kind == "exact-segment"
     assert not checks_b.full(np.array([0.1, 0.9]), np.array([0.1, 0.8]))
