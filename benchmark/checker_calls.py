@@ -117,7 +117,7 @@ def _run(args, argv) -> int:
         "A count does not depend on the machine's load, unlike a time.", "",
         markdown_table(["world", *PLANNERS, "ASDTRRT / RRTConnect+simplify calls"], rows), ""])
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text)
+    out.write_text(text, encoding="utf-8")
     return 0
 
 

@@ -122,7 +122,7 @@ def _run(args, argv) -> int:
             lines.append(f"{100 * share:5.1f}% {nc:9d}  {_name(func)}")
         lines.append("")
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text("\n".join(lines))
+    out.write_text("\n".join(lines), encoding="utf-8")
     print("\n".join(lines))
     return 0
 

@@ -41,6 +41,7 @@ from asdtrrt_ompl.bench.status_line import StatusLine
 from asdtrrt_ompl.bench.supervisor import ShardResult, Watchdog, run_shard, shard_items
 from asdtrrt_ompl.bench.worker import quiet_ompl
 from asdtrrt_ompl.errors import CommandError, UsageError
+from asdtrrt_ompl.files import fit_name
 from asdtrrt_ompl.planners.configs import PlannerConfig
 
 #: Seconds to wait for a Dask scheduler before giving up.
@@ -108,7 +109,8 @@ class CampaignResult:
 
 
 def _slug(name: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "experiment"
+    """``name`` as a short part of a log file's name (a long one is cut, with a hash)."""
+    return fit_name(re.sub(r"[^A-Za-z0-9_.-]+", "_", name).strip("_") or "experiment")
 
 
 def plan_shards(c: Campaign) -> list[ShardTask]:
@@ -259,7 +261,7 @@ def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | Non
     for result, task in results:
         if c.scheduler and result.log_text:
             # Dask workers may not share our disk: write what they returned.
-            Path(task.log_path).write_text(result.log_text)
+            Path(task.log_path).write_text(result.log_text, encoding="utf-8")
     failures += [f for r, _ in results for f in r.failures]
     errors = [e for r, _ in results for e in r.errors]
     files = [Path(t.log_path) for t in tasks if Path(t.log_path).exists()]

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from asdtrrt_ompl.files import write_error
 from asdtrrt_ompl.names import current_name
 
 
@@ -30,6 +31,12 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
     The database is built in ``<db_path>.tmp-<pid>`` and renamed into place (both paths are
     passed to ``claim`` first, when given); the temporary file is removed however the build
     ends.
+
+    Raises
+    ------
+    asdtrrt_ompl.files.OutputWriteError
+        The database could not be written (``database or disk is full``); the database
+        there before is kept.
     """
     import ompl.tools as ot
 
@@ -51,6 +58,8 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
         merge_experiments(tmp)
         merge_planner_configs(tmp)
         os.replace(tmp, db_path)
+    except (OSError, sqlite3.Error) as exc:
+        raise write_error(db_path, exc) from None
     finally:
         for p in leftovers:
             p.unlink(missing_ok=True)

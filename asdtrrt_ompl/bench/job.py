@@ -181,13 +181,16 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
     if checked.left_out:
         say(f"resuming: {sum(len(items) for _, items in checked.left_out)} runs the earlier "
             f"stop left out, then {job.protocol.runs} new runs per planner")
+    failed = True
     try:
         result = _run_campaign(checked, command, stop, say)
         done = FinishedJob(req, job, outputs, checked.meta, stop.flag.is_set, say)
         experiments = checked.experiments
         shared = ", ".join(f"{k} {v}" for k, v in experiments[0].settings.items()) \
             if experiments else ""
-        return finish(done, checked.defaults, stop, result, command, follow_ups, shared)
+        status = finish(done, checked.defaults, stop, result, command, follow_ups, shared)
+        failed = False
+        return status
     except AsdtrrtError:
         if not _recorded_runs(outputs):
             # Bad input found late, before any run: leave nothing behind, so the corrected
@@ -195,8 +198,15 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
             outputs.rollback()
         raise
     finally:
+        # Complete only when the report was written: a job that failed on the way (a full
+        # disk while building the database, say) keeps its runs, listed as a stopped job's.
         if outputs.locked:
-            outputs.set_status("stopped" if stop.flag.is_set() else "complete")
+            try:
+                outputs.set_status("stopped" if failed or stop.flag.is_set() else "complete")
+            except OSError:
+                if not failed:
+                    raise
+                # the disk is full: the error being handled is what the user hears of
 
 
 def _run_campaign(checked: _Checked, command: str, stop, say: Callable[[str], None]):

@@ -26,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from asdtrrt_ompl.bench.summary import is_pipeline, repeats
+from asdtrrt_ompl.files import fit_name
 from asdtrrt_ompl.names import current_name
 from asdtrrt_ompl.outputs.plots import agg_pyplot, save_claimed
 
@@ -121,7 +122,8 @@ def success_mask(runs: pd.DataFrame) -> pd.Series:
 
 
 def _slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", str(text)).strip("_") or "x"
+    """``text`` as a short part of a file name (a long experiment name is cut, with a hash)."""
+    return fit_name(re.sub(r"[^A-Za-z0-9_.-]+", "_", str(text)).strip("_") or "x")
 
 
 def _box(ax, groups: dict[str, np.ndarray], ylabel: str, title: str,

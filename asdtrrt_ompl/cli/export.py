@@ -26,11 +26,10 @@ from __future__ import annotations
 import os
 import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 from asdtrrt_ompl.errors import CommandError, UsageError
-from asdtrrt_ompl.files import make_public_dir
+from asdtrrt_ompl.files import OutputWriteError, reason, temporary_dir, too_long_part, write_error
 
 FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml", "pipe.urdf",
          "joint_limits.yaml", "joint_limits_pipe_attached.yaml", "scene.json", "scene.scene",
@@ -38,21 +37,60 @@ FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml", "p
 
 
 def refuse_existing(out: Path, files, command: str) -> None:
-    """Stop before any work (:class:`UsageError`) if ``--out`` is not a directory or
-    already holds one of ``files``, naming it."""
+    """Stop before any work (:class:`UsageError`) if ``--out`` cannot take ``files``: a
+    name in it longer than the file system takes, a symlink to nothing, not a directory,
+    a place that cannot be written (a read-only file system), or one of ``files`` already
+    there (named)."""
+    from asdtrrt_ompl.outputs.safe_dir import unwritable_reason
+
+    long = too_long_part(out)
+    if long is not None:
+        raise UsageError(f"--out {str(out)[:80]}: a name longer than the file system takes "
+                         f"({len(os.fsencode(long))} bytes: {long[:40]}...)")
+    if out.is_symlink() and not out.exists():
+        raise UsageError(f"--out {out}: a symlink to nothing ({os.readlink(out)}); give a "
+                         "directory")
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out}: not a directory")
-    clash = next((out / n for n in files if (out / n).exists()), None)
+    clash = next((out / n for n in files if (out / n).exists() or (out / n).is_symlink()),
+                 None)
     if clash is not None:
         raise UsageError(f"{clash} exists: {command} never overwrites a file "
                          "(choose a new --out directory)")
+    place = out
+    while not place.exists() and place != place.parent:
+        place = place.parent
+    if not place.is_dir():
+        raise UsageError(f"--out {out}: cannot be created: {place} is not a directory")
+    why = unwritable_reason(place)
+    if why:
+        raise UsageError(f"--out {out}: " + ("not writable" if place == out else
+                                             f"cannot be created in {place}") + f" ({why})")
 
 
 def staging_dir(out: Path, command: str) -> Path:
-    """A new hidden directory beside ``out`` (its parent created) for the files that
-    :func:`publish_dir` moves into ``out`` at the end."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    return make_public_dir(tempfile.mkdtemp(prefix=f".{out.name}.{command}-", dir=out.parent))
+    """A new hidden directory (a short fresh name, whatever ``out``'s) for the files that
+    :func:`publish_dir` moves into ``out`` at the end: inside ``out`` when it exists (so
+    only ``out`` need be writable), else beside it (its parents created).  ``command`` is
+    the caller's name (kept for callers; the name no longer carries it)."""
+    try:
+        if out.is_dir():
+            return temporary_dir(out)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        return temporary_dir(out.parent)
+    except OSError as exc:
+        raise write_error(out, exc) from None
+
+
+def published(out: Path, tmp: Path, exc: OSError | OutputWriteError) -> OutputWriteError:
+    """``exc``, raised while writing a file in the staging directory ``tmp``, as the one
+    line naming the file of ``out`` it was for."""
+    where = exc.path if isinstance(exc, OutputWriteError) else \
+        Path(exc.filename) if exc.filename else None
+    name = where.name if where is not None and where.is_relative_to(tmp) and where != tmp \
+        else ""
+    why = exc.reason if isinstance(exc, OutputWriteError) else reason(exc)
+    return OutputWriteError(out / name if name else out, why)
 
 
 def publish_new(src: Path, dst: Path) -> None:
@@ -85,7 +123,7 @@ def publish_dir(tmp: Path, out: Path) -> list[Path]:
     ``out`` (before moving any).
     """
     names = sorted(p.name for p in tmp.iterdir())
-    if not out.exists():
+    if not out.exists() and not out.is_symlink():
         try:
             tmp.rename(out)
             return [out / n for n in names]
@@ -136,9 +174,9 @@ def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stde
             export_srdf(robot, tmp / "robot.srdf", states)
         else:
             # A URDF arm is exported as given (its SRDF too, if it has one).
-            write_atomic(tmp / "robot.urdf", arm.urdf.read_text())
+            write_atomic(tmp / "robot.urdf", arm.urdf.read_bytes())
             if arm.srdf is not None:
-                write_atomic(tmp / "robot.srdf", arm.srdf.read_text())
+                write_atomic(tmp / "robot.srdf", arm.srdf.read_bytes())
             else:
                 warn(f"export: {arm.urdf.name} has no SRDF beside it; robot.srdf not written")
         write_atomic(tmp / "kinematics.yaml", kinematics_yaml(robot))
@@ -149,6 +187,8 @@ def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stde
                             load_mass=problem.pipe.mass)
         export_scene(scene, tmp, attach=attach_entry(robot))
         return publish_dir(tmp, out)
+    except (OSError, OutputWriteError) as exc:  # a full disk, say: one line naming the file
+        raise published(out, tmp, exc) from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -165,5 +205,5 @@ def export_command(args) -> int:
     return 0
 
 
-__all__ = ["FILES", "export_command", "publish_dir", "publish_new", "refuse_existing",
-           "staging_dir", "write_export"]
+__all__ = ["FILES", "export_command", "publish_dir", "publish_new", "published",
+           "refuse_existing", "staging_dir", "write_export"]

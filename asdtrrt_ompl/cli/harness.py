@@ -3,7 +3,11 @@
 Every command and script ends the same way:
 
 * bad input is one line on stderr, ``PROG: error: TEXT`` (the first line of the error), with
-  exit status 2; any other error of the package exits 1 (:func:`error_status`);
+  exit status 2; any other error of the package exits 1 (:func:`error_status`), and so does
+  an output that could not be written (a full disk, a read-only place: one line naming the
+  file, :func:`write_failed`);
+* stdout and stderr never fail on a character the locale cannot encode (it is escaped,
+  :func:`tolerant_streams`);
 * a script whose campaign stops on Ctrl-C or SIGTERM after the runs in progress exits
   128 + N (:func:`run_stoppable`, with :class:`asdtrrt_ompl.bench.StopSignal`);
 * it leaves through :func:`leave`: flush, then ``os._exit``, because nanobind reports
@@ -20,6 +24,7 @@ from collections.abc import Callable
 from typing import NoReturn
 
 from asdtrrt_ompl.errors import AsdtrrtError, PlannerError, ProblemError, UsageError
+from asdtrrt_ompl.files import OutputWriteError, reason
 
 #: Errors that mean bad input (a problem or planner file, a planner name, the command line):
 #: exit status 2.  Every other error of the package (a failed segment, a command that could
@@ -41,7 +46,30 @@ def error_status(exc: AsdtrrtError, prog: str | None, bad_input: tuple = BAD_INP
     message if ``whole``, else its first line); 2 if it is ``bad_input``, else 1."""
     text = str(exc) if whole else one_line(exc)
     print(f"{prog}: error: {text}" if prog else f"error: {text}", file=sys.stderr)
+    if isinstance(exc, OutputWriteError):  # the job failed; the input was fine
+        return 1
     return 2 if isinstance(exc, bad_input) else 1
+
+
+def write_failed(exc: OSError, prog: str | None) -> int:
+    """Print an ``OSError`` no writer turned into an :class:`OutputWriteError` as one line
+    naming its file (``PROG: error: FILE: No space left on device``); exit status 1."""
+    where = exc.filename if exc.filename is not None else type(exc).__name__
+    text = f"{where}: {reason(exc)}"
+    print(f"{prog}: error: {text}" if prog else f"error: {text}", file=sys.stderr)
+    return 1
+
+
+def tolerant_streams() -> None:
+    """Make stdout and stderr escape what their encoding cannot show (``LC_ALL=C``: a
+    ``\u2264`` in place of the character) instead of raising ``UnicodeEncodeError``."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):
+                pass  # a stream that cannot be reconfigured (closed, or not a text file)
 
 
 def guarded(body: Callable[[], int], prog: str, bad_input: tuple = BAD_INPUT) -> int:
@@ -51,6 +79,8 @@ def guarded(body: Callable[[], int], prog: str, bad_input: tuple = BAD_INPUT) ->
         return body()
     except AsdtrrtError as exc:
         return error_status(exc, prog, bad_input)
+    except OSError as exc:
+        return write_failed(exc, prog)
 
 
 def run_stoppable(body: Callable, prog: str, bad_input: tuple = BAD_INPUT, *,
@@ -71,6 +101,8 @@ def run_stoppable(body: Callable, prog: str, bad_input: tuple = BAD_INPUT, *,
         return stop.exit_status()
     except AsdtrrtError as exc:
         return error_status(exc, prog, bad_input)
+    except OSError as exc:
+        return write_failed(exc, prog)
 
 
 def leave(status: int) -> NoReturn:
@@ -83,7 +115,9 @@ def leave(status: int) -> NoReturn:
 def leave_after(main: Callable[..., int | None], *args, **kwargs) -> NoReturn:
     """Run ``main(*args, **kwargs)`` and :func:`leave` with its status on every path: its
     own (0 for None), argparse's (0 for ``--help``, 2 for a bad command line), 130 for a
-    Ctrl-C before any handler was in place, 1 with the traceback for a bug."""
+    Ctrl-C before any handler was in place, 1 with the traceback for a bug.  The streams
+    are made :func:`tolerant_streams` first."""
+    tolerant_streams()
     try:
         code = main(*args, **kwargs)
     except SystemExit as exc:
@@ -97,4 +131,4 @@ def leave_after(main: Callable[..., int | None], *args, **kwargs) -> NoReturn:
 
 
 __all__ = ["BAD_INPUT", "EVERY_ERROR", "error_status", "guarded", "leave", "leave_after",
-           "one_line", "run_stoppable"]
+           "one_line", "run_stoppable", "tolerant_streams", "write_failed"]

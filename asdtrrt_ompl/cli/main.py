@@ -1,7 +1,8 @@
 """Command line: ``python -m asdtrrt_ompl {check,workspace,export,plan,view,family,bench} ...``.
 
 Also installed as the console script ``asdtrrt``.  Bad input ends in one line on stderr
-naming the file and the field, with exit status 2; a failed check or plan exits 1; Ctrl-C
+naming the file and the field, with exit status 2; a failed check or plan exits 1, and so
+does an output that cannot be written (a full disk: one line naming the file); Ctrl-C
 or SIGTERM one line too, after the command's cleanup, with exit status 130 or 143
 (:mod:`asdtrrt_ompl.cli.signals`).  The scripts of ``benchmark/`` end the same way, through
 the same harness (:mod:`asdtrrt_ompl.cli.harness`).
@@ -18,7 +19,7 @@ from asdtrrt_ompl.cli.bench import bench_command
 from asdtrrt_ompl.cli.check import check_command
 from asdtrrt_ompl.cli.export import export_command
 from asdtrrt_ompl.cli.family import family_command
-from asdtrrt_ompl.cli.harness import BAD_INPUT, error_status, leave_after
+from asdtrrt_ompl.cli.harness import BAD_INPUT, error_status, leave_after, write_failed
 from asdtrrt_ompl.cli.plan import plan_command
 from asdtrrt_ompl.cli.signals import Stopped, stop_on_signals
 from asdtrrt_ompl.cli.view import view_command
@@ -177,6 +178,8 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except AsdtrrtError as exc:
         return error_status(exc, None, BAD_INPUT, whole=True)
+    except OSError as exc:  # an output no writer turned into one line (a full disk, ...)
+        return write_failed(exc, None)
 
 
 def entry_point() -> None:

@@ -1,8 +1,9 @@
 """The ``workspace`` command: the paper's Monte Carlo workspace (Fig 5) as a picture and CSV.
 
-``workspace.png`` and ``workspace.csv`` are written into a temporary directory beside
-``--out`` and moved into it at the end; a file of that name already in ``--out`` is never
-replaced (the command stops before sampling, naming it).
+``workspace.png`` and ``workspace.csv`` are written into a temporary directory (inside
+``--out`` if it exists, else beside it) and moved into it at the end; a file of that name
+already in ``--out`` is never replaced, and an ``--out`` that cannot be written is refused
+(the command stops before sampling, naming it).
 """
 
 from __future__ import annotations
@@ -17,8 +18,9 @@ def workspace_command(args) -> int:
     """Sample the reachable TCP positions, free and pipe-level, and write them."""
     import numpy as np
 
-    from asdtrrt_ompl.cli.export import publish_dir, refuse_existing, staging_dir
+    from asdtrrt_ompl.cli.export import publish_dir, published, refuse_existing, staging_dir
     from asdtrrt_ompl.collision.world import build_robot
+    from asdtrrt_ompl.files import OutputWriteError
     from asdtrrt_ompl.model.workspace import pipe_axis_segment, sample_workspace
     from asdtrrt_ompl.outputs.workspace_plot import plot_workspace, write_workspace_csv
     from asdtrrt_ompl.problem.roadway import load_problem
@@ -39,6 +41,8 @@ def workspace_command(args) -> int:
                        title=f"{problem.name}: Monte Carlo workspace, {args.samples} samples "
                              f"each (seed {args.seed})")
         publish_dir(tmp, out)
+    except (OSError, OutputWriteError) as exc:  # a full disk, say: one line naming the file
+        raise published(out, tmp, exc) from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print(f"wrote {out / 'workspace.png'} and {out / 'workspace.csv'} "

@@ -13,6 +13,8 @@ import os
 import socket
 from pathlib import Path
 
+from asdtrrt_ompl.files import write_error
+
 #: The lock file of a directory being written (JSON: host and pid of the writer).
 LOCK = ".asdtrrt-lock"
 
@@ -37,7 +39,7 @@ def alive(writer: object) -> int | None:
 def holder(directory: Path) -> int | None:
     """The pid of the live process (not this one) holding ``directory``'s lock, or None."""
     try:
-        writer = json.loads((Path(directory) / LOCK).read_text())
+        writer = json.loads((Path(directory) / LOCK).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
     return alive(writer)
@@ -49,32 +51,54 @@ def acquire(directory: Path) -> int | None:
 
     The record is written to a file of this process first and then hard-linked to
     :data:`LOCK`: the link fails if the lock exists, so a lock is never seen half-written.
+
+    Raises
+    ------
+    asdtrrt_ompl.files.OutputWriteError
+        The record could not be written (a full disk); nothing is left behind.
     """
     path = Path(directory) / LOCK
     mine = Path(directory) / f"{LOCK}.{os.getpid()}"
-    mine.write_text(json.dumps({"host": socket.gethostname(), "pid": os.getpid()}) + "\n")
     try:
-        for _ in range(3):
-            try:
-                os.link(mine, path)
-                return None
-            except FileExistsError:
-                pid = holder(directory)
-                if pid is not None:
-                    return pid
-                try:
-                    writer = json.loads(path.read_text())
-                except (OSError, ValueError):
-                    writer = None
-                if isinstance(writer, dict) and writer.get("pid") == os.getpid() and \
-                        writer.get("host") == socket.gethostname():
-                    return None  # ours already
-                # Left by a process that is gone: take it over.
-                path.unlink(missing_ok=True)
-        # Others keep taking and dropping it: whoever holds it now wins.
-        return holder(directory) or -1
+        _write_new(mine, json.dumps({"host": socket.gethostname(), "pid": os.getpid()}) + "\n")
+        return _link(mine, path, directory)
+    except OSError as exc:
+        raise write_error(path, exc) from None
     finally:
         mine.unlink(missing_ok=True)
+
+
+def _write_new(path: Path, text: str) -> None:
+    """Write ``text`` into a new file ``path``; a file there (a planted symlink, a leftover
+    of a process whose pid this one reuses) is removed first, never written through."""
+    path.unlink(missing_ok=True)
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0),
+                 0o666)
+    with os.fdopen(fd, "w", encoding="utf-8") as fh:
+        fh.write(text)
+
+
+def _link(mine: Path, path: Path, directory: Path) -> int | None:
+    """Link ``mine`` to the lock ``path`` (:func:`acquire`)."""
+    for _ in range(3):
+        try:
+            os.link(mine, path)
+            return None
+        except FileExistsError:
+            pid = holder(directory)
+            if pid is not None:
+                return pid
+            try:
+                writer = json.loads(path.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                writer = None
+            if isinstance(writer, dict) and writer.get("pid") == os.getpid() and \
+                    writer.get("host") == socket.gethostname():
+                return None  # ours already
+            # Left by a process that is gone: take it over.
+            path.unlink(missing_ok=True)
+    # Others keep taking and dropping it: whoever holds it now wins.
+    return holder(directory) or -1
 
 
 __all__ = ["LOCK", "acquire", "alive", "holder"]

@@ -10,13 +10,16 @@ protocol, say) and the run's status (``running`` with the writing process, ``com
 from __future__ import annotations
 
 import json
-import os
 import time
 from pathlib import Path, PurePosixPath
 
+from asdtrrt_ompl.files import write_atomic
+
 #: The manifest's file name, in every directory a tool of this package writes.
 MANIFEST = ".asdtrrt-manifest.json"
-#: The manifest being rewritten (replaces :data:`MANIFEST` atomically).
+#: The temporary manifest of earlier versions (they rewrote the manifest through this fixed
+#: name; it is now a fresh ``mkstemp`` name, :func:`~asdtrrt_ompl.files.write_atomic`): a
+#: leftover is still ours to delete, never a file to write through.
 MANIFEST_TMP = MANIFEST + ".tmp"
 _FORMAT = 1
 
@@ -33,7 +36,7 @@ def read_manifest(directory: str | Path) -> dict | None:
     """The manifest of ``directory``, or None (no manifest, or not one of ours)."""
     path = Path(directory) / MANIFEST
     try:
-        data = json.loads(path.read_text())
+        data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
     if not isinstance(data, dict) or data.get("format") != _FORMAT:
@@ -63,10 +66,15 @@ def new_manifest(tool: str, base: dict | None, meta: dict | None) -> dict:
 
 def write_manifest(directory: Path, data: dict) -> None:
     """Write ``data`` as ``directory``'s manifest, atomically (a reader sees the old one or
-    the new one)."""
-    tmp = directory / MANIFEST_TMP
-    tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
-    os.replace(tmp, directory / MANIFEST)
+    the new one), through a fresh temporary file (a symlink planted beside it is never
+    followed).
+
+    Raises
+    ------
+    asdtrrt_ompl.files.OutputWriteError
+        The manifest could not be written (a full disk, say); the old one stays.
+    """
+    write_atomic(directory / MANIFEST, json.dumps(data, indent=1, sort_keys=True) + "\n")
 
 
 def add_file(data: dict, rel: str) -> None:
@@ -95,7 +103,7 @@ def remove_listed(directory: Path) -> None:
     for rel in sorted(data["dirs"], key=lambda r: -r.count("/")):
         sub = directory / rel
         for name in (MANIFEST, MANIFEST_TMP):
-            if (sub / name).is_file():
+            if (sub / name).is_file() or (sub / name).is_symlink():
                 (sub / name).unlink()
         try:
             sub.rmdir()

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.files import TMP_PREFIX, OutputWriteError, too_long_part, write_atomic
 from asdtrrt_ompl.outputs.dir_lock import LOCK, acquire, alive, holder
 from asdtrrt_ompl.outputs.manifest import (
     MANIFEST,
@@ -67,7 +68,7 @@ class Layout:
     exclusive: bool = False
 
 
-def _probe(directory: Path) -> str | None:
+def unwritable_reason(directory: Path) -> str | None:
     """Why no file can be created in ``directory`` (None if one can)."""
     name = directory / f".asdtrrt-probe-{os.getpid()}-{threading.get_ident()}"
     try:
@@ -83,6 +84,7 @@ def _bookkeeping(path: Path) -> bool:
     """The manifest, the lock and staging directories: ours by their names."""
     name = path.name
     return (name in (MANIFEST, MANIFEST_TMP, LOCK) or name.startswith(LOCK + ".")
+            or name.startswith(TMP_PREFIX)
             or any(part.startswith(STAGING_PREFIX) for part in path.parent.parts))
 
 
@@ -138,8 +140,12 @@ class OutputDir:
             ``root`` is a file (or below one), cannot be written, is not empty (mode
             ``new``), holds no campaign of this tool (``resume``), holds a file this tool did
             not write where an output goes (``force``, ``resume``), or another live process
-            is writing into it.
+            is writing into it, or a name in it is longer than the file system takes.
         """
+        long = too_long_part(self.root)
+        if long is not None:
+            raise self._error(f"a name longer than the file system takes "
+                              f"({len(os.fsencode(long))} bytes: {long[:40]}...)")
         if self.root.exists() or self.root.is_symlink():
             self._check_existing()
         else:
@@ -152,7 +158,7 @@ class OutputDir:
         if not root.is_dir():
             raise self._error("not a directory")
         self._refuse_live_writer(holder(root))
-        why = _probe(root)
+        why = unwritable_reason(root)
         if why:
             raise self._error(f"not writable ({why})")
         self.previous = read_manifest(root)
@@ -169,7 +175,7 @@ class OutputDir:
             parent = parent.parent
         if not parent.is_dir():
             raise self._error(f"cannot be created: {parent} is not a directory")
-        why = _probe(parent)
+        why = unwritable_reason(parent)
         if why:
             raise self._error(f"cannot be created in {parent} ({why})")
         if self.mode == "resume":
@@ -243,6 +249,9 @@ class OutputDir:
         ------
         UsageError
             Another live process holds the lock.
+        OutputWriteError
+            The directory or the lock could not be written (a full disk); a directory made
+            here is removed again.
         """
         if not self.checked:
             self.check()
@@ -251,7 +260,14 @@ class OutputDir:
             self.created = True
         except FileExistsError:
             self.created = False
-        self._refuse_live_writer(acquire(self.root))
+        except OSError as exc:
+            raise OutputWriteError(self.root, exc.strerror or type(exc).__name__) from None
+        try:
+            self._refuse_live_writer(acquire(self.root))
+        except BaseException:
+            if self.created:
+                _remove_if_empty(self.root)
+            raise
         self.locked = True
         return self
 
@@ -271,7 +287,12 @@ class OutputDir:
             self._read.clear()
         base = self.previous if self.mode == "resume" else None
         self._manifest = new_manifest(self.tool, base, meta)
-        self.set_status("running")
+        try:
+            self.set_status("running")
+        except OutputWriteError:
+            self._manifest = None  # nothing of this run is on disk: undo the lock too
+            self.unlock()
+            raise
         return self
 
     # -- while writing --------------------------------------------------------------------
@@ -321,12 +342,9 @@ class OutputDir:
         return [self.claim(r) for r in rels]
 
     def write_text(self, rel: str | Path, text: str) -> Path:
-        """Write a small text file (claimed first) aside, then rename it into place."""
-        path = self.claim(rel)
-        tmp = self.claim(f"{self.relative(rel)}.tmp")
-        tmp.write_text(text)
-        os.replace(tmp, path)
-        return path
+        """Write a small text file (claimed first; UTF-8) aside, under a fresh temporary
+        name, then rename it into place (:func:`~asdtrrt_ompl.files.write_atomic`)."""
+        return write_atomic(self.claim(rel), text)
 
     def set_meta(self, **values) -> None:
         with self._lock:
@@ -349,13 +367,17 @@ class OutputDir:
     def set_status(self, status: str) -> None:
         """``running`` (with this process as the writer), or the end of the run:
         ``complete`` or ``stopped`` (the lock is given up)."""
-        with self._lock:
-            self._manifest["status"] = status
-            self._manifest["writer"] = ({"host": socket.gethostname(), "pid": os.getpid()}
-                                        if status == "running" else None)
-            self._write_manifest()
-        if status != "running":
-            self.unlock()
+        try:
+            with self._lock:
+                self._manifest["status"] = status
+                self._manifest["writer"] = ({"host": socket.gethostname(), "pid": os.getpid()}
+                                            if status == "running" else None)
+                self._write_manifest()
+        finally:
+            # A manifest that cannot be written (a full disk) still gives the lock up: it
+            # says "running" for a process that is gone, which the next run takes over.
+            if status != "running":
+                self.unlock()
 
     def unlock(self) -> None:
         """Give the lock up; a directory :meth:`lock` created and nothing was written into
@@ -376,7 +398,10 @@ class OutputDir:
         this run created goes again, an existing one gets its earlier manifest back); else
         keep what was written, listed as a stopped run's.  The lock is given up."""
         if self._manifest is not None and self._manifest["files"] != self._earlier_files():
-            self.set_status("stopped")
+            try:
+                self.set_status("stopped")
+            except OutputWriteError:
+                pass  # a full disk: the error being handled is what the user hears of
             return
         if self._manifest is not None and self.created:
             for name in (MANIFEST, MANIFEST_TMP, LOCK):
@@ -429,4 +454,4 @@ def _remove_if_empty(directory: Path) -> None:
 
 
 __all__ = ["LOCK", "MANIFEST", "STAGING_PREFIX", "Layout", "OutputDir", "read_manifest",
-           "scratch_dir"]
+           "scratch_dir", "unwritable_reason"]

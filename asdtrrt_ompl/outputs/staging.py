@@ -16,15 +16,20 @@ import shutil
 from collections.abc import Callable
 from pathlib import Path
 
+from asdtrrt_ompl.files import TMP_PREFIX, write_error
+
 #: Directories our tools write into before moving the files into place (a killed run may
 #: leave one; what is in it is ours).
 STAGING_PREFIX = ".asdtrrt-staging-"
 
 
 def remove_stale_staging(root: Path) -> None:
-    """Delete the staging directories (ours by name) that a killed run left in ``root``."""
+    """Delete the staging directories and temporary files (ours by name) that a killed run
+    left in ``root``."""
     for p in root.iterdir():
-        if p.name.startswith(STAGING_PREFIX) and p.is_dir() and not p.is_symlink():
+        if p.name.startswith(TMP_PREFIX) and (p.is_symlink() or p.is_file()):
+            p.unlink()  # a temporary file a killed write left (a link is removed, not followed)
+        elif p.name.startswith(STAGING_PREFIX) and p.is_dir() and not p.is_symlink():
             shutil.rmtree(p, ignore_errors=True)
 
 
@@ -37,18 +42,28 @@ def write_staged(outputs, write: Callable[[Path], object]) -> None:
     staging = outputs.root / f"{STAGING_PREFIX}{os.getpid()}"
     try:
         outputs.open()
-        staging.mkdir()
+        try:
+            staging.mkdir()
+        except OSError as exc:
+            raise write_error(staging, exc) from None
         write(staging)
         mask = os.umask(0)
         os.umask(mask)
         for made in sorted(p for p in staging.rglob("*") if p.is_file()):
             os.chmod(made, 0o666 & ~mask)
-            os.replace(made, outputs.claim(made.relative_to(staging)))
+            target = outputs.claim(made.relative_to(staging))
+            try:
+                os.replace(made, target)
+            except OSError as exc:
+                raise write_error(target, exc) from None
         shutil.rmtree(staging, ignore_errors=True)  # this run's own, now empty, directory
         outputs.set_status("complete")
     except BaseException:  # a signal too: the staging directory never stays
         shutil.rmtree(staging, ignore_errors=True)
-        outputs.discard()
+        try:
+            outputs.discard()
+        except OSError:
+            pass  # a full disk: the error being handled is what the user hears of
         raise
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from asdtrrt_ompl.files import make_public_file
+from asdtrrt_ompl.files import TMP_PREFIX, make_public_file
 
 
 def csv_columns(dof: int = 6) -> list[str]:
@@ -51,7 +51,7 @@ def atomic_target(path: Path, suffix: str) -> Path:
     It has a plain ``open``'s mode (``0o666`` less the umask), not ``mkstemp``'s ``0o600``.
     """
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=TMP_PREFIX, suffix=suffix, dir=path.parent)
     os.close(fd)
     return make_public_file(tmp)
 
@@ -118,7 +118,7 @@ def read_trajectory_csv(path) -> TrajectoryTable:
         If the header is not exactly the expected column list.
     """
     path = Path(path)
-    with path.open() as f:
+    with path.open(encoding="utf-8") as f:
         header = f.readline().strip().split(",")
     dof = (len(header) - 5) // 3
     if dof < 1 or header != csv_columns(dof):

@@ -40,7 +40,7 @@ def write_workspace_csv(path: str | Path, points_free: np.ndarray | None,
 
 
 def _write_rows(path: Path, points_free, points_pipe) -> None:
-    with open(path, "w", newline="") as fh:
+    with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(["set", "x", "y", "z"])
         for label, pts in (("free", points_free), ("pipe", points_pipe)):

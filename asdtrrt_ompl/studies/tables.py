@@ -27,13 +27,13 @@ def write_tables(out: Path, rows: Sequence[dict], command: str, note: str,
     empty_header : str
         The CSV's one column when there is no row.
     """
-    with open(out / "table.csv", "w", newline="") as f:
+    with open(out / "table.csv", "w", newline="", encoding="utf-8") as f:
         f.write(f"# command: {command}\n")
         w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else [empty_header])
         w.writeheader()
         w.writerows(rows)
     lines = [f"Command: `{command}`", "", note, *markdown]
-    (out / "table.md").write_text("\n".join(lines) + "\n")
+    (out / "table.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
 def column_numbers(frame, column: str):

@@ -224,7 +224,7 @@ def read_written(index: str | Path, clearance: float | None = None
     """
     index = Path(index)
     try:
-        record = json.loads(index.read_text())
+        record = json.loads(index.read_text(encoding="utf-8"))
         names = [(s["name"], s["file"]) for s in record["scenes"]]
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise ProblemError(f"{index}: not a family index: {exc}") from None

@@ -49,7 +49,7 @@ def report_again(campaign: Path, out: Path) -> str:
         if not path.is_file():
             raise UsageError(f"{path}: file not found")
     outputs = OutputDir(out, "family_report.py", Layout(exclusive=True), "new").check()
-    report = report_markdown(read_runs(db), json.loads(index.read_text()),
+    report = report_markdown(read_runs(db), json.loads(index.read_text(encoding="utf-8")),
                              "Made again from the campaign's database.")
     outputs.open()
     text = write_family_report(outputs, report, section="family.md")
@@ -92,7 +92,7 @@ class FamilyReport(FollowUp):
 
         out = done.outputs
         runs = read_runs(out.root / "benchmark.db")
-        index = json.loads((out.root / SCENES / INDEX).read_text())
+        index = json.loads((out.root / SCENES / INDEX).read_text(encoding="utf-8"))
         from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
 
         p = done.job.protocol

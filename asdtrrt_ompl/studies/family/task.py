@@ -119,7 +119,7 @@ def family_whole_task(root: Path, configs, trials: int, seed: int, time_limit: f
     trial finished."""
     from asdtrrt_ompl.task.family import INDEX
 
-    index = json.loads((root / SCENES / INDEX).read_text())
+    index = json.loads((root / SCENES / INDEX).read_text(encoding="utf-8"))
     scene_paths = [(s["name"], str((root / SCENES / s["file"]).resolve()))
                    for s in index["scenes"]]
     planners = task_planners(configs)

@@ -174,7 +174,7 @@ def write_targets(out: Path, verdicts: list[Verdict], command: str) -> list[str]
              "pipelines, raw paths with raw paths).", "",
              "| Target | Measured | Result |", "|---|---|---|"]
     lines += [f"| {v.text} | {v.measured} | {v.status} |" for v in verdicts]
-    (out / "targets.md").write_text("\n".join(lines) + "\n")
+    (out / "targets.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     return [v.line for v in verdicts]
 
 
