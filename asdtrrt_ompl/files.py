@@ -57,8 +57,9 @@ def write_error(path: str | Path, exc: BaseException) -> OutputWriteError:
 def name_max(directory: str | Path) -> int:
     """The longest file name [bytes] the file system of ``directory`` (or of its nearest
     existing ancestor) takes."""
-    directory = Path(directory)
-    while not directory.exists() and directory != directory.parent:
+    directory = Path(os.path.abspath(directory))
+    # os.path.exists, not Path.exists: a name too long is "not there", never an error.
+    while not os.path.exists(directory) and directory != directory.parent:
         directory = directory.parent
     try:
         return int(os.pathconf(directory, "PC_NAME_MAX"))
@@ -87,6 +88,18 @@ def fit_name(text: str, limit: int = 100) -> str:
     digest = hashlib.sha256(raw).hexdigest()[:8]
     head = raw[:limit - 9].decode("utf-8", errors="ignore")
     return f"{head}-{digest}"
+
+
+def path_excerpt(path: str | Path, limit: int = 100) -> str:
+    """``path`` for a message: whole when short, else its start and end around ``...``."""
+    text = str(path)
+    return text if len(text) <= limit else f"{text[:limit - 30]}...{text[-27:]}"
+
+
+def too_long_message(path: str | Path, part: str, flag: str = "--out") -> str:
+    """The one line refusing ``path`` because of its component ``part`` (bounded)."""
+    return (f"{flag} {path_excerpt(path)}: a name longer than the file system takes "
+            f"({len(os.fsencode(part))} bytes: {part[:40]}...)")
 
 
 def _umask() -> int:
@@ -150,5 +163,5 @@ def write_atomic(path: str | Path, data: bytes | str) -> Path:
 
 
 __all__ = ["NAME_MAX", "TMP_PREFIX", "OutputWriteError", "fit_name", "make_public_dir",
-           "make_public_file", "name_max", "reason", "temporary_dir", "too_long_part",
-           "write_atomic", "write_error"]
+           "make_public_file", "name_max", "path_excerpt", "reason", "temporary_dir",
+           "too_long_message", "too_long_part", "write_atomic", "write_error"]

@@ -16,6 +16,7 @@ from __future__ import annotations
 import datetime
 import os
 import socket
+import tempfile
 import threading
 from dataclasses import dataclass
 
@@ -25,6 +26,7 @@ import ompl.tools as ot
 import ompl.util as ou
 
 from asdtrrt_ompl.bench.records import PlannerRecord, log_value
+from asdtrrt_ompl.files import TMP_PREFIX, make_public_file, write_error
 
 #: Memory limit per run recorded in the log [MB] (OMPL's Request field; not enforced).
 MAX_MEM_MB = 4096.0
@@ -109,16 +111,31 @@ def write_log(path: str, name: str, header: LogHeader, records: list[PlannerReco
             pe.runsProgressData = _progress(record)
         planners.append(pe)
     data.planners = planners
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = f"{path}.tmp"
-    with _LOG_LEVEL:  # shards write from several threads; the level is process-wide
-        level = ou.getLogLevel()
-        ou.setLogLevel(ou.LogLevel.LOG_WARN)  # the writer announces every save
-        try:
-            writer.saveResultsToFile(tmp)
-        finally:
-            ou.setLogLevel(level)
-    os.replace(tmp, path)
+    # A fresh temporary name (mkstemp: exclusive, unpredictable), never a fixed one that a
+    # planted symlink could point elsewhere: OMPL's writer follows links.
+    directory = os.path.dirname(os.path.abspath(path))
+    tmp = None
+    try:
+        os.makedirs(directory, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=TMP_PREFIX, suffix=".tmp", dir=directory)
+        os.close(fd)
+        with _LOG_LEVEL:  # shards write from several threads; the level is process-wide
+            level = ou.getLogLevel()
+            ou.setLogLevel(ou.LogLevel.LOG_WARN)  # the writer announces every save
+            try:
+                saved = writer.saveResultsToFile(tmp)
+            finally:
+                ou.setLogLevel(level)
+        if saved is False:
+            raise OSError(0, "OMPL could not write the log", path)
+        make_public_file(tmp)
+        os.replace(tmp, path)
+        tmp = None
+    except OSError as exc:
+        raise write_error(path, exc) from None
+    finally:
+        if tmp is not None and os.path.lexists(tmp):
+            os.unlink(tmp)
 
 
 __all__ = ["MAX_MEM_MB", "LogHeader", "write_log"]

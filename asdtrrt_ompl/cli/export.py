@@ -29,7 +29,14 @@ import sys
 from pathlib import Path
 
 from asdtrrt_ompl.errors import CommandError, UsageError
-from asdtrrt_ompl.files import OutputWriteError, reason, temporary_dir, too_long_part, write_error
+from asdtrrt_ompl.files import (
+    OutputWriteError,
+    reason,
+    temporary_dir,
+    too_long_message,
+    too_long_part,
+    write_error,
+)
 
 FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml", "pipe.urdf",
          "joint_limits.yaml", "joint_limits_pipe_attached.yaml", "scene.json", "scene.scene",
@@ -45,8 +52,7 @@ def refuse_existing(out: Path, files, command: str) -> None:
 
     long = too_long_part(out)
     if long is not None:
-        raise UsageError(f"--out {str(out)[:80]}: a name longer than the file system takes "
-                         f"({len(os.fsencode(long))} bytes: {long[:40]}...)")
+        raise UsageError(too_long_message(out, long))
     if out.is_symlink() and not out.exists():
         raise UsageError(f"--out {out}: a symlink to nothing ({os.readlink(out)}); give a "
                          "directory")

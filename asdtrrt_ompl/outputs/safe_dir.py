@@ -36,7 +36,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from asdtrrt_ompl.errors import UsageError
-from asdtrrt_ompl.files import TMP_PREFIX, OutputWriteError, too_long_part, write_atomic
+from asdtrrt_ompl.files import (
+    TMP_PREFIX,
+    OutputWriteError,
+    too_long_message,
+    too_long_part,
+    write_atomic,
+)
 from asdtrrt_ompl.outputs.dir_lock import LOCK, acquire, alive, holder
 from asdtrrt_ompl.outputs.manifest import (
     MANIFEST,
@@ -144,8 +150,7 @@ class OutputDir:
         """
         long = too_long_part(self.root)
         if long is not None:
-            raise self._error(f"a name longer than the file system takes "
-                              f"({len(os.fsencode(long))} bytes: {long[:40]}...)")
+            raise UsageError(too_long_message(self._given, long, self.flag))
         if self.root.exists() or self.root.is_symlink():
             self._check_existing()
         else:
