@@ -135,7 +135,8 @@ def _write_all(fd: int, raw: bytes, target: Path) -> None:
 
 
 def write_atomic(path: str | Path, data: bytes | str) -> Path:
-    """Write ``data`` (text as UTF-8) to ``path`` atomically; returns the path.
+    """Write ``data`` (text as UTF-8, whatever the locale) to ``path`` atomically; returns
+    the path.
 
     The parent directory is created if missing.  An existing ``path`` is replaced: the
     caller decides whether it may be (the commands write into fresh directories).
@@ -146,7 +147,9 @@ def write_atomic(path: str | Path, data: bytes | str) -> Path:
         The file could not be written (the temporary file is gone again).
     """
     path = Path(path)
-    raw = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    # surrogateescape: text holding a command line or a path read in an ASCII locale keeps
+    # the bytes it came as (a UTF-8 --out stays UTF-8), instead of failing.
+    raw = data.encode("utf-8", "surrogateescape") if isinstance(data, str) else bytes(data)
     tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)

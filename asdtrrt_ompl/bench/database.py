@@ -53,7 +53,7 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
         p.unlink(missing_ok=True)
     try:
         # The reader prints a line per file and planner; keep the console for the progress.
-        with contextlib.redirect_stdout(io.StringIO()):
+        with contextlib.redirect_stdout(io.StringIO()), _logs_read_as_utf8(ot.readBenchmarkLog):
             ot.readBenchmarkLog(str(tmp), files, False)
         merge_experiments(tmp)
         merge_planner_configs(tmp)
@@ -64,6 +64,38 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
         for p in leftovers:
             p.unlink(missing_ok=True)
     return db_path
+
+
+@contextlib.contextmanager
+def _logs_read_as_utf8(reader):
+    """Make OMPL's log reader (``ompl._benchmark_statistics``) open the logs as UTF-8.
+
+    It opens them with the locale's encoding, so under ``LC_ALL=C`` a log naming a problem
+    ``plane2d-\u00e9`` fails with ``UnicodeDecodeError``; the logs are UTF-8 (OMPL writes a
+    name's bytes as they are).  The module's ``open`` is shadowed while it reads.
+    """
+    import builtins
+    import sys
+
+    module = sys.modules.get(getattr(reader, "__module__", ""), None)
+    if module is None:
+        yield
+        return
+
+    def utf8_open(file, mode="r", *args, **kwargs):
+        if "b" not in mode and not args and "encoding" not in kwargs:
+            kwargs["encoding"] = "utf-8"
+        return builtins.open(file, mode, *args, **kwargs)
+    had = "open" in vars(module)
+    before = vars(module).get("open")
+    module.open = utf8_open
+    try:
+        yield
+    finally:
+        if had:
+            module.open = before
+        else:
+            del module.open
 
 
 def merge_experiments(db_path: str | Path) -> None:
