@@ -23,7 +23,13 @@ The rules every command that writes a directory follows (``benchmark/run.py`` an
   :meth:`OutputDir.open` at the latest); a second run into the same directory is refused in
   one line while the first one lives, and a lock left by a killed process is taken over;
 * files and directories get the normal modes (0666/0777 less the umask), never the private
-  0600/0700 that ``tempfile.mkstemp``/``mkdtemp`` give.
+  0600/0700 that ``tempfile.mkstemp``/``mkdtemp`` give (a scratch directory in the shared
+  temp directory is private on purpose, :mod:`~asdtrrt_ompl.outputs.scratch`);
+* every temporary file is a fresh ``mkstemp`` name (:data:`~asdtrrt_ompl.files.TMP_PREFIX`),
+  so a symlink planted in the directory is never written through, and an output that cannot
+  be written (a full disk) is one line naming it
+  (:class:`~asdtrrt_ompl.files.OutputWriteError`); a run that fails so is never marked
+  complete, and leaves no lock.
 """
 
 from __future__ import annotations
