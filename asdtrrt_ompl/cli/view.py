@@ -157,7 +157,7 @@ def _check_rows(path: Path) -> None:
     """Refuse a damaged table in one line: a row of the wrong width, a field that is not
     a finite number, times that go back (a file cut short or edited by hand)."""
     try:
-        with path.open(newline="") as fh:
+        with path.open(newline="", encoding="utf-8") as fh:
             header = fh.readline().rstrip("\r\n").split(",")
             width, last = len(header), -math.inf
             for number, line in enumerate(fh, start=2):
@@ -262,7 +262,7 @@ def replay_of_directory(directory: str | Path, problem: str | Path | None = None
 def view_command(args) -> int:
     """Write the replay page of the plan directory ``args.directory``."""
     from asdtrrt_ompl.cli.export import publish_new
-    from asdtrrt_ompl.files import write_atomic
+    from asdtrrt_ompl.files import TMP_PREFIX, write_atomic
 
     directory = Path(args.directory)
     if not directory.is_dir():
@@ -274,7 +274,8 @@ def view_command(args) -> int:
         raise UsageError(f"--out {out}: the replay is a web page; name it *.html")
     page = replay_of_directory(directory, getattr(args, "problem", None))
     out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
+    # a short fresh name whatever the target's length (a 240-byte name stays legal)
+    fd, tmp = tempfile.mkstemp(prefix=TMP_PREFIX, dir=out.parent)
     os.close(fd)
     tmp = Path(tmp)
     try:

@@ -167,7 +167,7 @@ def load_exported_scene(directory: str | Path) -> Scene:
     if not path.is_file():
         raise ProblemError(f"{path}: scene file not found")
     try:
-        doc = json.loads(path.read_text())
+        doc = json.loads(path.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
         raise ProblemError(f"{path}: not valid JSON: {exc}") from None
     if not isinstance(doc, dict) or doc.get("units") != "m":
