@@ -213,7 +213,7 @@ def replay_of_directory(directory: str | Path, problem: str | Path | None = None
     UsageError
         One line naming the file and what is wrong (missing, damaged, another problem's).
     """
-    from asdtrrt_ompl.collision.world import build_robot, build_scene
+    from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.outputs.plan_outputs import (
         replay_inputs,
         replay_key_points,
@@ -231,7 +231,11 @@ def replay_of_directory(directory: str | Path, problem: str | Path | None = None
     problem_path = _problem_path(args, directory, summary)
     urdf = summary.get("robot_urdf")          # a plan made with --robot-urdf
     problem = load_problem(problem_path, robot_urdf=urdf if isinstance(urdf, str) else None)
-    robot, scene = build_robot(problem), build_scene(problem)
+    # The world plan builds (its collision checker prepares the robot's and the scene's
+    # geometries, which moves coal's closest points in the last digits): the same page,
+    # byte for byte, in a fresh process as in the one that planned.
+    world = build_world(problem)
+    robot, scene = world.robot, world.scene
 
     csv_path = directory / "trajectory.csv"
     if not csv_path.is_file():
