@@ -20,6 +20,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from asdtrrt_ompl.bench.log_check import check_log
 from asdtrrt_ompl.names import current_name
 
 
@@ -30,6 +31,11 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
     The database is built in ``<db_path>.tmp-<pid>`` and renamed into place (both paths are
     passed to ``claim`` first, when given); the temporary file is removed however the build
     ends.
+
+    Raises
+    ------
+    CommandError
+        A log is damaged (:func:`~asdtrrt_ompl.bench.log_check.check_log`: one line naming it).
     """
     import ompl.tools as ot
 
@@ -37,6 +43,8 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
     files = [str(f) for f in log_files]
     if not files:
         raise ValueError("no OMPL log files to build a database from")
+    for f in files:  # OMPL's reader trusts its input: a log cut short is refused first
+        check_log(f)
     tmp = Path(f"{db_path}.tmp-{os.getpid()}")
     if claim is not None:
         claim(db_path)

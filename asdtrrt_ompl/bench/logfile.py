@@ -66,6 +66,11 @@ def _standin_setup() -> og.SimpleSetup:
     return _STANDIN[0]
 
 
+def _lines(text: str) -> str:
+    """``text`` ending with a newline (when not empty)."""
+    return text if not text or text.endswith("\n") else text + "\n"
+
+
 def _runprops(d: dict[str, str]) -> ot.RunProperties:
     rp = ot.RunProperties()
     for k, v in d.items():
@@ -89,7 +94,9 @@ def write_log(path: str, name: str, header: LogHeader, records: list[PlannerReco
     writer = ot.Benchmark(_standin_setup(), name)
     data = writer.getRecordedExperimentData()
     data.host, data.cpuInfo = header.host, header.cpu_info
-    data.setupInfo, data.startTime = header.setup_info, header.start_time
+    # OMPL's reader takes a multi-line value's end only at a line's start.
+    data.setupInfo, data.startTime = _lines(header.setup_info), header.start_time
+    data.cpuInfo = _lines(header.cpu_info)
     data.name = name
     data.seed = int(global_seed)
     data.maxTime = max(limits) if limits else 0.0
