@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from asdtrrt_ompl.errors import CommandError, UsageError
+from asdtrrt_ompl.problem.limits import time_limit_error
 from asdtrrt_ompl.problem.roadway import Problem, load_problem
 
 #: Height [px] of the inline replay in a notebook.
@@ -129,6 +130,8 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
 
     Raises
     ------
+    UsageError
+        ``retime`` or ``time_limit`` is not one (the rule of ``asdtrrt plan --time``).
     UnknownPlannerError
         The planner name is unknown (the message lists the known ones).
     CommandError
@@ -142,6 +145,8 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
 
     if retime not in ("toppra", "quintic"):
         raise UsageError(f"retime: {retime!r} is not toppra or quintic")
+    if time_limit is not None and (why := time_limit_error(time_limit)) is not None:
+        raise UsageError(f"time_limit: {why}")
     config = planner_config_or_refuse(planner)
     if not isinstance(problem, Problem):
         problem = load_problem(problem)

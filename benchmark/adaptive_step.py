@@ -49,9 +49,9 @@ def parse_args(argv=None):
     ap.add_argument("--experiment", default=None,
                     help="experiment to study (default: the 2-D map's one; roadway-transport)"
                     "; with --trend: the experiment to draw (default: every one)")
-    ap.add_argument("--runs", type=argtypes.positive_int, default=None,
+    ap.add_argument("--runs", type=argtypes.run_count, default=None,
                     help="default: the problem's")
-    ap.add_argument("--time", type=argtypes.positive_float, default=None,
+    ap.add_argument("--time", type=argtypes.seconds, default=None,
                     help="s per run; default: problem's")
     ap.add_argument("--seed", type=argtypes.seed, default=1, help="campaign seed (default 1)")
     ap.add_argument("--jobs", type=argtypes.positive_int, default=1,

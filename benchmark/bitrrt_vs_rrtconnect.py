@@ -30,9 +30,9 @@ PLANNERS = ("BiTRRT", "RRTConnect")
 def parse_args(argv):
     ap = argparse.ArgumentParser(prog="benchmark/bitrrt_vs_rrtconnect.py",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=argtypes.positive_int, default=20,
+    ap.add_argument("--runs", type=argtypes.run_count, default=20,
                     help="runs per planner (default 20)")
-    ap.add_argument("--time", type=argtypes.positive_float, default=10.0,
+    ap.add_argument("--time", type=argtypes.seconds, default=10.0,
                     help="time limit per run [s]")
     ap.add_argument("--seed", type=argtypes.seed, default=1,
                     help="scene and campaign seed (default 1)")

@@ -35,7 +35,7 @@ def parse_args(argv):
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=argtypes.seed, default=1, help="world seed (default 1)")
     ap.add_argument("--worlds", default=DEFAULT_WORLDS, help=f"default {DEFAULT_WORLDS}")
-    ap.add_argument("--runs", type=argtypes.positive_int, default=10,
+    ap.add_argument("--runs", type=argtypes.run_count, default=10,
                     help="solves per planner and world (10)")
     ap.add_argument("--out", default=str(ROOT / "results" / "generic" / "checker_calls.md"))
     ap.add_argument("--force", action="store_true", help="replace --out if it exists")

@@ -42,9 +42,9 @@ def parse_args(argv=None):
                     help="comma-separated planner display names (default: %(default)s)")
     ap.add_argument("--experiment", default="roadway-transport",
                     help="comma-separated experiments, or 'all' (default: %(default)s)")
-    ap.add_argument("--runs", type=argtypes.positive_int, default=None,
+    ap.add_argument("--runs", type=argtypes.run_count, default=None,
                     help="runs per planner and clearance (default: the problem's)")
-    ap.add_argument("--time", type=argtypes.positive_float, default=None,
+    ap.add_argument("--time", type=argtypes.seconds, default=None,
                     help="s per run (default: the problem's)")
     ap.add_argument("--seed", type=argtypes.seed, default=1, help="campaign seed (default 1)")
     ap.add_argument("--jobs", type=argtypes.positive_int, default=1,

@@ -48,10 +48,10 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     ap = argparse.ArgumentParser(prog="benchmark/dense_recheck.py",
                                  description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=argtypes.positive_int, default=20,
+    ap.add_argument("--runs", type=argtypes.run_count, default=20,
                     help="solves per planner (default 20)")
     ap.add_argument("--seed", type=argtypes.seed, default=1, help="seed (default 1)")
-    ap.add_argument("--time", type=argtypes.positive_float, default=5.0,
+    ap.add_argument("--time", type=argtypes.seconds, default=5.0,
                     help="time limit per solve [s]")
     ap.add_argument("--out", default=str(ROOT / "results" / "dense-recheck"))
     ap.add_argument("--force", action="store_true",

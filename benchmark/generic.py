@@ -45,9 +45,9 @@ def parse_args(argv):
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=argtypes.seed, default=1,
                     help="world and campaign seed (default 1)")
-    ap.add_argument("--runs", type=argtypes.positive_int, default=20,
+    ap.add_argument("--runs", type=argtypes.run_count, default=20,
                     help="runs per planner and world (20)")
-    ap.add_argument("--time", type=argtypes.positive_float, default=10.0,
+    ap.add_argument("--time", type=argtypes.seconds, default=10.0,
                     help="time limit per run [s] (10)")
     ap.add_argument("--jobs", type=argtypes.positive_int, default=2,
                     help="worker processes at once (2)")

@@ -51,9 +51,9 @@ def parse_args(argv=None):
                                  description=__doc__.splitlines()[0])
     ap.add_argument("--problem", default=str(ROOT / "problems" / "plane2d.yaml"),
                     help="the 2-D map (default: problems/plane2d.yaml)")
-    ap.add_argument("--runs", type=argtypes.positive_int, default=None,
+    ap.add_argument("--runs", type=argtypes.run_count, default=None,
                     help="default: the problem's (50)")
-    ap.add_argument("--time", type=argtypes.positive_float, default=None,
+    ap.add_argument("--time", type=argtypes.seconds, default=None,
                     help="s per run; default: problem's")
     ap.add_argument("--seed", type=argtypes.seed, default=1, help="campaign seed (default 1)")
     ap.add_argument("--out", default=None, help="output directory (default: results/plane2d "

@@ -27,6 +27,7 @@ from asdtrrt_ompl.bench.spec import (
 )
 from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.outputs.safe_dir import OutputDir
+from asdtrrt_ompl.problem.limits import MAX_RUNS
 
 
 @dataclass(frozen=True)
@@ -160,9 +161,14 @@ def resolve(req: JobRequest, defaults: ProtocolDefaults, previous: dict | None,
         if f.name != "runs" and f.name in asked and asked[f.name] != old:
             what, new_text = describe_field(f.name, asked[f.name])
             raise differs(f"{what} ({new_text}, not {describe_field(f.name, old)[1]})")
-    return Job(tuple(configs), replace(recorded, runs=asked.get("runs", recorded.runs)),
-               first_run=previous["next run"], part=len(previous["runs"]),
-               runs_done=tuple(previous["runs"]), commands=tuple(previous["commands"]))
+    job = Job(tuple(configs), replace(recorded, runs=asked.get("runs", recorded.runs)),
+              first_run=previous["next run"], part=len(previous["runs"]),
+              runs_done=tuple(previous["runs"]), commands=tuple(previous["commands"]))
+    if job.first_run + job.protocol.runs > MAX_RUNS:
+        raise UsageError(f"--resume: {job.protocol.runs} more runs would make "
+                         f"{job.first_run + job.protocol.runs} in the campaign in {where}; a "
+                         f"campaign holds at most {MAX_RUNS} runs per planner and experiment")
+    return job
 
 
 def campaign_logs(outputs: OutputDir) -> list[Path]:

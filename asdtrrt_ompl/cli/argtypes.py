@@ -11,10 +11,12 @@ import argparse
 import math
 import os
 
+from asdtrrt_ompl.problem.limits import MAX_RUNS, MAX_TIME_LIMIT, time_limit_error
+
 #: Largest seed (seeds are 32-bit, as most generators take them).
 MAX_SEED = 2**32 - 1
-#: Longest planning time per segment [s] (about 11 days).
-MAX_SECONDS = 1e6
+#: Longest time limit [s] (about 11 days): a planned segment's, a benchmark run's.
+MAX_SECONDS = MAX_TIME_LIMIT
 #: Most Monte Carlo samples of ``workspace``.
 MAX_SAMPLES = 1_000_000
 
@@ -49,16 +51,22 @@ def seed(text: str) -> int:
 
 
 def seconds(text: str) -> float:
-    """A positive, finite time [s] of at most :data:`MAX_SECONDS`."""
+    """A time limit [s]: positive, finite, at most :data:`MAX_SECONDS` (the rule of
+    :func:`asdtrrt_ompl.problem.limits.time_limit_error`, as for problem files and the API)."""
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text[:30]!r}"
                                          ) from None
-    if not (math.isfinite(value) and 0 < value <= MAX_SECONDS):
-        raise argparse.ArgumentTypeError(f"must be a positive finite number of seconds of at "
-                                         f"most {MAX_SECONDS:g}, got {text[:30]!r}")
+    why = time_limit_error(value, repr(text[:30]))
+    if why is not None:
+        raise argparse.ArgumentTypeError(why)
     return value
+
+
+def run_count(text: str) -> int:
+    """A number of runs in 1 .. :data:`MAX_RUNS` (the problem files' limit)."""
+    return _in_range(_whole(text), 1, MAX_RUNS, f"in 1..{MAX_RUNS}")
 
 
 def samples(text: str) -> int:
@@ -134,5 +142,6 @@ def millimetres(text: str) -> float:
 
 
 __all__ = ["MAX_SAMPLES", "MAX_SECONDS", "MAX_SEED", "directory", "millimetres", "name_list",
-           "nonnegative_float", "nonnegative_int", "positive_float", "positive_int", "samples",
+           "nonnegative_float", "nonnegative_int", "positive_float", "positive_int",
+           "run_count", "samples",
            "seconds", "seed"]

@@ -63,9 +63,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner-dir", default=None, type=argtypes.directory,
                    help="directory of planner YAML files (default: the package's, also at "
                    "planners/)")
-    p.add_argument("--runs", type=argtypes.positive_int, help="runs per planner and experiment "
+    p.add_argument("--runs", type=argtypes.run_count, help="runs per planner and experiment "
                    "(default: the problem's; with --resume: runs to add)")
-    p.add_argument("--time", type=argtypes.positive_float, help="time limit per run [s] (default: "
+    p.add_argument("--time", type=argtypes.seconds, help="time limit per run [s] (default: "
                    "the problem's)")
     p.add_argument("--seed", type=argtypes.seed, default=None,
                    help=f"campaign seed in 0..{argtypes.MAX_SEED} (default 0)")

@@ -7,6 +7,9 @@ file has stay with it (:mod:`asdtrrt_ompl.problem.roadway_rules`, the top of ``p
 
 from __future__ import annotations
 
+import math
+from numbers import Real
+
 #: Most points of a generated point cloud (the roadway's ``point_cloud.count``, the 2-D map's
 #: obstacle outlines): memory and generation time stay bounded.
 MAX_CLOUD_POINTS = 1_000_000
@@ -15,4 +18,23 @@ MAX_RUNS = 100_000
 MAX_TIME_LIMIT = 1e6
 MAX_ITERATIONS = 10**9
 
-__all__ = ["MAX_CLOUD_POINTS", "MAX_ITERATIONS", "MAX_RUNS", "MAX_TIME_LIMIT"]
+
+def time_limit_error(value: object, shown: str | None = None) -> str | None:
+    """Why ``value`` is not a time limit [s] (a few words), or None when it is one: a
+    number, positive, finite and at most :data:`MAX_TIME_LIMIT`.
+
+    The one rule of every entry point: the command line's ``--time``, the problem files'
+    ``time_limit`` and the Python API's ``time_limit``.  ``shown`` is how the message quotes
+    the value (the text given; ``value`` itself by default).
+    """
+    shown = str(value)[:30] if shown is None else shown
+    if isinstance(value, bool) or not isinstance(value, Real):
+        return f"expected a number of seconds, got {shown!r}"
+    if not (math.isfinite(value) and 0 < value <= MAX_TIME_LIMIT):
+        return f"must be a positive finite number of seconds of at most {MAX_TIME_LIMIT:g}, " \
+               f"got {shown}"
+    return None
+
+
+__all__ = ["MAX_CLOUD_POINTS", "MAX_ITERATIONS", "MAX_RUNS", "MAX_TIME_LIMIT",
+           "time_limit_error"]

@@ -23,7 +23,8 @@ REPO = Path(__file__).resolve().parents[2]
 SOURCES = sorted([*(REPO / "asdtrrt_ompl").rglob("*.py"), *(REPO / "benchmark").glob("*.py")])
 #: Flags whose values must come through one of the named argtypes.
 REQUIRED_TYPES = {"--seed": {"seed"}, "--planners": {"name_list"},
-                  "--planner-dir": {"directory"}}
+                  "--planner-dir": {"directory"}, "--time": {"seconds"},
+                  "--runs": {"run_count"}}
 
 
 def _add_argument_calls():
