@@ -34,17 +34,15 @@ from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from asdtrrt_ompl.bench.dask_scheduler import connect, wait_for_workers, worker_count
 from asdtrrt_ompl.bench.database import build_database
 from asdtrrt_ompl.bench.records import RunEvent
 from asdtrrt_ompl.bench.spec import ExperimentSource, RunProtocol, ShardTask
 from asdtrrt_ompl.bench.status_line import StatusLine
 from asdtrrt_ompl.bench.supervisor import ShardResult, Watchdog, run_shard, shard_items
 from asdtrrt_ompl.bench.worker import quiet_ompl
-from asdtrrt_ompl.errors import CommandError, UsageError
+from asdtrrt_ompl.errors import CommandError
 from asdtrrt_ompl.planners.configs import PlannerConfig
-
-#: Seconds to wait for a Dask scheduler before giving up.
-CONNECT_TIMEOUT = 5.0
 
 
 @dataclass(frozen=True)
@@ -299,29 +297,6 @@ def _collect(future, task, results, failures):
 
 
 # -- Dask ---------------------------------------------------------------------------------
-def connect(address: str, timeout: float = CONNECT_TIMEOUT):
-    """A ``distributed.Client`` of ``address``, or one line saying why not (in seconds).
-
-    Raises
-    ------
-    UsageError
-        ``distributed`` is not installed.
-    CommandError
-        The scheduler cannot be reached within ``timeout`` seconds.
-    """
-    try:
-        from distributed import Client
-    except ImportError:
-        raise UsageError("--scheduler needs the 'distributed' package "
-                         "(pip install 'asdtrrt-ompl[dask]')") from None
-    try:
-        return Client(address, timeout=f"{timeout}s")
-    except (OSError, TimeoutError) as exc:
-        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise CommandError(f"--scheduler {address}: cannot reach the scheduler within "
-                           f"{timeout:g} s ({text})") from None
-
-
 def _missing(paths: list[str]) -> list[str]:
     return [p for p in paths if not os.path.exists(p)]
 
@@ -371,7 +346,8 @@ def _run_dask(c: Campaign, tasks: list[ShardTask], report, stop: StopSignal):
 
     tag = uuid.uuid4().hex[:10]
     results, failures = [], []
-    with connect(c.scheduler) as client:
+    with connect(c.scheduler, should_stop=stop.flag.is_set) as client:
+        wait_for_workers(client, c.scheduler, should_stop=stop.flag.is_set)
         check_workers(client, needed_paths(c))
         stop_event = Event(f"bench-stop-{tag}", client=client)
         kill_event = Event(f"bench-kill-{tag}", client=client)
@@ -390,6 +366,8 @@ def _run_dask(c: Campaign, tasks: list[ShardTask], report, stop: StopSignal):
                         _collect(f, futures[f], results, failures)
                 if stop.flag.is_set() and not stop_event.is_set():
                     stop_event.set()
+                    if give_up is None and not worker_count(client):
+                        give_up = time.monotonic()  # nobody left to run or stop a shard
                 if stop.now.is_set() and give_up is None:
                     kill_event.set()
                     give_up = time.monotonic() + 15.0  # time for the shards to return logs

@@ -123,10 +123,12 @@ class _Checked:
 
 
 def _check(req: JobRequest, default_root: str | Path | None,
-           follow_ups: Sequence[FollowUp]) -> _Checked:
+           follow_ups: Sequence[FollowUp], should_stop: Callable[[], bool] = lambda: False
+           ) -> _Checked:
     """Check everything before any work (the problem, the planners, ``--out``, a resumed
-    campaign's protocol, the experiments, the Dask scheduler); change nothing on disk."""
-    from asdtrrt_ompl.bench.campaign import connect
+    campaign's protocol, the experiments, the Dask scheduler and a worker of it, waited for
+    until ``should_stop()``); change nothing on disk."""
+    from asdtrrt_ompl.bench.dask_scheduler import connect, wait_for_workers
     from asdtrrt_ompl.bench.problem_file import load_experiments
     from asdtrrt_ompl.bench.summary import ASDTRRT
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
@@ -163,7 +165,11 @@ def _check(req: JobRequest, default_root: str | Path | None,
     if req.equal_time and not any(c.display_name == ASDTRRT for c in job.configs):
         raise UsageError(f"--equal-time needs the planner {ASDTRRT} in --planners")
     if req.scheduler:
-        connect(req.scheduler).close()
+        client = connect(req.scheduler, should_stop=should_stop)
+        try:
+            wait_for_workers(client, req.scheduler, should_stop=should_stop)
+        finally:
+            client.close()
     return _Checked(req, source, defaults, tuple(experiments), outputs, note, job, left_out, meta)
 
 
@@ -172,7 +178,7 @@ def run_job(req: JobRequest, command: str, stop, say: Callable[[str], None],
             ) -> int:
     """Run the job, then its ``follow_ups``; its exit status (0, 1 for a failed job, 2 for
     bad input found late, 128 + signal when stopped)."""
-    checked = _check(req, default_root, follow_ups)
+    checked = _check(req, default_root, follow_ups, stop.flag.is_set)
     req, job, outputs = checked.request, checked.job, checked.outputs
     outputs.open(meta=campaign_record(req, job, command, checked.meta))
     if checked.note:

@@ -36,6 +36,7 @@ import sys
 from pathlib import Path
 
 from asdtrrt_ompl.bench import JobRequest, run_job
+from asdtrrt_ompl.bench.dask_scheduler import scheduler_address
 from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.cli.harness import leave_after, run_stoppable
 from asdtrrt_ompl.errors import UsageError
@@ -186,9 +187,8 @@ def _run(args, prog: str, command_prog: str, default_root, stop) -> int:
     if not request.scheduler and request.jobs > most:
         raise UsageError(f"--jobs {request.jobs}: at most {most} worker processes at once on "
                          "this machine (4 per CPU); use --scheduler for more")
-    if request.scheduler and "://" not in request.scheduler:
-        raise UsageError(f"--scheduler {request.scheduler!r}: expected an address like "
-                         "tcp://host:8786")
+    if request.scheduler:
+        scheduler_address(request.scheduler)
     if request.resume and request.equal_time:
         raise UsageError("--resume cannot extend an --equal-time campaign (its peers' limits "
                          "come from the first phase's median); start a new one")
