@@ -68,6 +68,7 @@ class _Run:
     sampler: ProgressRecorder | None = None
     captured: tuple | None = None
     started: float = 0.0
+    settings: dict | None = None
 
 
 def _made_run(task: ShardTask, experiment, setup: Setup, index: int, run: int) -> _Run:
@@ -110,7 +111,9 @@ def run_batch(task: ShardTask, experiment, setup: Setup, batch: Batch,
               global_seed: int, should_stop: Callable[[], bool],
               on_start: Callable[[int, int], None],
               on_record: Callable[[RunRecord, LogHeader | None], None],
-              on_made: Callable[[int | None], None] = lambda seed: None) -> list[Batch]:
+              on_made: Callable[[int | None], None] = lambda seed: None,
+              on_settings: Callable[[int, dict[str, str]], None] = lambda index, common: None
+              ) -> list[Batch]:
     """Run ``batch`` (``(run, planner index)`` pairs sharing one objective mode and time
     limit) through one ``ompl.tools.Benchmark`` with one fresh planner per run.
 
@@ -118,8 +121,10 @@ def run_batch(task: ShardTask, experiment, setup: Setup, batch: Batch,
     (``SimpleSetup::print``: a thousand validity checks and a few dozen long motions, a
     second or more with the swept certificate); one call for a batch pays that once.  Each
     run still gets a planner of its own (``runCount`` 1 per planner), the same seeds and the
-    same events as a run of its own.  ``on_start`` and ``on_made`` are called from the
-    run's pre-run event, so the supervisor's watchdog times the run itself; a run's record
+    same events as a run of its own.  ``on_settings(planner index, settings)`` (the settings
+    its record will carry, so that a run its worker does not survive is recorded with
+    them), ``on_start`` and ``on_made`` are called from the run's pre-run event, so the
+    supervisor's watchdog times the run itself; a run's record
     is sent (``on_record``) from its post-run event (a run to its time limit: once OMPL has
     recorded its progress rows, at the next run's start or the batch's end).
     ``should_stop`` is polled before every run.
@@ -131,7 +136,7 @@ def run_batch(task: ShardTask, experiment, setup: Setup, batch: Batch,
     run left is a batch of its own, so that the exception costs its own run only.
     """
     return _BatchRun(task, experiment, setup, batch, global_seed, should_stop, on_start,
-                     on_record, on_made).run()
+                     on_record, on_made, on_settings).run()
 
 
 class _BatchRun:
@@ -142,8 +147,10 @@ class _BatchRun:
                  global_seed: int, should_stop: Callable[[], bool],
                  on_start: Callable[[int, int], None],
                  on_record: Callable[[RunRecord, LogHeader | None], None],
-                 on_made: Callable[[int | None], None]):
+                 on_made: Callable[[int | None], None],
+                 on_settings: Callable[[int, dict[str, str]], None] = lambda i, c: None):
         self.task, self.experiment, self.setup = task, experiment, setup
+        self.on_settings = on_settings
         self.global_seed = global_seed
         self.should_stop, self.on_start = should_stop, on_start
         self.on_record, self.on_made = on_record, on_made
@@ -215,6 +222,10 @@ class _BatchRun:
             raise _StopRequested()
         k = self.active[0] = self.active[0] + 1
         made = self.runs[k]
+        entries = self.bench.getRecordedExperimentData().planners
+        ompl_common = entries[k].common.to_dict() if k < len(entries) else {}
+        made.settings = _settings(self.task, self.experiment, made, ompl_common)
+        self.on_settings(made.index, made.settings)
         self.on_start(made.run, made.index)
         self.on_made(made.seed if made.seeded else None)
         counter = self.setup.counter
@@ -241,6 +252,10 @@ class _BatchRun:
             self.on_start(made.run, made.index)
             made.started = time.perf_counter()
         made = self.runs[k]
+        if made.settings is None:  # it failed before its pre-run event
+            entries = self.bench.getRecordedExperimentData().planners
+            made.settings = _settings(self.task, self.experiment, made,
+                                      entries[k].common.to_dict() if k < len(entries) else {})
         if made.sampler is not None:
             made.sampler.stop()
         self.on_record(_crash_record(self.task, self.experiment, self.setup, made,
@@ -260,7 +275,6 @@ def _record(task: ShardTask, experiment, setup: Setup, made: _Run, global_seed: 
             recorded, crash: tuple[Exception, float] | None = None) -> RunRecord:
     """The record of ``made`` from OMPL's recorded planner entry (``recorded``), or of its
     crash (``crash``: the exception and the seconds it ran)."""
-    config = task.planners[made.index]
     progress_names: list[str] = []
     progress: list[dict[str, str]] = []
     if crash is None:
@@ -273,16 +287,14 @@ def _record(task: ShardTask, experiment, setup: Setup, made: _Run, global_seed: 
                         for s in recorded.runsProgressData[0]]
     else:
         exc, elapsed = crash
-        name, common = "geometric_" + made.planner.getName(), {}
+        name, common = "geometric_" + made.planner.getName(), made.settings or {}
         props = {"status ENUM": str(STATUS_CRASH), "solved BOOLEAN": "0",
                  "time REAL": log_value(min(elapsed, made.limit)),
                  "crash message VARCHAR": log_value(f"{type(exc).__name__}: {exc}")[:400]}
     values, graph, counters, error = (made.captured if made.captured is not None else
                                       (None, None, planner_counters(made.chain),
                                        planner_error(made.chain)))
-    settings = planner_settings(config, made.planner, made.stop_how,
-                                task.protocol.first_solution)
-    common = {**settings, **experiment.settings, **common}
+    common = _settings(task, experiment, made, common)
     props.update(run_extras(setup.ss, experiment, made.run,
                             made.seed if made.seeded else None, global_seed, values, graph,
                             counters, error, task.shard))
@@ -301,6 +313,15 @@ def _record(task: ShardTask, experiment, setup: Setup, made: _Run, global_seed: 
     props["progress interval REAL"] = log_value(spacing)
     return RunRecord(planner=made.index, run=made.run, name=name, common=common, props=props,
                      progress_names=progress_names, progress=progress)
+
+
+def _settings(task: ShardTask, experiment, made: _Run, ompl_common: dict[str, str]
+              ) -> dict[str, str]:
+    """The settings a run's record carries: :func:`planner_settings`, the experiment's, and
+    what OMPL recorded itself (a stock planner's declared parameters)."""
+    settings = planner_settings(task.planners[made.index], made.planner, made.stop_how,
+                                task.protocol.first_solution)
+    return {**settings, **experiment.settings, **ompl_common}
 
 
 @dataclass(frozen=True)

@@ -100,18 +100,29 @@ def _stable_settings(text: str | None) -> str:
 
 
 def merge_planner_configs(db_path: str | Path) -> None:
-    """Fold planner-settings rows of one name that differ only in sampled settings."""
+    """Fold planner-settings rows of one name that differ only in sampled settings, and a
+    row whose settings are a part of another's only (a run that failed in its planner's
+    setup, before OMPL recorded the space's parameters) into that one."""
     with sqlite3.connect(db_path) as conn:
         rows = conn.execute("SELECT id, name, settings FROM plannerConfigs ORDER BY id"
                             ).fetchall()
         groups: dict[tuple[str, str], list[int]] = {}
         for pid, name, settings in rows:
             groups.setdefault((name, _stable_settings(settings)), []).append(pid)
+        lines = {key: set(key[1].split("\n;")) for key in groups}
+        for key, ids in groups.items():
+            fuller = [k for k in groups if k[0] == key[0] and lines[key] < lines[k]]
+            if len(fuller) == 1 and not any(lines[fuller[0]] < lines[k] for k in groups
+                                            if k[0] == key[0]):
+                groups[fuller[0]].extend(ids)
+                ids.clear()
         for ids in groups.values():
             if len(ids) < 2:
                 continue
-            keep, others = ids[0], ids[1:]
+            keep, others = min(ids), [i for i in ids if i != min(ids)]
             marks = ",".join("?" * len(others))
+            conn.execute("UPDATE plannerConfigs SET settings=(SELECT settings FROM "
+                         "plannerConfigs WHERE id=?) WHERE id=?", (ids[0], keep))
             conn.execute(f"UPDATE runs SET plannerid=? WHERE plannerid IN ({marks})",
                          [keep, *others])
             conn.execute(f"DELETE FROM plannerConfigs WHERE id IN ({marks})", others)

@@ -199,8 +199,12 @@ def ompl_name(config: PlannerConfig) -> str:
 
 
 def lost_run(config: PlannerConfig, index: int, run: int, status: int, elapsed: float,
-             limit: float, message: str, extra: dict[str, str]) -> RunRecord:
+             limit: float, message: str, extra: dict[str, str],
+             settings: dict[str, str] | None = None) -> RunRecord:
     """The record of a run that OMPL never finished recording.
+
+    ``settings`` are those its worker reported for the run before it started (the settings
+    of a finished run of the planner, so both are one ``plannerConfigs`` row).
 
     ``status`` is :data:`STATUS_CRASH` (the worker process died: the time is capped at the
     limit, as for a Python planner's exception) or :data:`STATUS_TIMEOUT` (killed after
@@ -213,7 +217,7 @@ def lost_run(config: PlannerConfig, index: int, run: int, status: int, elapsed: 
              "run INTEGER": str(run), **extra}
     key = "crash message VARCHAR" if status == STATUS_CRASH else "note VARCHAR"
     props[key] = log_value(message)[:400]
-    common = {"planner": config.planner}
+    common = {"planner": config.planner, **(settings or {})}
     return RunRecord(planner=index, run=run, name=ompl_name(config), common=common, props=props)
 
 

@@ -119,12 +119,15 @@ def run_items(task: ShardTask, items: list[tuple[int, int]], global_seed: int,
               should_stop: Callable[[], bool],
               on_start: Callable[[int, int], None],
               on_record: Callable[[RunRecord, LogHeader | None], None],
-              on_made: Callable[[int | None], None] = lambda seed: None) -> None:
+              on_made: Callable[[int | None], None] = lambda seed: None,
+              on_settings: Callable[[int, dict[str, str]], None] = lambda index, common: None
+              ) -> None:
     """Run ``items`` (``(run, planner index)`` pairs) of ``task`` in this process, in
     batches (:func:`batches`, :func:`run_batch`).
 
     ``should_stop`` is polled before every run; ``on_start(run, index)`` and
-    ``on_made(seed)`` are called as a run starts, ``on_record(record, header)`` once it is
+    ``on_made(seed)`` are called as a run starts (``on_settings(planner index, settings)``
+    first: the settings its record will carry), ``on_record(record, header)`` once it is
     recorded (``header`` with the first record only).
     """
     experiment = experiment_named(task)
@@ -145,7 +148,7 @@ def run_items(task: ShardTask, items: list[tuple[int, int]], global_seed: int,
             if should_stop():
                 return
             queue[:0] = run_batch(task, experiment, setups[mode], queue.pop(0), global_seed,
-                                  should_stop, on_start, record, on_made)
+                                  should_stop, on_start, record, on_made, on_settings)
 
 
 __all__ = ["CountingMotionValidator", "batches", "experiment_named", "install_counter",

@@ -3,6 +3,8 @@
 :func:`run_shard` starts a worker process (:mod:`asdtrrt_ompl.bench.worker`) for the shard's
 runs and rewrites the shard's OMPL log after every run it reports.  Then:
 
+* every run, lost ones too, carries the settings its worker reported before the run
+  started, so a lost run's row shows the same planner settings as a finished one's;
 * a worker that **dies** (a native crash: SIGSEGV in a stock planner, say) costs the run in
   progress, which is recorded with OMPL's CRASH status; a new worker runs the rest;
 * a run that **overruns** its time limit by more than the watchdog's grace (AORRTC ignores
@@ -226,6 +228,8 @@ class _Shard:
         self.records = [PlannerRecord(name=ompl_name(c), common={"planner": c.planner})
                         for c in task.planners]
         self.limits = [task.limit_for(c.display_name) for c in task.planners]
+        #: Per planner, the settings its worker said its runs carry (a lost run's too).
+        self.settings: dict[int, dict[str, str]] = {}
         self.todo = shard_items(task)
         self.header: LogHeader | None = None
         self.seeds: list[int] = []
@@ -260,7 +264,7 @@ class _Shard:
         if seed is not None:
             extra["seed INTEGER"] = str(seed)
         self.add(lost_run(config, index, run, status, elapsed, self.limits[index], message,
-                          extra), None)
+                          extra, self.settings.get(index)), None)
 
     def path(self) -> str:
         if self.task.log_path:
@@ -301,7 +305,9 @@ def _supervise(state: _Shard, job: WorkerJob, should_stop, stop_now, watchdog: W
     try:
         while True:
             for kind, payload in worker.messages(0.2):
-                if kind == "start":
+                if kind == "settings":
+                    state.settings[payload[0]] = payload[1]
+                elif kind == "start":
                     current, seed = (payload[0], payload[1], time.monotonic()), None
                 elif kind == "made":
                     seed = payload

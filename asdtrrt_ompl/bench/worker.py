@@ -4,7 +4,8 @@
 
 The supervisor (:mod:`asdtrrt_ompl.bench.supervisor`) starts it, writes a pickled
 :class:`WorkerJob` to its standard input and reads length-prefixed pickled messages from
-file descriptor ``FD``: ``("start", (run, planner index))`` before each run,
+file descriptor ``FD``: ``("settings", (planner index, settings))`` and
+``("start", (run, planner index))`` before each run,
 ``("made", seed or None)`` once its planner is made, ``("record", (RunRecord, LogHeader |
 None))`` after it, then ``("done", None)`` or
 ``("error", (class name, message, bad input?))``.  Instead of a :class:`WorkerJob` it may
@@ -127,7 +128,9 @@ def main(argv: list[str]) -> int:
                 run_items(job.task, list(job.items), job.global_seed, stop.is_set,
                           on_start=lambda run, index: emit("start", (run, index)),
                           on_record=lambda record, header: emit("record", (record, header)),
-                          on_made=lambda seed: emit("made", seed))
+                          on_made=lambda seed: emit("made", seed),
+                          on_settings=lambda index, common: emit("settings",
+                                                                 (index, common)))
             emit("done", None)
         except Exception as exc:  # noqa: BLE001 - reported to the supervisor as one line
             text = str(exc).splitlines()[0] if str(exc) else ""
