@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from asdtrrt_ompl.problem.fields import Fields, read_yaml, show
-from asdtrrt_ompl.problem.limits import MAX_RUNS, MAX_TIME_LIMIT
+from asdtrrt_ompl.problem.limits import MAX_RUNS, read_time_limit
 
 
 @dataclass(frozen=True)
@@ -259,7 +259,7 @@ def _one_range(f: Fields, item: str, value, rule: RangeRule) -> tuple[float, flo
 def _benchmark(f: Fields, count: int) -> FamilyBenchmark:
     quick = f.sub("quick", {})
     runs = int(f.number("runs", minimum=1, maximum=MAX_RUNS, integer=True))
-    time_limit = float(f.number("time_limit", positive=True, maximum=MAX_TIME_LIMIT))
+    time_limit = read_time_limit(f, "time_limit")
     scenes = int(quick.number("scenes", min(4, count), minimum=1, maximum=MAX_SCENES,
                               integer=True))
     if scenes > count:
@@ -276,8 +276,7 @@ def _benchmark(f: Fields, count: int) -> FamilyBenchmark:
         quick_task_trials=int(quick.number("task_trials", task_trials, minimum=0,
                                            maximum=MAX_RUNS, integer=True)),
         quick_runs=int(quick.number("runs", 1, minimum=1, maximum=MAX_RUNS, integer=True)),
-        quick_time_limit=float(quick.number("time_limit", min(10.0, time_limit),
-                                            positive=True, maximum=MAX_TIME_LIMIT)))
+        quick_time_limit=read_time_limit(quick, "time_limit", min(10.0, time_limit)))
     quick.reject_unknown()
     f.reject_unknown()
     return spec

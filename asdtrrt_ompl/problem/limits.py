@@ -30,11 +30,28 @@ def time_limit_error(value: object, shown: str | None = None) -> str | None:
     shown = str(value)[:30] if shown is None else shown
     if isinstance(value, bool) or not isinstance(value, Real):
         return f"expected a number of seconds, got {shown!r}"
-    if not (math.isfinite(value) and 0 < value <= MAX_TIME_LIMIT):
+    try:
+        number = float(value)
+    except OverflowError:  # a 400-digit integer
+        number = math.inf
+    if not (math.isfinite(number) and 0 < number <= MAX_TIME_LIMIT):
         return f"must be a positive finite number of seconds of at most {MAX_TIME_LIMIT:g}, " \
                f"got {shown}"
     return None
 
 
+def read_time_limit(section, key: str, default: object = ...) -> float:
+    """A problem file's time limit ``section[key]`` [s], checked by :func:`time_limit_error`.
+
+    ``section`` is the file's section (:class:`asdtrrt_ompl.problem.fields.Fields`): a bad
+    value is its one-line :class:`~asdtrrt_ompl.errors.ProblemError` naming file and field.
+    """
+    value = section.raw(key, default)
+    why = time_limit_error(value)
+    if why is not None:
+        raise section.error(key, why)
+    return float(value)
+
+
 __all__ = ["MAX_CLOUD_POINTS", "MAX_ITERATIONS", "MAX_RUNS", "MAX_TIME_LIMIT",
-           "time_limit_error"]
+           "read_time_limit", "time_limit_error"]

@@ -32,7 +32,7 @@ from asdtrrt_ompl.problem.limits import (
     MAX_CLOUD_POINTS,
     MAX_ITERATIONS,
     MAX_RUNS,
-    MAX_TIME_LIMIT,
+    read_time_limit,
 )
 
 #: Largest coordinate magnitude [mm] of the map (1000 km; squares stay far from overflow).
@@ -165,7 +165,7 @@ def load_plane2d(path: str | Path) -> Plane2DProblem:
     bench = top.sub("benchmark")
     settings = BenchmarkSettings(
         runs=bench.number("runs", integer=True, minimum=1, maximum=MAX_RUNS),
-        time_limit=bench.number("time_limit", positive=True, maximum=MAX_TIME_LIMIT),
+        time_limit=read_time_limit(bench, "time_limit"),
         initial_step=bench.number("initial_step", positive=True, maximum=MAX_COORDINATE),
         max_iterations=bench.number("max_iterations", integer=True, minimum=0,
                                     maximum=MAX_ITERATIONS),

@@ -27,7 +27,7 @@ from asdtrrt_ompl.problem.limits import (
     MAX_CLOUD_POINTS,
     MAX_ITERATIONS,
     MAX_RUNS,
-    MAX_TIME_LIMIT,
+    read_time_limit,
 )
 from asdtrrt_ompl.problem.moveit_scene import import_obstacles
 from asdtrrt_ompl.problem.roadway_rules import (
@@ -411,15 +411,13 @@ def _task_trials(f: Fields) -> int | None:
 def _benchmark(f: Fields) -> BenchmarkSpec:
     quick = f.sub("quick", {"runs": 2, "time_limit": 20})
     spec = BenchmarkSpec(runs=f.number("runs", minimum=1, maximum=MAX_RUNS, integer=True),
-                         time_limit=f.number("time_limit", positive=True,
-                                             maximum=MAX_TIME_LIMIT),
+                         time_limit=read_time_limit(f, "time_limit"),
                          initial_step=_length(f, "initial_step"),
                          max_iterations=f.number("max_iterations", minimum=0,
                                                  maximum=MAX_ITERATIONS, integer=True),
                          quick_runs=quick.number("runs", minimum=1, maximum=MAX_RUNS,
                                                  integer=True),
-                         quick_time_limit=quick.number("time_limit", positive=True,
-                                                       maximum=MAX_TIME_LIMIT),
+                         quick_time_limit=read_time_limit(quick, "time_limit"),
                          task_trials=_task_trials(f))
     quick.reject_unknown()
     f.reject_unknown()

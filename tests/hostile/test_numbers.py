@@ -63,18 +63,51 @@ def test_the_api_refuses_a_bad_time_limit_before_any_work(value):
         plan_task(ROADWAY, time_limit=value)
 
 
-def test_one_rule_for_every_entry_point(tmp_path):
-    """The problem files' limit is the API's and the command line's."""
+PROBLEM_FILES = [("plane2d.yaml", "  time_limit: 20", "benchmark.time_limit"),
+                 ("roadway.yaml", "  time_limit: 200", "benchmark.time_limit"),
+                 ("roadway.yaml", "quick: {runs: 2, time_limit: 20}",
+                  "benchmark.quick.time_limit"),
+                 ("roadway-family.yaml", "  time_limit: 10", "benchmark.time_limit"),
+                 ("roadway-family.yaml", "quick: {scenes: 4, runs: 1, time_limit: 10}",
+                  "benchmark.quick.time_limit")]
+
+
+def _load(path: Path):
+    from asdtrrt_ompl.problem.family import load_family
+    from asdtrrt_ompl.problem.roadway import load_problem
+
+    if path.name.startswith("plane2d"):
+        return load_plane2d(path)
+    return (load_family if "family" in path.name else load_problem)(path)
+
+
+@pytest.mark.parametrize("name, line, field", PROBLEM_FILES)
+@pytest.mark.parametrize("text", ["1.0e+10", "1.0e+20", ".inf", ".nan", "-1", "0", "1000001",
+                                  "'10'", "1" + "0" * 400])
+def test_problem_files_take_the_same_rule(tmp_path, name, line, field, text):
+    for other in (ROOT / "problems").glob("*.yaml"):  # a family names its base problem
+        (tmp_path / other.name).write_text(other.read_text())
+    src = (ROOT / "problems" / name).read_text()
+    assert line in src
+    bad = tmp_path / name
+    bad.write_text(src.replace(line, line.replace(line.split("time_limit: ")[1].rstrip("}"),
+                                                  text), 1))
+    (tmp_path / "robot.urdf").write_text("")  # a file the roadway problems name, unread
+    with pytest.raises(ProblemError) as err:
+        _load(bad)
+    message = str(err.value)
+    assert "\n" not in message and message.startswith(f"{bad}: {field}: ")
+    assert any(words in message for words in (f"at most {MAX_TIME_LIMIT:g}",
+                                              "expected a number", "too large")), message
+
+
+def test_one_rule_for_every_entry_point():
+    """The API's and the command line's rule is the problem files' (the same function)."""
     for value in (1e6, 0.5, 3):
         assert time_limit_error(value) is None
     for text in BAD_TIMES:
         assert time_limit_error(float(text)) is not None
-        src = PLANE2D.read_text().replace("time_limit: ", f"time_limit: {text}  # ", 1)
-        bad = tmp_path / "bad.yaml"
-        bad.write_text(src)
-        assert "time_limit:" in PLANE2D.read_text()
-        with pytest.raises(ProblemError, match="time_limit"):
-            load_plane2d(bad)
+    assert time_limit_error(10**400) is not None
 
 
 DEFAULTS = ProtocolDefaults(RunProtocol(runs=10, time_limit=20.0, max_iterations=5000, seed=0),
