@@ -65,8 +65,13 @@ def seconds(text: str) -> float:
 
 
 def run_count(text: str) -> int:
-    """A number of runs in 1 .. :data:`MAX_RUNS` (the problem files' limit)."""
-    return _in_range(_whole(text), 1, MAX_RUNS, f"in 1..{MAX_RUNS}")
+    """A number of runs in 1 .. :data:`MAX_RUNS` (the problem files' limit: what a campaign
+    holds)."""
+    value = _in_range(_whole(text), 1, None, "at least 1")
+    if value > MAX_RUNS:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_RUNS} (the most runs a "
+                                         f"campaign holds), got {value}")
+    return value
 
 
 def samples(text: str) -> int:

@@ -42,7 +42,7 @@ def _one_line(done: subprocess.CompletedProcess, flag: str) -> str:
 def test_bench_refuses_more_runs_than_a_campaign_holds(tmp_path, runs):
     line = _one_line(_command("bench", str(PLANE2D), "--runs", runs, "--out",
                               str(tmp_path / "o")), "--runs")
-    assert "1.." in line or "whole number" in line
+    assert f"must be at most {MAX_RUNS}" in line or "whole number" in line
     assert not (tmp_path / "o").exists()
 
 
