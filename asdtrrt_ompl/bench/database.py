@@ -20,6 +20,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from asdtrrt_ompl.bench.log_check import check_log
 from asdtrrt_ompl.files import write_error
 from asdtrrt_ompl.names import current_name
 
@@ -34,6 +35,8 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
 
     Raises
     ------
+    CommandError
+        A log is damaged (:func:`~asdtrrt_ompl.bench.log_check.check_log`: one line naming it).
     asdtrrt_ompl.files.OutputWriteError
         The database could not be written (``database or disk is full``); the database
         there before is kept.
@@ -44,6 +47,8 @@ def build_database(db_path: str | Path, log_files: Iterable[str | Path],
     files = [str(f) for f in log_files]
     if not files:
         raise ValueError("no OMPL log files to build a database from")
+    for f in files:  # OMPL's reader trusts its input: a log cut short is refused first
+        check_log(f)
     tmp = Path(f"{db_path}.tmp-{os.getpid()}")
     if claim is not None:
         claim(db_path)
@@ -133,18 +138,29 @@ def _stable_settings(text: str | None) -> str:
 
 
 def merge_planner_configs(db_path: str | Path) -> None:
-    """Fold planner-settings rows of one name that differ only in sampled settings."""
+    """Fold planner-settings rows of one name that differ only in sampled settings, and a
+    row whose settings are a part of another's only (a run that failed in its planner's
+    setup, before OMPL recorded the space's parameters) into that one."""
     with sqlite3.connect(db_path) as conn:
         rows = conn.execute("SELECT id, name, settings FROM plannerConfigs ORDER BY id"
                             ).fetchall()
         groups: dict[tuple[str, str], list[int]] = {}
         for pid, name, settings in rows:
             groups.setdefault((name, _stable_settings(settings)), []).append(pid)
+        lines = {key: set(key[1].split("\n;")) for key in groups}
+        for key, ids in groups.items():
+            fuller = [k for k in groups if k[0] == key[0] and lines[key] < lines[k]]
+            if len(fuller) == 1 and not any(lines[fuller[0]] < lines[k] for k in groups
+                                            if k[0] == key[0]):
+                groups[fuller[0]].extend(ids)
+                ids.clear()
         for ids in groups.values():
             if len(ids) < 2:
                 continue
-            keep, others = ids[0], ids[1:]
+            keep, others = min(ids), [i for i in ids if i != min(ids)]
             marks = ",".join("?" * len(others))
+            conn.execute("UPDATE plannerConfigs SET settings=(SELECT settings FROM "
+                         "plannerConfigs WHERE id=?) WHERE id=?", (ids[0], keep))
             conn.execute(f"UPDATE runs SET plannerid=? WHERE plannerid IN ({marks})",
                          [keep, *others])
             conn.execute(f"DELETE FROM plannerConfigs WHERE id IN ({marks})", others)
