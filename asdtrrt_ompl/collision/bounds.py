@@ -1,14 +1,14 @@
-"""Cheap lower bounds on the distances from the robot's bodies to the scene.
+"""Cheap lower bounds on the distances from the robot's bodies to the scene, per state.
 
-Every body is covered by a chain of spheres whose centres are fixed in its joint frame
-(:class:`SphereCover`), so one matrix product with the stacked joint placements places all of
-them.  Two distance grids over the scene (:class:`~asdtrrt_ompl.collision.grids.DistanceGrids`:
-to the primitives, to the OcTree leaf centres; distance is 1-Lipschitz) bound every sphere by
-one lookup.  The tighter level used when a grid bound is not enough: exact sphere-obstacle
-distances in closed form (:class:`ObstacleTable`) and the KD-tree over the leaf centres
-(:class:`LeafCloud`).  :class:`LowerBounds` holds them for one checker, with the index of
-its env pairs.  Every value here is a sound lower bound; the exact (coal) distances that
-complete them are the checker's.
+The bodies' sphere covers (:class:`~asdtrrt_ompl.collision.sphere_covers.SphereCover`) are
+placed by one matrix product with the stacked joint placements; two distance grids over the
+scene (:class:`~asdtrrt_ompl.collision.grids.DistanceGrids`: to the primitives, to the
+OcTree leaf centres; distance is 1-Lipschitz) bound every sphere by one lookup.  The tighter
+level used when a grid bound is not enough is the scene's closed forms and KD-tree
+(:mod:`asdtrrt_ompl.collision.obstacles`).  :class:`LowerBounds` holds them for one checker,
+with the index of its env pairs, and evaluates them at a configuration
+(:class:`BoundState`).  Every value here is a sound lower bound; the exact (coal) distances
+that complete them are the checker's.
 """
 
 from __future__ import annotations
@@ -22,221 +22,10 @@ from typing import NamedTuple
 import coal
 import numpy as np
 import pinocchio as pin
-from scipy.spatial import cKDTree
 
 from asdtrrt_ompl.collision.grids import DEFAULT_GRID_CELL, GRID_CACHE, DistanceGrids, GridCache
-from asdtrrt_ompl.collision.shapes import (
-    SPHERE_COVER_SLACK,
-    cover_slack,
-    local_aabb,
-    sphere_cover,
-)
-
-
-@dataclass(frozen=True, eq=False)
-class SphereCover:
-    """The sphere chains of the active bodies (those with env or cloud pairs), stacked.
-
-    Attributes
-    ----------
-    active : numpy.ndarray
-        Body index (in the checker's ``body_names``) of each active row.
-    joints : tuple of int
-        Parent joints of the active bodies (``(0,)`` if none), in the column order of ``A``.
-    A : numpy.ndarray
-        ``(n_spheres, 4 len(joints))``: sphere centres in their joint frame, homogeneous,
-        so ``A @ [oMi[j][:3].T for j in joints]`` is the world centres.
-    rho : numpy.ndarray
-        Sphere radii.
-    starts, ends : numpy.ndarray
-        Per active row, its spheres' slice.
-    row : numpy.ndarray
-        Active row of each sphere.
-    slack : numpy.ndarray
-        Per body (every body, 0 if inactive): the cover's reach beyond the body
-        (:func:`cover_slack`, a tuning figure).
-    """
-
-    active: np.ndarray
-    joints: tuple[int, ...]
-    A: np.ndarray
-    rho: np.ndarray
-    starts: np.ndarray
-    ends: np.ndarray
-    row: np.ndarray
-    slack: np.ndarray
-
-    @classmethod
-    def build(cls, robot_objs: Sequence[pin.GeometryObject], active: list[int]) -> SphereCover:
-        """Covers (:func:`sphere_cover`) of the bodies ``active`` (indices in ``robot_objs``)."""
-        joints = sorted({int(robot_objs[b].parentJoint) for b in active}) or [0]
-        jpos = {j: i for i, j in enumerate(joints)}
-        rows, radii, starts, slack = [], [], [], np.zeros(len(robot_objs))
-        n_sph = 0
-        for b in active:
-            c, r = sphere_cover(robot_objs[b].geometry, SPHERE_COVER_SLACK)
-            P = robot_objs[b].placement
-            starts.append(n_sph)
-            n_sph += len(r)
-            blk = np.zeros((len(r), 4 * len(joints)))
-            j = jpos[int(robot_objs[b].parentJoint)]
-            blk[:, 4 * j:4 * j + 3] = c @ np.array(P.rotation).T + np.array(P.translation)
-            blk[:, 4 * j + 3] = 1.0
-            rows.append(blk)
-            radii.append(r)
-            slack[b] = cover_slack(robot_objs[b].geometry, r)
-        starts = np.array(starts, dtype=int)
-        ends = np.append(starts[1:], n_sph).astype(int)
-        return cls(active=np.array(active, dtype=int), joints=tuple(joints),
-                   A=np.concatenate(rows) if rows else np.zeros((0, 4 * len(joints))),
-                   rho=np.concatenate(radii) if radii else np.zeros(0),
-                   starts=starts, ends=ends,
-                   row=np.repeat(np.arange(len(active)), ends - starts), slack=slack)
-
-    def centres(self, oMi) -> np.ndarray:
-        """World centres of every sphere, given the joint placements ``data.oMi``."""
-        return self.A @ np.concatenate([oMi[j].homogeneous[:3].T for j in self.joints])
-
-
-@dataclass(frozen=True, eq=False)
-class ObstacleTable:
-    """The scene's primitives for exact sphere-obstacle distances, in column order.
-
-    Rounded boxes first (box: half sides, sphere: radius, capsule: half length on z +
-    radius, other shapes: their local AABB, which contains them), then cylinders, each with
-    its world -> local transform stacked in ``Rcat`` / ``offs``; ``column`` gives the
-    column of each scene object (by its index in the objects given to :meth:`build`).
-    """
-
-    n_round: int
-    n_obj: int
-    Rcat: np.ndarray
-    offs: np.ndarray
-    h_round: np.ndarray
-    r_round: np.ndarray
-    h_cyl: np.ndarray
-    r_cyl: np.ndarray
-    column: tuple[int, ...]
-
-    @classmethod
-    def build(cls, objects: Sequence) -> ObstacleTable:
-        """Table of ``objects`` (scene objects: ``geometry`` and ``placement``)."""
-        rounded = [i for i, o in enumerate(objects) if not isinstance(o.geometry, coal.Cylinder)]
-        cyl = [i for i, o in enumerate(objects) if isinstance(o.geometry, coal.Cylinder)]
-        perm = rounded + cyl
-        ocol = {i: k for k, i in enumerate(perm)}
-        Rs, offs, hr, rr = [], [], [], []
-        for i in perm:
-            g, M = objects[i].geometry, objects[i].placement
-            R, t = np.array(M.rotation), np.array(M.translation)
-            h, r = np.zeros(3), 0.0
-            if isinstance(g, coal.Box):
-                h = np.array(g.halfSide)
-            elif isinstance(g, coal.Sphere):
-                r = g.radius
-            elif isinstance(g, coal.Capsule | coal.Cylinder):
-                h, r = np.array([0.0, 0.0, g.halfLength]), g.radius
-            else:
-                lo, hi = local_aabb(g)
-                t = t + R @ (0.5 * (lo + hi))
-                h = 0.5 * (hi - lo)
-            Rs.append(R)
-            offs.append(t @ R)
-            hr.append(h)
-            rr.append(r)
-        hr, rr = np.array(hr).reshape(-1, 3), np.array(rr)
-        nr = len(rounded)
-        return cls(n_round=nr, n_obj=len(perm),
-                   Rcat=np.hstack(Rs) if Rs else np.zeros((3, 0)),
-                   offs=np.concatenate(offs) if offs else np.zeros(0),
-                   h_round=hr[:nr], r_round=rr[:nr], h_cyl=hr[nr:, 2].copy(), r_cyl=rr[nr:],
-                   column=tuple(ocol[i] for i in range(len(objects))))
-
-    def sphere_lower_bounds(self, P: np.ndarray, rho: np.ndarray) -> np.ndarray:
-        """Lower bounds |c - obstacle| - rho (m spheres × objects, in column order).
-
-        Exact point-to-shape distances (box, sphere, capsule, cylinder; other shapes: to
-        their local AABB), so a sphere's value is exact for the ball and at most the
-        cover's slack below the body's distance.
-        """
-        m = len(P)
-        X = (P @ self.Rcat - self.offs).reshape(m, self.n_obj, 3)
-        D = np.empty((m, self.n_obj))
-        nr = self.n_round
-        if nr:
-            E = np.abs(X[:, :nr]) - self.h_round
-            np.maximum(E, 0.0, out=E)
-            D[:, :nr] = np.sqrt(np.einsum("sok,sok->so", E, E)) - self.r_round
-        if nr < self.n_obj:
-            Xc = X[:, nr:]
-            rad = np.hypot(Xc[..., 0], Xc[..., 1]) - self.r_cyl
-            np.maximum(rad, 0.0, out=rad)
-            ax = np.abs(Xc[..., 2]) - self.h_cyl
-            np.maximum(ax, 0.0, out=ax)
-            D[:, nr:] = np.hypot(rad, ax)
-        D -= rho[:, None]
-        return D
-
-
-@dataclass(frozen=True, eq=False)
-class LeafCloud:
-    """The point cloud as its OcTree leaf centres, for KD-tree lower bounds.
-
-    Attributes
-    ----------
-    voxels : numpy.ndarray
-        Leaf centres (N×3; empty without a cloud).
-    half_diag : float
-        Half the diagonal of the largest leaf: any point of a leaf is within it of the
-        leaf's centre.
-    kdtree : scipy.spatial.cKDTree or None
-        Over ``voxels``; ``None`` without a cloud.
-    leaf_size : float
-        Smallest leaf edge [m] (0 without a cloud).
-    """
-
-    voxels: np.ndarray
-    half_diag: float
-    kdtree: cKDTree | None
-    leaf_size: float
-
-    @classmethod
-    def from_octree(cls, octree: coal.OcTree | None) -> LeafCloud:
-        if octree is None:
-            return cls(np.zeros((0, 3)), 0.0, None, 0.0)
-        leaves = np.array(octree.toBoxes())
-        voxels = leaves[:, :3].copy()
-        return cls(voxels, 0.5 * math.sqrt(3.0) * float(leaves[:, 3].max()), cKDTree(voxels),
-                   float(leaves[:, 3].min()))
-
-    def query(self, world: np.ndarray, radius: np.ndarray, limit: float,
-              want_witness: bool = False):
-        """Lower bound on the distance from the balls (``world``, ``radius``) to the cloud.
-
-        The body lies inside its sphere cover; a leaf lies within half its diagonal of its
-        centre, so |c_k - v| - rho_k - half_diag <= distance(body, leaf) for every sphere k
-        and leaf centre v.  In effect the point cloud is measured as balls of radius
-        half_diag around the occupied leaves' centres (which contain the leaves), and the
-        body as its sphere cover: conservative by at most the cover slack plus the half
-        diagonal (~48 mm at 50 mm leaves).  Leaf centres farther than needed to go below
-        ``limit`` are not looked for: then ``(limit, None)`` is returned (a lower bound).
-        Otherwise ``(value, witness)``, the witness (if wanted) the points on the nearest
-        sphere and towards its leaf, else ``None``.
-        """
-        half_diag = self.half_diag
-        reach = limit + float(radius.max()) + half_diag if math.isfinite(limit) else np.inf
-        centre_distance, leaf = self.kdtree.query(world, distance_upper_bound=reach)
-        bounds = centre_distance - radius - half_diag
-        k = int(np.argmin(bounds))
-        value = float(bounds[k])
-        if not value < limit:
-            return limit, None
-        witness = None
-        if want_witness:
-            centre = self.voxels[leaf[k]]
-            towards = (centre - world[k]) / max(float(centre_distance[k]), 1e-12)
-            witness = (world[k] + towards * radius[k], centre - towards * half_diag)
-        return value, witness
+from asdtrrt_ompl.collision.obstacles import LeafCloud, ObstacleTable
+from asdtrrt_ompl.collision.sphere_covers import SphereCover
 
 
 @dataclass(frozen=True, slots=True)
@@ -355,10 +144,10 @@ class LowerBounds:
         """:meth:`evaluate` of many configurations at once, one :class:`BoundState` each.
 
         ``J`` (K, 4 len(joints), 3) stacks, per configuration, the rows
-        ``oMi[j].homogeneous[:3].T`` of the cover's joints (what
-        :meth:`SphereCover.centres` concatenates).  The same operations on more rows
-        (the centres by stacked products of the same shapes, the grid lookups element by
-        element), so each state equals :meth:`evaluate`'s.
+        ``oMi[j].homogeneous[:3].T`` of the cover's joints (what :meth:`SphereCover.centres
+        <asdtrrt_ompl.collision.sphere_covers.SphereCover.centres>` concatenates).  The same
+        operations on more rows (the centres by stacked products of the same shapes, the grid
+        lookups element by element), so each state equals :meth:`evaluate`'s.
         """
         n_states = len(J)
         n_spheres = len(self.cover.rho)
@@ -377,13 +166,16 @@ class LowerBounds:
                            offsets[k].copy()) for k in range(n_states)]
 
     def sphere_obstacle_lb(self, P: np.ndarray, rho: np.ndarray) -> np.ndarray:
-        """:meth:`ObstacleTable.sphere_lower_bounds` (columns: ``pair_col`` maps pairs)."""
+        """:meth:`ObstacleTable.sphere_lower_bounds
+        <asdtrrt_ompl.collision.obstacles.ObstacleTable.sphere_lower_bounds>` (columns:
+        ``pair_col`` maps pairs)."""
         return self.obstacles.sphere_lower_bounds(P, rho)
 
     def cloud_query(self, W: np.ndarray, sel: np.ndarray, limit: float,
                     want_witness: bool = False):
         """Point-cloud lower bound over the spheres ``sel`` of centres ``W``, or ``limit``
-        (:meth:`LeafCloud.query`; no spheres: ``(limit, None)``)."""
+        (:meth:`LeafCloud.query <asdtrrt_ompl.collision.obstacles.LeafCloud.query>`; no
+        spheres: ``(limit, None)``)."""
         if not len(sel):
             return limit, None
         return self.cloud.query(W[sel], self.cover.rho[sel], limit, want_witness)
@@ -483,4 +275,4 @@ class CoverRow(NamedTuple):
     pair_columns: np.ndarray
 
 
-__all__ = ["BoundState", "LeafCloud", "LowerBounds", "ObstacleTable", "SphereCover"]
+__all__ = ["BoundState", "LowerBounds"]
