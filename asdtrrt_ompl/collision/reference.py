@@ -30,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from asdtrrt_ompl.collision.carry import CONTINUITY_STEP, MAX_JOINT_JUMP, WristBranch
-from asdtrrt_ompl.collision.certificate import RADIUS_CACHE_SIZE, REFINE_RATIO
+from asdtrrt_ompl.collision.clearance_radius import RADIUS_CACHE_SIZE, REFINE_RATIO
 from asdtrrt_ompl.errors import CarryMapError
 from asdtrrt_ompl.model.kinematics import pipe_level_rotation
 
