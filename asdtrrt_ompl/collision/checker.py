@@ -37,6 +37,11 @@ paper's setting.
 Swept motions are certified by conservative advancement
 (:mod:`asdtrrt_ompl.collision.certificate`); :meth:`CollisionChecker.check_motion`,
 :meth:`~CollisionChecker.check_path` and :meth:`~CollisionChecker.reach_bound` hand over to it.
+
+This module holds the checker's queries (states, distances, motions) and the order its
+construction runs in; what it checks (the pairs left out as invariant, the exempt pairs, the
+required distances, the geometry model with its security margins) is decided by
+:mod:`asdtrrt_ompl.collision.checked_pairs`.
 """
 
 from __future__ import annotations
@@ -44,15 +49,20 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Sequence
 
-import coal
 import numpy as np
 import pinocchio as pin
 
 from asdtrrt_ompl.collision.bounds import BoundState, LowerBounds
 from asdtrrt_ompl.collision.certificate import MotionCertificate
+from asdtrrt_ompl.collision.checked_pairs import (
+    check_exempt,
+    collision_geometry,
+    invariant_pairs,
+    required_distances,
+)
 from asdtrrt_ompl.collision.nearest import BodyDistance, body_distances
 from asdtrrt_ompl.collision.safety import POINT_CLOUD, Clearances
-from asdtrrt_ompl.model.scene import GRASP_PIPE, VEHICLE, Scene
+from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene
 
 #: The default requirements: contact-freedom only (the paper's setting).
 NO_CLEARANCES = Clearances()
@@ -134,52 +144,28 @@ class CollisionChecker:
         self.body_names = tuple(o.name for o in robot_objs)
         self.scene_objects = tuple(o for o in scene.objects
                                    if not (self.pipe_attached and o.name == GRASP_PIPE))
-
-        gm = pin.GeometryModel()
-        for o in robot_objs:
-            gm.addGeometryObject(pin.GeometryObject(o))
-        for o in self.scene_objects:
-            gm.addGeometryObject(pin.GeometryObject(o.name, 0, o.placement, o.geometry))
         has_cloud = scene.octree is not None
-        if has_cloud:
-            gm.addGeometryObject(pin.GeometryObject(POINT_CLOUD, 0, pin.SE3.Identity(),
-                                                    scene.octree))
 
         # -- pairs: self pairs first (cheap, often the first to hit), then robot x scene.
         self.self_pairs = tuple(tuple(p) for p in robot.self_collision_pairs(self.pipe_attached))
         for a, b in self.self_pairs:
             if a not in self.body_names or b not in self.body_names:
                 raise ValueError(f"self-collision pair {(a, b)} names an unknown body")
-        excluded = self._invariant_pairs(robot_objs)
+        excluded = invariant_pairs(self.model, robot_objs, self.scene_objects, scene.octree,
+                                   clearances)
         scene_names = [o.name for o in self.scene_objects]
         self.env_pairs = tuple((b, s) for b in self.body_names for s in scene_names
                                if (b, s) not in excluded)
         self.cloud_bodies = tuple(b for b in self.body_names
                                   if has_cloud and (b, POINT_CLOUD) not in excluded)
-        self._check_exempt()
-        c, ex = clearances, self.exempt
-        self.self_required = np.array([0.0 if (a, b) in ex or (b, a) in ex else
-                                       c.self_pair(a, b) for a, b in self.self_pairs])
-        self.env_required = np.array([0.0 if (b, s) in ex else c.env(b, s)
-                                      for b, s in self.env_pairs])
-        self.cloud_required = np.array([0.0 if (b, POINT_CLOUD) in ex else
-                                        c.env(b, POINT_CLOUD) for b in self.cloud_bodies])
-        for a, b in self.self_pairs:
-            gm.addCollisionPair(pin.CollisionPair(gm.getGeometryId(a), gm.getGeometryId(b)))
-        for b, s in self.env_pairs:
-            gm.addCollisionPair(pin.CollisionPair(gm.getGeometryId(b), gm.getGeometryId(s)))
-        for b in self.cloud_bodies:
-            gm.addCollisionPair(pin.CollisionPair(gm.getGeometryId(b),
-                                                  gm.getGeometryId(POINT_CLOUD)))
-        self.geometry_model = gm
-        self.geometry_data = gm.createData()
-        # The required distances as coal's security margins: a pair "collides" when it is
-        # closer than its margin (0: the default request, untouched).
+        check_exempt(self.exempt, self.self_pairs, self.env_pairs, self.cloud_bodies)
+        self.self_required, self.env_required, self.cloud_required = required_distances(
+            clearances, self.exempt, self.self_pairs, self.env_pairs, self.cloud_bodies)
         required = np.concatenate([self.self_required, self.env_required,
                                    self.cloud_required]).tolist()
-        for k, margin in enumerate(required):
-            if margin > 0.0:
-                self.geometry_data.collisionRequests[k].security_margin = margin
+        self.geometry_model, self.geometry_data = collision_geometry(
+            robot_objs, self.scene_objects, scene.octree, self.self_pairs, self.env_pairs,
+            self.cloud_bodies, required)
         self._n_self = len(self.self_pairs)
         self._n_env = len(self.env_pairs)
         self._env_pair_ids = np.arange(self._n_env)
@@ -190,96 +176,13 @@ class CollisionChecker:
         # every object pair in C++ and calls coal's narrow phase only for the registered,
         # active pairs whose boxes overlap.  Disjoint AABBs cannot collide, so the answer is
         # exactly coal's pairwise one (tests/test_checker.py compares them pair by pair).
-        self._manager = pin.BroadPhaseManager_NaiveCollisionManager(self.model, gm,
-                                                                   self.geometry_data)
+        self._manager = pin.BroadPhaseManager_NaiveCollisionManager(
+            self.model, self.geometry_model, self.geometry_data)
         self.bounds = LowerBounds.build(robot_objs, self.env_pairs, self.cloud_bodies,
                                         self.scene_objects, scene.octree)
         self._state_memo: dict[bytes, bool] = {}
         self.certificate = MotionCertificate(self)
         self.reset_counters()
-
-    # -- construction helpers -------------------------------------------------------------
-    def _invariant_pairs(self, robot_objs) -> set[tuple[str, str]]:
-        """Pairs whose distance cannot change: a body of revolution about joint 1's axis.
-
-        The column turns about its own axis, so its distance to every static object is the
-        same in every configuration: the pairs are checked once here (a collision, or a
-        distance below the required one, is a broken scene, not a planning answer) and left
-        out, which also keeps the constant 10 mm gap between the column and the deck it
-        stands on (a contact of the task: no clearance required) from capping every
-        clearance.
-        """
-        out: set[tuple[str, str]] = set()
-        model = self.model
-        if model.njoints < 2:
-            return out
-        axis_joint = 1
-        q0 = pin.neutral(model)
-        data = model.createData()
-        pin.forwardKinematics(model, data, q0)
-        oMj = data.oMi[axis_joint]
-        if model.joints[axis_joint].shortname() != "JointModelRZ":
-            return out                            # only a revolute joint about local z
-        for o in robot_objs:
-            if o.parentJoint != axis_joint:
-                continue
-            g = o.geometry
-            on_axis = np.allclose(o.placement.translation[:2], 0.0, atol=1e-12)
-            coaxial = np.allclose(o.placement.rotation[:, 2], [0, 0, 1], atol=1e-12) or \
-                np.allclose(o.placement.rotation[:, 2], [0, 0, -1], atol=1e-12)
-            revolution = isinstance(g, coal.Sphere) or (
-                isinstance(g, coal.Cylinder | coal.Capsule) and coaxial)
-            if not (on_axis and revolution):
-                continue
-            M = oMj * o.placement
-            tf = coal.Transform3s(M.rotation, M.translation)
-            for s in self.scene_objects:
-                res = coal.CollisionResult()
-                coal.collide(g, tf, s.geometry, coal.Transform3s(s.placement.rotation,
-                                                                 s.placement.translation),
-                             coal.CollisionRequest(), res)
-                if res.isCollision():
-                    raise ValueError(f"robot body {o.name!r} overlaps scene object {s.name!r} "
-                                     "in every configuration (check the mount and the scene)")
-                if s.name != VEHICLE:             # the column stands on the deck
-                    self._keeps_required(o.name, g, tf, s.name, s.geometry,
-                                         coal.Transform3s(s.placement.rotation,
-                                                          s.placement.translation))
-                out.add((o.name, s.name))
-            if self.scene.octree is not None:
-                res = coal.CollisionResult()
-                coal.collide(g, tf, self.scene.octree, coal.Transform3s(),
-                             coal.CollisionRequest(), res)
-                if res.isCollision():
-                    raise ValueError(f"robot body {o.name!r} overlaps the point cloud in "
-                                     "every configuration")
-                self._keeps_required(o.name, g, tf, POINT_CLOUD, self.scene.octree,
-                                     coal.Transform3s())
-                out.add((o.name, POINT_CLOUD))
-        return out
-
-    def _keeps_required(self, body, geometry, tf, obstacle, other, other_tf) -> None:
-        """Raise unless an invariant pair keeps its required distance (every configuration
-        has the same distance, so the scene is broken if it does not)."""
-        required = self.clearances.env(body, obstacle)
-        if required <= 0.0:
-            return
-        res = coal.DistanceResult()
-        distance = coal.distance(geometry, tf, other, other_tf, coal.DistanceRequest(), res)
-        if distance < required:
-            why = self.clearances.describe(body, obstacle, False)
-            raise ValueError(f"robot body {body!r} is {distance * 1000:.0f} mm from {obstacle!r} "
-                             f"in every configuration ({why})")
-
-    def _check_exempt(self) -> None:
-        """Every exempt pair is a pair this checker checks."""
-        checked = set(self.env_pairs) | set(self.self_pairs) | {(b, a) for a, b in
-                                                                 self.self_pairs}
-        checked |= {(b, POINT_CLOUD) for b in self.cloud_bodies}
-        for pair in self.exempt:
-            if pair not in checked:
-                raise ValueError(f"exempt pair {pair!r} is not a pair this checker checks "
-                                 "(a robot body and a scene object, or two robot bodies)")
 
     # -- counters --------------------------------------------------------------------------
     def reset_counters(self) -> None:
