@@ -263,6 +263,10 @@ class MotionChecks:
         if self._cheap_check is None and not self._state_valid(b):
             self._store(_key(a, b), BLOCKED, True)
             return
+        if parent_key in self._given and self.kind == "clearance-certificate":
+            # Another planner's motion passed si.checkMotion, not the certificate this
+            # service's cheap check is: a piece of it must be certified itself.
+            return
         level = CHEAP if parent_key in self._given else parent[0]
         self._store(_key(a, b), level, False)
         self._valid_states.add(b.tobytes())
