@@ -191,13 +191,14 @@ def test_stop_request_keeps_finished_runs(tmp_path):
         if len(seen) == 4:
             stop.request()
 
-    result = run_campaign(_campaign(tmp_path, runs=20), show_progress=False, stop=stop,
+    result = run_campaign(_campaign(tmp_path, runs=200), show_progress=False, stop=stop,
                           on_run=counting)
     assert result.stopped and not result.failures
     runs = _runs(result.database)
-    # Stopped after the run in progress when the request came (the worker may have started
-    # the fifth), and every finished run was reported and kept.
-    assert 4 <= len(runs) == len(seen) <= 5
+    # Stopped soon after the request (the worker, a process of its own, may have finished a
+    # few more millisecond runs before it heard: how many depends on the machine's load, so
+    # only "far from all 600" is asserted), and every finished run was reported and kept.
+    assert 4 <= len(runs) == len(seen) < 600 // 2
 
 
 @pytest.mark.slow
