@@ -11,7 +11,7 @@ from asdtrrt_ompl.bench import FinishedJob, Job, JobRequest, RunProtocol
 from asdtrrt_ompl.planners.configs import PlannerConfig
 from asdtrrt_ompl.planners.seeding import derive_seed
 from asdtrrt_ompl.studies.whole_task.followup import TRIALS_KEY, WholeTask
-from asdtrrt_ompl.studies.whole_task.table import task_table
+from asdtrrt_ompl.studies.whole_task.table import AORRTC_NOTE, task_table
 from asdtrrt_ompl.studies.whole_task.trials import TaskTrials, run_whole_task, task_planners
 
 
@@ -109,3 +109,10 @@ def test_a_resumed_campaigns_follow_up_continues_the_trials_and_their_seeds(tmp_
     assert "operation_time" not in written and list(written["duration_s"]) == [11, 12, 10, 10]
     assert outputs.meta == {TRIALS_KEY: 4}
     assert "| ASDTRRT | 10.75 ± 0.96 | 900.0 ± 81.6 | 4/4 |" in text   # the old trials too
+
+
+def test_a_table_with_aorrtc_says_what_is_done_about_its_upstream_defect():
+    trials = _trials("duration_s", "ee_path_length_mm")
+    assert AORRTC_NOTE not in task_table(trials)
+    trials.loc[3, "planner"] = "AORRTC"
+    assert task_table(trials).endswith(AORRTC_NOTE)

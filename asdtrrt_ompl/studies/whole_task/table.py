@@ -66,7 +66,16 @@ def task_table(results: pd.DataFrame) -> str:
         if time_col not in results or results[time_col].isna().all():
             continue
         parts.append(f"**{title}**\n\n" + _task_table(results, time_col, path_col))
+    if parts and "AORRTC" in set(results["planner"]):
+        parts.append(AORRTC_NOTE)
     return "\n\n".join(parts)
+
+
+#: Said under the table wherever AORRTC is in it: the upstream defect and what is done.
+AORRTC_NOTE = ("AORRTC (the stand-in for Bi-RRT*): in ompl 2.0.1 it returns a zero-length path "
+               "(the goal twice, INVALID_GOAL) when one motion joins a segment's ends, as on "
+               "f -> d; the first-solution wrapper it runs in returns that motion, checked by "
+               "si.checkMotion, instead (docs/upstream-limitations.md).")
 
 
 def _task_table(results: pd.DataFrame, time_col: str, path_col: str) -> str:
@@ -107,4 +116,4 @@ def _percent(mine: float, peer: float) -> str:
     return f"{100.0 * (mine - peer) / peer:+.2f} %"
 
 
-__all__ = ["PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "failure_table", "task_table"]
+__all__ = ["AORRTC_NOTE", "PAPER_TABLE3_CHANGE", "TASK_RETIMINGS", "failure_table", "task_table"]
