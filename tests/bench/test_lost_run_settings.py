@@ -33,6 +33,7 @@ def _rows(db: Path, planner: str) -> tuple[list[tuple[int, int, int]], dict[int,
 
 @pytest.mark.parametrize("planner, status", [("Segfault", CRASH), ("Sleepy", TIMEOUT),
                                              ("Raising", CRASH), ("SetupRaising", CRASH)])
+@pytest.mark.slow
 def test_a_lost_run_carries_the_settings_of_a_finished_one(tmp_path, planner, status):
     protocol = RunProtocol(runs=2, time_limit=0.5, max_iterations=2000, seed=SEED)
     campaign = Campaign(source=source(""), experiments=("boxes",), planners=(spec(planner),),

@@ -109,6 +109,7 @@ def _replay_plan(monkeypatch, planned) -> None:
     monkeypatch.setattr(task_plan, "run_task", lambda *args, **kwargs: planned)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["summary.json", "command.txt", MANIFEST])
 @pytest.mark.parametrize("existed", [False, True])
 def test_plan_on_a_full_disk_is_one_line_and_leaves_out_as_it_was(
@@ -126,6 +127,7 @@ def test_plan_on_a_full_disk_is_one_line_and_leaves_out_as_it_was(
     assert (sorted(p.name for p in out.iterdir()) == [] if existed else not out.exists())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("after", [1, 3, 6])
 def test_plan_whose_manifest_fills_the_disk_midway_is_never_complete(
         tmp_path, monkeypatch, planned, after):

@@ -57,6 +57,7 @@ def test_bench_writes_utf8_files_and_prints_in_an_ascii_locale(tmp_path, name):
     assert not [p for p in out.rglob("*") if p.name.endswith(".tmp")]
 
 
+@pytest.mark.slow
 def test_a_name_the_locale_cannot_show_is_escaped_on_the_console(tmp_path):
     problem = tmp_path / "problem.yaml"
     problem.write_text(re.sub(r"(?m)^name: roadway$", f"name: {NAME}",

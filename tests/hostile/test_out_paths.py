@@ -122,6 +122,7 @@ def test_every_command_refuses_a_dangling_symlink_as_out(tmp_path, command):
     assert not (tmp_path / "nowhere").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("length", [300, 1000])
 def test_a_long_problem_name_gives_short_file_names(tmp_path, length):
     text = PLANE2D.read_text(encoding="utf-8")

@@ -84,6 +84,7 @@ def _bench(out: Path, *argv: str) -> subprocess.CompletedProcess:
                           timeout=300)
 
 
+@pytest.mark.slow
 def test_resume_after_a_cut_log_says_which_file_in_one_line(tmp_path):
     out = tmp_path / "out"
     assert _bench(out, "--runs", "2").returncode == 0
