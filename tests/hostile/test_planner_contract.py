@@ -156,6 +156,7 @@ def _rrtconnect(case: str) -> str:
     return _solve("RRTConnect", BAD_PROBLEMS[case], limit=1.0)[0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(BAD_PROBLEMS))
 @pytest.mark.parametrize("name", PLANNERS)
 def test_bad_problems_answered_as_rrtconnect_at_once(name, case):
@@ -166,6 +167,7 @@ def test_bad_problems_answered_as_rrtconnect_at_once(name, case):
     assert not pdef.hasSolution()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(NAN_PROBLEMS))
 @pytest.mark.parametrize("name", PLANNERS)
 def test_nan_states_refused_at_once(name, case):
