@@ -1,15 +1,20 @@
 """The ``export`` command: the arm, its pipe and the scene as files for ROS / MoveIt.
 
-Written into ``--out`` (created if missing; a file already there is never replaced):
+Written into ``--out`` (created if missing; a file already there is never replaced), and,
+with ``--moveit-package DIR``, a MoveIt 2 config package made of them
+(:mod:`asdtrrt_ompl.cli.export_package`):
 
 ==================================  ======================================================
 ``robot.urdf``                      the arm without the pipe, with nominal inertials (a
                                     URDF arm: its own URDF as given, and its SRDF)
-``robot.srdf``                      virtual joint, group ``arm``, end effector ``gripper``,
+``robot.srdf``                      virtual joint (none for a URDF rooted at
+                                    ``world``), group ``arm``, end effector ``gripper``,
                                     distinct key poses as group states, the body pairs not
                                     to check (:mod:`asdtrrt_ompl.model.moveit`)
 ``kinematics.yaml``                 MoveIt's IK solver (KDL) of the group ``arm``
-``ompl_planning.yaml``              MoveIt 2's OMPL pipeline for the group ``arm``
+``ompl_planning.yaml``              MoveIt 2's OMPL pipeline for the group ``arm``, with
+                                    its request and response adapters (Jazzy / Rolling)
+``ompl_planning_humble.yaml``       the same in MoveIt 2 Humble's layout
 ``pipe.urdf``                       the pipe alone (its mass and inertia)
 ``joint_limits.yaml``               MoveIt joint limits of the free arm
 ``joint_limits_pipe_attached.yaml`` the same derated by eq (22) while the pipe is held
@@ -38,40 +43,41 @@ from asdtrrt_ompl.files import (
     write_error,
 )
 
-FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml", "pipe.urdf",
-         "joint_limits.yaml", "joint_limits_pipe_attached.yaml", "scene.json", "scene.scene",
-         "scene_points.npy", "scene_points.pcd")
+FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml",
+         "ompl_planning_humble.yaml", "pipe.urdf", "joint_limits.yaml",
+         "joint_limits_pipe_attached.yaml", "scene.json", "scene.scene", "scene_points.npy",
+         "scene_points.pcd")
 
 
-def refuse_existing(out: Path, files, command: str) -> None:
-    """Stop before any work (:class:`UsageError`) if ``--out`` cannot take ``files``: a
-    name in it longer than the file system takes, a symlink to nothing, not a directory,
-    a place that cannot be written (a read-only file system), or one of ``files`` already
-    there (named)."""
+def refuse_existing(out: Path, files, command: str, flag: str = "--out") -> None:
+    """Stop before any work (:class:`UsageError`) if ``--out`` (or the directory option
+    ``flag``) cannot take ``files``: a name in it longer than the file system takes, a
+    symlink to nothing, not a directory, a place that cannot be written (a read-only file
+    system), or one of ``files`` already there (named)."""
     from asdtrrt_ompl.outputs.safe_dir import unwritable_reason
 
     long = too_long_part(out)
     if long is not None:
         raise UsageError(too_long_message(out, long))
     if out.is_symlink() and not out.exists():
-        raise UsageError(f"--out {out}: a symlink to nothing ({os.readlink(out)}); give a "
+        raise UsageError(f"{flag} {out}: a symlink to nothing ({os.readlink(out)}); give a "
                          "directory")
     if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out}: not a directory")
+        raise UsageError(f"{flag} {out}: not a directory")
     clash = next((out / n for n in files if (out / n).exists() or (out / n).is_symlink()),
                  None)
     if clash is not None:
         raise UsageError(f"{clash} exists: {command} never overwrites a file "
-                         "(choose a new --out directory)")
+                         f"(choose a new {flag} directory)")
     place = out
     while not place.exists() and place != place.parent:
         place = place.parent
     if not place.is_dir():
-        raise UsageError(f"--out {out}: cannot be created: {place} is not a directory")
+        raise UsageError(f"{flag} {out}: cannot be created: {place} is not a directory")
     why = unwritable_reason(place)
     if why:
-        raise UsageError(f"--out {out}: " + ("not writable" if place == out else
-                                             f"cannot be created in {place}") + f" ({why})")
+        raise UsageError(f"{flag} {out}: " + ("not writable" if place == out else
+                                              f"cannot be created in {place}") + f" ({why})")
 
 
 def staging_dir(out: Path, command: str) -> Path:
@@ -146,24 +152,22 @@ def publish_dir(tmp: Path, out: Path) -> list[Path]:
     return [out / n for n in names]
 
 
-def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stderr)
-                 ) -> list[Path]:
-    """Write the files of the module docstring for ``problem`` into ``out``; the files
-    written.  ``out`` must hold none of them (:func:`refuse_existing`, checked here too)."""
-    from asdtrrt_ompl.collision.world import build_world
+def stage_export(problem, world, tmp: Path, warn) -> None:
+    """Write the files of the module docstring for ``problem`` (its collision ``world``)
+    into the (new, empty) directory ``tmp``."""
     from asdtrrt_ompl.files import write_atomic
     from asdtrrt_ompl.model.moveit import (
+        HUMBLE,
+        JAZZY,
         export_joint_limits,
         export_srdf,
         kinematics_yaml,
         ompl_planning_yaml,
+        urdf_root_link,
     )
     from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
     from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf
 
-    out = Path(out)
-    refuse_existing(out, FILES, "export")
-    world = build_world(problem)
     robot, scene = world.robot, world.scene
     states = {}
     for kp in world.key.values():
@@ -172,26 +176,42 @@ def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stde
                  "left out of robot.srdf")
         else:
             states[kp.name] = kp.q
+    arm = problem.robot.urdf
+    if arm is None:
+        export_urdf(robot, tmp / "robot.urdf")
+        # The virtual joint goes to the root link of the URDF as written.
+        export_srdf(robot, tmp / "robot.srdf", states, urdf_root_link(tmp / "robot.urdf"))
+    else:
+        # A URDF arm is exported as given (its SRDF too, if it has one).
+        write_atomic(tmp / "robot.urdf", arm.urdf.read_bytes())
+        if arm.srdf is not None:
+            write_atomic(tmp / "robot.srdf", arm.srdf.read_bytes())
+        else:
+            warn(f"export: {arm.urdf.name} has no SRDF beside it; robot.srdf not written")
+    write_atomic(tmp / "kinematics.yaml", kinematics_yaml(robot))
+    write_atomic(tmp / "ompl_planning.yaml", ompl_planning_yaml(robot, distribution=JAZZY))
+    write_atomic(tmp / "ompl_planning_humble.yaml",
+                 ompl_planning_yaml(robot, distribution=HUMBLE))
+    export_pipe_urdf(robot, tmp / "pipe.urdf")
+    export_joint_limits(robot, tmp / "joint_limits.yaml")
+    export_joint_limits(robot, tmp / "joint_limits_pipe_attached.yaml",
+                        load_mass=problem.pipe.mass)
+    export_scene(scene, tmp, attach=attach_entry(robot))
+
+
+def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stderr),
+                 world=None) -> list[Path]:
+    """Write the files of the module docstring for ``problem`` into ``out``; the files
+    written.  ``out`` must hold none of them (:func:`refuse_existing`, checked here too).
+    ``world`` is the problem's collision world if the caller has built it already."""
+    from asdtrrt_ompl.collision.world import build_world
+
+    out = Path(out)
+    refuse_existing(out, FILES, "export")
+    world = build_world(problem) if world is None else world
     tmp = staging_dir(out, "export")
     try:
-        arm = problem.robot.urdf
-        if arm is None:
-            export_urdf(robot, tmp / "robot.urdf")
-            export_srdf(robot, tmp / "robot.srdf", states)
-        else:
-            # A URDF arm is exported as given (its SRDF too, if it has one).
-            write_atomic(tmp / "robot.urdf", arm.urdf.read_bytes())
-            if arm.srdf is not None:
-                write_atomic(tmp / "robot.srdf", arm.srdf.read_bytes())
-            else:
-                warn(f"export: {arm.urdf.name} has no SRDF beside it; robot.srdf not written")
-        write_atomic(tmp / "kinematics.yaml", kinematics_yaml(robot))
-        write_atomic(tmp / "ompl_planning.yaml", ompl_planning_yaml(robot))
-        export_pipe_urdf(robot, tmp / "pipe.urdf")
-        export_joint_limits(robot, tmp / "joint_limits.yaml")
-        export_joint_limits(robot, tmp / "joint_limits_pipe_attached.yaml",
-                            load_mass=problem.pipe.mass)
-        export_scene(scene, tmp, attach=attach_entry(robot))
+        stage_export(problem, world, tmp, warn)
         return publish_dir(tmp, out)
     except (OSError, OutputWriteError) as exc:  # a full disk, say: one line naming the file
         raise published(out, tmp, exc) from None
@@ -200,16 +220,37 @@ def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stde
 
 
 def export_command(args) -> int:
-    """Write the files of the module docstring into ``args.out``."""
+    """Write the files of the module docstring into ``args.out`` and, with
+    ``--moveit-package``, the MoveIt 2 config package into that directory."""
+    from asdtrrt_ompl.cli.export_package import (
+        package_files,
+        refuse_package_dir,
+        write_moveit_package,
+    )
+    from asdtrrt_ompl.collision.world import build_world
     from asdtrrt_ompl.problem.roadway import load_problem
 
+    out = None if args.out is None else Path(args.out)
+    package = getattr(args, "moveit_package", None)
+    package = None if package is None else Path(package)
+    if out is None and package is None:
+        raise UsageError("export: give --out DIR, --moveit-package DIR or both")
     problem = load_problem(args.problem, robot_urdf=getattr(args, "robot_urdf", None))
-    out = Path(args.out)
-    refuse_existing(out, FILES, "export")
-    written = write_export(problem, out)
-    print(f"wrote {out}: " + ", ".join(p.name for p in written))
+    if out is not None:
+        refuse_existing(out, FILES, "export")
+    if package is not None:
+        refuse_package_dir(package, package_files(problem))
+    world = build_world(problem)
+    if out is not None:
+        written = write_export(problem, out, world=world)
+        print(f"wrote {out}: " + ", ".join(p.name for p in written))
+    if package is not None:
+        written = write_moveit_package(problem, package, world=world,
+                                       distribution=getattr(args, "ros_distro", "jazzy"))
+        print(f"wrote the MoveIt 2 config package {package}: "
+              + ", ".join(str(p.relative_to(package)) for p in written))
     return 0
 
 
 __all__ = ["FILES", "export_command", "publish_dir", "publish_new", "published",
-           "refuse_existing", "staging_dir", "write_export"]
+           "refuse_existing", "stage_export", "staging_dir", "write_export"]

@@ -99,10 +99,32 @@ def build_parser() -> argparse.ArgumentParser:
                    help="random seed of the sampling (default: %(default)s)")
     _new_files_out(p)
     p = _command(sub, "export", export_command, "write the arm, pipe and scene for ROS / MoveIt",
-                 "Write robot.urdf (no pipe), robot.srdf, pipe.urdf, joint_limits.yaml, "
-                 "joint_limits_pipe_attached.yaml, scene.json, scene_points.npy and "
-                 "scene_points.pcd.")
-    _new_files_out(p)
+                 "Write into --out: robot.urdf (the arm, no pipe), robot.srdf (MoveIt's "
+                 "groups, key poses, disabled collision pairs), kinematics.yaml, "
+                 "ompl_planning.yaml (MoveIt 2 Jazzy / Rolling layout, with request and "
+                 "response adapters), ompl_planning_humble.yaml (Humble layout), pipe.urdf, "
+                 "joint_limits.yaml, joint_limits_pipe_attached.yaml, scene.json, "
+                 "scene.scene (MoveIt's scene-geometry text), scene_points.npy and "
+                 "scene_points.pcd.  With --moveit-package DIR, also a MoveIt 2 config "
+                 "package <robot>_moveit_config in DIR: package.xml, CMakeLists.txt, "
+                 ".setup_assistant, launch/demo.launch.py, launch/move_group.launch.py, "
+                 "launch/moveit_rviz.launch.py, launch/rsp.launch.py, "
+                 "launch/spawn_controllers.launch.py, "
+                 "launch/static_virtual_joint_tfs.launch.py, config/<robot>.urdf (with a "
+                 "ros2_control mock system), config/<robot>.srdf, config/kinematics.yaml, "
+                 "config/joint_limits.yaml, config/ompl_planning.yaml, "
+                 "config/moveit_controllers.yaml, config/ros2_controllers.yaml, "
+                 "config/initial_positions.yaml and config/moveit.rviz.  Give --out, "
+                 "--moveit-package or both.")
+    p.add_argument("--out", default=None, metavar="DIR", help=NEW_FILES_OUT_HELP)
+    p.add_argument("--moveit-package", default=None, metavar="DIR",
+                   help="also write a MoveIt 2 config package into DIR (created; an existing "
+                        "file is never replaced), named <robot>_moveit_config whatever DIR "
+                        "is called: copy it into a colcon workspace's src/")
+    p.add_argument("--ros-distro", choices=("jazzy", "humble"), default="jazzy",
+                   help="MoveIt 2 layout of the package's config/ompl_planning.yaml: jazzy "
+                        "(also Rolling's) or humble (default: %(default)s)")
+    _robot_urdf(p)
     p = _command(sub, "plan", plan_command, "plan and retime the pipe-installation task",
                  "Plan every segment of the task, retime the whole path, re-check it, and "
                  "write trajectory.csv, joint_trajectory.json, summary.json, the pictures and "

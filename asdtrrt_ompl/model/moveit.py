@@ -3,9 +3,12 @@ and the ``joint_limits*.yaml`` files.
 
 ``robot.srdf`` (for ``robot.urdf`` of :mod:`asdtrrt_ompl.model.urdf`) declares
 
-* the fixed ``virtual_joint`` from MoveIt's planning frame ``world`` to the URDF's root link
-  (also ``world``: the roadway frame, in which ``mount`` places ``base_link``), so the
-  model frame is the frame of ``scene.scene`` and ``scene.json``;
+* no ``virtual_joint`` when the URDF's root link is ``world`` (that of ``robot.urdf``: the
+  roadway frame, in which ``mount`` places ``base_link``), so MoveIt's model frame is the
+  frame of ``scene.scene`` and ``scene.json``; for a URDF rooted elsewhere, the fixed
+  ``virtual_joint`` from ``world`` to that root (never a frame onto itself: MoveIt's launch
+  files publish each virtual joint as a static transform, which tf2 refuses from a frame to
+  itself);
 * the planning group ``arm``: the chain ``base_link`` -> ``tcp`` (joints j1..j6);
 * the group ``gripper`` (links ``gripper`` and ``tcp``) and the ``end_effector`` of that
   name on the flange link ``link6`` of ``arm``;
@@ -19,6 +22,10 @@ and the ``joint_limits*.yaml`` files.
 
 The pipe is no link of ``robot.urdf``: it attaches at the grasp with the ``touch_links``
 of :func:`pipe_touch_links` (the bodies the project never checks against the pipe).
+
+``ompl_planning.yaml`` (:func:`ompl_planning_yaml`) names the planning pipeline's request and
+response adapters, time-optimal parameterisation among them, in the layout of a MoveIt 2
+distribution: :data:`JAZZY` (Jazzy and Rolling) or :data:`HUMBLE`.
 
 ``joint_limits.yaml`` (the free arm) and ``joint_limits_pipe_attached.yaml`` (the limits
 derated by eq (22), v and a times ``1 - m_pipe / m_max``) follow MoveIt's layout
@@ -46,6 +53,35 @@ EE_GROUP = "gripper"
 EE_PARENT_LINK = "link6"
 #: MoveIt's planning frame: the parent of the virtual joint (the URDF's root is ``world``).
 PLANNING_FRAME = "world"
+#: The MoveIt 2 distributions whose ``ompl_planning.yaml`` layouts are written.
+HUMBLE, JAZZY = "humble", "jazzy"
+DISTRIBUTIONS = (HUMBLE, JAZZY)
+
+# The adapters of MoveIt 2's own default OMPL pipeline, as moveit_configs_utils ships it:
+# https://github.com/moveit/moveit2/blob/humble/moveit_configs_utils/default_configs/ompl_planning.yaml
+# (names registered in moveit_ros/planning/planning_request_adapters_plugin_description.xml
+# of that branch).  Humble chains request adapters only, each wrapping the next: the
+# time parameterisation comes first so that it runs last, on the planner's path.
+HUMBLE_REQUEST_ADAPTERS = (
+    "default_planner_request_adapters/AddTimeOptimalParameterization",
+    "default_planner_request_adapters/ResolveConstraintFrames",
+    "default_planner_request_adapters/FixWorkspaceBounds",
+    "default_planner_request_adapters/FixStartStateBounds",
+    "default_planner_request_adapters/FixStartStateCollision",
+    "default_planner_request_adapters/FixStartStatePathConstraints")
+# Jazzy and Rolling split them into request and response adapters:
+# https://github.com/moveit/moveit2/blob/main/moveit_configs_utils/default_configs/ompl_planning.yaml
+# (names registered in moveit_ros/planning/default_request_adapters_plugin_description.xml and
+# default_response_adapters_plugin_description.xml).
+JAZZY_REQUEST_ADAPTERS = (
+    "default_planning_request_adapters/ResolveConstraintFrames",
+    "default_planning_request_adapters/ValidateWorkspaceBounds",
+    "default_planning_request_adapters/CheckStartStateBounds",
+    "default_planning_request_adapters/CheckStartStateCollision")
+JAZZY_RESPONSE_ADAPTERS = (
+    "default_planning_response_adapters/AddTimeOptimalParameterization",
+    "default_planning_response_adapters/ValidateSolution",
+    "default_planning_response_adapters/DisplayMotionPath")
 
 #: Random configurations (seed :data:`REASON_SEED`) over which a pair found in contact at
 #: every one is labelled ``Always`` rather than ``User``.
@@ -113,7 +149,8 @@ def pipe_touch_links(robot: Robot) -> list[str]:
     return [n for n in body_links(robot) if frozenset((n, "pipe")) not in checked]
 
 
-def build_srdf(robot: Robot, group_states: Mapping[str, np.ndarray]) -> ET.Element:
+def build_srdf(robot: Robot, group_states: Mapping[str, np.ndarray],
+               root_link: str = PLANNING_FRAME) -> ET.Element:
     """The SRDF of ``robot.urdf`` (see the module docstring).
 
     Parameters
@@ -121,10 +158,17 @@ def build_srdf(robot: Robot, group_states: Mapping[str, np.ndarray]) -> ET.Eleme
     robot : Robot
     group_states : mapping name -> q
         Named configurations of the group (the task's key poses), joint values in SI.
+    root_link : str
+        The root link of the URDF the SRDF is for (:func:`urdf_root_link`): the child of the
+        virtual joint, or no virtual joint when it is :data:`PLANNING_FRAME`.
     """
     root = ET.Element("robot", name=robot.spec.name)
-    ET.SubElement(root, "virtual_joint", name="virtual_joint", type="fixed",
-                  parent_frame=PLANNING_FRAME, child_link="world")
+    if root_link == PLANNING_FRAME:
+        root.append(ET.Comment(f" no virtual joint: the URDF's root link is {PLANNING_FRAME}, "
+                               "MoveIt's planning frame "))
+    else:
+        ET.SubElement(root, "virtual_joint", name="virtual_joint", type="fixed",
+                      parent_frame=PLANNING_FRAME, child_link=root_link)
     group = ET.SubElement(root, "group", name=GROUP)
     ET.SubElement(group, "chain", base_link="base_link", tip_link="tcp")
     ee = ET.SubElement(root, "group", name=EE_GROUP)
@@ -151,10 +195,18 @@ def build_srdf(robot: Robot, group_states: Mapping[str, np.ndarray]) -> ET.Eleme
     return root
 
 
-def export_srdf(robot: Robot, path: str | Path,
-                group_states: Mapping[str, np.ndarray]) -> Path:
-    """Write ``robot.srdf`` (:func:`build_srdf`); returns the path."""
-    tree = ET.ElementTree(build_srdf(robot, group_states))
+def urdf_root_link(path: str | Path) -> str:
+    """The root link of the URDF at ``path`` (the one link that is no joint's child)."""
+    from asdtrrt_ompl.problem.urdf_tree import link_tree, read_robot_xml
+
+    return link_tree(read_robot_xml(Path(path))).root
+
+
+def export_srdf(robot: Robot, path: str | Path, group_states: Mapping[str, np.ndarray],
+                root_link: str = PLANNING_FRAME) -> Path:
+    """Write ``robot.srdf`` (:func:`build_srdf`) for a URDF rooted at ``root_link``; returns
+    the path."""
+    tree = ET.ElementTree(build_srdf(robot, group_states, root_link))
     ET.indent(tree, space="  ")
     body = ET.tostring(tree.getroot(), encoding="unicode")
     return write_atomic(path, '<?xml version="1.0"?>\n'
@@ -184,19 +236,42 @@ def kinematics_yaml(robot: Robot) -> str:
 MOVEIT_PLANNERS = ("RRTConnect", "RRTstar", "BiTRRT", "PRM")
 
 
-def ompl_planning_yaml(robot: Robot, longest_valid_segment_fraction: float = 0.005) -> str:
+def _pipeline_lines(distribution: str) -> list[str]:
+    """The plugin and adapter keys of ``ompl_planning.yaml`` in ``distribution``'s layout."""
+    if distribution == HUMBLE:
+        return ["planning_plugin: ompl_interface/OMPLPlanner",
+                "# One string, the adapters separated by spaces; order matters.",
+                "request_adapters: >-",
+                *[f"  {name}" for name in HUMBLE_REQUEST_ADAPTERS]]
+    if distribution == JAZZY:
+        return ["planning_plugins:",
+                "  - ompl_interface/OMPLPlanner",
+                "# Lists, run in this order: before the planner, and on its solution.",
+                "request_adapters:",
+                *[f"  - {name}" for name in JAZZY_REQUEST_ADAPTERS],
+                "response_adapters:",
+                *[f"  - {name}" for name in JAZZY_RESPONSE_ADAPTERS]]
+    raise ValueError(f"unknown MoveIt 2 distribution {distribution!r}: use one of "
+                     f"{', '.join(DISTRIBUTIONS)}")
+
+
+def ompl_planning_yaml(robot: Robot, longest_valid_segment_fraction: float = 0.005,
+                       distribution: str = JAZZY) -> str:
     """MoveIt 2's ``ompl_planning.yaml`` naming the group ``arm`` and OMPL's stock planners.
 
-    The layout is MoveIt 2's (``planning_plugins``, Iron and later; Humble reads
-    ``planning_plugin: ompl_interface/OMPLPlanner`` instead).  ``range: 0.0`` lets OMPL choose
-    the step, as in MoveIt's own configurations.
+    The pipeline keys follow ``distribution``: :data:`JAZZY` (Jazzy and Rolling: a
+    ``planning_plugins`` list, ``request_adapters`` and ``response_adapters`` lists) or
+    :data:`HUMBLE` (``planning_plugin`` and one ``request_adapters`` string); both with
+    MoveIt's default adapters, time-optimal parameterisation (TOTG) among them, without
+    which MoveIt returns an OMPL path with no times.  ``range: 0.0`` lets OMPL choose the
+    step, as in MoveIt's own configurations.
     """
-    lines = [f"# {robot.spec.name}: MoveIt 2 OMPL planning pipeline for the group {GROUP}.",
-             "# Generated by asdtrrt_ompl.model.moveit.  MoveIt 2 Humble: replace",
-             "# planning_plugins by 'planning_plugin: ompl_interface/OMPLPlanner'.",
-             "planning_plugins:",
-             "  - ompl_interface/OMPLPlanner",
+    title = "Jazzy / Rolling" if distribution == JAZZY else distribution.capitalize()
+    lines = [f"# {robot.spec.name}: MoveIt 2 OMPL planning pipeline for the group {GROUP},",
+             f"# layout of MoveIt 2 {title}.  Generated by asdtrrt_ompl.model.moveit.",
+             *_pipeline_lines(distribution),
              "start_state_max_bounds_error: 0.1",
+             "jiggle_fraction: 0.05",
              "planner_configs:"]
     for name in MOVEIT_PLANNERS:
         lines += [f"  {name}kConfigDefault:", f"    type: geometric::{name}"]
@@ -245,7 +320,9 @@ def export_joint_limits(robot: Robot, path: str | Path, load_mass: float = 0.0) 
     return write_atomic(path, joint_limits_yaml(robot, load_mass))
 
 
-__all__ = ["EE_GROUP", "EE_PARENT_LINK", "GROUP", "MOVEIT_PLANNERS", "PLANNING_FRAME",
-           "body_links", "build_srdf", "disabled_collision_pairs", "export_joint_limits",
-           "export_srdf", "joint_limits_yaml", "kinematics_yaml", "ompl_planning_yaml",
-           "pipe_touch_links"]
+__all__ = ["DISTRIBUTIONS", "EE_GROUP", "EE_PARENT_LINK", "GROUP", "HUMBLE",
+           "HUMBLE_REQUEST_ADAPTERS", "JAZZY", "JAZZY_REQUEST_ADAPTERS",
+           "JAZZY_RESPONSE_ADAPTERS", "MOVEIT_PLANNERS", "PLANNING_FRAME", "body_links",
+           "build_srdf", "disabled_collision_pairs", "export_joint_limits", "export_srdf",
+           "joint_limits_yaml", "kinematics_yaml", "ompl_planning_yaml", "pipe_touch_links",
+           "urdf_root_link"]

@@ -15,10 +15,12 @@ import pinocchio as pin
 import pytest
 
 from asdtrrt_ompl.model.moveit import (
+    build_srdf,
     disabled_collision_pairs,
     export_joint_limits,
     export_srdf,
     pipe_touch_links,
+    urdf_root_link,
 )
 from asdtrrt_ompl.model.scene import GRASP_PIPE
 from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
@@ -307,15 +309,16 @@ def test_point_cloud_as_pcd(roadway_scene, tmp_path):
 
 
 def test_srdf_is_moveit_complete(urdf, srdf):
-    """What MoveIt's SRDF reader wants: a virtual joint to the URDF's root, an end effector
-    naming an existing group, its parent link and group; every named link in the URDF."""
+    """What MoveIt's SRDF reader wants: no virtual joint for a URDF rooted at world, an end
+    effector naming an existing group, its parent link and group; every named link in the
+    URDF."""
     path, model, _ = urdf
     links = {el.get("name") for el in ET.parse(path).getroot().findall("link")}
     root = ET.parse(srdf).getroot()
-    (vj,) = root.findall("virtual_joint")
-    assert vj.attrib == {"name": "virtual_joint", "type": "fixed", "parent_frame": "world",
-                         "child_link": "world"}
-    assert vj.get("child_link") in links      # the URDF's root link
+    # robot.urdf is rooted at MoveIt's planning frame: no virtual joint (world -> world
+    # would be a transform from a frame to itself, which tf2 refuses).
+    assert urdf_root_link(path) == "world"
+    assert root.findall("virtual_joint") == []
     groups = {g.get("name"): g for g in root.findall("group")}
     assert set(groups) == {"arm", "gripper"}
     assert {el.get("name") for el in groups["gripper"].findall("link")} == {"gripper", "tcp"}
@@ -331,6 +334,24 @@ def test_srdf_is_moveit_complete(urdf, srdf):
     for state in root.findall("group_state"):
         assert {j.get("name") for j in state.findall("joint")} == {f"j{i}" for i in range(1, 7)}
         assert {j.get("name") for j in state.findall("joint")} <= joints
+
+
+def test_a_urdf_rooted_elsewhere_gets_a_virtual_joint_from_world_to_its_root(urdf,
+                                                                             tmp_path,
+                                                                             robot):
+    """Without the link ``world`` (and its joint ``mount``) the root is ``base_link``: the
+    SRDF's virtual joint goes from world to it, never from a frame to itself."""
+    path, _, _ = urdf
+    tree = ET.parse(path)
+    top = tree.getroot()
+    top.remove(next(el for el in top.findall("link") if el.get("name") == "world"))
+    top.remove(next(el for el in top.findall("joint") if el.get("name") == "mount"))
+    rooted = tmp_path / "rooted.urdf"
+    tree.write(rooted)
+    assert urdf_root_link(rooted) == "base_link"
+    (vj,) = build_srdf(robot, {}, urdf_root_link(rooted)).findall("virtual_joint")
+    assert vj.attrib == {"name": "virtual_joint", "type": "fixed", "parent_frame": "world",
+                         "child_link": "base_link"}
 
 
 def test_kinematics_and_ompl_planning_yaml_name_the_group(robot):
