@@ -129,8 +129,13 @@ def _stage_package(problem, world, tmp: Path, distribution: str, warn) -> None:
     export.mkdir()
     stage_export(problem, world, export, warn)
     if not (export / "robot.srdf").exists():
-        raise CommandError(f"{FLAG}: {problem.robot.urdf.urdf.name} has no SRDF beside it, "
-                           "and MoveIt needs one (its planning group); give FILE.srdf")
+        raise UsageError(f"{FLAG}: {problem.robot.urdf.urdf.name} has no SRDF beside it, "
+                         "and MoveIt needs one (its planning groups); give FILE.srdf")
+    srdf = read_robot_xml(export / "robot.srdf")
+    if not any(g.get("name") == GROUP for g in srdf.findall("group")):
+        warn(f"export: {FLAG}: the SRDF has no planning group {GROUP!r}, which "
+             "kinematics.yaml and ompl_planning.yaml configure; add it (a chain from the "
+             "arm's base to the TCP) before planning with MoveIt")
     config = tmp / "config"
     urdf_text = (export / "robot.urdf").read_text(encoding="utf-8")
     urdf = read_robot_xml(export / "robot.urdf")

@@ -21,8 +21,9 @@ from asdtrrt_ompl.problem.roadway import load_problem
 
 ROOT = Path(__file__).resolve().parents[2]
 EXPORT_FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml",
-                "ompl_planning_humble.yaml", "pipe.urdf", "joint_limits.yaml", "joint_limits_pipe_attached.yaml",
-                "scene.json", "scene.scene", "scene_points.npy", "scene_points.pcd")
+                "ompl_planning_humble.yaml", "pipe.urdf", "joint_limits.yaml",
+                "joint_limits_pipe_attached.yaml", "scene.json", "scene.scene",
+                "scene_points.npy", "scene_points.pcd")
 
 
 @pytest.mark.slow

@@ -276,3 +276,39 @@ def test_a_full_disk_is_one_line_naming_the_file_and_leaves_nothing(tmp_path, mo
     assert err == [f"error: cannot write {pkg / named if named else pkg}: "
                    "No space left on device"]
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_urdf_arm_gets_its_own_joints_and_a_warning_for_an_srdf_without_groups(
+        tmp_path, roadway_path, repo_root, capsys):
+    hand = repo_root / "tests" / "data" / "hand_arm.urdf"
+    pkg = tmp_path / "pkg"
+    assert main(["export", str(roadway_path), "--robot-urdf", str(hand),
+                 "--moveit-package", str(pkg)]) == 0
+    err = capsys.readouterr().err
+    assert "the SRDF has no planning group 'arm'" in err
+    urdf = ET.parse(pkg / "config" / "hand_arm.urdf").getroot()
+    movable = _movable(urdf)
+    assert movable == ["slew", "luff", "telescope", "roll", "pitch", "yaw"]
+    config = pkg / "config"
+    assert yaml.safe_load((config / "ros2_controllers.yaml").read_text())[
+        "arm_controller"]["ros__parameters"]["joints"] == movable
+    assert list(yaml.safe_load((config / "initial_positions.yaml").read_text())[
+        "initial_positions"]) == movable
+    assert (config / "hand_arm.srdf").read_bytes() == \
+        (repo_root / "tests" / "data" / "hand_arm.srdf").read_bytes()
+    assert ET.parse(pkg / "package.xml").getroot().findtext("name") == "hand_arm_moveit_config"
+
+
+def test_a_urdf_arm_without_an_srdf_is_refused_in_one_line(tmp_path, roadway_path, repo_root,
+                                                           capsys):
+    import shutil
+
+    hand = tmp_path / "bare.urdf"
+    shutil.copy(repo_root / "tests" / "data" / "hand_arm.urdf", hand)
+    pkg = tmp_path / "pkg"
+    assert main(["export", str(roadway_path), "--robot-urdf", str(hand),
+                 "--moveit-package", str(pkg)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == ("error: --moveit-package: bare.urdf has no SRDF beside it, and MoveIt "
+                       "needs one (its planning groups); give FILE.srdf")
+    assert not pkg.exists()
