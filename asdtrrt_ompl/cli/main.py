@@ -104,7 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
                  "ompl_planning.yaml (MoveIt 2 Jazzy / Rolling layout, with request and "
                  "response adapters), ompl_planning_humble.yaml (Humble layout), pipe.urdf, "
                  "joint_limits.yaml, joint_limits_pipe_attached.yaml, scene.json, "
-                 "scene.scene (MoveIt's scene-geometry text), scene_points.npy and "
+                 "scene.scene (MoveIt's scene geometry as text), scene_points.npy and "
                  "scene_points.pcd.  With --moveit-package DIR, also a MoveIt 2 config "
                  "package <robot>_moveit_config in DIR: package.xml, CMakeLists.txt, "
                  ".setup_assistant, launch/demo.launch.py, launch/move_group.launch.py, "

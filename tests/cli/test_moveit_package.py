@@ -312,3 +312,23 @@ def test_a_urdf_arm_without_an_srdf_is_refused_in_one_line(tmp_path, roadway_pat
     assert err[-1] == ("error: --moveit-package: bare.urdf has no SRDF beside it, and MoveIt "
                        "needs one (its planning groups); give FILE.srdf")
     assert not pkg.exists()
+
+
+@pytest.mark.parametrize("signum", [2, 15])
+def test_a_signal_while_the_package_is_written_is_one_line_and_leaves_nothing(
+        tmp_path, monkeypatch, capsys, roadway_path, signum):
+    import os
+
+    from asdtrrt_ompl.model import moveit_package
+
+    real = moveit_package.launch_py
+
+    def launch_py(*args):
+        os.kill(os.getpid(), signum)      # the handler raises here, inside the staging
+        return real(*args)
+    monkeypatch.setattr(moveit_package, "launch_py", launch_py)
+    pkg = tmp_path / "pkg"
+    assert main(["export", str(roadway_path), "--moveit-package", str(pkg)]) == 128 + signum
+    name = {2: "SIGINT", 15: "SIGTERM"}[signum]
+    assert capsys.readouterr().err.strip().splitlines()[-1] == f"asdtrrt export: stopped by {name}"
+    assert list(tmp_path.iterdir()) == []
