@@ -100,21 +100,26 @@ install(FILES .setup_assistant DESTINATION share/${{PROJECT_NAME}})
 
 
 def setup_assistant_yaml(package: str, robot: str) -> str:
-    """``.setup_assistant``: where the URDF and SRDF are (keys of MoveIt 2's Setup Assistant).
+    """``.setup_assistant``: where the URDF and SRDF are.
 
-    The timestamp is 0 so that the same export gives the same bytes.
+    Both spellings of the keys are written: MoveIt 2's Setup Assistant writes ``urdf``,
+    ``srdf`` and ``package_settings``, the older ``MoveItConfigsBuilder`` read ``URDF`` and
+    ``SRDF`` (and MoveIt 1's ``CONFIG``), so every version finds its own.  The timestamp is
+    0 so that the same export gives the same bytes.
     """
-    return f"""moveit_setup_assistant_config:
-  urdf:
-    package: {package}
-    relative_path: config/{robot}.urdf
-  srdf:
-    relative_path: config/{robot}.srdf
-  package_settings:
-    author_name: asdtrrt_ompl export
-    author_email: maintainer@example.com
-    generated_timestamp: 0
-"""
+    lines = ["moveit_setup_assistant_config:"]
+    for urdf, srdf, settings in (("urdf", "srdf", "package_settings"),
+                                 ("URDF", "SRDF", "CONFIG")):
+        lines += [f"  {urdf}:",
+                  f"    package: {package}",
+                  f"    relative_path: config/{robot}.urdf",
+                  f"  {srdf}:",
+                  f"    relative_path: config/{robot}.srdf",
+                  f"  {settings}:",
+                  "    author_name: asdtrrt_ompl export",
+                  "    author_email: maintainer@example.com",
+                  "    generated_timestamp: 0"]
+    return "\n".join(lines) + "\n"
 
 
 def launch_py(file_name: str, robot: str, package: str) -> str:

@@ -109,8 +109,10 @@ def test_every_yaml_parses_and_setup_assistant_names_the_urdf_and_srdf(package):
         assert isinstance(yaml.safe_load(path.read_text()), dict), path
     sa = yaml.safe_load((package / ".setup_assistant").read_text())
     config = sa["moveit_setup_assistant_config"]
-    assert config["urdf"] == {"package": PACKAGE, "relative_path": f"config/{ROBOT}.urdf"}
-    assert config["srdf"] == {"relative_path": f"config/{ROBOT}.srdf"}
+    # MoveIt 2's Setup Assistant's keys, and the older MoveItConfigsBuilder's.
+    for urdf, srdf in (("urdf", "srdf"), ("URDF", "SRDF")):
+        assert config[urdf] == {"package": PACKAGE, "relative_path": f"config/{ROBOT}.urdf"}
+        assert config[srdf] == {"relative_path": f"config/{ROBOT}.srdf"}
     for rel in (config["urdf"]["relative_path"], config["srdf"]["relative_path"]):
         assert (package / rel).is_file()
     # moveit_configs_utils finds pipelines as config/<name>_planning.yaml, controllers as
