@@ -144,12 +144,13 @@ def _xyz(p) -> str:
 
 def moveit_rviz(group: str, fixed_frame: str, focal_point) -> str:
     """``config/moveit.rviz``: RViz 2 with a grid and MoveIt's MotionPlanning display of
-    ``group``, looking at ``focal_point`` [m] in ``fixed_frame``."""
+    ``group`` (which brings its own panel), looking at ``focal_point`` [m] in
+    ``fixed_frame``; the keys are those of ``moveit_resources``' panda configuration."""
     return f"""Panels:
   - Class: rviz_common/Displays
     Name: Displays
-  - Class: moveit_rviz_plugin/Motion Planning
-    Name: Motion Planning
+  - Class: rviz_common/Views
+    Name: Views
 Visualization Manager:
   Class: ""
   Displays:
@@ -194,7 +195,7 @@ Visualization Manager:
 {_xyz(focal_point)}
       Name: Current View
       Target Frame: <Fixed Frame>
-      Value: Orbit (rviz_default_plugins)
+      Value: Orbit (rviz)
     Saved: ~
 Window Geometry:
   Height: 900
