@@ -112,6 +112,7 @@ def _check_roadway(path, clearance: float | None = None, robot_urdf=None) -> int
         print(f"         {j.name:3s} [{j.lower * scale:8.1f}, {j.upper * scale:8.1f}] {unit}, "
               f"v_max {j.max_velocity * scale:.0f} {unit}/s, "
               f"a_max {j.max_acceleration * scale:.0f} {unit}/s^2")
+    _print_matrix(getattr(world.robot, "collision_matrix", None))
     p = problem.pipe
     print(f"pipe     {p.length * 1000:.0f} mm x OD {p.outer_diameter * 1000:.0f} mm, "
           f"wall {p.wall_thickness * 1000:.0f} mm, {p.mass:.0f} kg "
@@ -159,6 +160,19 @@ def _check_roadway(path, clearance: float | None = None, robot_urdf=None) -> int
     print("check passed: every key pose is reachable and keeps its clearance, and so does "
           "every straight line")
     return 0
+
+
+def _print_matrix(matrix) -> None:
+    """The self pairs a URDF arm without an SRDF does not check (or checks though MoveIt
+    would not: ``Never``), one line each."""
+    if matrix is None:
+        return
+    print(f"self     no SRDF: link pairs disabled as MoveIt's setup assistant does "
+          f"({matrix.describe()})")
+    width = max((len(p.link1) for p in matrix.pairs), default=0)
+    for p in matrix.pairs:
+        what = "still checked here (a sampled guess)" if p.checked else "not checked"
+        print(f"         {p.link1:{width}s} - {p.link2:{width}s}  {p.reason:8s} {what}")
 
 
 def _margin(p, checker) -> str:

@@ -7,7 +7,10 @@ Written into ``--out`` (created if missing; a file already there is never replac
                                     URDF arm: its own URDF as given, and its SRDF)
 ``robot.srdf``                      virtual joint, group ``arm``, end effector ``gripper``,
                                     distinct key poses as group states, the body pairs not
-                                    to check (:mod:`asdtrrt_ompl.model.moveit`)
+                                    to check (:mod:`asdtrrt_ompl.model.moveit`); a URDF
+                                    arm without an SRDF: its group ``arm``, key poses and
+                                    self-collision matrix with the setup assistant's
+                                    reasons (:mod:`asdtrrt_ompl.model.urdf_arm_srdf`)
 ``kinematics.yaml``                 MoveIt's IK solver (KDL) of the group ``arm``
 ``ompl_planning.yaml``              MoveIt 2's OMPL pipeline for the group ``arm``
 ``pipe.urdf``                       the pipe alone (its mass and inertia)
@@ -160,6 +163,7 @@ def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stde
     )
     from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
     from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf
+    from asdtrrt_ompl.model.urdf_arm_srdf import export_urdf_arm_srdf
 
     out = Path(out)
     refuse_existing(out, FILES, "export")
@@ -183,8 +187,8 @@ def write_export(problem, out: Path, warn=lambda line: print(line, file=sys.stde
             write_atomic(tmp / "robot.urdf", arm.urdf.read_bytes())
             if arm.srdf is not None:
                 write_atomic(tmp / "robot.srdf", arm.srdf.read_bytes())
-            else:
-                warn(f"export: {arm.urdf.name} has no SRDF beside it; robot.srdf not written")
+            else:   # its group and the self-collision matrix check used
+                export_urdf_arm_srdf(robot, tmp / "robot.srdf", states)
         write_atomic(tmp / "kinematics.yaml", kinematics_yaml(robot))
         write_atomic(tmp / "ompl_planning.yaml", ompl_planning_yaml(robot))
         export_pipe_urdf(robot, tmp / "pipe.urdf")

@@ -159,7 +159,8 @@ def build_robot(problem: Problem) -> Robot | UrdfRobot:
     """The arm of ``problem`` (with its pipe body): the DH arm, or the URDF arm."""
     with _problem_errors(problem, "robot"):
         if problem.robot.urdf is not None:
-            return UrdfRobot(problem.robot, problem.pipe)
+            return UrdfRobot(problem.robot, problem.pipe,
+                             self_clearance=problem.safety.self_clearance)
         return Robot(problem.robot, problem.pipe)
 
 

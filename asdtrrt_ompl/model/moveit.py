@@ -15,7 +15,11 @@ and the ``joint_limits*.yaml`` files.
 * ``disable_collisions`` for every pair of body links that
   :meth:`asdtrrt_ompl.model.robot.Robot.self_collision_pairs` does not check: the nested
   booms, column/boom and wrist/gripper touch by construction, so without these entries a
-  planner would find the arm in self-collision at its own key poses.
+  planner would find the arm in self-collision at its own key poses.  Each carries the
+  reason MoveIt's setup assistant would give it
+  (:mod:`asdtrrt_ompl.model.self_collision_matrix`: ``Adjacent``, ``Default``,
+  ``Always``, ``Never``), or ``User`` where the matrix would check a pair this arm's
+  geometry shows may be left out.
 
 The pipe is no link of ``robot.urdf``: it attaches at the grasp with the ``touch_links``
 of :func:`pipe_touch_links` (the bodies the project never checks against the pipe).
@@ -34,10 +38,10 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
-import pinocchio as pin
 
 from asdtrrt_ompl.files import write_atomic
 from asdtrrt_ompl.model.robot import Robot
+from asdtrrt_ompl.model.self_collision_matrix import collision_matrix
 
 #: The planning group of the SRDF.
 GROUP = "arm"
@@ -46,11 +50,6 @@ EE_GROUP = "gripper"
 EE_PARENT_LINK = "link6"
 #: MoveIt's planning frame: the parent of the virtual joint (the URDF's root is ``world``).
 PLANNING_FRAME = "world"
-
-#: Random configurations (seed :data:`REASON_SEED`) over which a pair found in contact at
-#: every one is labelled ``Always`` rather than ``User``.
-REASON_SAMPLES = 200
-REASON_SEED = 0
 
 
 def _f(x: float) -> str:
@@ -63,47 +62,24 @@ def body_links(robot: Robot) -> tuple[str, ...]:
     return tuple(n for n in robot.geometry_names if n != "pipe")
 
 
-def _always_in_contact(robot: Robot, a: str, b: str) -> bool:
-    import coal
-
-    cm = robot.collision_model
-    ia, ib = cm.getGeometryId(a), cm.getGeometryId(b)
-    data, gdata = robot.model.createData(), cm.createData()
-    rng = np.random.default_rng(REASON_SEED)
-    req, res = coal.CollisionRequest(), coal.CollisionResult()
-    for q in robot.random_configuration(rng, REASON_SAMPLES):
-        pin.forwardKinematics(robot.model, data, q)
-        pin.updateGeometryPlacements(robot.model, data, cm, gdata)
-        res.clear()
-        if not coal.collide(cm.geometryObjects[ia].geometry, gdata.oMg[ia],
-                            cm.geometryObjects[ib].geometry, gdata.oMg[ib], req, res):
-            return False
-    return True
-
-
 def disabled_collision_pairs(robot: Robot) -> list[tuple[str, str, str]]:
     """``(link1, link2, reason)`` for each body pair the project does not check.
 
-    Reasons (MoveIt Setup Assistant's words): ``Adjacent`` for bodies on one DH link or
-    on consecutive ones; ``Never`` for the column against the wrist or the gripper (the
-    robot proves they cannot meet); ``Always`` for a pair in contact at every one of
-    :data:`REASON_SAMPLES` random configurations; ``User`` for the rest (they overlap by
-    design in part of the workspace, see ``Robot.self_collision_pairs``).
+    The pairs are those :meth:`Robot.self_collision_pairs` leaves out (its geometry proves
+    or argues each); the reason is the setup-assistant matrix's
+    (:func:`~asdtrrt_ompl.model.self_collision_matrix.collision_matrix`, contact as MoveIt
+    tests it), ``User`` for a pair the matrix would check.  A pair the arm checks is never
+    written, whatever the matrix says (the outer boom against the gripper: ``Default``,
+    since the default configuration folds the wrist back onto the retracted boom).
     """
+    links = [None if n == "pipe" else n for n in robot.geometry_names]
+    matrix = collision_matrix(robot.model, robot.collision_model, links, robot.lower,
+                              robot.upper)
     checked = {frozenset(p) for p in robot.self_collision_pairs(pipe_attached=False)}
     out = []
     for a, b in itertools.combinations(body_links(robot), 2):
-        if frozenset((a, b)) in checked:
-            continue
-        if abs(robot.body_joint(a) - robot.body_joint(b)) <= 1:
-            reason = "Adjacent"
-        elif a == "column" and b in ("wrist", "gripper"):
-            reason = "Never"
-        elif _always_in_contact(robot, a, b):
-            reason = "Always"
-        else:
-            reason = "User"
-        out.append((a, b, reason))
+        if frozenset((a, b)) not in checked:
+            out.append((a, b, matrix.reason(a, b) or "User"))
     return out
 
 

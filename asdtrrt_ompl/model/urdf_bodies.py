@@ -3,8 +3,9 @@
 Self-collision pairs.  Every pair of bodies on different joints is checked except
 
 * the pairs an SRDF disables (``<disable_collisions link1 link2>``, by link name, as MoveIt
-  does); without an SRDF, bodies on consecutive joints (which meet at their joint in
-  almost every URDF);
+  does); without an SRDF, the ``Adjacent``, ``Default`` and ``Always`` pairs of the
+  setup-assistant matrix (:mod:`asdtrrt_ompl.model.self_collision_matrix`; its ``Never``
+  pairs stay checked);
 * pairs whose distance is the same in every configuration (a sphere centred where the
   wrist axes meet, against anything distal to it): :data:`INVARIANT_SAMPLES` random
   configurations from a seeded Generator decide, as the DH arm's docstring argues by hand.
@@ -141,8 +142,8 @@ def invariant(model, gm: pin.GeometryModel, a: int, b: int, samples: np.ndarray)
     return float(np.ptp(values)) < INVARIANT_SPREAD
 
 
-def self_pairs(model, gm: pin.GeometryModel, lower, upper, disabled, has_srdf: bool,
-               pipe: str | None, grasp_link: str) -> tuple[list, list]:
+def self_pairs(model, gm: pin.GeometryModel, lower, upper, disabled, pipe: str | None,
+               grasp_link: str) -> tuple[list, list]:
     """(pairs without the pipe, the pipe's pairs) of geometry names (module docstring)."""
     rng = np.random.default_rng(INVARIANT_SEED)
     samples = rng.uniform(lower, upper, size=(INVARIANT_SAMPLES, len(lower)))
@@ -160,8 +161,6 @@ def self_pairs(model, gm: pin.GeometryModel, lower, upper, disabled, has_srdf: b
                 carried.append((names[other], pipe))
             continue
         if ja == jb or frozenset((link[a], link[b])) in disabled or link[a] == link[b]:
-            continue
-        if not has_srdf and abs(ja - jb) <= 1:
             continue
         if invariant(model, gm, a, b, samples):
             continue

@@ -9,7 +9,9 @@ with the grasp frame, forward kinematics one at a time and batched, inverse kine
 CLIK from several seeds (:mod:`asdtrrt_ompl.model.numeric_ik`) with the other wrist branch
 of each solution added by the closed-form wrist (:mod:`asdtrrt_ompl.model.orientation_wrist`),
 the pipe-level wrist of the carrying space, self-collision pairs and reach bounds
-(:mod:`asdtrrt_ompl.model.urdf_bodies`) and the limits of eq (22).
+(:mod:`asdtrrt_ompl.model.urdf_bodies`; without an SRDF, the pairs not to check are found as
+MoveIt's setup assistant finds them, :mod:`asdtrrt_ompl.model.self_collision_matrix`) and
+the limits of eq (22).
 
 The carrying space plans (θ1, θ2, q3, φ) and solves joints 4-6 for the pipe's orientation, so
 a URDF whose joints 4-6 are not a wrist that can set any orientation is refused here with a
@@ -39,6 +41,7 @@ from asdtrrt_ompl.model.kinematics import (
 from asdtrrt_ompl.model.numeric_ik import clik, dedup, solve_from_seeds
 from asdtrrt_ompl.model.orientation_wrist import OrientationWrist
 from asdtrrt_ompl.model.robot import LoadDeratedLimits
+from asdtrrt_ompl.model.self_collision_matrix import CollisionMatrix, collision_matrix
 from asdtrrt_ompl.model.urdf_bodies import link_spans, reach_of, self_pairs, srdf_disabled_links
 from asdtrrt_ompl.model.urdf_chain import ChainKinematics, load_chain
 from asdtrrt_ompl.problem.roadway import KeyPose, PipeSpec, RobotSpec
@@ -59,6 +62,15 @@ class UrdfRobot(LoadDeratedLimits):
         A spec with ``urdf`` set (:mod:`asdtrrt_ompl.problem.robot_urdf`).
     pipe : PipeSpec or None
         The carried pipe (adds the ``pipe`` body).
+    self_clearance : float
+        Without an SRDF: a pair closer than this [m] counts as in collision when the
+        self-collision matrix is computed (the problem's ``safety.self_clearance``, the
+        distance the checker will require of it).
+
+    Attributes
+    ----------
+    collision_matrix : CollisionMatrix or None
+        The computed pairs not to check (None when an SRDF gives them).
 
     Raises
     ------
@@ -66,7 +78,8 @@ class UrdfRobot(LoadDeratedLimits):
         One line starting ``robot.urdf:`` or ``robot.srdf:``.
     """
 
-    def __init__(self, spec: RobotSpec, pipe: PipeSpec | None = None) -> None:
+    def __init__(self, spec: RobotSpec, pipe: PipeSpec | None = None,
+                 self_clearance: float = 0.0) -> None:
         arm = spec.urdf
         if arm is None:
             raise ValueError("robot: not a URDF arm (use Robot for the DH table)")
@@ -93,10 +106,17 @@ class UrdfRobot(LoadDeratedLimits):
                                       where)
         self.collision_model = self._collision_model(geometry)
         links = {f.name for f in model.frames if f.type == pin.FrameType.BODY}
-        disabled = set() if arm.srdf is None else srdf_disabled_links(arm.srdf, links, arm.urdf)
+        self.collision_matrix: CollisionMatrix | None = None
+        if arm.srdf is not None:
+            disabled = srdf_disabled_links(arm.srdf, links, arm.urdf)
+        else:      # every body of the URDF, those on the root link too (MoveIt sees them)
+            self.collision_matrix = collision_matrix(
+                model, geometry, [model.frames[o.parentFrame].name
+                                  for o in geometry.geometryObjects],
+                self.lower, self.upper, contact_distance=self_clearance)
+            disabled = self.collision_matrix.left_out()
         self._pairs = self_pairs(model, self.collision_model, self.lower, self.upper, disabled,
-                                 arm.srdf is not None, "pipe" if pipe is not None else None,
-                                 arm.grasp_frame)
+                                 "pipe" if pipe is not None else None, arm.grasp_frame)
         spans = link_spans(self.kinematics.axes, self.lower, self.upper)
         self._reach = {o.name: reach_of(o, self.kinematics.axes, spans, self.lower, self.upper)
                        for o in self.collision_model.geometryObjects}

@@ -235,9 +235,11 @@ def test_disabled_pairs_have_reasons_and_the_pipe_touch_links(robot):
     pairs = disabled_collision_pairs(robot)
     reasons = {(a, b): r for a, b, r in pairs}
     assert reasons[("column", "outer_boom")] == "Adjacent"
-    assert reasons[("wrist", "gripper")] == "Always"
-    assert ("outer_boom", "gripper") not in reasons
-    assert set(reasons.values()) <= {"Adjacent", "Never", "Always", "User"}
+    # Joints 4 and 5 carry no body: the wrist and the gripper are adjacent through them.
+    assert reasons[("wrist", "gripper")] == "Adjacent"
+    assert reasons[("column", "inner_boom")] == "Default"
+    assert ("outer_boom", "gripper") not in reasons       # the DH arm checks it
+    assert set(reasons.values()) <= {"Adjacent", "Default", "Never", "Always", "User"}
     touch = pipe_touch_links(robot)
     checked = {b for a, b in robot.self_collision_pairs(pipe_attached=True) if b == "pipe"} | {
         a for a, b in robot.self_collision_pairs(pipe_attached=True) if b == "pipe"}
