@@ -69,8 +69,8 @@ def disabled_collision_pairs(robot: Robot) -> list[tuple[str, str, str]]:
     or argues each); the reason is the setup-assistant matrix's
     (:func:`~asdtrrt_ompl.model.self_collision_matrix.collision_matrix`, contact as MoveIt
     tests it), ``User`` for a pair the matrix would check.  A pair the arm checks is never
-    written, whatever the matrix says (the outer boom against the gripper: ``Default``,
-    since the default configuration folds the wrist back onto the retracted boom).
+    written, whatever the matrix says.  (For the paper's arm the two agree: the matrix
+    disables exactly the pairs the arm leaves out.)
     """
     links = [None if n == "pipe" else n for n in robot.geometry_names]
     matrix = collision_matrix(robot.model, robot.collision_model, links, robot.lower,

@@ -13,11 +13,16 @@ with its reason strings:
     geometry still passes adjacency on; on a URDF that hangs each body on an empty link
     (ours: ``column`` fixed to the empty ``link1``, ...) that makes every pair adjacent,
     the outer boom against the gripper too, which can collide.  Contracting first makes the
-    answer the same wherever a URDF draws a body.
+    answer the same wherever a URDF draws a body.  One addition of ours: the body a
+    prismatic joint moves slides within or along its parent, so at its retracted stroke it
+    reaches where the parent meets the links before it; it is adjacent to those too (the
+    inner boom to the column the outer boom is hinged on).
 ``Default``
-    In collision at the default configuration: every joint at 0 clamped to its limits (the
-    pose the URDF is drawn in, as near as the limits allow).  The setup assistant takes the
-    middle of the limits where they exclude 0.
+    In collision at the default configuration, MoveIt's: every joint at 0, or at the middle
+    of its limits where they exclude 0.  (Clamping 0 to the limits instead would put a
+    telescoping arm in a corner of its joint space, boom retracted and wrist folded back
+    onto it: our export's gripper meets its outer boom there, a pair that collides in about
+    2 % of configurations; disabled, a plan passed 13.8 mm from it unchecked.)
 ``Always``
     In collision in at least :data:`ALWAYS_SHARE` of :data:`ALWAYS_SAMPLES` random
     configurations (the setup assistant's 95 % of 200; it repeats rounds of 200 until one
@@ -137,8 +142,9 @@ class CollisionMatrix:
 
 
 def default_configuration(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Every joint at 0, clamped to its limits."""
-    return np.clip(np.zeros(len(lower)), lower, upper)
+    """MoveIt's default values: 0, or the middle of the limits where they exclude 0."""
+    lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    return np.where((lower > 0.0) | (upper < 0.0), 0.5 * (lower + upper), 0.0)
 
 
 def _adjacent(model: pin.Model, shaped: set[int], i: int, j: int) -> bool:
@@ -154,6 +160,19 @@ def _adjacent(model: pin.Model, shaped: set[int], i: int, j: int) -> bool:
     common = next(k for k in up_i if k in up_j)
     path = up_i[:up_i.index(common) + 1] + up_j[:up_j.index(common)][::-1]
     return not any(k in shaped for k in path[1:-1])
+
+
+def _adjacent_joints(model: pin.Model, shaped: set[int]) -> set[frozenset[int]]:
+    """Pairs of joints (their rigid bodies) that are ``Adjacent`` (module docstring)."""
+    joints = range(model.njoints)
+    out = {frozenset((i, j)) for i, j in itertools.combinations(joints, 2)
+           if _adjacent(model, shaped, i, j)}
+    for k in joints:      # parents first: a telescope's inner stages inherit in turn
+        if k in shaped and model.joints[k].shortname().startswith("JointModelP"):
+            parent = int(model.parents[k])
+            out |= {frozenset((g, k)) for g in joints
+                    if g not in (k, parent) and frozenset((g, parent)) in out}
+    return out
 
 
 def collision_matrix(model: pin.Model, geometry: pin.GeometryModel, links: Sequence[str | None],
@@ -199,9 +218,10 @@ def collision_matrix(model: pin.Model, geometry: pin.GeometryModel, links: Seque
             joint_of[link] = int(o.parentJoint)
     order.sort(key=lambda link: joint_of[link])     # proximal first (stable: file order)
     shaped = set(joint_of.values())
+    adjacent = _adjacent_joints(model, shaped)
     reason: dict[tuple[str, str], str] = {}
     for a, b in itertools.combinations(order, 2):
-        if _adjacent(model, shaped, joint_of[a], joint_of[b]):
+        if frozenset((joint_of[a], joint_of[b])) in adjacent or joint_of[a] == joint_of[b]:
             reason[(a, b)] = ADJACENT
     candidates = [p for p in itertools.combinations(order, 2) if p not in reason]
     body_pairs, gm = _pair_geometry(objs, links, candidates)

@@ -72,8 +72,10 @@ def test_check_passes_with_the_exported_urdf_alone(urdf_alone, capsys, roadway_p
     pairs = matrix_lines(out)
     assert pairs[("column", "outer_boom")] == "Adjacent"
     assert pairs[("inner_boom", "gripper")] == "Adjacent"    # through the empty wrist links
-    assert pairs[("column", "inner_boom")] == "Default"
-    assert pairs[("column", "wrist")] == "Never"
+    # The inner boom slides in the outer boom, hinged on the column (prismatic j3).
+    assert pairs[("column", "inner_boom")] == "Adjacent"
+    assert pairs[("column", "gripper")] == "Never"
+    assert ("outer_boom", "gripper") not in pairs            # it can collide: checked
     assert "Never    still checked here" in out
     assert "check passed" in out
 
@@ -95,6 +97,10 @@ def test_a_hand_written_arm_overlapping_by_design_checks_and_plans(tmp_path, cap
     assert main(["check", str(problem)]) == 0
     pairs = matrix_lines(capsys.readouterr().out)
     assert pairs[("inner_boom", "gripper")] == "Adjacent"
-    assert pairs[("turret", "inner_boom")] == "Never"               # kept checked
+    # The pairs its hand-written SRDF disables, and no other.
+    assert {k for k, r in pairs.items() if r != "Never"} == {
+        ("turret", "outer_boom"), ("turret", "inner_boom"), ("outer_boom", "inner_boom"),
+        ("inner_boom", "gripper")}
+    assert pairs[("turret", "gripper")] == "Never"                  # kept checked
     summary = plan(problem, tmp_path / "plan")
     assert summary["collision_free"] is True

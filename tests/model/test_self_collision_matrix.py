@@ -142,9 +142,27 @@ def test_always_is_a_share_of_the_samples_and_default_comes_first():
     assert m.reason("turret", "elbow") == NEVER
 
 
-def test_the_default_configuration_is_zero_clamped_to_the_limits():
+def test_the_default_configuration_is_moveits():
     q = default_configuration(np.array([-1.0, 0.2, -3.0]), np.array([1.0, 2.0, -0.5]))
-    assert q.tolist() == [0.0, 0.2, -0.5]
+    assert q.tolist() == [0.0, 1.1, -1.75]        # 0, else the middle of the limits
+
+
+def test_a_prismatic_joints_body_is_adjacent_to_what_its_parent_meets():
+    slide = ARM.replace("ELBOW", ELBOW).replace(
+        '<joint name="j3" type="revolute"><parent link="boom"/><child link="knuckle"/>\n'
+        '    <axis xyz="1 0 0"/><limit lower="-3.14159" upper="3.14159"',
+        '<joint name="j3" type="prismatic"><parent link="boom"/><child link="knuckle"/>\n'
+        '    <axis xyz="1 0 0"/><limit lower="0.0" upper="0.5"')
+    assert 'type="prismatic"' in slide
+    model = pin.buildModelFromXML(slide)
+    geometry = pin.buildGeomFromUrdfString(model, slide, pin.COLLISION)
+    links = [model.frames[o.parentFrame].name for o in geometry.geometryObjects]
+    m = collision_matrix(model, geometry, links, model.lowerPositionLimit,
+                         model.upperPositionLimit, never_samples=500)
+    # The knuckle slides along the boom, hinged on the turret: adjacent to both.
+    assert m.reason("turret", "knuckle") == ADJACENT
+    assert m.reason("boom", "knuckle") == ADJACENT
+    assert m.reason("turret", "elbow") == NEVER     # the elbow is on a revolute joint
 
 
 def test_a_contact_distance_counts_near_pairs_as_in_collision():
@@ -186,7 +204,7 @@ def test_the_srdf_of_a_urdf_arm_without_one_holds_the_matrix(roadway_problem, tm
     written = [(e.get("link1"), e.get("link2"), e.get("reason"))
                for e in root.findall("disable_collisions")]
     assert written == [(p.link1, p.link2, p.reason) for p in matrix.pairs]
-    assert {r for _, _, r in written} == {ADJACENT, DEFAULT, NEVER}
+    assert {r for _, _, r in written} == {ADJACENT, NEVER}
     (state,) = root.findall("group_state")
     assert [float(j.get("value")) for j in state.findall("joint")] == q.tolist()
     assert robot.pipe_touch_links()           # the pipe's pairs are the SRDF-less rule's

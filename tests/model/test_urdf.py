@@ -237,9 +237,10 @@ def test_disabled_pairs_have_reasons_and_the_pipe_touch_links(robot):
     assert reasons[("column", "outer_boom")] == "Adjacent"
     # Joints 4 and 5 carry no body: the wrist and the gripper are adjacent through them.
     assert reasons[("wrist", "gripper")] == "Adjacent"
-    assert reasons[("column", "inner_boom")] == "Default"
+    assert reasons[("column", "inner_boom")] == "Adjacent"   # slides in the outer boom
     assert ("outer_boom", "gripper") not in reasons       # the DH arm checks it
-    assert set(reasons.values()) <= {"Adjacent", "Default", "Never", "Always", "User"}
+    # The setup-assistant matrix disables exactly the pairs the DH arm leaves out.
+    assert set(reasons.values()) <= {"Adjacent", "Default", "Never", "Always"}
     touch = pipe_touch_links(robot)
     checked = {b for a, b in robot.self_collision_pairs(pipe_attached=True) if b == "pipe"} | {
         a for a, b in robot.self_collision_pairs(pipe_attached=True) if b == "pipe"}
