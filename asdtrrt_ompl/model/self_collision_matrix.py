@@ -11,8 +11,8 @@ with its reason strings:
     body, as Pinocchio reads them (a geometry object's ``parentJoint``).  The setup
     assistant walks the raw link graph instead, where an empty link fixed to a link with
     geometry still passes adjacency on; on a URDF that hangs each body on an empty link
-    (ours: ``column`` fixed to the empty ``link1``, ...) that makes every pair adjacent,
-    the outer boom against the gripper too, which can collide.  Contracting first makes the
+    (ours: ``column`` fixed to the empty ``link1``, ...) that would make every pair
+    adjacent, the outer boom against the gripper too, which can collide.  Contracting first makes the
     answer the same wherever a URDF draws a body.  One addition of ours: the body a
     prismatic joint moves slides within or along its parent, so at its retracted stroke it
     reaches where the parent meets the links before it; it is adjacent to those too (the
@@ -22,7 +22,7 @@ with its reason strings:
     of its limits where they exclude 0.  (Clamping 0 to the limits instead would put a
     telescoping arm in a corner of its joint space, boom retracted and wrist folded back
     onto it: our export's gripper meets its outer boom there, a pair that collides in about
-    2 % of configurations; disabled, a plan passed 13.8 mm from it unchecked.)
+    2 % of configurations and that the task's plan passes 13.7 mm from, checked.)
 ``Always``
     In collision in at least :data:`ALWAYS_SHARE` of :data:`ALWAYS_SAMPLES` random
     configurations (the setup assistant's 95 % of 200; it repeats rounds of 200 until one
@@ -41,8 +41,9 @@ collision checker of :mod:`asdtrrt_ompl.collision.checked_pairs` calls a pair cl
 its required distance a collision.  Callers pass the problem's ``safety.self_clearance``
 (MoveIt's own test is contact, ``contact_distance = 0``), because a pair that sits within
 its required distance by design (a housing 5 mm around a part two joints further, say)
-would otherwise be labelled ``Never``, stay checked, and fail the check at every pose, the
-way a pair in contact would.
+would otherwise not count as in collision, stay checked, and fail the check at every pose
+as a pair in contact would.  With ``contact_distance > 0`` the ``Default`` and ``Always``
+pairs are a superset of MoveIt's, the ``Never`` pairs a subset.
 
 Soundness.  ``Never`` is a sampled guess, not a proof: two links may still meet in a corner
 of the joint space no sample hit.  The setup assistant disables those pairs anyway, and the
