@@ -12,11 +12,11 @@ with its reason strings:
     assistant walks the raw link graph instead, where an empty link fixed to a link with
     geometry still passes adjacency on; on a URDF that hangs each body on an empty link
     (ours: ``column`` fixed to the empty ``link1``, ...) that would make every pair
-    adjacent, the outer boom against the gripper too, which can collide.  Contracting first makes the
-    answer the same wherever a URDF draws a body.  One addition of ours: the body a
-    prismatic joint moves slides within or along its parent, so at its retracted stroke it
-    reaches where the parent meets the links before it; it is adjacent to those too (the
-    inner boom to the column the outer boom is hinged on).
+    adjacent, the outer boom against the gripper too, which can collide.  Contracting
+    first makes the answer the same wherever a URDF draws a body.  One addition of ours:
+    the body a prismatic joint moves slides within or along its parent, so at its
+    retracted stroke it reaches where the parent meets the links before it; it is adjacent
+    to those too (the inner boom to the column the outer boom is hinged on).
 ``Default``
     In collision at the default configuration, MoveIt's: every joint at 0, or at the middle
     of its limits where they exclude 0.  (Clamping 0 to the limits instead would put a
