@@ -251,7 +251,8 @@ def collision_matrix(model: pin.Model, geometry: pin.GeometryModel, links: Seque
         if not active:
             break
         for k, (p, _) in enumerate(body_pairs):
-            gd.activateCollisionPair(k) if p not in seen else gd.deactivateCollisionPair(k)
+            if p in seen:
+                gd.deactivateCollisionPair(k)
         n = min(_CHUNK, never_samples - start)
         for q in rng.uniform(lower, upper, size=(n, len(lower))):
             seen |= _in_collision(model, data, gm, gd, q, body_pairs, active)
@@ -270,12 +271,14 @@ def _pair_geometry(objs, links, candidates):
     gm = pin.GeometryModel()
     for o in objs:
         gm.addGeometryObject(pin.GeometryObject(o))
+    bodies: dict[str, list[int]] = {}
+    for k, link in enumerate(links):
+        bodies.setdefault(link, []).append(k)
     body_pairs = []
     for a, b in candidates:
-        for ia, ib in itertools.product(range(len(objs)), repeat=2):
-            if links[ia] == a and links[ib] == b:
-                gm.addCollisionPair(pin.CollisionPair(min(ia, ib), max(ia, ib)))
-                body_pairs.append(((a, b), (ia, ib)))
+        for ia, ib in itertools.product(bodies[a], bodies[b]):
+            gm.addCollisionPair(pin.CollisionPair(min(ia, ib), max(ia, ib)))
+            body_pairs.append(((a, b), (ia, ib)))
     return body_pairs, gm
 
 
