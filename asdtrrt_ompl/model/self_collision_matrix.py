@@ -30,7 +30,8 @@ with its reason strings:
 ``Never``
     Never in collision at the default configuration nor at any of the
     :data:`ALWAYS_SAMPLES` + :data:`NEVER_SAMPLES` random configurations (the setup
-    assistant's default sampling density is 10,000).
+    assistant's default sampling density is 10,000; fewer when the pairs still unseen
+    times the samples would exceed :data:`NEVER_PAIR_TESTS`).
 
 Random configurations are uniform within the joint limits, drawn from
 ``numpy.random.default_rng(seed)`` (:data:`SEED` by default): the same seed gives the same
@@ -85,6 +86,11 @@ NEVER_SAMPLES = 10_000
 #: Default seed of the Generator drawing the configurations.
 SEED = 0
 
+#: At most this many body-pair tests in the ``Never`` stage: an arm with more pairs left
+#: gets fewer samples (recorded as the matrix's ``never_samples``).  Only the ``Never``
+#: labels depend on it, and this project checks those pairs anyway.
+NEVER_PAIR_TESTS = 5_000_000
+
 #: Samples between two prunings of the pairs already seen in collision (speed only).
 _CHUNK = 250
 
@@ -111,7 +117,9 @@ class CollisionMatrix:
     ----------
     pairs : tuple of DisabledPair
         Links ordered by their joint (proximal first), then as the geometry lists them.
-    seed, always_samples, always_share, never_samples : as given to :func:`collision_matrix`
+    seed, always_samples, always_share : as given to :func:`collision_matrix`
+    never_samples : int
+        As given, or fewer for an arm of very many body pairs (:data:`NEVER_PAIR_TESTS`).
     contact_distance : float
         A pair closer than this [m] was counted in collision.
     """
@@ -246,6 +254,8 @@ def collision_matrix(model: pin.Model, geometry: pin.GeometryModel, links: Seque
     for p in candidates:
         if p not in reason and counts[p] >= always_share * always_samples:
             reason[p] = ALWAYS
+    unseen = sum(1 for p, _ in body_pairs if p not in seen)
+    never_samples = min(never_samples, NEVER_PAIR_TESTS // max(unseen, 1))
     for start in range(0, never_samples, _CHUNK):
         active = [k for k, (p, _) in enumerate(body_pairs) if p not in seen]
         if not active:
@@ -291,5 +301,5 @@ def _in_collision(model, data, gm, gd, q, body_pairs, active=None) -> set[tuple[
 
 
 __all__ = ["ADJACENT", "ALWAYS", "ALWAYS_SAMPLES", "ALWAYS_SHARE", "DEFAULT", "LEFT_OUT",
-           "NEVER", "NEVER_SAMPLES", "REASONS", "SEED", "CollisionMatrix", "DisabledPair",
-           "collision_matrix", "default_configuration"]
+           "NEVER", "NEVER_PAIR_TESTS", "NEVER_SAMPLES", "REASONS", "SEED", "CollisionMatrix",
+           "DisabledPair", "collision_matrix", "default_configuration"]

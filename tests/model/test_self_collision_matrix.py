@@ -248,3 +248,13 @@ def test_export_of_a_urdf_arm_without_srdf_writes_the_matrix(roadway_problem, tm
     kept = {frozenset((link[p.first], link[p.second])) for p in gm.collisionPairs}
     assert len(gm.collisionPairs) < before
     assert not kept & {frozenset((a, b)) for a, b, _ in written}
+
+
+def test_many_pairs_get_fewer_never_samples_but_the_same_left_out_pairs(monkeypatch):
+    import asdtrrt_ompl.model.self_collision_matrix as scm
+
+    full = matrix_of()
+    monkeypatch.setattr(scm, "NEVER_PAIR_TESTS", 100)
+    few = matrix_of()
+    assert few.never_samples < full.never_samples
+    assert few.left_out() == full.left_out()          # Never pairs are checked either way
