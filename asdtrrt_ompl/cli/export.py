@@ -10,7 +10,10 @@ with ``--moveit-package DIR``, a MoveIt 2 config package made of them
 ``robot.srdf``                      virtual joint (none for a URDF rooted at
                                     ``world``), group ``arm``, end effector ``gripper``,
                                     distinct key poses as group states, the body pairs not
-                                    to check (:mod:`asdtrrt_ompl.model.moveit`)
+                                    to check (:mod:`asdtrrt_ompl.model.moveit`); a URDF
+                                    arm without an SRDF: its group ``arm``, key poses and
+                                    self-collision matrix with the setup assistant's
+                                    reasons (:mod:`asdtrrt_ompl.model.urdf_arm_srdf`)
 ``kinematics.yaml``                 MoveIt's IK solver (KDL) of the group ``arm``
 ``ompl_planning.yaml``              MoveIt 2's OMPL pipeline for the group ``arm``, with
                                     its request and response adapters (Jazzy / Rolling)
@@ -167,6 +170,7 @@ def stage_export(problem, world, tmp: Path, warn) -> None:
     )
     from asdtrrt_ompl.model.scene_io import attach_entry, export_scene
     from asdtrrt_ompl.model.urdf import export_pipe_urdf, export_urdf
+    from asdtrrt_ompl.model.urdf_arm_srdf import export_urdf_arm_srdf
 
     robot, scene = world.robot, world.scene
     states = {}
@@ -186,8 +190,8 @@ def stage_export(problem, world, tmp: Path, warn) -> None:
         write_atomic(tmp / "robot.urdf", arm.urdf.read_bytes())
         if arm.srdf is not None:
             write_atomic(tmp / "robot.srdf", arm.srdf.read_bytes())
-        else:
-            warn(f"export: {arm.urdf.name} has no SRDF beside it; robot.srdf not written")
+        else:   # its group and the self-collision matrix check used
+            export_urdf_arm_srdf(robot, tmp / "robot.srdf", states)
     write_atomic(tmp / "kinematics.yaml", kinematics_yaml(robot))
     write_atomic(tmp / "ompl_planning.yaml", ompl_planning_yaml(robot, distribution=JAZZY))
     write_atomic(tmp / "ompl_planning_humble.yaml",

@@ -128,9 +128,6 @@ def _stage_package(problem, world, tmp: Path, distribution: str, warn) -> None:
     export = tmp / ".export"
     export.mkdir()
     stage_export(problem, world, export, warn)
-    if not (export / "robot.srdf").exists():
-        raise UsageError(f"{FLAG}: {problem.robot.urdf.urdf.name} has no SRDF beside it, "
-                         "and MoveIt needs one (its planning groups); give FILE.srdf")
     srdf = read_robot_xml(export / "robot.srdf")
     if not any(g.get("name") == GROUP for g in srdf.findall("group")):
         warn(f"export: {FLAG}: the SRDF has no planning group {GROUP!r}, which "

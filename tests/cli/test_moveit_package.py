@@ -301,19 +301,19 @@ def test_a_urdf_arm_gets_its_own_joints_and_a_warning_for_an_srdf_without_groups
     assert ET.parse(pkg / "package.xml").getroot().findtext("name") == "hand_arm_moveit_config"
 
 
-def test_a_urdf_arm_without_an_srdf_is_refused_in_one_line(tmp_path, roadway_path, repo_root,
-                                                           capsys):
+def test_a_urdf_arm_without_an_srdf_gets_a_package_with_its_computed_srdf(
+        tmp_path, roadway_path, repo_root):
     import shutil
 
     hand = tmp_path / "bare.urdf"
     shutil.copy(repo_root / "tests" / "data" / "hand_arm.urdf", hand)
     pkg = tmp_path / "pkg"
     assert main(["export", str(roadway_path), "--robot-urdf", str(hand),
-                 "--moveit-package", str(pkg)]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1] == ("error: --moveit-package: bare.urdf has no SRDF beside it, and MoveIt "
-                       "needs one (its planning groups); give FILE.srdf")
-    assert not pkg.exists()
+                 "--moveit-package", str(pkg)]) == 0
+    srdf = ET.parse(pkg / "config" / "hand_arm.srdf").getroot()
+    assert [g.get("name") for g in srdf.findall("group")] == ["arm"]
+    reasons = {d.get("reason") for d in srdf.findall("disable_collisions")}
+    assert reasons and reasons <= {"Adjacent", "Default", "Always", "Never"}
 
 
 @pytest.mark.parametrize("signum", [2, 15])
