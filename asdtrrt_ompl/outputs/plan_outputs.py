@@ -3,7 +3,9 @@
 The trajectory is sampled at the 100 ms control cycle (:data:`CONTROL_DT`, §4.2) for
 ``trajectory.csv``, for ``joint_trajectory.json`` (the same rows shaped as a ROS
 ``trajectory_msgs/JointTrajectory``, see :func:`joint_trajectory_msg`) and for
-``replay.html`` (one animation key per row, :mod:`asdtrrt_ompl.outputs.replay`); the joint
+``replay.html`` (one animation key per row, :mod:`asdtrrt_ompl.outputs.replay`) and for the
+ROS 2 bag ``rosbag/`` (:mod:`asdtrrt_ompl.outputs.ros_bag`: joint states, the trajectory,
+the grasp and release, scene and least-clearance markers); the joint
 curves (Fig 17), the end-effector path with the pipe-end traces (Figs 13, 20) and the key
 poses (Figs 15-16) are drawn from a 20 ms sampling.  ``summary.json`` (the re-check, the
 limits of both phases, the planner step, every segment and the paper's targets) is made
@@ -69,10 +71,10 @@ def write_outputs(out_dir: Path, result: TaskResult, world: World, summary: dict
     ee = robot.fk_batch(q)[:, :3, 3]
     attached = times >= plan.grasp_time_s - 1e-9
     write_trajectory_csv(out_dir / "trajectory.csv", times, q, qd, qdd, ee, attached)
-    write_atomic(out_dir / "joint_trajectory.json",
-                 json.dumps(joint_trajectory_msg(times, q, qd, qdd, robot.joint_names),
-                            indent=1) + "\n")
+    trajectory_msg = joint_trajectory_msg(times, q, qd, qdd, robot.joint_names)
+    write_atomic(out_dir / "joint_trajectory.json", json.dumps(trajectory_msg, indent=1) + "\n")
     write_atomic(out_dir / "summary.json", json.dumps(summary, indent=2) + "\n")
+    write_plan_bag(out_dir, result, world, summary, times, q, qd, trajectory_msg)
     keys = {n: world.q(n) for n in KEY_POSES if n in world.key}
     # The replay is built from trajectory.csv as written, exactly as ``view`` rebuilds it,
     # so that ``view DIR --out X.html`` gives this page byte for byte.
@@ -103,6 +105,33 @@ def write_outputs(out_dir: Path, result: TaskResult, world: World, summary: dict
     poses = [(n, world.q(n), world.key[n].pipe_attached)
              for n in KEY_POSES if n in world.key]
     plot_key_poses(world, poses, out_dir / "key_poses.png", path=ee_f)
+
+
+def write_plan_bag(out_dir: Path, result: TaskResult, world: World, summary: dict, times, q,
+                   qd, trajectory_msg: dict) -> Path:
+    """``rosbag/``: the control-cycle rows, ``trajectory_msg`` (``joint_trajectory.json``),
+    the grasp and release and the least clearance as a ROS 2 bag
+    (:mod:`asdtrrt_ompl.outputs.ros_bag`)."""
+    from asdtrrt_ompl.outputs.replay import clearance_from_summary
+    from asdtrrt_ompl.outputs.ros_bag import (
+        BAG_DIR,
+        plan_bag_messages,
+        robot_urdf_text,
+        write_bag,
+    )
+
+    plan, robot = result.plan, world.robot
+    traj = plan.trajectory
+    clearance = clearance_from_summary(summary)
+    q_clearance = None
+    if clearance is not None and 0.0 <= clearance["time_s"] <= traj.duration:
+        q_clearance = traj.sample(np.array([clearance["time_s"]]))[0][0]
+    messages = plan_bag_messages(
+        robot, world.scene, robot_urdf_text(robot), times, q, qd, trajectory_msg,
+        grasp_time_s=plan.grasp_time_s, release_time_s=traj.duration,
+        q_release=traj.sample(np.array([traj.duration]))[0][0], clearance=clearance,
+        q_clearance=q_clearance)
+    return write_bag(out_dir / BAG_DIR, messages)
 
 
 def replay_inputs(table) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -154,4 +183,4 @@ def write_command(out_dir: Path, line: str) -> None:
 
 __all__ = ["CONTROL_DT", "KEY_POSES", "joint_trajectory_msg", "pipe_end_positions",
            "replay_inputs", "replay_key_points", "replay_title", "write_command",
-           "write_outputs"]
+           "write_outputs", "write_plan_bag"]

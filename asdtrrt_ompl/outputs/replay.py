@@ -163,7 +163,7 @@ def clearance_from_summary(summary: Mapping | None) -> dict | None:
     return out if np.isfinite(out["time_s"]) else None
 
 
-def _closest_points(robot, scene, q, body: str, obstacle: str):
+def closest_points(robot, scene, q, body: str, obstacle: str):
     """World points (a, b) of ``body`` and ``obstacle`` (a primitive, or ``point_cloud``)
     closest at ``q`` (None if either is unknown to the robot or the scene)."""
     cm = robot.collision_model
@@ -328,7 +328,7 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
 
     if clearance is not None and len(times):
         i = int(np.argmin(np.abs(times - clearance["time_s"])))
-        pts = _closest_points(robot, scene, q[i], clearance["body"], clearance["obstacle"])
+        pts = closest_points(robot, scene, q[i], clearance["body"], clearance["obstacle"])
         if pts is not None:
             node = viewer[f"{ROOT}/least_clearance"]
             node["segment"].set_object(_line(np.array(pts), COLORS["least_clearance"]))
@@ -418,5 +418,6 @@ def write_replay(path, robot, scene, times, q, pipe_attached, *, title: str,
                                                clearance=clearance))
 
 
-__all__ = ["COLORS", "PHASES", "ROOT", "clearance_from_summary", "replay_commands",
-           "replay_html", "replay_info", "replay_page_html", "task_phases", "write_replay"]
+__all__ = ["COLORS", "PHASES", "ROOT", "clearance_from_summary", "closest_points",
+           "replay_commands", "replay_html", "replay_info", "replay_page_html", "task_phases",
+           "write_replay"]

@@ -252,14 +252,17 @@ def test_plan_writes_normal_modes_and_never_over_an_earlier_plan(roadway_plan_di
     from asdtrrt_ompl.cli.main import main
 
     out, _ = roadway_plan_dir        # planned under umask 022
-    modes = {p.name: stat.S_IMODE(p.stat().st_mode) for p in out.iterdir()}
-    assert stat.S_IMODE(out.stat().st_mode) == 0o755
-    assert "trajectory.csv" in modes and set(modes.values()) == {0o644}, modes
+    files = [p for p in out.rglob("*") if p.is_file()]
+    modes = {p.relative_to(out).as_posix(): stat.S_IMODE(p.stat().st_mode) for p in files}
+    dirs = [out, *(p for p in out.rglob("*") if p.is_dir())]     # the bag's rosbag/ too
+    assert {stat.S_IMODE(d.stat().st_mode) for d in dirs} == {0o755}, dirs
+    assert "trajectory.csv" in modes and "rosbag/metadata.yaml" in modes
+    assert set(modes.values()) == {0o644}, modes
     assert MANIFEST in modes
-    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    before = {p: p.read_bytes() for p in files}
     assert main(["plan", str(roadway_path), "--out", str(out)]) == 2
     assert "not empty" in capsys.readouterr().err
-    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
 
 
 def test_a_relative_out_claims_paths_made_from_its_root(tmp_path, monkeypatch):
