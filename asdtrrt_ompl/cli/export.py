@@ -18,6 +18,8 @@ Written into ``--out`` (created if missing; a file already there is never replac
 ``scene.scene``                     every obstacle as a MoveIt ``.scene`` file (metres)
 ``scene_points.npy``                the point cloud [m], float64 (exact)
 ``scene_points.pcd``                the same cloud as ASCII PCD (float32) for PCL / ROS
+``scene_points.bt``                 the same cloud as an OctoMap (MoveIt's occupancy map),
+                                    leaf size = the collision OcTree's
 ==================================  ======================================================
 """
 
@@ -40,7 +42,7 @@ from asdtrrt_ompl.files import (
 
 FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml", "pipe.urdf",
          "joint_limits.yaml", "joint_limits_pipe_attached.yaml", "scene.json", "scene.scene",
-         "scene_points.npy", "scene_points.pcd")
+         "scene_points.npy", "scene_points.pcd", "scene_points.bt")
 
 
 def refuse_existing(out: Path, files, command: str) -> None:

@@ -2,7 +2,8 @@
 
 :func:`export_scene` writes ``scene.json`` (the primitives), ``scene_points.npy`` (the
 cloud, metres, float64: the exact points), ``scene_points.pcd`` (the same cloud for
-ROS / PCL, float32) and ``scene.scene`` (every primitive as a MoveIt ``.scene`` file,
+ROS / PCL, float32), ``scene_points.bt`` (the same cloud as an OctoMap for MoveIt's
+occupancy map) and ``scene.scene`` (every primitive as a MoveIt ``.scene`` file,
 :func:`moveit_scene_text`) so that a third party can rebuild the same coal world;
 :func:`load_exported_scene` does that rebuild.  Given the robot, ``scene.json`` also says
 which object attaches to the gripper at the grasp (:func:`attach_entry`).
@@ -18,6 +19,7 @@ import numpy as np
 
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.files import write_atomic
+from asdtrrt_ompl.model.octomap_io import write_octomap
 from asdtrrt_ompl.model.pointcloud import load_points
 from asdtrrt_ompl.model.scene import GRASP_PIPE, Scene, SceneObject
 from asdtrrt_ompl.model.scene_classes import class_rgba
@@ -25,6 +27,7 @@ from asdtrrt_ompl.model.scene_classes import class_rgba
 SCENE_JSON = "scene.json"
 SCENE_POINTS = "scene_points.npy"
 SCENE_PCD = "scene_points.pcd"
+SCENE_OCTOMAP = "scene_points.bt"
 SCENE_MOVEIT = "scene.scene"
 PIPE_URDF = "pipe.urdf"
 
@@ -111,12 +114,14 @@ def attach_entry(robot, *, attach_at: str = "c1", detach_at: str = "e") -> dict:
 
 
 def export_scene(scene: Scene, out_dir: str | Path, *, attach: dict | None = None) -> Path:
-    """Write ``scene.json``, ``scene.scene``, ``scene_points.npy`` and ``scene_points.pcd``
-    into ``out_dir``.
+    """Write ``scene.json``, ``scene.scene``, ``scene_points.npy``, ``scene_points.pcd`` and
+    ``scene_points.bt`` (the cloud as an OctoMap, :mod:`asdtrrt_ompl.model.octomap_io`)
+    into ``out_dir`` (the cloud's files only when the scene has one).
 
     ``scene.json`` is ``{"units": "m", "frame": "world", "obstacles": [{"name", "type",
     "size", "xyz", "rpy"}], "point_cloud": {"file": "scene_points.npy", "resolution": R},
-    "point_cloud_pcd": {"file": "scene_points.pcd", ...}}`` with box size the full extents,
+    "point_cloud_pcd": {"file": "scene_points.pcd", ...}, "point_cloud_octomap": {"file":
+    "scene_points.bt", "resolution": R, "frame": "world"}}`` with box size the full extents,
     sphere ``[r]``, cylinder / capsule ``[r, length along local z]`` and ``rpy`` in radians
     about fixed x, y, z.  The pipe waiting in the bin is the obstacle named
     ``"grasp_pipe"``: it stops being an obstacle once the robot holds the pipe.  With
@@ -146,6 +151,9 @@ def export_scene(scene: Scene, out_dir: str | Path, *, attach: dict | None = Non
         doc["point_cloud"] = {"file": SCENE_POINTS, "resolution": scene.resolution}
         doc["point_cloud_pcd"] = {"file": SCENE_PCD, "fields": "x y z", "type": "float32",
                                   "frame": "world"}
+        write_octomap(out / SCENE_OCTOMAP, pts, scene.resolution)
+        doc["point_cloud_octomap"] = {"file": SCENE_OCTOMAP, "resolution": scene.resolution,
+                                      "frame": "world"}
     if attach is not None:
         doc["attach"] = attach
     write_atomic(out / SCENE_MOVEIT, moveit_scene_text(scene))

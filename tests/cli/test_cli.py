@@ -22,7 +22,8 @@ from asdtrrt_ompl.problem.roadway import load_problem
 ROOT = Path(__file__).resolve().parents[2]
 EXPORT_FILES = ("robot.urdf", "robot.srdf", "kinematics.yaml", "ompl_planning.yaml",
                 "pipe.urdf", "joint_limits.yaml", "joint_limits_pipe_attached.yaml",
-                "scene.json", "scene.scene", "scene_points.npy", "scene_points.pcd")
+                "scene.json", "scene.scene", "scene_points.npy", "scene_points.pcd",
+                "scene_points.bt")
 
 
 @pytest.mark.slow
