@@ -19,7 +19,11 @@ exported URDF's root link) and SI units:
   carried), at the release the pipe where it was placed; at the least-clearance moment the
   two closest points and a label;
 * ``/robot_description`` (``std_msgs/msg/String``, transient-local, t = 0): the arm's URDF,
-  for RViz's RobotModel (description source: topic).
+  for RViz's RobotModel (description source: topic);
+* ``/tf_static`` (transient-local, t = 0) and ``/tf`` (per control-cycle row)
+  (``tf2_msgs/msg/TFMessage``): the link transforms of that URDF
+  (:mod:`asdtrrt_ompl.outputs.ros_tf`), what ``robot_state_publisher`` would publish from
+  ``/joint_states``: RViz needs nothing but the bag.
 
 Time base: a message's header stamp and its bag time are :data:`EPOCH_NS` (2000-01-01
 00:00:00 UTC) plus its task time, the ``t`` of ``trajectory.csv`` (a fixed epoch, not the
@@ -51,6 +55,8 @@ PLANNED_TRAJECTORY = "/planned_trajectory"
 ATTACHED_OBJECT = "/attached_collision_object"
 SCENE_MARKERS = "/scene_markers"
 ROBOT_DESCRIPTION = "/robot_description"
+TF = "/tf"
+TF_STATIC = "/tf_static"
 
 #: Topic -> message type.
 TOPICS: dict[str, str] = {
@@ -59,7 +65,12 @@ TOPICS: dict[str, str] = {
     ATTACHED_OBJECT: ATTACHED_COLLISION_OBJECT,
     SCENE_MARKERS: "visualization_msgs/msg/MarkerArray",
     ROBOT_DESCRIPTION: "std_msgs/msg/String",
+    TF: "tf2_msgs/msg/TFMessage",
+    TF_STATIC: "tf2_msgs/msg/TFMessage",
 }
+
+#: Topics offered transient-local (latched): a late subscriber gets all their messages.
+LATCHED = (SCENE_MARKERS, ROBOT_DESCRIPTION, TF_STATIC)
 
 
 def task_ns(t: float) -> int:
@@ -108,16 +119,20 @@ def plan_bag_messages(robot, scene, urdf_text: str, times, q, qd, trajectory_msg
     from asdtrrt_ompl.model.scene import GRASP_PIPE
     from asdtrrt_ompl.model.scene_io import attach_entry
     from asdtrrt_ompl.outputs.replay import closest_points
+    from asdtrrt_ompl.outputs.ros_tf import moving_tf, static_tf, urdf_joints
 
     types = plan_typestore().types
     attach = attach_entry(robot)
     t0 = task_ns(0.0)
+    joints = urdf_joints(urdf_text)
     out = [(ROBOT_DESCRIPTION, t0, types["std_msgs/msg/String"](data=urdf_text)),
+           (TF_STATIC, t0, static_tf(t0, joints)),
            (PLANNED_TRAJECTORY, t0, rm.joint_trajectory(trajectory_msg)),
            (SCENE_MARKERS, t0, rm.marker_array(rm.scene_markers(t0, scene)))]
     for t, p, v in zip(times, q, qd, strict=True):
-        out.append((JOINT_STATES, task_ns(t), rm.joint_state(task_ns(t), robot.joint_names,
-                                                            p, v)))
+        ns = task_ns(t)
+        out.append((JOINT_STATES, ns, rm.joint_state(ns, robot.joint_names, p, v)))
+        out.append((TF, ns, moving_tf(ns, joints, robot.joint_names, p)))
     pipe = scene.object(GRASP_PIPE)
     at_grasp, at_release = task_ns(grasp_time_s), task_ns(release_time_s)
     out.append((ATTACHED_OBJECT, at_grasp,
@@ -167,14 +182,13 @@ def write_bag(path: Path, messages: list) -> Path:
     path = Path(path)
     store = plan_typestore()
     counts = {topic: sum(1 for m in messages if m[0] == topic) for topic in TOPICS}
-    latched = {SCENE_MARKERS, ROBOT_DESCRIPTION}
     try:
         with Writer(path, version=BAG_VERSION, storage_plugin=StoragePlugin.MCAP) as writer:
             writer.set_custom_data("task_time_epoch_ns", str(EPOCH_NS))
             writer.set_custom_data("written_by", "asdtrrt plan")
             conns = {topic: writer.add_connection(
                 topic, msgtype, typestore=store,
-                offered_qos_profiles=[_latched(counts[topic])] if topic in latched else [])
+                offered_qos_profiles=[_latched(counts[topic])] if topic in LATCHED else [])
                 for topic, msgtype in TOPICS.items() if counts[topic]}
             for topic, ns, msg in messages:
                 writer.write(conns[topic], ns, store.serialize_cdr(msg, TOPICS[topic]))
@@ -183,6 +197,6 @@ def write_bag(path: Path, messages: list) -> Path:
     return path
 
 
-__all__ = ["ATTACHED_OBJECT", "BAG_DIR", "BAG_VERSION", "EPOCH_NS", "JOINT_STATES",
-           "PLANNED_TRAJECTORY", "ROBOT_DESCRIPTION", "SCENE_MARKERS", "TOPICS",
+__all__ = ["ATTACHED_OBJECT", "BAG_DIR", "BAG_VERSION", "EPOCH_NS", "JOINT_STATES", "LATCHED",
+           "PLANNED_TRAJECTORY", "ROBOT_DESCRIPTION", "SCENE_MARKERS", "TF", "TF_STATIC", "TOPICS",
            "plan_bag_messages", "robot_urdf_text", "task_ns", "write_bag"]

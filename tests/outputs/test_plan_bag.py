@@ -19,6 +19,8 @@ from asdtrrt_ompl.outputs.ros_bag import (
     PLANNED_TRAJECTORY,
     ROBOT_DESCRIPTION,
     SCENE_MARKERS,
+    TF,
+    TF_STATIC,
     TOPICS,
 )
 from asdtrrt_ompl.outputs.ros_types import MOVEIT_TYPE_HASHES, plan_typestore
@@ -74,8 +76,9 @@ def test_the_bag_is_an_mcap_rosbag2_with_its_epoch_and_listed_files(roadway_plan
     assert {k: v["type"] for k, v in listed.items()} == TOPICS
     assert listed[ATTACHED_OBJECT]["type_description_hash"] == \
         MOVEIT_TYPE_HASHES[TOPICS[ATTACHED_OBJECT]]
-    # The scene and the description are offered transient-local (durability 1): latched.
-    for topic in (SCENE_MARKERS, ROBOT_DESCRIPTION):
+    # The scene, the description and the static transforms are offered transient-local
+    # (durability 1): latched.
+    for topic in (SCENE_MARKERS, ROBOT_DESCRIPTION, TF_STATIC):
         assert yaml.safe_load(listed[topic]["offered_qos_profiles"])[0]["durability"] == 1
     manifest = json.loads((out / ".asdtrrt-manifest.json").read_text())
     assert {"rosbag/metadata.yaml", "rosbag/rosbag.mcap"} <= set(manifest["files"])
@@ -198,3 +201,35 @@ def test_the_carried_pipe_and_the_least_clearance_are_markers_at_their_times(bag
     label = markers[("least_clearance", 2)].text
     assert least["body"] in label and least["obstacle"] in label
     assert f"{summary['min_clearance_m'] * 1000:.1f} mm" in label
+
+
+def _matrix(transform) -> np.ndarray:
+    import pinocchio as pin
+
+    r, t = transform.rotation, transform.translation
+    T = np.eye(4)
+    T[:3, :3] = pin.Quaternion(r.w, r.x, r.y, r.z).toRotationMatrix()
+    T[:3, 3] = [t.x, t.y, t.z]
+    return T
+
+
+def test_tf_puts_the_tcp_where_trajectory_csv_has_it(bag, plan_files):
+    table = plan_files[0]
+    ((ns, static),) = bag[TF_STATIC]
+    assert ns == EPOCH_NS
+    fixed = {t.child_frame_id: (t.header.frame_id, _matrix(t.transform))
+             for t in static.transforms}
+    assert fixed["base_link"][0] == "world" and "tcp" in fixed
+    moving = bag[TF]
+    assert [ns for ns, _ in moving] == [ns for ns, _ in bag[JOINT_STATES]]
+    for (ns, msg), ee in zip(moving, table.ee_xyz, strict=True):
+        assert {t.header.stamp.sec * 10**9 + t.header.stamp.nanosec for t in msg.transforms} \
+            == {ns}
+        links = {**fixed, **{t.child_frame_id: (t.header.frame_id, _matrix(t.transform))
+                             for t in msg.transforms}}
+        assert len(msg.transforms) == 6
+        frame, T = "tcp", np.eye(4)
+        while frame != "world":               # compose the chain up to the root
+            frame, parent_T = links[frame]
+            T = parent_T @ T
+        np.testing.assert_allclose(T[:3, 3], ee, atol=1e-9)
