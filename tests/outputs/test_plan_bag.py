@@ -84,6 +84,26 @@ def test_the_bag_is_an_mcap_rosbag2_with_its_epoch_and_listed_files(roadway_plan
     assert {"rosbag/metadata.yaml", "rosbag/rosbag.mcap"} <= set(manifest["files"])
 
 
+def test_the_mcap_file_reads_with_the_mcap_library_as_a_ros2_file(roadway_plan_dir):
+    """A second reader (mcap, not the writer's): profile ros2, CDR messages, ros2msg
+    schemas named by the types, the counts of metadata.yaml."""
+    reader_module = pytest.importorskip("mcap.reader")
+    out, _ = roadway_plan_dir
+    meta = yaml.safe_load((out / BAG_DIR / "metadata.yaml").read_text())
+    counts = {t["topic_metadata"]["name"]: t["message_count"] for t in
+              meta["rosbag2_bagfile_information"]["topics_with_message_count"]}
+    with (out / BAG_DIR / "rosbag.mcap").open("rb") as f:
+        reader = reader_module.make_reader(f)
+        assert reader.get_header().profile == "ros2"
+        summary = reader.get_summary()
+    channels = summary.channels.values()
+    assert {c.topic: summary.schemas[c.schema_id].name for c in channels} == TOPICS
+    assert {c.message_encoding for c in channels} == {"cdr"}
+    assert {s.encoding for s in summary.schemas.values()} == {"ros2msg"}
+    assert {c.topic: summary.statistics.channel_message_counts[c.id] for c in channels} == \
+        counts
+
+
 def test_joint_states_are_the_rows_of_trajectory_csv(bag, plan_files):
     table, trajectory, _ = plan_files
     states = bag[JOINT_STATES]
@@ -233,3 +253,24 @@ def test_tf_puts_the_tcp_where_trajectory_csv_has_it(bag, plan_files):
             frame, parent_T = links[frame]
             T = parent_T @ T
         np.testing.assert_allclose(T[:3, 3], ee, atol=1e-9)
+
+
+def test_the_same_plan_writes_the_same_bag_byte_for_byte(tmp_path, roadway_plan,
+                                                         roadway_world, roadway_plan_dir):
+    """No wall clock in the bag: the session's plan, written again (twice) from the API's
+    plan of the same seed, gives the plan command's bytes."""
+    from asdtrrt_ompl.outputs.plan_outputs import (
+        CONTROL_DT,
+        joint_trajectory_msg,
+        write_plan_bag,
+    )
+
+    out, _ = roadway_plan_dir
+    summary = json.loads((out / "summary.json").read_text())
+    times, q, qd, qdd = roadway_plan.task.plan.trajectory.sample_uniform(CONTROL_DT)
+    msg = joint_trajectory_msg(times, q, qd, qdd, roadway_world.robot.joint_names)
+    for again in ("a", "b"):
+        bag = write_plan_bag(tmp_path / again, roadway_plan.task, roadway_world, summary,
+                             times, q, qd, msg)
+        for name in ("metadata.yaml", "rosbag.mcap"):
+            assert (bag / name).read_bytes() == (out / BAG_DIR / name).read_bytes(), name
