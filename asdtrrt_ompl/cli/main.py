@@ -105,8 +105,8 @@ def build_parser() -> argparse.ArgumentParser:
     _new_files_out(p)
     p = _command(sub, "plan", plan_command, "plan and retime the pipe-installation task",
                  "Plan every segment of the task, retime the whole path, re-check it, and "
-                 "write trajectory.csv, joint_trajectory.json, summary.json, the pictures and "
-                 "replay.html.")
+                 "write trajectory.csv, joint_trajectory.json, summary.json, the pictures, "
+                 "replay.html and the ROS 2 bag rosbag/.")
     p.add_argument("--planner", default="ASDTRRT",
                    help="planner: a display name of the shipped planner files (planners/*.yaml) "
                         "or an OMPL planner name (default: %(default)s)")
