@@ -274,3 +274,24 @@ def test_the_same_plan_writes_the_same_bag_byte_for_byte(tmp_path, roadway_plan,
                              times, q, qd, msg)
         for name in ("metadata.yaml", "rosbag.mcap"):
             assert (bag / name).read_bytes() == (out / BAG_DIR / name).read_bytes(), name
+
+
+def test_a_full_disk_while_writing_the_bag_is_one_line_naming_it(tmp_path, monkeypatch):
+    import errno
+
+    from rosbags.rosbag2 import Writer
+
+    from asdtrrt_ompl.files import OutputWriteError
+    from asdtrrt_ompl.outputs import ros_messages as rm
+    from asdtrrt_ompl.outputs.ros_bag import task_ns, write_bag
+
+    def full(self, connection, timestamp, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Writer, "write", full)
+    messages = [(JOINT_STATES, task_ns(t), rm.joint_state(task_ns(t), ["j1"], [t], [0.0]))
+                for t in (0.0, 0.1)]
+    with pytest.raises(OutputWriteError) as info:
+        write_bag(tmp_path / BAG_DIR, messages)
+    assert str(info.value) == f"cannot write {tmp_path / BAG_DIR}: No space left on device"
+    assert not (tmp_path / BAG_DIR / "metadata.yaml").exists()   # no bag that looks whole
