@@ -5,7 +5,9 @@ URDF text the bag carries: each fixed joint once as a static transform (parent l
 child link: the joint's origin), each moving joint per sample (its origin times its
 motion: a rotation about its axis for ``revolute`` / ``continuous``, a translation along it
 for ``prismatic``).  A moving joint that the plan does not drive stays at 0.  The URDF's
-own conventions: ``rpy`` about fixed x, y, z; the axis defaults to x.
+own conventions: ``rpy`` about fixed x, y, z; the axis defaults to x.  A URDF whose root
+link is not ``world`` (a user's arm) gets the identity ``world`` -> root link, so that the
+markers posed in ``world`` and the arm share one tree.
 """
 
 from __future__ import annotations
@@ -77,10 +79,26 @@ def _transform_stamped(ns: int, joint: UrdfJoint, T: np.ndarray):
                                                       rotation=p.orientation))
 
 
+def root_link(joints: list[UrdfJoint]) -> str:
+    """The URDF's root link: a parent that is no joint's child."""
+    children = {j.child for j in joints}
+    roots = sorted({j.parent for j in joints} - children)
+    if len(roots) != 1:
+        raise ValueError(f"the URDF's joints form no single tree (roots: {roots})")
+    return roots[0]
+
+
 def static_tf(ns: int, joints: list[UrdfJoint]):
-    """The fixed joints as one ``TFMessage`` (for ``/tf_static``)."""
+    """The fixed joints as one ``TFMessage`` (for ``/tf_static``), and the identity from
+    ``world`` to the URDF's root link when that is not ``world`` itself (the planner's
+    world frame is the root link's: Pinocchio's universe)."""
+    fixed = [j for j in joints if j.kind == "fixed"]
+    root = root_link(joints)
+    if root != rm.WORLD:
+        fixed.insert(0, UrdfJoint("world_to_root", "fixed", rm.WORLD, root, np.eye(4),
+                                  np.array([1.0, 0.0, 0.0])))
     return plan_typestore().types["tf2_msgs/msg/TFMessage"](
-        transforms=[_transform_stamped(ns, j, j.origin) for j in joints if j.kind == "fixed"])
+        transforms=[_transform_stamped(ns, j, j.origin) for j in fixed])
 
 
 def moving_tf(ns: int, joints: list[UrdfJoint], names, q) -> object:
@@ -92,4 +110,4 @@ def moving_tf(ns: int, joints: list[UrdfJoint], names, q) -> object:
                     for j in joints if j.kind in MOVING])
 
 
-__all__ = ["MOVING", "UrdfJoint", "moving_tf", "static_tf", "urdf_joints"]
+__all__ = ["MOVING", "UrdfJoint", "moving_tf", "root_link", "static_tf", "urdf_joints"]
