@@ -104,8 +104,8 @@ def build_parser() -> argparse.ArgumentParser:
                  "ompl_planning.yaml (MoveIt 2 Jazzy / Rolling layout, with request and "
                  "response adapters), ompl_planning_humble.yaml (Humble layout), pipe.urdf, "
                  "joint_limits.yaml, joint_limits_pipe_attached.yaml, scene.json, "
-                 "scene.scene (MoveIt's scene geometry as text), scene_points.npy and "
-                 "scene_points.pcd.  With --moveit-package DIR, also a MoveIt 2 config "
+                 "scene.scene (MoveIt's scene geometry as text), scene_points.npy, "
+                 "scene_points.pcd and scene_points.bt (an OctoMap).  With --moveit-package DIR, also a MoveIt 2 config "
                  "package <robot>_moveit_config in DIR: package.xml, CMakeLists.txt, "
                  ".setup_assistant, launch/demo.launch.py, launch/move_group.launch.py, "
                  "launch/moveit_rviz.launch.py, launch/rsp.launch.py, "
@@ -127,8 +127,8 @@ def build_parser() -> argparse.ArgumentParser:
     _robot_urdf(p)
     p = _command(sub, "plan", plan_command, "plan and retime the pipe-installation task",
                  "Plan every segment of the task, retime the whole path, re-check it, and "
-                 "write trajectory.csv, joint_trajectory.json, summary.json, the pictures and "
-                 "replay.html.")
+                 "write trajectory.csv, joint_trajectory.json, summary.json, the pictures, "
+                 "replay.html and the ROS 2 bag rosbag/.")
     p.add_argument("--planner", default="ASDTRRT",
                    help="planner: a display name of the shipped planner files (planners/*.yaml) "
                         "or an OMPL planner name (default: %(default)s)")
