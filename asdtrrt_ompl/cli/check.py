@@ -120,6 +120,12 @@ def _check_roadway(path, clearance: float | None = None, robot_urdf=None) -> int
     print(f"scene    roadway {sc.roadway_length * 1000:.0f} x {sc.roadway_width * 1000:.0f} x "
           f"{sc.roadway_height * 1000:.0f} mm, "
           f"{len(scene.obstacles)} primitives, {len(scene.points)} cloud points")
+    if scene.cloud is not None:
+        c = scene.cloud
+        print(f"cloud    {c.source}: {c.raw_points} points -> {c.voxels} voxels of "
+              f"{c.resolution * 1000:g} mm in {c.load_time_s:.2f} s"
+              + (f" ({c.cropped_points} outside the crop box dropped)" if c.cropped_points
+                 else ""))
     print(f"safety   {describe(problem.safety)} (+{world.clearances.pipe_allowance * 1000:.1f}"
           f" mm for the held pipe's swing); contacts exempt on their lines only")
     failures = world.key_pose_failures()

@@ -1,27 +1,25 @@
-"""The roadway's point cloud: a simulated LiDAR scan, or points read from a file.
+"""The roadway's point cloud: a simulated LiDAR scan, or a point file read whole.
 
 :func:`generate_point_cloud` scans the roadway surfaces and the rock bulge from a sensor on
-the vehicle (reproducible from a seed); :func:`load_points` reads an N×3 ``.npy``, ``.csv``
-or ``.ply`` file (NumPy's ``loadtxt`` for CSV, ``plyfile`` for every PLY encoding).  Point
-files are millimetres (the problem file's unit) and are returned in metres, the unit of
-everything else (world frame of :mod:`asdtrrt_ompl.model.scene`).
+the vehicle (reproducible from a seed).  :func:`load_points` reads a point file that fits
+in memory (an exported scene's points) as one array in metres, the unit of everything else
+(world frame of :mod:`asdtrrt_ompl.model.scene`); a scanner's file of any size is read by
+:mod:`asdtrrt_ompl.model.scan_load` into its occupied voxels.
 
 Bad input is one :class:`~asdtrrt_ompl.errors.ProblemError` line: a point file that is
-missing, too large, pickled, of the wrong shape or not finite; a scanner that is not inside
-the roadway or sees almost nothing of it (sizes not in mm, a bulge around the vehicle).
+missing, pickled, of the wrong shape or not finite; a scanner that is not inside the roadway
+or sees almost nothing of it (sizes not in mm, a bulge around the vehicle).
 """
 
 from __future__ import annotations
 
 import math
-import re
-import warnings
 from pathlib import Path
 
 import numpy as np
-import plyfile
 
 from asdtrrt_ompl.errors import ProblemError
+from asdtrrt_ompl.model.scan_load import scan_chunks
 from asdtrrt_ompl.problem.roadway import PointCloudSpec, SceneSpec
 
 # SENSOR_HEIGHT: height of the scanner above the vehicle deck [m], a LiDAR on a short mast
@@ -192,151 +190,29 @@ def _segment_hits_sphere(p0, p1, centre, radius):
 
 
 # -- point files ---------------------------------------------------------------------------
-#: Largest point file read [bytes].
-MAX_POINT_FILE_BYTES = 512 * 1024 * 1024
-#: Most points a point file may hold.
+#: Most points :func:`load_points` returns as one array (a scan of any size is read through
+#: :func:`asdtrrt_ompl.model.scan_load.load_scan` instead, into its voxels).
 MAX_FILE_POINTS = 5_000_000
 
 
 def load_points(path: str | Path, scale: float = MM) -> np.ndarray:
-    """Read an N×3 point file (.npy, .csv or .ply) in millimetres and return metres.
+    """Every point of a point file as one array [m]: the file's unit is ``scale`` [m]
+    (millimetres by default; an exported scene's ``scene_points.npy`` is in metres).
 
-    ``.npy``: a numeric N×3 array (pickled object arrays are refused); ``.csv``: three
-    comma-separated columns x, y, z, optionally one header line, ``#`` comments (NumPy's
-    ``loadtxt``); ``.ply``: any PLY encoding (ASCII, binary little- or big-endian, read with
-    ``plyfile``) with numeric ``x y z`` properties on the ``vertex`` element (other
-    properties and elements are ignored).
+    Any format :func:`asdtrrt_ompl.model.scan_load.scan_chunks` reads.  For clouds that fit
+    in memory: at most :data:`MAX_FILE_POINTS` points.
 
     Raises
     ------
     ProblemError
-        One line naming the file: missing, unreadable, too large, wrong shape, empty or not
-        finite.
+        One line naming the file: missing, unreadable, too many points, wrong shape, empty
+        or not finite.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ProblemError(f"{path}: point-cloud file not found")
-    suffix = path.suffix.lower()
-    readers = {".npy": _read_npy, ".csv": _read_csv, ".ply": _read_ply}
-    if suffix not in readers:
-        raise ProblemError(f"{path}: unsupported point file type {suffix!r} "
-                           "(use .npy, .csv or .ply)")
-    size = path.stat().st_size
-    if size > MAX_POINT_FILE_BYTES:
-        raise ProblemError(f"{path}: point file too large ({size} bytes; at most "
-                           f"{MAX_POINT_FILE_BYTES})")
-    if size == 0:
-        raise ProblemError(f"{path}: the point file is empty (0 bytes)")
-    try:
-        pts = readers[suffix](path)
-    except ProblemError:
-        raise
-    except Exception as exc:                     # any parse failure becomes one line
-        raise ProblemError(f"{path}: cannot read points: {_first_line(exc)}") from None
-    if pts.ndim != 2 or pts.shape[1] != 3:
-        raise ProblemError(f"{path}: expected an N×3 array of points (x, y, z), got shape "
-                           f"{pts.shape}")
-    if len(pts) == 0:
-        raise ProblemError(f"{path}: the point cloud is empty")
-    if len(pts) > MAX_FILE_POINTS:
-        raise ProblemError(f"{path}: {len(pts)} points (at most {MAX_FILE_POINTS})")
-    if pts.dtype.kind not in "iuf":
-        raise ProblemError(f"{path}: points must be real numbers, got dtype {pts.dtype}")
-    try:
-        pts = np.array(pts, dtype=float)          # reads a memory-mapped .npy now
-    except (OSError, ValueError) as exc:
-        raise ProblemError(f"{path}: cannot read points: {_first_line(exc)}") from None
-    bad = ~np.isfinite(pts).all(axis=1)
-    if bad.any():
-        raise ProblemError(f"{path}: point {int(np.argmax(bad))} is not finite "
-                           f"({int(bad.sum())} non-finite points: NaN or inf)")
-    return pts * scale
-
-
-def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip()
-    line = text.splitlines()[0] if text else type(exc).__name__
-    # NumPy appends advice on its own keywords ("; use `usecols` ..."): not the user's.
-    line = line.split("; use `")[0]
-    return line if len(line) <= 160 else line[:157] + "..."
-
-
-def _read_npy(path: Path) -> np.ndarray:
-    with path.open("rb") as stream:
-        magic = stream.read(6)
-    if magic != b"\x93NUMPY":
-        # np.load would take anything else for a pickle (and refuse it as one).
-        kind = "an .npz archive" if magic.startswith(b"PK") else \
-            "a pickle" if magic[:1] == b"\x80" else "not NumPy's format"
-        raise ProblemError(f"{path}: not a .npy array file ({kind}): save the points with "
-                           "numpy.save")
-    # Memory-mapped first, so that the header's shape and dtype are checked before any
-    # data is read (a header may claim billions of rows); never unpickles.
-    try:
-        return np.load(path, mmap_mode="r", allow_pickle=False)
-    except ValueError as exc:
-        if "Python objects" in str(exc) or "pickle" in str(exc):
-            raise ProblemError(f"{path}: holds pickled Python objects, which are never "
-                               "loaded (save a plain numeric N×3 array)") from None
-        raise
-
-
-def _read_csv(path: Path) -> np.ndarray:
-    # One optional header line (e.g. "x,y,z"): the first line that is neither blank nor a
-    # comment, if every field of it is a name (starts with a letter or a quote).
-    skip = 0
-    with path.open(encoding="utf-8") as stream:
-        for number, line in enumerate(stream):
-            text = line.split("#", 1)[0].strip()
-            if not text:
-                continue
-            names = [v.strip() for v in text.split(",")]
-            if all(v[:1].isalpha() or v[:1] in "\"'" for v in names) and not any(
-                    _is_number(v) for v in names):
-                skip = number + 1
-            break
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)       # "input contained no data"
-            table = np.loadtxt(path, delimiter=",", comments="#", skiprows=skip, ndmin=2,
-                               dtype=float, encoding="utf-8", max_rows=MAX_FILE_POINTS + 1)
-    except ValueError as exc:
-        # NumPy counts rows from 0 after the header, skipping comments and blank lines.
-        message = re.sub(r"at row (\d+)", lambda m: f"in data row {int(m[1]) + 1}",
-                         _first_line(exc))
-        raise ProblemError(f"{path}: cannot read points: {message}") from None
-    return table if table.size else np.empty((0, 3))
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _read_ply(path: Path) -> np.ndarray:
-    try:
-        ply = plyfile.PlyData.read(str(path))      # binary bodies are memory-mapped
-    except plyfile.PlyParseError as exc:
-        message = _first_line(exc)
-        what = "truncated" if "end-of-file" in message else "not a valid PLY file"
-        raise ProblemError(f"{path}: {what}: {message}") from None
-    names = [e.name for e in ply.elements]
-    if "vertex" not in names:
-        raise ProblemError(f"{path}: PLY has no vertex element (it has "
-                           f"{', '.join(names) or 'none'})")
-    vertex = ply["vertex"]
-    props = [p.name for p in vertex.properties]
-    missing = [c for c in "xyz" if c not in props]
-    if missing:
-        raise ProblemError(f"{path}: PLY vertex element lacks propert"
-                           f"{'y' if len(missing) == 1 else 'ies'} {' '.join(missing)}")
-    for c in "xyz":
-        if isinstance(vertex.ply_property(c), plyfile.PlyListProperty):
-            raise ProblemError(f"{path}: PLY vertex property {c} is a list, not a number")
-    if vertex.count > MAX_FILE_POINTS:
-        raise ProblemError(f"{path}: {vertex.count} points (at most {MAX_FILE_POINTS})")
-    data = vertex.data
-    return np.stack([np.asarray(data[c], dtype=float) for c in "xyz"], axis=1)
+    parts, total = [], 0
+    for part in scan_chunks(path):
+        total += len(part)
+        if total > MAX_FILE_POINTS:
+            raise ProblemError(f"{path}: more than {MAX_FILE_POINTS} points (read it as a "
+                               "scan, scene.point_cloud.file, to keep only its voxels)")
+        parts.append(part)
+    return np.concatenate(parts) * scale

@@ -17,7 +17,9 @@ Each key appears once (every key, by its path, is listed with its unit in
   and the exempt pairs with where they are exempt);
 * ``checks``: the rest of the re-check (its sample spacings, the retiming's repairs and
   certificate, where the least self-clearance was measured);
-* ``alternative_retime``, ``limits`` (both phases), ``planner_step``, ``segments``;
+* ``alternative_retime``, ``limits`` (both phases), ``planner_step``, ``point_cloud`` (how
+  the cloud was loaded: ``source``, ``raw_points``, ``voxels``, ``resolution_m``,
+  ``load_time_s``, ``cropped_points``; null without a cloud), ``segments``;
 * ``targets`` (:func:`plan_targets`): the paper's targets as a list of ``{id, value, bound,
   pass, formula}``, each passed when ``value <= bound``.
 
@@ -77,6 +79,7 @@ def summary_dict(result: TaskResult, config, retime: str, seed: int, time_limit:
                    / problem.robot.payload_capacity},
         "planner_step": {"initial_step_m": problem.benchmark.initial_step,
                          "lever_arm_m": world.lever_arm, "range_state_units": world.step},
+        "point_cloud": None if world.scene.cloud is None else world.scene.cloud.to_json(),
         "segments": segs,
         "targets": plan_targets(duration, c["ee_path_length_mm"], c["max_pipe_tilt_deg"],
                                 plan.alternative.get("duration_s") if retime == "toppra"

@@ -6,12 +6,11 @@ The file is written in the paper's units (mm, degrees); everything returned here
 Besides types and signs, the loader refuses values that cannot work: lengths beyond
 :data:`MAX_LENGTH_MM`, a pipe at least as heavy as the arm's rated payload (eq (22) would
 derate the limits to zero or below), a vehicle that does not fit in the roadway, an
-obstacle, the grasp pipe or the arm's mount centred outside it (in the rock), more than
-:data:`MAX_OBSTACLES` obstacles or :data:`MAX_CLOUD_POINTS` generated points (the time of a
-check grows with both) and an OcTree leaf too small for the roadway
-(an OcTree has 16 levels: it spans ``resolution * 2**15`` either side of the origin and
-silently drops points beyond).  The bounds and the spatial rules are in
-:mod:`asdtrrt_ompl.problem.roadway_rules`.
+obstacle, the grasp pipe or the arm's mount centred outside it (in the rock) and more than
+:data:`MAX_OBSTACLES` obstacles (the time of a check grows with them).  The bounds and the
+spatial rules are in :mod:`asdtrrt_ompl.problem.roadway_rules`; ``scene.point_cloud`` (a
+generated scan or a scanner's file, its unit, transform and resolution) is read by
+:mod:`asdtrrt_ompl.problem.point_cloud`.
 """
 
 from __future__ import annotations
@@ -24,19 +23,18 @@ import numpy as np
 from asdtrrt_ompl.errors import ProblemError
 from asdtrrt_ompl.problem.fields import Fields, read_yaml, require_kind, show
 from asdtrrt_ompl.problem.limits import (
-    MAX_CLOUD_POINTS,
     MAX_ITERATIONS,
     MAX_RUNS,
     read_time_limit,
 )
 from asdtrrt_ompl.problem.moveit_scene import import_obstacles
+from asdtrrt_ompl.problem.point_cloud import PointCloudSpec, read_point_cloud
 from asdtrrt_ompl.problem.roadway_rules import (
     MAX_ANGLE_DEG,
     MAX_LENGTH_MM,
     MAX_MASS,
     MAX_OBSTACLES,
     MAX_RATE,
-    OCTREE_HALF_SPAN,
     centre_in_roadway,
     scanner_inside,
     usable_limits,
@@ -75,19 +73,6 @@ class Obstacle:
     size: tuple[float, ...]
     xyz: tuple[float, float, float]
     rpy: tuple[float, float, float]
-
-
-@dataclass(frozen=True)
-class PointCloudSpec:
-    """Either a file of points (mm) or a generated LiDAR-like scan."""
-
-    resolution: float
-    file: Path | None = None
-    count: int = 0
-    seed: int = 0
-    roughness: float = 0.0
-    bulge_xyz: tuple[float, float, float] | None = None
-    bulge_radius: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -328,37 +313,7 @@ def _scene(f: Fields, base_dir: Path) -> SceneSpec:
     centre_in_roadway(f, "grasp_pipe.xyz", grasp_xyz, box)
     cloud = None
     if f.has("point_cloud") and f.raw("point_cloud") is not None:
-        pc = f.sub("point_cloud")
-        resolution = _length(pc, "resolution")
-        # Every point of the roadway must fit in the OcTree's span (see the module docstring).
-        reach = max(length, 0.5 * width, height)
-        if reach >= resolution * OCTREE_HALF_SPAN:
-            raise pc.error("resolution", f"{resolution / MM:g} mm is too fine for the roadway: "
-                                         f"an OcTree of 16 levels spans {OCTREE_HALF_SPAN} "
-                                         f"leaves either side of the origin, and the roadway "
-                                         f"reaches {reach / MM:g} mm (use at least "
-                                         f"{reach / MM / OCTREE_HALF_SPAN:.3g} mm)")
-        file = pc.file_path("file", base_dir, None)
-        if file is not None:
-            if file.suffix.lower() not in (".npy", ".csv", ".ply"):
-                raise pc.error("file", f"unsupported point file type {show(file.suffix)} "
-                                       "(use .npy, .csv or .ply)")
-            cloud = PointCloudSpec(resolution=resolution, file=file)
-        else:
-            bulge_xyz, bulge_r = None, 0.0
-            if pc.has("bulge"):
-                b = pc.sub("bulge")
-                bulge_xyz, bulge_r = _xyz(b, "xyz"), _length(b, "radius")
-                b.reject_unknown()
-            cloud = PointCloudSpec(resolution=resolution,
-                                   count=pc.number("count", minimum=1, maximum=MAX_CLOUD_POINTS,
-                                                   integer=True),
-                                   seed=pc.number("seed", minimum=0, maximum=2**32 - 1,
-                                                  integer=True),
-                                   roughness=pc.number("roughness", 0.0, minimum=0,
-                                                       maximum=MAX_LENGTH_MM) * MM,
-                                   bulge_xyz=bulge_xyz, bulge_radius=bulge_r)
-        pc.reject_unknown()
+        cloud = read_point_cloud(f.sub("point_cloud"), base_dir, length, width, height)
     f.reject_unknown()
     return SceneSpec(roadway_length=length, roadway_width=width, roadway_height=height,
                      wall_thickness=wall, vehicle_xyz=vehicle_xyz, vehicle_size=vehicle_size,
@@ -428,4 +383,4 @@ def _benchmark(f: Fields) -> BenchmarkSpec:
     return spec
 
 
-__all__ = ["Problem", "ProblemError", "load_problem"]
+__all__ = ["PointCloudSpec", "Problem", "ProblemError", "load_problem"]

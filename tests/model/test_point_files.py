@@ -89,7 +89,7 @@ def _bad_files(tmp_path: Path) -> dict[str, tuple[Path, str]]:
     header_only = d / "truncated_npy.npy"
     np.save(header_only, np.zeros((1000, 3)))
     header_only.write_bytes(header_only.read_bytes()[:200])
-    cases["truncated_npy"] = (header_only, "cannot read points")
+    cases["truncated_npy"] = (header_only, "truncated")
     raw("text_in_csv", ".csv", "1,2,3\n4,five,6\n", "'five'")
     raw("ragged_csv", ".csv", "1,2,3\n4,5\n", "cannot read points")
     raw("header_only_csv", ".csv", "x,y,z\n", "empty")

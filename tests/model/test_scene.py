@@ -220,7 +220,11 @@ def test_scene_from_a_point_file(problem, tmp_path):
     spec = dataclasses.replace(problem.scene,
                                point_cloud=PointCloudSpec(resolution=0.05, file=f))
     sc = Scene.from_spec(spec, problem.pipe)
-    assert np.allclose(sc.points, pts * 1e-3)
+    # A file's cloud becomes the centres of the OcTree leaves its points occupy.
+    from asdtrrt_ompl.model.voxels import voxel_downsample
+
+    assert np.array_equal(sc.points, voxel_downsample(pts * 1e-3, 0.05))
+    assert sc.cloud.raw_points == 200 and sc.cloud.voxels == len(sc.points)
     assert sc.octree is not None
 
 
@@ -309,8 +313,9 @@ def test_cloud_points_beyond_the_octree_span_are_refused(problem, tmp_path):
     np.save(far, np.array([[1e12, 0.0, 0.0], [0.0, 0.0, 0.0]]))     # mm
     spec = dataclasses.replace(problem.scene, source="far.yaml",
                                point_cloud=PointCloudSpec(resolution=0.05, file=far))
-    with pytest.raises(ProblemError, match=r"^far.yaml: scene.point_cloud.resolution: 50 mm "
-                                           r"is too fine for the cloud"):
+    with pytest.raises(ProblemError, match=r"^far.yaml: scene.point_cloud: far.npy has a "
+                                           r"point at \[1000000000000.0, 0.0, 0.0\] mm .* "
+                                           r"beyond the OcTree's span at 50 mm"):
         Scene.from_spec(spec, problem.pipe)
     with pytest.raises(ProblemError, match="beyond what an OcTree"):
         Scene.build([], np.array([[1e9, 0.0, 0.0]]), 0.05)
