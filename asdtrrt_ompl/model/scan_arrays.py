@@ -95,10 +95,13 @@ def read_csv(path: Path, chunk: int) -> Iterator[np.ndarray]:
                     table = np.loadtxt(stream, delimiter=",", comments="#", ndmin=2,
                                        dtype=float, max_rows=chunk)
             except ValueError as exc:
-                # NumPy counts rows from 0 within the chunk, skipping comments and blanks.
+                # NumPy counts rows within the chunk, skipping comments and blanks: from 0
+                # in a conversion error, from 1 in "the number of columns changed".
+                message = first_line(exc)
+                base = rows + (0 if "columns changed" in message else 1)
                 message = re.sub(r"at row (\d+)",
-                                 lambda m, before=rows: f"in data row {before + int(m[1]) + 1}",
-                                 first_line(exc))
+                                 lambda m, base=base: f"in data row {base + int(m[1])}",
+                                 message)
                 raise ProblemError(f"{path}: cannot read points: {message}") from None
             if not table.size:
                 return

@@ -29,7 +29,7 @@ from asdtrrt_ompl.problem.roadway_rules import OCTREE_HALF_SPAN
 MAX_OCCUPIED_VOXELS = 2_000_000
 #: A chunk's unique keys are merged into the set once the pending ones outnumber the set
 #: (or this many): each key is sorted O(log) times, not once per chunk.
-_MERGE_AT_LEAST = 1 << 20
+_MERGE_AT_LEAST = 1 << 16
 _BITS = 16                              # 2**16 keys per axis: OCTREE_HALF_SPAN either side
 
 
