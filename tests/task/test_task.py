@@ -120,6 +120,12 @@ def test_plan_command_writes_a_result(roadway_plan_dir):
     # Written in the current shape only; the committed plan of this very command, written
     # before each key appeared once, reads as the same values (its run's times aside).
     assert current_summary(summary) == summary
+    # How the cloud was loaded: newer than the committed plan, so compared on its own.
+    cloud = summary.pop("point_cloud")
+    assert {k: cloud[k] for k in ("source", "raw_points", "resolution_m", "cropped_points")} \
+        == {"source": "generated", "raw_points": 6000, "resolution_m": 0.05,
+            "cropped_points": 0}
+    assert 0 < cloud["voxels"] <= 6000 and cloud["load_time_s"] >= 0
     committed = json.loads((ROOT / "results" / "roadway-plan" / "toppra" / "summary.json")
                            .read_text())
     assert _timeless(current_summary(committed)) == _timeless(summary)
