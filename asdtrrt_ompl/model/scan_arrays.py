@@ -1,4 +1,4 @@
-"""Point files that are plain arrays: NumPy's ``.npy`` (memory-mapped) and CSV (in chunks).
+"""Point files that are plain arrays: NumPy's ``.npy`` and CSV, both read in chunks.
 
 Each reader yields chunks of at most ``chunk`` points, float64 n×3 in the file's unit; bad
 input is one :class:`~asdtrrt_ompl.errors.ProblemError` line naming the file.
@@ -26,7 +26,8 @@ def first_line(exc: BaseException) -> str:
 
 
 def read_npy(path: Path, chunk: int) -> Iterator[np.ndarray]:
-    """A numeric N×3 ``.npy`` array, memory-mapped (never unpickled)."""
+    """A numeric N×3 ``.npy`` array, its header checked first, read in chunks (never
+    unpickled)."""
     with path.open("rb") as stream:
         magic = stream.read(6)
     if magic != b"\x93NUMPY":
@@ -60,13 +61,45 @@ def read_npy(path: Path, chunk: int) -> Iterator[np.ndarray]:
     if size < need:
         raise ProblemError(f"{path}: truncated: its header's shape {tuple(shape)} needs "
                            f"{need} bytes, the file holds {size}")
-    if shape[0] == 0:
+    yield from read_records(path, offset, shape[0], np.dtype((dtype, (3,))), chunk,
+                            fortran=fortran)
+
+
+def read_records(path: Path, offset: int, count: int, record: np.dtype, chunk: int, *,
+                 fields: tuple[str, str, str] | None = None, fortran: bool = False
+                 ) -> Iterator[np.ndarray]:
+    """``count`` fixed-size records from byte ``offset`` on, as float64 n×3 chunks.
+
+    ``record`` is one point: a subarray of 3 numbers, or a structured type whose ``fields``
+    are x, y, z.  ``fortran``: a 3-column array stored column after column (a ``.npy`` in
+    Fortran order).  The file is read a chunk at a time into fresh buffers rather than
+    memory-mapped: a map's pages, once touched, count in the process's resident memory
+    until the map is closed, and a scan of tens of millions of points would hold them all.
+    """
+    if count == 0:
         return
-    # Memory-mapped: only the chunk being read is in memory.
-    array = np.memmap(path, dtype=dtype, mode="r", offset=offset, shape=tuple(shape),
-                      order="F" if fortran else "C")
-    for start in range(0, shape[0], chunk):
-        yield np.array(array[start:start + chunk], dtype=float)
+    with path.open("rb") as stream:
+        if fortran:                    # x for every point, then y, then z
+            item = record.base
+            for start in range(0, count, chunk):
+                n = min(chunk, count - start)
+                columns = []
+                for axis in range(3):
+                    stream.seek(offset + (axis * count + start) * item.itemsize)
+                    columns.append(np.fromfile(stream, dtype=item, count=n))
+                yield np.stack(columns, axis=1).astype(float)
+            return
+        stream.seek(offset)
+        for start in range(0, count, chunk):
+            n = min(chunk, count - start)
+            table = np.fromfile(stream, dtype=record, count=n)
+            if len(table) < n:         # the file shrank while it was read
+                raise ProblemError(f"{path}: truncated after {start + len(table)} of {count} "
+                                   "points")
+            if fields is None:
+                yield table.astype(float)
+            else:
+                yield np.stack([table[f].astype(float) for f in fields], axis=1)
 
 
 def read_csv(path: Path, chunk: int) -> Iterator[np.ndarray]:
@@ -122,4 +155,4 @@ def _is_number(text: str) -> bool:
     return True
 
 
-__all__ = ["first_line", "read_csv", "read_npy"]
+__all__ = ["first_line", "read_csv", "read_npy", "read_records"]

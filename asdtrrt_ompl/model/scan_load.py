@@ -93,7 +93,8 @@ class ScanCloud:
 
 
 def scan_chunks(path: str | Path, chunk: int = CHUNK_POINTS) -> Iterator[np.ndarray]:
-    """The points of a file, float64 n×3 chunks of at most ``chunk``, in the file's unit.
+    """The points of a file, float64 n×3 chunks of at most ``chunk``, in the file's unit
+    (each a fresh array, the caller's to change).
 
     Raises
     ------
@@ -161,7 +162,9 @@ def load_scan(cloud: PointCloudSpec, *, crop_box: tuple[np.ndarray, np.ndarray] 
     try:
         for part in scan_chunks(cloud.file, chunk):
             raw += len(part)
-            points = part * scale
+            points = part
+            if scale != 1.0:
+                points *= scale                     # a fresh array of the reader's
             if moved:
                 points = points @ R.T + t
             if crop_box is not None:

@@ -3,8 +3,8 @@
 
 Why not pypcd4: it reads the whole body into memory and trusts ``POINTS`` without comparing
 it with the file, where a scan of any size must be read in chunks and a lying header
-refused in one line.  Here a binary body is memory-mapped and read a chunk at a time, an
-ASCII body is read in chunks of rows, and a ``binary_compressed`` body (one LZF block, its
+refused in one line.  Here a binary body is read a chunk of records at a time, an ASCII
+body in chunks of rows, and a ``binary_compressed`` body (one LZF block, its
 fields one after another) is decompressed whole — the format allows nothing else — with
 ``python-neo-lzf``.  ``POINTS`` (or ``WIDTH`` × ``HEIGHT``) must match the body exactly.
 
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.model.scan_arrays import first_line
+from asdtrrt_ompl.model.scan_arrays import first_line, read_records
 
 #: Longest PCD header read [bytes] (a real one is a few hundred).
 MAX_HEADER_BYTES = 64 * 1024
@@ -137,14 +137,8 @@ def _binary(path: Path, header: PcdHeader, chunk: int) -> Iterator[np.ndarray]:
         raise ProblemError(f"{path}: PCD header says POINTS {header.points}, the binary data "
                            f"holds {held} records of {record.itemsize} bytes"
                            + (" (truncated?)" if held < header.points else ""))
-    if header.points == 0:
-        return
-    table = np.memmap(path, dtype=record, mode="r", offset=header.length,
-                      shape=(header.points,))
-    names = [f"f{i}" for i in header.xyz()]
-    for start in range(0, header.points, chunk):
-        part = table[start:start + chunk]
-        yield np.stack([np.asarray(part[n], dtype=float) for n in names], axis=1)
+    names = tuple(f"f{i}" for i in header.xyz())
+    yield from read_records(path, header.length, header.points, record, chunk, fields=names)
 
 
 def _ascii(path: Path, header: PcdHeader, chunk: int) -> Iterator[np.ndarray]:

@@ -1,8 +1,9 @@
 """PLY point files (``plyfile``): ``x y z`` of the ``vertex`` element, in any encoding.
 
-Binary bodies are memory-mapped by ``plyfile`` and read a chunk at a time.  An ASCII body
-whose first element is the vertex element, with numbers only, is read in chunks from the
-text (``numpy.loadtxt``); any other layout is read whole by ``plyfile``.  Other properties
+When the first element is the vertex element, with numbers only (what scanners write), the
+body is read a chunk at a time: binary as fixed-size records of the header's types, ASCII
+as rows of text (``numpy.loadtxt``).  Any other layout is read by ``plyfile`` (its binary
+bodies memory-mapped).  Other properties
 and elements are ignored.  A header that declares more vertices than the body holds is
 refused in one line.
 """
@@ -18,16 +19,28 @@ import numpy as np
 import plyfile
 
 from asdtrrt_ompl.errors import ProblemError
-from asdtrrt_ompl.model.scan_arrays import first_line
+from asdtrrt_ompl.model.scan_arrays import first_line, read_records
 
 
 def read_ply(path: Path, chunk: int) -> Iterator[np.ndarray]:
     """Chunks of a PLY file's vertices (float64 n×3, the file's unit)."""
-    header = _header(path)
+    header, offset = _header(path)
     vertex = _vertex_element(path, header)
-    if header.text and header.elements[0].name == "vertex" and not any(
-            isinstance(p, plyfile.PlyListProperty) for p in vertex.properties):
+    first = header.elements[0].name == "vertex" and not any(
+        isinstance(p, plyfile.PlyListProperty) for p in vertex.properties)
+    if first and header.text:
         yield from _ascii_vertices(path, vertex, chunk)
+        return
+    if first:
+        record = vertex.dtype(header.byte_order)
+        need = offset + vertex.count * record.itemsize
+        size = path.stat().st_size
+        if size < need:
+            raise ProblemError(f"{path}: truncated: the header declares {vertex.count} "
+                               f"vertices ({need} bytes with the header), the file holds "
+                               f"{size}")
+        yield from read_records(path, offset, vertex.count, record, chunk,
+                                fields=("x", "y", "z"))
         return
     try:
         ply = plyfile.PlyData.read(str(path))      # binary bodies are memory-mapped
@@ -44,7 +57,8 @@ def _header(path: Path):
         try:
             # plyfile's own header parser (what PlyData.read runs first), so that the
             # header is checked before any body is read.
-            return plyfile.PlyData._parse_header(stream)
+            header = plyfile.PlyData._parse_header(stream)
+            return header, stream.tell()
         except plyfile.PlyParseError as exc:
             raise _parse_error(path, exc) from None
         except UnicodeDecodeError:

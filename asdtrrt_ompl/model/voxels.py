@@ -52,10 +52,10 @@ class BeyondOctree(ValueError):
 def voxel_keys(points: np.ndarray, resolution: float) -> np.ndarray:
     """Integer leaf keys (n×3, int64) of finite points [m]; :class:`BeyondOctree` if any
     lies outside the OcTree's span."""
-    scaled = np.asarray(points, dtype=float) * (1.0 / resolution)   # octomap's factor
-    keys = np.floor(scaled)
-    outside = (keys < -OCTREE_HALF_SPAN) | (keys >= OCTREE_HALF_SPAN)
-    if outside.any():
+    keys = np.asarray(points, dtype=float) * (1.0 / resolution)   # octomap's factor
+    np.floor(keys, out=keys)
+    if keys.min(initial=0.0) < -OCTREE_HALF_SPAN or keys.max(initial=0.0) >= OCTREE_HALF_SPAN:
+        outside = (keys < -OCTREE_HALF_SPAN) | (keys >= OCTREE_HALF_SPAN)
         row = int(np.argmax(outside.any(axis=1)))
         raise BeyondOctree(np.asarray(points[row], dtype=float), resolution)
     return keys.astype(np.int64)
@@ -65,6 +65,18 @@ def pack_keys(keys: np.ndarray) -> np.ndarray:
     """One int64 per voxel (x, then y, then z, 16 bits each: sorted = lexicographic)."""
     k = keys + OCTREE_HALF_SPAN
     return (k[:, 0] << (2 * _BITS)) | (k[:, 1] << _BITS) | k[:, 2]
+
+
+def sorted_unique(codes: np.ndarray) -> np.ndarray:
+    """``numpy.unique`` of int64 codes by a sort (several times faster on integers than
+    NumPy 2's hash-based unique)."""
+    codes = np.sort(codes)
+    if len(codes) < 2:
+        return codes
+    keep = np.empty(len(codes), dtype=bool)
+    keep[0] = True
+    np.not_equal(codes[1:], codes[:-1], out=keep[1:])
+    return codes[keep]
 
 
 def unpack_keys(codes: np.ndarray) -> np.ndarray:
@@ -104,7 +116,7 @@ class VoxelAccumulator:
         """Mark the voxels of finite points [m] (n×3) occupied."""
         if not len(points):
             return
-        codes = np.unique(pack_keys(voxel_keys(points, self.resolution)))
+        codes = sorted_unique(pack_keys(voxel_keys(points, self.resolution)))
         self._pending.append(codes)
         self._pending_count += len(codes)
         if self._pending_count > max(len(self._codes), _MERGE_AT_LEAST):
@@ -112,7 +124,7 @@ class VoxelAccumulator:
 
     def _merge(self) -> None:
         if self._pending:
-            self._codes = np.unique(np.concatenate([self._codes, *self._pending]))
+            self._codes = sorted_unique(np.concatenate([self._codes, *self._pending]))
             self._pending, self._pending_count = [], 0
         if len(self._codes) > self.limit:
             raise TooManyVoxels(len(self._codes), self.limit)
@@ -136,4 +148,5 @@ def voxel_downsample(points: np.ndarray, resolution: float) -> np.ndarray:
 
 
 __all__ = ["BeyondOctree", "MAX_OCCUPIED_VOXELS", "TooManyVoxels", "VoxelAccumulator",
-           "key_centres", "pack_keys", "unpack_keys", "voxel_downsample", "voxel_keys"]
+           "key_centres", "pack_keys", "sorted_unique", "unpack_keys", "voxel_downsample",
+           "voxel_keys"]
