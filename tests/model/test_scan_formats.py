@@ -99,6 +99,48 @@ def test_each_e57_scan_pose_is_applied(tmp_path, scan_writer):
     assert np.array_equal(got.centres, voxel_downsample(pts, RES))
 
 
+def _spherical_e57(path, r, az, el, invalid):
+    """An E57 scan in spherical coordinates with an invalid-state field (pye57 writes only
+    cartesian scans, so the nodes are made with its libE57 bindings)."""
+    import uuid
+
+    import pye57
+    from pye57 import libe57
+
+    e57 = pye57.E57(str(path), mode="w")
+    f = e57.image_file
+    scan = libe57.StructureNode(f)
+    scan.set("guid", libe57.StringNode(f, f"{{{uuid.uuid4()}}}"))
+    proto = libe57.StructureNode(f)
+    for name, lo, hi in (("sphericalRange", 0.0, 100.0), ("sphericalAzimuth", -np.pi, np.pi),
+                         ("sphericalElevation", -np.pi / 2, np.pi / 2)):
+        proto.set(name, libe57.FloatNode(f, 0.0, libe57.E57_DOUBLE, lo, hi))
+    proto.set("sphericalInvalidState", libe57.IntegerNode(f, 0, 0, 2))
+    points = libe57.CompressedVectorNode(f, proto, libe57.VectorNode(f, True))
+    scan.set("points", points)
+    e57.data3d.append(scan)
+    names = ["sphericalRange", "sphericalAzimuth", "sphericalElevation", "sphericalInvalidState"]
+    arrays, buffers = e57.make_buffers(names, len(r))
+    for name, values in zip(names, (r, az, el, invalid), strict=True):
+        arrays[name][:] = values
+    writer = points.writer(buffers)
+    writer.write(len(r))
+    writer.close()
+    e57.close()
+    return path
+
+
+def test_spherical_e57_scans_are_converted_and_invalid_points_skipped(tmp_path):
+    rng = np.random.default_rng(9)
+    n = 700
+    r, az, el = rng.uniform(1, 6, n), rng.uniform(-np.pi, np.pi, n), rng.uniform(-1.2, 1.2, n)
+    invalid = (np.arange(n) % 9 == 0).astype(int)
+    path = _spherical_e57(tmp_path / "spherical.e57", r, az, el, invalid)
+    got = np.concatenate(list(scan_chunks(path, chunk=128)))
+    xyz = np.c_[r * np.cos(el) * np.cos(az), r * np.cos(el) * np.sin(az), r * np.sin(el)]
+    assert np.allclose(got, xyz[invalid == 0], atol=1e-12)
+
+
 def test_crop_margin_drops_and_counts_points(tmp_path, scan_writer):
     write, _ = scan_writer
     pts = _points_m(1000)
