@@ -123,7 +123,8 @@ def _check_roadway(path, clearance: float | None = None, robot_urdf=None) -> int
     if scene.cloud is not None:
         c = scene.cloud
         print(f"cloud    {c.source}: {c.raw_points} points -> {c.voxels} voxels of "
-              f"{c.resolution * 1000:g} mm in {c.load_time_s:.2f} s"
+              f"{c.resolution * 1000:g} mm in {c.load_time_s:.2f} s, spanning "
+              f"{c.extent_text()}"
               + (f" ({c.cropped_points} outside the crop box dropped)" if c.cropped_points
                  else ""))
     print(f"safety   {describe(problem.safety)} (+{world.clearances.pipe_allowance * 1000:.1f}"

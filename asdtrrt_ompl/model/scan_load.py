@@ -68,6 +68,9 @@ class CloudStats:
         Seconds to read (or generate) and voxelise the points.
     cropped_points : int
         Points dropped outside the crop box (``scene.point_cloud.crop_margin``).
+    lo, hi : tuple of float
+        Corners of the box the voxels span [m, roadway frame]: shown by ``check``, where a
+        wrong unit or transform is plain to see.
     """
 
     source: str
@@ -76,6 +79,13 @@ class CloudStats:
     resolution: float
     load_time_s: float
     cropped_points: int = 0
+    lo: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    hi: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def extent_text(self) -> str:
+        """The span as ``x0..x1 x y0..y1 x z0..z1 mm``."""
+        return " x ".join(f"{a * 1e3:.0f}..{b * 1e3:.0f}"
+                          for a, b in zip(self.lo, self.hi, strict=True)) + " mm"
 
     def to_json(self) -> dict:
         """The ``point_cloud`` object of ``summary.json``."""
@@ -192,9 +202,11 @@ def load_scan(cloud: PointCloudSpec, *, crop_box: tuple[np.ndarray, np.ndarray] 
                            f"{cloud.file.name} lies outside the roadway grown by the margin: "
                            "check scene.point_cloud.unit and transform")
     centres.setflags(write=False)
+    lo, hi = _span(centres, cloud.resolution)
     stats = CloudStats(source=str(cloud.file), raw_points=raw, voxels=len(centres),
                        resolution=cloud.resolution,
-                       load_time_s=time.perf_counter() - start, cropped_points=cropped)
+                       load_time_s=time.perf_counter() - start, cropped_points=cropped,
+                       lo=lo, hi=hi)
     return ScanCloud(centres=centres, stats=stats)
 
 
@@ -202,8 +214,18 @@ def generated_stats(points: np.ndarray, resolution: float, seconds: float) -> Cl
     """The :class:`CloudStats` of a generated cloud (its points stay as they are)."""
     voxels = VoxelAccumulator(resolution, limit=max(len(points), 1))
     voxels.add(points)
+    lo, hi = _span(voxels.centres(), resolution)
     return CloudStats(source="generated", raw_points=len(points), voxels=len(voxels.codes()),
-                      resolution=resolution, load_time_s=seconds)
+                      resolution=resolution, load_time_s=seconds, lo=lo, hi=hi)
+
+
+def _span(centres: np.ndarray, resolution: float):
+    """The box the voxels of these centres fill (lo, hi) [m]."""
+    if not len(centres):
+        return (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    half = 0.5 * resolution
+    return (tuple(float(v) for v in centres.min(axis=0) - half),
+            tuple(float(v) for v in centres.max(axis=0) + half))
 
 
 __all__ = ["CHUNK_POINTS", "CloudStats", "READERS", "ScanCloud", "generated_stats",
