@@ -41,6 +41,15 @@ def quoted(text: object, limit: int = QUOTED_CHARS) -> str:
     return f"{repr(text[:limit])}... ({len(text)} characters)"
 
 
+def did_you_mean(name: str, known) -> str:
+    """`` (did you mean X?)`` for the name of ``known`` closest to a mistyped ``name``
+    (:func:`difflib.get_close_matches`), or ``""`` when none is close."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f" (did you mean {close[0]}?)" if close else ""
+
+
 def one_line_message(text: str) -> str:
     """``text`` as one line of at most :data:`MAX_MESSAGE_CHARS` characters: control
     characters and line separators escaped, an overlong middle replaced by ``[...]``."""

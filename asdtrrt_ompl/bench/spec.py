@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import MISSING, dataclass, field, fields, replace
 
-from asdtrrt_ompl.errors import UsageError
+from asdtrrt_ompl.errors import UsageError, did_you_mean
 from asdtrrt_ompl.planners.configs import PlannerConfig
 
 
@@ -223,7 +223,8 @@ def select_planners(configs: Sequence[PlannerConfig], wanted: str | Sequence[str
     by_name = {c.display_name: c for c in configs}
     unknown = [n for n in names if n not in by_name]
     if unknown:
-        raise UsageError(f"unknown planner(s) {', '.join(unknown)}; configured planners: "
+        named = ", ".join(f"{n}{did_you_mean(n, by_name)}" for n in unknown)
+        raise UsageError(f"--planners: unknown planner(s) {named}; configured planners: "
                          + ", ".join(sorted(by_name)))
     if len(set(names)) != len(names):
         listed = wanted if isinstance(wanted, str) else ",".join(wanted)

@@ -35,6 +35,7 @@ EPILOG = (
     "exit status: 0 success, 1 a failed check or plan, 2 bad input (one line on stderr "
     "naming the file and the field).  'asdtrrt COMMAND --help' describes each command.")
 PROBLEM_HELP = "roadway problem file (YAML, e.g. problems/roadway.yaml)"
+FAMILY_HELP = "roadway family file (YAML, e.g. problems/roadway-family.yaml)"
 CLEARANCE_HELP = ("safety clearance [mm] from every obstacle and the point cloud, in place "
                   "of the problem's safety.clearance (0: contact-freedom only, the paper's "
                   "setting)")
@@ -139,7 +140,9 @@ def build_parser() -> argparse.ArgumentParser:
                  "Draw the scenes of a roadway family file (problems/roadway-family.yaml) from "
                  "its seed, redraw any whose key poses are unreachable or in collision, and "
                  "write each as an ordinary roadway problem file plus family.json (drawn "
-                 "parameters, corridor opening, redraws).  Same file, same bytes.")
+                 "parameters, corridor opening, redraws).  Same file, same bytes.",
+                 problem=False)
+    p.add_argument("problem", metavar="FAMILY", help=FAMILY_HELP)
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output directory (new or empty)")
     p.add_argument("--count", type=argtypes.positive_int, default=None,

@@ -119,8 +119,7 @@ def planner_config_or_refuse(name: str):
     lists the display names of the shipped planner files (``DTRRT``, ``RRTConnect+cut``,
     ...) and the registry's planner names.
     """
-    import difflib
-
+    from asdtrrt_ompl.errors import did_you_mean
     from asdtrrt_ompl.planners.configs import default_planner_dir, load_planner_configs
     from asdtrrt_ompl.planners.registry import planner_names
     from asdtrrt_ompl.task.plan import find_planner_config
@@ -133,10 +132,8 @@ def planner_config_or_refuse(name: str):
     shipped = [c.display_name for c in load_planner_configs(directory)] \
         if directory.is_dir() else []
     known = sorted(set(shipped) | set(registry), key=str.lower)
-    close = difflib.get_close_matches(name, known, n=1)
-    hint = f" (did you mean {close[0]}?)" if close else ""
-    raise UnknownPlannerError(f"--planner: unknown planner {name!r}{hint}; known: "
-                              + ", ".join(known))
+    raise UnknownPlannerError(f"--planner: unknown planner {name!r}{did_you_mean(name, known)}"
+                              "; known: " + ", ".join(known))
 
 
 __all__ = ["plan_command", "planner_config_or_refuse", "problem_sha256"]

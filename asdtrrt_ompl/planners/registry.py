@@ -23,7 +23,6 @@ planner (``planner.setName``), so an ablation gets its own name in the benchmark
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import importlib.metadata
 import inspect
@@ -39,6 +38,7 @@ from asdtrrt_ompl.errors import (
     PlannerParamError,
     PlannerUnavailableError,
     UnknownPlannerError,
+    did_you_mean,
 )
 from asdtrrt_ompl.planners.params import ParamTable
 
@@ -95,10 +95,8 @@ def planner_names() -> list[str]:
 
 def _unknown(name: str) -> UnknownPlannerError:
     known = planner_names()
-    close = difflib.get_close_matches(name, known, n=1)
-    hint = f" (did you mean {close[0]}?)" if close else ""
-    return UnknownPlannerError(f"unknown planner {name!r}{hint}; known planners: "
-                               + ", ".join(known))
+    return UnknownPlannerError(f"unknown planner {name!r}{did_you_mean(name, known)}; "
+                               "known planners: " + ", ".join(known))
 
 
 def _snake(camel: str) -> str:
