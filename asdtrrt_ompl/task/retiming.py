@@ -92,16 +92,19 @@ def task_spans(world: World, segments: Sequence[SegmentResult], traj: Trajectory
 
 
 def _retime_phase(world: World, segments: Sequence[SegmentResult], v, a, method: str,
-                  report: Callable[[str], None] | None) -> tuple[Trajectory, dict]:
+                  report: Callable[[str], None] | None, start_time: float = 0.0
+                  ) -> tuple[Trajectory, dict]:
     """One phase retimed and certified (module docstring); info: certified intervals, box
-    checks and seconds."""
+    checks and seconds.  ``start_time`` [s]: when the phase starts in the task (its
+    trajectory starts at 0), for the times that report lines and errors name."""
     W = _join([s.waypoints for s in segments])
     attached = segments[0].pipe_attached
     robot, axis = world.robot, np.asarray(world.carry_axis)
     found: dict = {}
 
     def certify(traj: Trajectory) -> np.ndarray:
-        result = certify_trajectory(traj, segment_spans(world, segments, traj), report=report)
+        result = certify_trajectory(traj, segment_spans(world, segments, traj), report=report,
+                                    start_time=start_time)
         found["result"] = result
         return result.bad_times
 
@@ -110,14 +113,15 @@ def _retime_phase(world: World, segments: Sequence[SegmentResult], v, a, method:
             return pipe_tilt_batch(robot, q[None], axis)[0] <= RETIME_TILT
 
         traj = retime_toppra(W, v, a, is_valid_config=tilt_ok if attached else None,
-                             check_dt=0.01, certify=certify, report=report)
+                             check_dt=0.01, certify=certify, report=report,
+                             start_time=start_time)
     else:
         traj = retime_quintic(W, v, a)
         bad = certify(traj)
         if len(bad):
             raise RetimingError(f"the quintic trajectory of {segments[0].name}..."
                                 f"{segments[-1].name} is not proved to keep its clearance "
-                                f"at t = {bad[0]:.3f} s (the polyline it follows was "
+                                f"at t = {start_time + bad[0]:.3f} s (the polyline it follows was "
                                 "certified: a fault of the certificate)")
     result = found["result"]
     return traj, {"certified_intervals": result.intervals, "certificate_checks": result.checks,
@@ -145,7 +149,9 @@ def retime_task(world: World, segments: Sequence[SegmentResult], retime: str,
 
     t0 = time.perf_counter()
     free, free_info = _retime_phase(world, free_segs, v_free, a_free, retime, report)
-    carried, car_info = _retime_phase(world, car_segs, v_car, a_car, retime, report)
+    # The carried phase starts at the grasp: its lines in task time, as summary.json's.
+    carried, car_info = _retime_phase(world, car_segs, v_car, a_car, retime, report,
+                                      start_time=float(free.duration))
     traj = concatenate([free, carried])
     info = {"retime_time_s": time.perf_counter() - t0, "repairs": int(traj.repairs),
             "waypoints_free": int(sum(len(s.waypoints) for s in free_segs) - len(free_segs) + 1),

@@ -142,13 +142,15 @@ def _bases(n: int) -> tuple[np.ndarray, np.ndarray]:
 
 def certify_trajectory(traj: Trajectory, spans: Sequence[Span], *,
                        min_interval: float = MIN_INTERVAL,
-                       report: Callable[[str], None] | None = None) -> Certification:
+                       report: Callable[[str], None] | None = None,
+                       start_time: float = 0.0) -> Certification:
     """Prove every instant of ``spans`` of ``traj`` (module docstring).
 
     The spans' intervals start as the trajectory's pieces inside them; each round proves
     its boxes (``prepare`` first), splits the unproved ones at their middle and goes on
     until none is left or only ones shorter than ``min_interval``.  ``report`` gets one
-    line per span.
+    line per span, its times on the caller's clock: ``start_time`` [s] (when ``traj``
+    starts there, e.g. a task's carried phase at the grasp) added to the trajectory's own.
     """
     t_start = time.perf_counter()
     bp = traj.breakpoints
@@ -189,7 +191,8 @@ def certify_trajectory(traj: Trajectory, spans: Sequence[Span], *,
         bad += _merge(span_bad)
         if report is not None:
             state = "proved" if not span_bad else f"{len(_merge(span_bad))} interval(s) NOT proved"
-            report(f"certify {span.name} ({lo:.2f}-{hi:.2f} s): {proved_here} intervals, "
+            report(f"certify {span.name} ({start_time + lo:.2f}-{start_time + hi:.2f} s): "
+                   f"{proved_here} intervals, "
                    f"{state}, {time.perf_counter() - t_span:.2f} s")
     return Certification(not bad, tuple(bad), intervals, checks,
                          time.perf_counter() - t_start)

@@ -151,6 +151,7 @@ def retime_toppra(
     max_repairs: int = 12,
     certify: Callable[[Trajectory], np.ndarray] | None = None,
     report: Callable[[str], None] | None = None,
+    start_time: float = 0.0,
 ) -> Trajectory:
     """Time-optimal rest-to-rest trajectory through the waypoints (TOPP-RA).
 
@@ -205,6 +206,11 @@ def retime_toppra(
         ``certify(traj) -> times`` not proved (see above).
     report : callable, optional
         Gets one line per repair round.
+    start_time : float
+        Time [s] at which this trajectory starts on the caller's clock (a phase of a task
+        starts at the end of the one before): added to every time a report line or an
+        error message names, so that they read in the caller's time.  The trajectory
+        itself starts at 0.
 
     Returns
     -------
@@ -259,12 +265,14 @@ def retime_toppra(
         logger.debug("repair %d: %s", repair + 1, what)
         nearest = int(np.argmin(np.abs(s_way[:, None] - bad_s[None, :]).min(axis=1)))
         if report is not None:
-            report(f"TOPP-RA repair {repair + 1}: {what}, first at t = {t_bad[0]:.3f} s "
+            report(f"TOPP-RA repair {repair + 1}: {what}, first at t = "
+                   f"{start_time + t_bad[0]:.3f} s "
                    f"(near waypoint {nearest}); knots added there")
         if repair == max_repairs:
             raise RetimingError(
                 f"retimed path still invalid after {max_repairs} repair rounds: "
-                f"{what}, first at t = {t_bad[0]:.3f} s of {bp[-1]:.3f} s, near waypoint "
+                f"{what}, first at t = {start_time + t_bad[0]:.3f} s of "
+                f"{start_time:.3f}-{start_time + bp[-1]:.3f} s, near waypoint "
                 f"{nearest}; the checked polyline itself may be invalid there"
             )
         knots = _bisect_around(knots, s_way, w, bad_s)
