@@ -9,8 +9,9 @@ paper's Fig 13), and one animation key per trajectory row.  The viewer's control
 Obstacles are coloured by class (:mod:`asdtrrt_ompl.model.scene_classes`); the page
 (:mod:`asdtrrt_ompl.outputs.replay_page`) adds a legend, the clock with the task phase
 (:func:`task_phases`), obstacle names under the pointer, and, where the plan's
-``summary.json`` records it (``min_clearance_at``), the moment of least clearance: a red
-segment between the two closest points of that body and obstacle, and a flag on the clock.
+``summary.json`` records it (``min_clearance_at``), the moment of least clearance: a magenta
+segment between the two closest points of that body and obstacle, drawn on top of every
+body (:data:`ON_TOP`), and a flag on the clock.  :data:`COLORS` is the palette.
 
 No meshcat server is started: :class:`_Recorder` stands in for meshcat's ZMQ window and
 keeps the commands, which the page decodes and runs in order at load time (the server's
@@ -49,11 +50,21 @@ from asdtrrt_ompl.outputs import replay_page
 #: Root of everything this page draws in meshcat's tree.
 ROOT = "replay"
 
-#: Colours (0xRRGGBB) of the bodies; the pipe is orange as in the pictures.
+#: The replay's palette (0xRRGGBB), every colour it draws but the obstacles' (by class,
+#: :data:`~asdtrrt_ompl.model.scene_classes.CLASS_RGBA`) and the cloud's height shading.
+#: No two entries are alike, and none of the legend's is like an obstacle class's
+#: (``tests/outputs/test_replay_palette.py`` measures their CIELAB distances): the arm in
+#: greens and grey, the gripper red, the pipe orange as in the pictures, the TCP path (and
+#: the key-pose balls on it) black, the pipe's end A blue and end B pink -- the installed
+#: pipes are purple -- and the least-clearance marker magenta.
 COLORS = {"column": 0x4D4D4D, "outer_boom": 0x2CA02C, "inner_boom": 0x5BC85B,
           "wrist": 0x1F6F1F, "gripper": 0xD62728, "pipe": 0xFF7F0E, "tcp": 0x111111,
-          "pipe_end_a": 0x9467BD, "pipe_end_b": 0xE377C2, "key_pose": 0x111111,
-          "least_clearance": 0xFF0000}
+          "pipe_end_a": 0x1F3FFF, "pipe_end_b": 0xE377C2, "least_clearance": 0xFF00FF}
+
+#: three.js ``renderOrder`` of the least-clearance marker: drawn after everything else,
+#: and with its material's depth test off, so that no body (the pipe end it touches, most
+#: often) hides it.
+ON_TOP = 1000
 
 #: Task phases the clock shows: before the grasp, carried to the placing pose d, placing.
 PHASES = ("free", "carried", "placing")
@@ -198,11 +209,35 @@ def _material(color: int, opacity: float = 1.0):
     return mg.MeshPhongMaterial(color=color)
 
 
-def _line(points: np.ndarray, color: int):
+def _line(points: np.ndarray, color: int, *, material=None):
     import meshcat.geometry as mg
 
     return mg.Line(mg.PointsGeometry(np.asarray(points, dtype=np.float32).T),
-                   mg.LineBasicMaterial(color=color, linewidth=2.0))
+                   material or mg.LineBasicMaterial(color=color, linewidth=2.0))
+
+
+def _on_top(obj):
+    """``obj`` (a meshcat object) drawn over everything: :data:`ON_TOP` as its three.js
+    ``renderOrder`` (meshcat's ``Object`` has no field for it: added to what it lowers)."""
+    lower = obj.lower
+
+    def lowered():
+        data = lower()
+        data["object"]["renderOrder"] = ON_TOP
+        return data
+
+    obj.lower = lowered
+    return obj
+
+
+def _marker_materials(color: int):
+    """(line, surface) materials of the least-clearance marker: unlit, not depth-tested
+    and transparent (three.js draws transparent objects last, then by ``renderOrder``)."""
+    import meshcat.geometry as mg
+
+    on_top = {"depthTest": False, "depthWrite": False, "transparent": True}
+    return (mg.LineBasicMaterial(color=color, linewidth=3.0, **on_top),
+            mg.MeshBasicMaterial(color=color, **on_top))
 
 
 def _pipe_placements(robot, scene, q: np.ndarray, attached: np.ndarray) -> np.ndarray:
@@ -323,7 +358,7 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
                 _line(held[:, :3, 3] + sign * half, COLORS[name]))
     for name, xyz in (key_points or {}).items():
         node = viewer[f"{ROOT}/key_poses/{name}"]
-        node.set_object(mg.Sphere(0.05), _material(COLORS["key_pose"]))
+        node.set_object(mg.Sphere(0.05), _material(COLORS["tcp"]))   # on the TCP path
         node.set_transform(pin.SE3(np.eye(3), np.asarray(xyz, dtype=float)).homogeneous)
 
     if clearance is not None and len(times):
@@ -331,10 +366,12 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
         pts = _closest_points(robot, scene, q[i], clearance["body"], clearance["obstacle"])
         if pts is not None:
             node = viewer[f"{ROOT}/least_clearance"]
-            node["segment"].set_object(_line(np.array(pts), COLORS["least_clearance"]))
+            line_material, ball_material = _marker_materials(COLORS["least_clearance"])
+            node["segment"].set_object(_on_top(_line(np.array(pts), COLORS["least_clearance"],
+                                                          material=line_material)))
             for k, p in enumerate(pts):
                 ball = node[f"point_{k}"]
-                ball.set_object(mg.Sphere(0.05), _material(COLORS["least_clearance"]))
+                ball.set_object(_on_top(mg.Mesh(mg.Sphere(0.05), ball_material)))
                 ball.set_transform(pin.SE3(np.eye(3), p).homogeneous)
 
     # One key per sample, at its time in seconds (clip rate 1 frame/s).
@@ -358,7 +395,7 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
 
 def _legend(clearance: Mapping | None) -> list[tuple[str, int]]:
     items = [("arm", COLORS["outer_boom"]), ("gripper", COLORS["gripper"]),
-             ("pipe", COLORS["pipe"]), ("TCP path", COLORS["tcp"]),
+             ("pipe", COLORS["pipe"]), ("TCP path, key poses", COLORS["tcp"]),
              ("pipe end A", COLORS["pipe_end_a"]), ("pipe end B", COLORS["pipe_end_b"])]
     if clearance is not None:
         items.append(("least clearance", COLORS["least_clearance"]))
@@ -418,5 +455,5 @@ def write_replay(path, robot, scene, times, q, pipe_attached, *, title: str,
                                                clearance=clearance))
 
 
-__all__ = ["COLORS", "PHASES", "ROOT", "clearance_from_summary", "replay_commands",
+__all__ = ["COLORS", "ON_TOP", "PHASES", "ROOT", "clearance_from_summary", "replay_commands",
            "replay_html", "replay_info", "replay_page_html", "task_phases", "write_replay"]
