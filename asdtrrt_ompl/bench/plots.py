@@ -5,7 +5,9 @@ Works on databases written by ``ompl_benchmark_statistics`` / ``ompl.tools.readB
 generically, column names are looked up from a list of known spellings, and whatever is
 missing is skipped.  Per experiment: box plots of planning time, solution length and
 end-effector path length per planner, raw planners and pipelines in separate panels as in
-``summary.md`` (:func:`~asdtrrt_ompl.bench.summary.is_pipeline`), success bars, and progress
+``summary.md`` (:func:`~asdtrrt_ompl.bench.summary.is_pipeline`; each panel on its own
+y-axis, as its label says, and a legend of what the median line, the mean triangle, the
+box, the whiskers and the outliers are), success bars, and progress
 over time (mean over runs) for every progress property that has data.  An end-effector path
 that only repeats the path length (the 2-D map's) gets no plot of its own.
 
@@ -126,11 +128,23 @@ def _slug(text: str) -> str:
     return fit_name(re.sub(r"[^A-Za-z0-9_.-]+", "_", str(text)).strip("_") or "x")
 
 
+#: What the box plots' legend says each mark is (matplotlib's ``boxplot`` defaults:
+#: whiskers at 1.5 interquartile ranges, the mean a triangle).
+BOX_KEY = ("median", "mean", "box: middle half of the runs (quartiles)",
+           "whiskers: farthest runs within 1.5 × the box's height",
+           "outliers: runs beyond the whiskers")
+#: The legend's title where raw planners and pipelines are in two panels.
+SEPARATE_AXES = "each panel has its own y-axis"
+
+
 def _box(ax, groups: dict[str, np.ndarray], ylabel: str, title: str,
-         colours: dict[str, str]) -> None:
+         colours: dict[str, str]) -> dict:
+    """One panel of box plots; matplotlib's artists (``boxplot``'s dict)."""
     names = list(groups)
     data = [groups[n] if len(groups[n]) else np.array([np.nan]) for n in names]
-    parts = ax.boxplot(data, showmeans=True, patch_artist=True)
+    # A black median: the default orange would vanish in an orange planner's box.
+    parts = ax.boxplot(data, showmeans=True, patch_artist=True,
+                       medianprops={"color": "black", "linewidth": 1.5})
     for name, patch in zip(names, parts["boxes"], strict=True):
         patch.set_facecolor(colours[name])
         patch.set_alpha(0.75)
@@ -138,19 +152,38 @@ def _box(ax, groups: dict[str, np.ndarray], ylabel: str, title: str,
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
     ax.grid(axis="y", alpha=0.3)
+    return parts
+
+
+def _box_key(ax, parts: dict, separate: bool) -> None:
+    """The legend of the marks (:data:`BOX_KEY`), outside the last panel; its title says
+    when the panels do not share their y-axis."""
+    from matplotlib.patches import Patch
+
+    handles = [parts["medians"][0], parts["means"][0],
+               Patch(facecolor="0.85", edgecolor="black"), parts["whiskers"][0],
+               parts["fliers"][0]]
+    ax.legend(handles, BOX_KEY, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8,
+              title=SEPARATE_AXES if separate else None, title_fontsize=8)
 
 
 def _box_figure(plt, groups: dict[str, np.ndarray], label: str, experiment: str,
                 colours: dict[str, str]):
-    """Raw planners and pipelines side by side (one panel where only one kind ran)."""
+    """Raw planners and pipelines side by side (one panel where only one kind ran), each
+    panel on its own y-axis (a pipeline's path is often far shorter than a raw one's), as
+    the legend says, with what its marks are."""
     kinds = [(title, {p: v for p, v in groups.items() if is_pipeline(p) == pipe})
              for title, pipe in (("raw paths", False), ("pipelines", True))]
     kinds = [(t, g) for t, g in kinds if g]
     widths = [len(g) for _, g in kinds]
-    fig, axes = plt.subplots(1, len(kinds), figsize=(1.0 * sum(widths) + 2.5 * len(kinds), 4.8),
+    fig, axes = plt.subplots(1, len(kinds), figsize=(1.0 * sum(widths) + 2.5 * len(kinds) + 3.0,
+                                                     4.8),
                              squeeze=False, gridspec_kw={"width_ratios": widths})
+    separate = len(kinds) > 1
     for ax, (title, g) in zip(axes[0], kinds, strict=True):
-        _box(ax, g, label, f"{experiment}: {label}, {title}", colours)
+        ylabel = f"{label}, own y-axis" if separate else label
+        parts = _box(ax, g, ylabel, f"{experiment}: {label}, {title}", colours)
+    _box_key(axes[0][-1], parts, separate)
     return fig
 
 
