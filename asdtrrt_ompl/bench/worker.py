@@ -114,6 +114,10 @@ def main(argv: list[str]) -> int:
         quiet_ompl()
     threading.Thread(target=_watch_stdin, args=(stop,), daemon=True).start()
     code = 0
+    from asdtrrt_ompl.ompl_bridge.ompl_log import routed_ompl_log
+
+    routing = routed_ompl_log()             # OMPL's messages as lines of ours, on stderr
+    routing.__enter__()
     try:
         from asdtrrt_ompl.bench.runner import run_items
         from asdtrrt_ompl.errors import PlannerError, ProblemError, UsageError
@@ -137,6 +141,7 @@ def main(argv: list[str]) -> int:
             emit("error", (type(exc).__name__, text, isinstance(exc, bad_input)))
             code = 1
     finally:
+        routing.__exit__(None, None, None)  # (a with block would indent the whole job)
         sys.stdout.flush()
         sys.stderr.flush()
         out.close()

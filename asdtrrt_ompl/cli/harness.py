@@ -90,10 +90,11 @@ def run_stoppable(body: Callable, prog: str, bad_input: tuple = BAD_INPUT, *,
     (exit 128 + N, after the line ``PROG: STOPPED_NOTE`` if given); an error of the package
     becomes one line (:func:`error_status`)."""
     from asdtrrt_ompl.bench import StopSignal
+    from asdtrrt_ompl.ompl_bridge.ompl_log import routed_ompl_log
 
     stop = StopSignal()
     try:
-        with stop:
+        with stop, routed_ompl_log():       # OMPL's messages as lines of ours
             return body(stop)
     except KeyboardInterrupt:
         if stopped_note:

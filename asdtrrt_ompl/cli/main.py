@@ -169,8 +169,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "plan":
         # bench sets the level of its own worker processes.
         _set_ompl_log_level(args.verbose)
+    from asdtrrt_ompl.ompl_bridge.ompl_log import routed_ompl_log
+
     try:
-        with stop_on_signals():
+        # OMPL's messages as one line of ours each (no source location of OMPL's).
+        with stop_on_signals(), routed_ompl_log():
             return args.func(args)
     except Stopped as exc:
         print(f"asdtrrt {args.command}: stopped by {exc.name}"
