@@ -45,6 +45,11 @@ class Replay:
     html: str
     title: str = ""
 
+    def __repr__(self) -> str:
+        # The page itself is a megabyte or more: never in a repr.
+        return (f"Replay({self.title!r}: a {len(self.html) / 1e6:.1f} MB page; Jupyter shows "
+                "it inline, .save(path) writes it)")
+
     def _repr_html_(self) -> str:
         return (f'<iframe title="{html_lib.escape(self.title, quote=True)}" '
                 f'srcdoc="{html_lib.escape(self.html, quote=True)}" '
@@ -98,11 +103,40 @@ class PlanResult:
     def duration_s(self) -> float:
         return float(self.summary["duration_s"])
 
+    def __repr__(self) -> str:
+        """A few lines (planner, segments, duration, TCP path, least clearance), not the
+        summary's thousands of characters (``summary`` holds them all)."""
+        s = self.summary
+        names = [str(seg.get("name", "?")) for seg in s.get("segments", ())
+                 if isinstance(seg, dict)]
+        at = s.get("min_clearance_at") if isinstance(s.get("min_clearance_at"), dict) else {}
+        where = (f" ({at.get('body')} - {at.get('obstacle')} at t = "
+                 f"{_number(at, 'time_s', '.2f')} s)" if at else "")
+        return "\n".join((
+            f"PlanResult: {self.planner} on {self.problem.name} ({self.problem.file}), "
+            f"retime {s.get('retime', '?')}, seed {s.get('seed', '?')}",
+            f"  segments: {len(names)} ({', '.join(names)})",
+            f"  duration_s: {_number(s, 'duration_s', '.2f')}, ee path: "
+            f"{_number(s, 'ee_path_length_mm', '.0f')} mm, planning: "
+            f"{_number(s, 'planning_time_s', '.2f')} s",
+            f"  least clearance: {_number(s, 'min_clearance_m', '.1f', 1e3)} mm{where}, kept "
+            f"{_number(s, 'safety_clearance_m', 'g', 1e3)} mm",
+            "  outputs: none written (.summary: summary.json's content; replay(plan): the "
+            "3-D replay)"))
+
     def samples(self, dt: float = 0.1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(times, q, pipe_attached)`` every ``dt`` seconds (trajectory.csv's rows)."""
         plan = self.task.plan
         times, q, _, _ = plan.trajectory.sample_uniform(dt)
         return times, q, times >= plan.grasp_time_s - 1e-9
+
+
+def _number(values: dict, key: str, spec: str, scale: float = 1.0) -> str:
+    """``values[key] * scale`` formatted with ``spec``, or ``?`` where it is missing."""
+    try:
+        return format(float(values[key]) * scale, spec)
+    except (KeyError, TypeError, ValueError):
+        return "?"
 
 
 def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime: str = "toppra",
