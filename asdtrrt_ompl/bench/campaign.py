@@ -236,7 +236,13 @@ def run_campaign(c: Campaign, show_progress: bool = True, stop: StopSignal | Non
         claim(task.log_path)
         claim(task.log_path + ".tmp")
     Path(tasks[0].log_path).parent.mkdir(parents=True, exist_ok=True)
-    progress = StatusLine(sum(len(shard_items(t)) for t in tasks), enabled=show_progress)
+    # The time budget: every run using its whole limit, one shard per worker at once (with
+    # a scheduler how many run at once is not known here: one, the safe bound).
+    items = [(t, i) for t in tasks for _, i in shard_items(t)]
+    budget = sum(t.limit_for(t.planners[i].display_name) for t, i in items)
+    parallel = 1 if c.scheduler else max(1, min(c.jobs, len(tasks)))
+    progress = StatusLine(len(items), enabled=show_progress, budget_s=budget,
+                          parallel=parallel)
 
     def report(event: RunEvent) -> None:
         progress.update(event)

@@ -142,7 +142,7 @@ def run_trials(items: list, time_limit: float, should_stop: Callable[[], bool] =
     They run in ``workers`` supervised worker processes at once (:class:`TaskTrials`; each
     takes a contiguous share of the list), so a native crash costs one trial;
     ``should_stop`` is polled before every trial, ``report`` gets one line per finished
-    trial.
+    trial, with how many of the ``items`` are finished (``whole task [k/N]: ...``).
     """
     workers = max(1, min(int(workers), len(items)))
     rows: dict[int, dict] = {}
@@ -154,8 +154,9 @@ def run_trials(items: list, time_limit: float, should_stop: Callable[[], bool] =
             if report is not None:
                 why = "" if row["success"] else \
                     f" ({_reason(row['failure_stage'], row['failure_status'])})"
-                report(f"whole task: {row['planner']} trial {row['trial']}: "
-                       f"{'success' if row['success'] else 'failure'}{why}")
+                # k/N: the stage takes minutes, its lines say how far it is.
+                report(f"whole task [{len(rows)}/{len(items)}]: {row['planner']} trial "
+                       f"{row['trial']}: {'success' if row['success'] else 'failure'}{why}")
 
     def slot(share: list[int]) -> None:
         while share and not should_stop():
