@@ -160,7 +160,8 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
         Called with a line per segment and step (default: silent).
     verbose : bool
         Let OMPL print its Info lines (one per solve) while planning; otherwise only its
-        warnings and errors (the level is restored afterwards).
+        warnings and errors (the level is restored afterwards).  Either way each comes as
+        one line ``OMPL <level>: <text>`` on ``sys.stderr``.
 
     Raises
     ------
@@ -187,12 +188,16 @@ def plan_task(problem: Problem | str | Path, planner: str = "ASDTRRT", *, retime
     limit = problem.benchmark.time_limit if time_limit is None else float(time_limit)
     import ompl.util as ou
 
+    from asdtrrt_ompl.ompl_bridge.ompl_log import routed_ompl_log
+
     level = ou.getLogLevel()
     if not verbose:
         ou.setLogLevel(ou.LogLevel.LOG_WARN)
     try:
-        result = run_task(problem, config, int(seed), limit, retime,
-                          report or (lambda line: None))
+        # OMPL's messages as lines of ours on sys.stderr: a notebook shows them in the cell.
+        with routed_ompl_log():
+            result = run_task(problem, config, int(seed), limit, retime,
+                              report or (lambda line: None))
     finally:
         ou.setLogLevel(level)
     if not result.success:
