@@ -35,6 +35,7 @@ EPILOG = (
     "exit status: 0 success, 1 a failed check or plan, 2 bad input (one line on stderr "
     "naming the file and the field).  'asdtrrt COMMAND --help' describes each command.")
 PROBLEM_HELP = "roadway problem file (YAML, e.g. problems/roadway.yaml)"
+FAMILY_HELP = "roadway family file (YAML, e.g. problems/roadway-family.yaml)"
 CLEARANCE_HELP = ("safety clearance [mm] from every obstacle and the point cloud, in place "
                   "of the problem's safety.clearance (0: contact-freedom only, the paper's "
                   "setting)")
@@ -162,7 +163,9 @@ def build_parser() -> argparse.ArgumentParser:
                  "Draw the scenes of a roadway family file (problems/roadway-family.yaml) from "
                  "its seed, redraw any whose key poses are unreachable or in collision, and "
                  "write each as an ordinary roadway problem file plus family.json (drawn "
-                 "parameters, corridor opening, redraws).  Same file, same bytes.")
+                 "parameters, corridor opening, redraws).  Same file, same bytes.",
+                 problem=False)
+    p.add_argument("problem", metavar="FAMILY", help=FAMILY_HELP)
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output directory (new or empty)")
     p.add_argument("--count", type=argtypes.positive_int, default=None,
@@ -189,8 +192,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "plan":
         # bench sets the level of its own worker processes.
         _set_ompl_log_level(args.verbose)
+    from asdtrrt_ompl.ompl_bridge.ompl_log import routed_ompl_log
+
     try:
-        with stop_on_signals():
+        # OMPL's messages as one line of ours each (no source location of OMPL's).
+        with stop_on_signals(), routed_ompl_log():
             return args.func(args)
     except Stopped as exc:
         print(f"asdtrrt {args.command}: stopped by {exc.name}"
