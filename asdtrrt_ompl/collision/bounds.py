@@ -24,7 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from asdtrrt_ompl.collision.grids import DEFAULT_GRID_CELL, GRID_CACHE, DistanceGrids, GridCache
-from asdtrrt_ompl.collision.obstacles import LeafCloud, ObstacleTable
+from asdtrrt_ompl.collision.obstacles import LeafCloud, ObstacleTable, leaf_cloud_of
 from asdtrrt_ompl.collision.sphere_covers import SphereCover
 
 
@@ -113,7 +113,7 @@ class LowerBounds:
         cloud_rows = np.array([names[b] in cloud_bodies for b in active], dtype=bool)
         has_env = np.array([names[b] in env_bodies for b in active], dtype=bool)
 
-        cloud = LeafCloud.from_octree(octree)
+        cloud = leaf_cloud_of(octree)   # shared by the checkers of one scene
         cell = cloud.leaf_size if cloud.kdtree is not None else DEFAULT_GRID_CELL
         boxes = [o.aabb() for o in scene_objects]
         obj_lo = np.array([b[0] for b in boxes]).reshape(-1, 3)

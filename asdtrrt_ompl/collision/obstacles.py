@@ -129,6 +129,7 @@ class LeafCloud:
             return cls(np.zeros((0, 3)), 0.0, None, 0.0)
         leaves = np.array(octree.toBoxes())
         voxels = leaves[:, :3].copy()
+        voxels.setflags(write=False)              # shared by every checker of the scene
         return cls(voxels, 0.5 * math.sqrt(3.0) * float(leaves[:, 3].max()), cKDTree(voxels),
                    float(leaves[:, 3].min()))
 
@@ -162,4 +163,26 @@ class LeafCloud:
         return value, witness
 
 
-__all__ = ["LeafCloud", "ObstacleTable"]
+#: The leaf clouds of the last few OcTrees (each entry holds its OcTree, so an id is never
+#: reused while its entry exists): the five checkers of a world share one.
+_LEAF_CLOUDS: dict[int, tuple[coal.OcTree, LeafCloud]] = {}
+_LEAF_CLOUDS_HELD = 4
+
+
+def leaf_cloud_of(octree: coal.OcTree | None) -> LeafCloud:
+    """:meth:`LeafCloud.from_octree`, built once per OcTree object and then shared (the
+    leaves and their KD-tree are read-only; an OcTree is never changed after the scene
+    builds it)."""
+    if octree is None:
+        return LeafCloud.from_octree(None)
+    held = _LEAF_CLOUDS.get(id(octree))
+    if held is not None and held[0] is octree:
+        return held[1]
+    cloud = LeafCloud.from_octree(octree)
+    _LEAF_CLOUDS[id(octree)] = (octree, cloud)
+    while len(_LEAF_CLOUDS) > _LEAF_CLOUDS_HELD:
+        _LEAF_CLOUDS.pop(next(iter(_LEAF_CLOUDS)))
+    return cloud
+
+
+__all__ = ["LeafCloud", "ObstacleTable", "leaf_cloud_of"]

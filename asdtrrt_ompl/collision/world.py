@@ -25,11 +25,12 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from asdtrrt_ompl.collision.checker import CollisionChecker
+from asdtrrt_ompl.collision.guidance import GuidancePoints
 from asdtrrt_ompl.collision.keyposes import KeyConfiguration, key_pose_configurations
 from asdtrrt_ompl.collision.safety import PIPE, Clearances, clearances_of
 from asdtrrt_ompl.errors import KeyPoseError, ProblemError
@@ -63,6 +64,11 @@ class World:
         L [m] of :func:`lever_arm`.
     carry_axis : tuple of 3 floats
         Direction the carried pipe's axis keeps.
+
+    The scene's point cloud is indexed once per world: its OcTree (``scene.octree``) and
+    leaf centres are shared by the five checkers, and AS-DTRRT's obstacle points by every
+    planned segment and benchmark run of the world (:meth:`guidance`).  Nothing a segment
+    builds grows with the cloud.
     """
 
     problem: Problem
@@ -78,6 +84,16 @@ class World:
     key: Mapping[str, KeyConfiguration]
     lever_arm: float
     carry_axis: tuple[float, float, float]
+    _guidance: dict[bool, GuidancePoints] = field(default_factory=dict, init=False,
+                                                  repr=False)
+
+    def guidance(self, attached: bool) -> GuidancePoints:
+        """AS-DTRRT's obstacle points of this world with the pipe free or held, indexed on
+        the first call and shared by every later one (:mod:`asdtrrt_ompl.collision.guidance`)."""
+        key = bool(attached)
+        if key not in self._guidance:
+            self._guidance[key] = GuidancePoints.build(self.scene, key)
+        return self._guidance[key]
 
     def checker(self, attached: bool) -> CollisionChecker:
         return self.carried if attached else self.free

@@ -6,7 +6,9 @@ For the arm the state is a joint vector (6-D, free arm) or a reduced carrying st
 s = (θ1, θ2, d3, φ) (``carry.py``), and obstacles act on the bodies, so:
 
 * **Obstacle points**: the scene's point cloud plus samples of the primitives' surfaces
-  every :data:`SURFACE_SPACING` (the grasp pipe left out once it is attached), in a KD-tree.
+  every :data:`SURFACE_SPACING` (the grasp pipe left out once it is attached), in a KD-tree
+  (:class:`~asdtrrt_ompl.collision.guidance.GuidancePoints`: a world builds each once and
+  every environment of it shares them, so a segment or a run costs no rebuild).
 * **Control points** along the axes of the booms, the wrist, the gripper and (if attached)
   the 4 m pipe, at most :data:`CONTROL_SPACING` apart, each with the radius of its body.
 * **Repulsion**: for each control point p_i the nearest obstacle point o_i; if its surface
@@ -34,114 +36,27 @@ defaults d0 = S0/2 and radius = 2 S0 become 50 mm and 200 mm of workspace.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import coal
 import numpy as np
 import pinocchio as pin
-from scipy.spatial import cKDTree
 
-from asdtrrt_ompl.model.scene import GRASP_PIPE
+from asdtrrt_ompl.collision.guidance import (
+    BOX_CELL,
+    SURFACE_SPACING,
+    GuidancePoints,
+    grid_1d,
+    obstacle_points,
+    surface_points,
+)
 from asdtrrt_ompl.planners.environment import repulsive_magnitude
-
-#: Spacing [m] of the surface samples of the scene primitives.
-SURFACE_SPACING = 0.1
 
 #: Largest spacing [m] of the control points along a body.
 CONTROL_SPACING = 0.25
 
 #: Bodies that carry control points (the column only turns about its own axis).
 CONTROL_BODIES = ("outer_boom", "inner_boom", "wrist", "gripper", "pipe")
-
-
-def _grid(lo: float, hi: float, spacing: float) -> np.ndarray:
-    n = max(1, math.ceil((hi - lo) / spacing))
-    return np.linspace(lo, hi, n + 1)
-
-
-#: Cell [m] of the obstacle-point counts that let a query skip control points with no
-#: obstacle point near them (most of them, most of the time) before the KD-tree is asked.
-BOX_CELL = 0.1
-
-
-class _BoxCounts:
-    """Obstacle points per cell of a regular grid, with 3-D prefix sums.
-
-    :meth:`any_within` tells, for many balls at once, whether the grid cells that cover
-    each ball hold any point: a cheap, exact "certainly none" for most control points, so
-    that only the others are queried in the KD-tree (the answers do not change).
-    """
-
-    def __init__(self, points: np.ndarray, cell: float):
-        self.cell = float(cell)
-        self.origin = points.min(axis=0) - self.cell
-        shape = np.floor((points.max(axis=0) - self.origin) / self.cell).astype(int) + 2
-        idx = np.floor((points - self.origin) / self.cell).astype(int)
-        counts = np.zeros(shape, dtype=np.int64)
-        np.add.at(counts, tuple(idx.T), 1)
-        sat = np.zeros(tuple(s + 1 for s in shape), dtype=np.int64)
-        sat[1:, 1:, 1:] = counts.cumsum(0).cumsum(1).cumsum(2)
-        self._sat = sat
-        self._last = np.array(shape) - 1
-
-    def any_within(self, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
-        """Whether the cells covering each ball (centre, radius) hold any obstacle point."""
-        r = np.asarray(radii, dtype=float).reshape(-1, 1)
-        lo = np.floor((centres - r - self.origin) / self.cell).astype(int)
-        hi = np.floor((centres + r - self.origin) / self.cell).astype(int)
-        outside = np.any((hi < 0) | (lo > self._last), axis=1)
-        lo = np.clip(lo, 0, self._last)
-        hi = np.clip(hi, 0, self._last) + 1
-        s = self._sat
-        x0, y0, z0 = lo.T
-        x1, y1, z1 = hi.T
-        total = (s[x1, y1, z1] - s[x0, y1, z1] - s[x1, y0, z1] - s[x1, y1, z0]
-                 + s[x0, y0, z1] + s[x0, y1, z0] + s[x1, y0, z0] - s[x0, y0, z0])
-        return (total > 0) & ~outside
-
-
-def surface_points(obj, spacing: float = SURFACE_SPACING) -> np.ndarray:
-    """Points [m] on the surface of one scene primitive, about ``spacing`` apart (world)."""
-    if obj.shape == "box":
-        h = 0.5 * np.array(obj.size)
-        pts = []
-        for axis in range(3):
-            u, v = [i for i in range(3) if i != axis]
-            gu, gv = _grid(-h[u], h[u], spacing), _grid(-h[v], h[v], spacing)
-            U, V = np.meshgrid(gu, gv, indexing="ij")
-            for sgn in (-1.0, 1.0):
-                p = np.zeros((U.size, 3))
-                p[:, u], p[:, v], p[:, axis] = U.ravel(), V.ravel(), sgn * h[axis]
-                pts.append(p)
-        local = np.concatenate(pts)
-    elif obj.shape == "sphere":
-        r = obj.size[0]
-        n = max(8, int(4 * math.pi * r * r / spacing**2))
-        k = np.arange(n) + 0.5
-        theta = np.arccos(1 - 2 * k / n)
-        ang = math.pi * (1 + 5**0.5) * k
-        local = r * np.c_[np.cos(ang) * np.sin(theta), np.sin(ang) * np.sin(theta),
-                          np.cos(theta)]
-    else:  # cylinder / capsule along local z
-        r, length = obj.size
-        zs = _grid(-0.5 * length, 0.5 * length, spacing)
-        na = max(6, math.ceil(2 * math.pi * r / spacing))
-        ang = np.linspace(0, 2 * math.pi, na, endpoint=False)
-        Z, A = np.meshgrid(zs, ang, indexing="ij")
-        local = np.c_[r * np.cos(A.ravel()), r * np.sin(A.ravel()), Z.ravel()]
-    M = obj.placement
-    return local @ np.asarray(M.rotation).T + np.asarray(M.translation)
-
-
-def obstacle_points(scene, pipe_attached: bool, spacing: float = SURFACE_SPACING) -> np.ndarray:
-    """Point cloud + primitive surface samples [m]; no grasp pipe once it is attached."""
-    parts = [np.asarray(scene.points, dtype=float).reshape(-1, 3)]
-    for o in scene.objects:
-        if pipe_attached and o.name == GRASP_PIPE:
-            continue
-        parts.append(surface_points(o, spacing))
-    return np.concatenate(parts)
 
 
 class ArmEnvironment:
@@ -164,6 +79,11 @@ class ArmEnvironment:
         See :data:`SURFACE_SPACING`, :data:`CONTROL_SPACING`.
     margins : mapping of str to float, optional
         Per body name, the distance [m] it must keep from obstacles (module docstring).
+    obstacles : GuidancePoints, optional
+        The indexed obstacle points to use (shared, e.g.
+        :meth:`World.guidance <asdtrrt_ompl.collision.world.World.guidance>`); by default
+        they are built from ``scene`` with ``surface_spacing``.  Their ``pipe_attached``
+        must be this environment's.
     """
 
     def __init__(self, robot, scene, pipe_attached: bool, *, length_scale: float,
@@ -171,17 +91,24 @@ class ArmEnvironment:
                  state_jacobian: Callable[[np.ndarray], np.ndarray | None] | None = None,
                  surface_spacing: float = SURFACE_SPACING,
                  control_spacing: float = CONTROL_SPACING,
-                 margins: dict[str, float] | None = None):
+                 margins: dict[str, float] | None = None,
+                 obstacles: GuidancePoints | None = None):
         if not length_scale > 0:
             raise ValueError(f"length_scale must be positive, got {length_scale}")
+        if obstacles is None:
+            obstacles = GuidancePoints.build(scene, pipe_attached, surface_spacing)
+        elif obstacles.pipe_attached != bool(pipe_attached):
+            raise ValueError("the shared obstacle points were indexed with the pipe "
+                             f"{'attached' if obstacles.pipe_attached else 'free'}")
         self.robot = robot
         self.pipe_attached = bool(pipe_attached)
         self.length_scale = float(length_scale)
         self.state_to_q = state_to_q
         self.state_jacobian = state_jacobian
-        self.points = obstacle_points(scene, self.pipe_attached, surface_spacing)
-        self._tree = cKDTree(self.points)
-        self._boxes = _BoxCounts(self.points, BOX_CELL)
+        self.obstacles = obstacles
+        self.points = obstacles.points
+        self._tree = obstacles.tree
+        self._boxes = obstacles.boxes
         self._model = robot.model
         self._data = robot.model.createData()
         self._controls = self._control_points(control_spacing, margins or {})
@@ -213,10 +140,10 @@ class ArmEnvironment:
                 zs, r = np.zeros(1), g.radius
             elif isinstance(g, coal.Cylinder | coal.Capsule):
                 hl = g.halfLength
-                zs, r = _grid(-hl, hl, spacing), g.radius
+                zs, r = grid_1d(-hl, hl, spacing), g.radius
             elif isinstance(g, coal.Box):
                 h = np.array(g.halfSide)
-                zs, r = _grid(-h[2], h[2], spacing), float(np.hypot(h[0], h[1]))
+                zs, r = grid_1d(-h[2], h[2], spacing), float(np.hypot(h[0], h[1]))
             else:  # pragma: no cover - the robot only has these shapes
                 continue
             r += float(margins.get(obj.name, 0.0))
@@ -333,4 +260,5 @@ class ArmEnvironment:
                 f"L={self.length_scale:.3f} m)")
 
 
-__all__ = ["ArmEnvironment", "obstacle_points", "surface_points"]
+__all__ = ["BOX_CELL", "SURFACE_SPACING", "ArmEnvironment", "obstacle_points",
+           "surface_points"]

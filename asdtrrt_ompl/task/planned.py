@@ -180,13 +180,16 @@ def make_environment(world: World, attached: bool, seg: SegmentSetup | None):
     from asdtrrt_ompl.planners.arm_environment import ArmEnvironment
 
     margins = body_margins(world.checker(attached))
+    # The obstacle points and their KD-tree are the world's, built once (a scan of
+    # millions of points would otherwise cost seconds per segment and per benchmark run).
+    obstacles = world.guidance(attached)
     if attached:
         carry = seg.carry
         return ArmEnvironment(world.robot, world.scene, True, length_scale=world.lever_arm,
                               state_to_q=carry.state_to_q, state_jacobian=carry.jacobian,
-                              margins=margins)
+                              margins=margins, obstacles=obstacles)
     return ArmEnvironment(world.robot, world.scene, False, length_scale=world.lever_arm,
-                          margins=margins)
+                          margins=margins, obstacles=obstacles)
 
 
 def corner_cut_states(seg: SegmentSetup, S: np.ndarray, time_budget: float | None = None
