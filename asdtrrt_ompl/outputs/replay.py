@@ -3,8 +3,10 @@
 The page is meshcat's three.js viewer (the ``main.min.js`` bundle that the ``meshcat``
 package ships, inlined) followed by the scene as meshcat commands: the arm (its collision
 bodies, placed by Pinocchio's ``MeshcatVisualizer``), the pipe, the scene's primitives, the
-point cloud, the TCP path and the traces of the pipe's two ends while it is carried (the
-paper's Fig 13), and one animation key per trajectory row.  The viewer's control panel
+point cloud (at most :data:`~asdtrrt_ompl.outputs.cloud_sample.REPLAY_MAX_POINTS` of its
+points, voxel-sampled beyond, as the legend says: :func:`replay_cloud`), the TCP path and
+the traces of the pipe's two ends while it is carried (the paper's Fig 13), and one
+animation key per trajectory row.  The viewer's control panel
 (top right, *Animations > default*) plays, pauses and scrubs (*time*, in seconds).
 Obstacles are coloured by class (:mod:`asdtrrt_ompl.model.scene_classes`); the page
 (:mod:`asdtrrt_ompl.outputs.replay_page`) adds a legend, the clock with the task phase
@@ -45,6 +47,7 @@ from asdtrrt_ompl.files import write_atomic
 from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES
 from asdtrrt_ompl.model.scene_classes import CLASS_RGBA, obstacle_class
 from asdtrrt_ompl.outputs import replay_page
+from asdtrrt_ompl.outputs.cloud_sample import REPLAY_MAX_POINTS, CloudSample, voxel_sample
 
 #: Root of everything this page draws in meshcat's tree.
 ROOT = "replay"
@@ -237,9 +240,16 @@ def _camera(viewer, centre: np.ndarray, eye: np.ndarray) -> None:
     viewer["/Axes"].set_property("visible", False)
 
 
+def replay_cloud(scene) -> CloudSample:
+    """The points of ``scene``'s cloud the replay draws: at most
+    :data:`~asdtrrt_ompl.outputs.cloud_sample.REPLAY_MAX_POINTS`, voxel-sampled beyond."""
+    return voxel_sample(scene.points, REPLAY_MAX_POINTS)
+
+
 def replay_commands(robot, scene, times, q, pipe_attached, *,
                     key_points: Mapping[str, np.ndarray] | None = None,
-                    clearance: Mapping | None = None) -> list[bytes]:
+                    clearance: Mapping | None = None,
+                    cloud: CloudSample | None = None) -> list[bytes]:
     """The meshcat commands (msgpack) of the replay, in the order the page runs them.
 
     Parameters
@@ -257,6 +267,9 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
         TCP positions [m] of the key poses, each marked by a ball.
     clearance : mapping, optional
         The least clearance (:func:`clearance_from_summary`): its closest points are drawn.
+    cloud : CloudSample, optional
+        The cloud's points to draw (default :func:`replay_cloud`: at most
+        :data:`~asdtrrt_ompl.outputs.cloud_sample.REPLAY_MAX_POINTS`).
     """
     meshcat = _import_meshcat()
     import meshcat.geometry as mg
@@ -298,7 +311,8 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
         node.set_object(_primitive(o.geometry), material)
         node.set_transform(o.placement.homogeneous)
 
-    pts = np.asarray(scene.points, dtype=float)
+    # A bounded, voxel-sampled share of a large scan (the page would embed every point).
+    pts = (cloud if cloud is not None else replay_cloud(scene)).points
     if len(pts):
         # Shade by height (darker low, lighter high): a depth cue without lighting.
         z = pts[:, 2]
@@ -356,18 +370,29 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
     return recorder.commands
 
 
-def _legend(clearance: Mapping | None) -> list[tuple[str, int]]:
+#: The legend's swatch of the point cloud (its mid-height shade).
+CLOUD_SWATCH = 0x8F8173
+
+
+def _legend(clearance: Mapping | None, cloud: str | None = None) -> list[tuple[str, int]]:
     items = [("arm", COLORS["outer_boom"]), ("gripper", COLORS["gripper"]),
              ("pipe", COLORS["pipe"]), ("TCP path", COLORS["tcp"]),
              ("pipe end A", COLORS["pipe_end_a"]), ("pipe end B", COLORS["pipe_end_b"])]
     if clearance is not None:
         items.append(("least clearance", COLORS["least_clearance"]))
+    if cloud:
+        items.append((cloud, CLOUD_SWATCH))
     return items
 
 
-def replay_info(scene, times, pipe_attached, tcp, key_points, clearance) -> dict:
-    """What the page's clock and labels need (:func:`replay_page.replay_html`'s ``info``)."""
+def replay_info(scene, times, pipe_attached, tcp, key_points, clearance,
+                cloud: CloudSample | None = None) -> dict:
+    """What the page's clock and labels need (:func:`replay_page.replay_html`'s ``info``),
+    and the legend's line on the cloud (``cloud``: how many points are drawn, default
+    :func:`replay_cloud`)."""
     times = np.asarray(times, dtype=float)
+    if cloud is None and len(scene.points):
+        cloud = replay_cloud(scene)
     drawn = [o.name for o in scene.objects if o.name != GRASP_PIPE]
     classes = {obstacle_class(n) for n in drawn}
     labels = {n: {"text": f"{n} ({obstacle_class(n)})", "shell": n in SHELL_NAMES}
@@ -381,7 +406,8 @@ def replay_info(scene, times, pipe_attached, tcp, key_points, clearance) -> dict
             "phases": [list(p) for p in task_phases(times, pipe_attached, tcp, key_points)],
             "labels": labels, "classes": [c for c in CLASS_RGBA if c in classes],
             "clearance": None if clearance is None else {"time_s": clearance["time_s"],
-                                                         "text": text}}
+                                                         "text": text},
+            "cloud": None if cloud is None or not cloud.total else cloud.legend()}
 
 
 def replay_html(commands: list[bytes], title: str, info: dict | None = None,
@@ -390,17 +416,19 @@ def replay_html(commands: list[bytes], title: str, info: dict | None = None,
     info = info or {"duration": 0.0, "phases": [], "labels": {}, "classes": [],
                     "clearance": None}
     return replay_page.replay_html(commands, title, viewer_js=_viewer_js(),
-                                   legend=_legend(clearance), info=info, root=ROOT)
+                                   legend=_legend(clearance, info.get("cloud")), info=info,
+                                   root=ROOT)
 
 
 def replay_page_html(robot, scene, times, q, pipe_attached, *, title: str,
                      key_points: Mapping[str, np.ndarray] | None = None,
                      clearance: Mapping | None = None) -> str:
     """The whole replay page as a string (see :func:`write_replay`)."""
+    cloud = replay_cloud(scene)                 # sampled once, drawn and stated alike
     commands = replay_commands(robot, scene, times, q, pipe_attached, key_points=key_points,
-                               clearance=clearance)
+                               clearance=clearance, cloud=cloud)
     tcp = robot.fk_batch(np.asarray(q, dtype=float))[:, :3, 3]
-    info = replay_info(scene, times, pipe_attached, tcp, key_points, clearance)
+    info = replay_info(scene, times, pipe_attached, tcp, key_points, clearance, cloud)
     return replay_html(commands, title, info, clearance)
 
 
@@ -418,5 +446,6 @@ def write_replay(path, robot, scene, times, q, pipe_attached, *, title: str,
                                                clearance=clearance))
 
 
-__all__ = ["COLORS", "PHASES", "ROOT", "clearance_from_summary", "replay_commands",
-           "replay_html", "replay_info", "replay_page_html", "task_phases", "write_replay"]
+__all__ = ["COLORS", "PHASES", "ROOT", "clearance_from_summary", "replay_cloud",
+           "replay_commands", "replay_html", "replay_info", "replay_page_html", "task_phases",
+           "write_replay"]

@@ -2,9 +2,10 @@
 
 A 3-D matplotlib drawing per key pose: the scene primitives as wireframes (boxes: their 12
 edges; cylinders and capsules: end circles and four generators; the roadway shell as its
-outline only), the point cloud thinned, and the arm's bodies from the collision model drawn
-as the solids they are (cylinders, capsules, the wrist ball, the gripper box, shaded by a
-fixed light) with the pipe held, or lying in the bin before the grasp.  Axes in mm.
+outline only), the point cloud thinned (a bounded voxel sample of a large scan), and the
+arm's bodies from the collision model drawn as the solids they are (cylinders, capsules,
+the wrist ball, the gripper box, shaded by a fixed light) with the pipe held, or lying in
+the bin before the grasp.  Axes in mm.
 
 :func:`scene_outline` gives the same wireframes as polylines for other pictures (the
 end-effector path, :func:`asdtrrt_ompl.outputs.plots.plot_ee_path_3d`).
@@ -19,9 +20,11 @@ import numpy as np
 import pinocchio as pin
 
 from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES
+from asdtrrt_ompl.outputs.cloud_sample import PICTURE_MAX_POINTS, voxel_sample
 from asdtrrt_ompl.outputs.plots import agg_pyplot, save_png
 
-#: Every n-th point of the cloud is drawn.
+#: Every n-th point of the cloud is drawn (and at most
+#: :data:`~asdtrrt_ompl.outputs.cloud_sample.PICTURE_MAX_POINTS` of those, voxel-sampled).
 CLOUD_STRIDE = 6
 
 
@@ -74,7 +77,15 @@ def _draw_solid(ax, geometry, R: np.ndarray, t: np.ndarray, color) -> None:
                                          edgecolors="none", linewidths=0.0), autolim=False)
 
 
-def _draw_scene(ax, scene, pipe_attached: bool) -> None:
+def picture_cloud(scene) -> np.ndarray:
+    """The cloud's points a picture draws [m]: every :data:`CLOUD_STRIDE`-th, and of a
+    large scan a voxel sample of those of at most
+    :data:`~asdtrrt_ompl.outputs.cloud_sample.PICTURE_MAX_POINTS`."""
+    pts = np.asarray(scene.points)
+    return voxel_sample(pts[::CLOUD_STRIDE], PICTURE_MAX_POINTS).points if len(pts) else pts
+
+
+def _draw_scene(ax, scene, pipe_attached: bool, cloud: np.ndarray | None = None) -> None:
     for seg in _roadway_outline(scene):
         ax.plot(*(seg * 1e3).T, color="0.6", lw=0.6)
     for o in scene.objects:
@@ -89,9 +100,9 @@ def _draw_scene(ax, scene, pipe_attached: bool) -> None:
             color, lw = ("0.35" if o.name == "vehicle" else "C0"), 0.6
         for seg in _object_lines(o):
             ax.plot(*(seg * 1e3).T, color=color, lw=lw)
-    pts = np.asarray(scene.points)
+    pts = picture_cloud(scene) if cloud is None else cloud
     if len(pts):
-        p = pts[::CLOUD_STRIDE] * 1e3
+        p = pts * 1e3
         ax.scatter(p[:, 0], p[:, 1], p[:, 2], s=0.3, c="0.55", alpha=0.35, depthshade=False)
 
 
@@ -234,9 +245,10 @@ def plot_key_poses(world, poses: Sequence[tuple[str, np.ndarray, bool]], out_png
     rows = (n + cols - 1) // cols
     fig = plt.figure(figsize=(5.2 * cols, 4.6 * rows), constrained_layout=True)
     lo, hi = world.scene.bounds
+    cloud = picture_cloud(world.scene)          # sampled once for every panel
     for k, (name, q, attached) in enumerate(poses):
         ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
-        _draw_scene(ax, world.scene, attached)
+        _draw_scene(ax, world.scene, attached, cloud)
         _draw_arm(ax, world.robot, q, attached)
         if path is not None:
             ax.plot(*(np.asarray(path) * 1e3).T, color="C4", lw=0.8, alpha=0.7)
@@ -255,4 +267,4 @@ def plot_key_poses(world, poses: Sequence[tuple[str, np.ndarray, bool]], out_png
     return save_png(fig, out_png, dpi=110)
 
 
-__all__ = ["BODY_COLORS", "arm_faces", "plot_key_poses", "scene_outline"]
+__all__ = ["BODY_COLORS", "arm_faces", "picture_cloud", "plot_key_poses", "scene_outline"]
