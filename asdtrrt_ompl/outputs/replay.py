@@ -370,8 +370,8 @@ def replay_commands(robot, scene, times, q, pipe_attached, *,
     return recorder.commands
 
 
-#: The legend's swatch of the point cloud (its mid-height shade).
-CLOUD_SWATCH = 0x8F8173
+#: The legend's swatch of the point cloud: its mid-height shade (0.575 × (1, 0.9, 0.8)).
+CLOUD_SWATCH = 0x938475
 
 
 def _legend(clearance: Mapping | None, cloud: str | None = None) -> list[tuple[str, int]]:
