@@ -4,10 +4,10 @@ The planner sees the scan as an OcTree (and, after voxel downsampling, as its oc
 voxels); this module measures against the points themselves, with nothing of the checker:
 the raw points near the trajectory (a box around every body's bounding sphere at every
 sample, plus :data:`REACH`) go into a KD-tree, and at each configuration each body's exact
-distance to the points within its bounding sphere plus :data:`REACH` is taken with the
-closed-form point-to-shape distances of :func:`asdtrrt_ompl.collision.shapes.point_distances`
-(boxes, spheres, cylinders, capsules).  A body with no point that near is at least
-:data:`REACH` away (the value reported is :data:`REACH`).
+distance to them is taken with the closed-form point-to-shape distances of
+:func:`asdtrrt_ompl.collision.shapes.point_distances` (boxes, spheres, cylinders, capsules)
+on the candidates a sphere cover of the body finds (:class:`RawCloudDistance`).  A body
+with no point within :data:`REACH` is reported at :data:`REACH`.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.spatial import cKDTree
 
-from asdtrrt_ompl.collision.shapes import local_aabb, point_distances
+from asdtrrt_ompl.collision.shapes import local_aabb, point_distances, sphere_cover
 
 #: How far [m] beyond a body's bounding sphere points are looked for; farther is reported
 #: as this (far more than any clearance a problem asks).
@@ -87,8 +87,21 @@ def crop(chunks: Iterable[np.ndarray], box: tuple[np.ndarray, np.ndarray]) -> np
     return np.concatenate(kept) if kept else np.zeros((0, 3))
 
 
+#: Slack [m] of the sphere covers that find the candidate points (any cover is exact: it
+#: only decides which points are measured).
+COVER_SLACK = 0.02
+
+
 class RawCloudDistance:
-    """Exact body-to-point distances against a set of raw points [m] (module docstring)."""
+    """Exact body-to-point distances against a set of raw points [m] (module docstring).
+
+    Per body, a sphere cover (balls whose union contains it,
+    :func:`asdtrrt_ompl.collision.shapes.sphere_cover`) finds the candidates: the nearest
+    point to each ball's centre gives an upper bound U of the distance (its exact distance);
+    a point nearer than U to the body is within ``rho_k + U`` of some ball's centre ``c_k``
+    (the body's nearest point to it lies in a ball), so those balls' neighbourhoods hold
+    every point that can be nearer, and their exact distances give the distance.
+    """
 
     def __init__(self, robot, points: np.ndarray, reach: float = REACH):
         self.robot = robot
@@ -97,6 +110,8 @@ class RawCloudDistance:
         self.tree = cKDTree(self.points) if len(self.points) else None
         self._data = robot.model.createData()
         self._gdata = robot.collision_model.createData()
+        self._covers = {o.name: sphere_cover(o.geometry, COVER_SLACK)
+                        for o in robot.collision_model.geometryObjects}
 
     def distances(self, q: np.ndarray, attached: bool) -> dict[str, float]:
         """Each body's distance [m] to the points at ``q`` (at most :attr:`reach`)."""
@@ -106,17 +121,27 @@ class RawCloudDistance:
                                      self._gdata)
         out = {}
         for gid, o in _bodies(robot, attached):
-            M = self._gdata.oMg[gid]
-            lo, hi = local_aabb(o.geometry)
-            centre = M.act(0.5 * (lo + hi))
-            radius = 0.5 * float(np.linalg.norm(hi - lo))
-            near = [] if self.tree is None else self.tree.query_ball_point(
-                centre, radius + self.reach)
-            d = self.reach
-            if near:
-                d = min(d, float(point_distances(self.points[near], o.geometry, M).min()))
-            out[o.name] = d
+            out[o.name] = self._distance(o.geometry, self._gdata.oMg[gid],
+                                         *self._covers[o.name])
         return out
 
+    def _distance(self, geometry, M, local: np.ndarray, radii: np.ndarray) -> float:
+        if self.tree is None:
+            return self.reach
+        centres = local @ np.asarray(M.rotation).T + np.asarray(M.translation)
+        gap, nearest = self.tree.query(centres, distance_upper_bound=float(radii.max())
+                                       + self.reach)
+        found = np.isfinite(gap)
+        if not found.any():
+            return self.reach
+        upper = min(self.reach, float(point_distances(self.points[nearest[found]], geometry,
+                                                      M).min()))
+        near = self.tree.query_ball_point(centres, radii + upper)
+        candidates = np.unique(np.concatenate([np.asarray(n, dtype=int) for n in near]))
+        if not len(candidates):
+            return upper
+        return min(upper, float(point_distances(self.points[candidates], geometry, M).min()))
 
-__all__ = ["REACH", "BodySpheres", "RawCloudDistance", "body_spheres", "crop", "crop_box"]
+
+__all__ = ["COVER_SLACK", "REACH", "BodySpheres", "RawCloudDistance", "body_spheres", "crop",
+           "crop_box"]
