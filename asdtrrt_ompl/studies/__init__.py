@@ -17,6 +17,9 @@ each with its run, report and plots; ``benchmark/<script>.py`` is the study's fr
 ``generic_arms``   AS-DTRRT on published arms (``benchmark/generic_arms.py``);
 ``clearance``      eq (21)'s safety clearance: how each planner degrades as it grows
                    (``benchmark/clearance_study.py``);
+``scan_scale``     a roadway scan of 6 thousand to 30 million points: load, ``check``,
+                   ``plan``, memory, replay size and clearance to the raw points against
+                   targets fixed in advance (``benchmark/scan_scale.py``);
 ``campaign_dir``   a study's output directory while its campaigns run (open, roll back,
                    status);
 ``tables``         the one writer of a study's ``table.csv`` / ``table.md``, and the cells the
