@@ -82,3 +82,14 @@ def test_guidance_points_of_a_scene_without_cloud(roadway_world):
     scene = Scene.build(roadway_world.scene.objects, np.zeros((0, 3)), 0.0)
     points = GuidancePoints.build(scene, False)
     assert len(points.points) > 0 and points.tree.n == len(points.points)
+
+
+def test_every_benchmark_run_of_a_worker_shares_the_points(roadway_problem):
+    # A worker process rebuilds its experiment once and asks for each run's planner
+    # parameters: every run's environment reads the same indexed points.
+    from asdtrrt_ompl.task.roadway import roadway_experiments
+
+    for experiment in roadway_experiments(roadway_problem):
+        first = experiment.planner_params("ASDTRRT")["environment"]
+        second = experiment.planner_params("ASDTRRT")["environment"]
+        assert first is not second and first.obstacles is second.obstacles
