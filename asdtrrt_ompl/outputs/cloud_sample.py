@@ -47,11 +47,15 @@ class CloudSample:
         Points of the whole cloud.
     voxel : float
         Voxel edge [m] of the sample; 0 when every point is drawn.
+    scanned : int
+        Points of the scan the cloud was reduced from (its occupied OcTree leaves are
+        ``total``); 0 when the cloud is the points themselves (the generated cloud).
     """
 
     points: np.ndarray
     total: int
     voxel: float
+    scanned: int = 0
 
     @property
     def sampled(self) -> bool:
@@ -60,10 +64,12 @@ class CloudSample:
     def legend(self) -> str:
         """``point cloud: 200,000 of 3,000,000 points, voxel-sampled at 62.5 mm`` (or
         ``point cloud: 6,000 points``)."""
+        scan = (f" (the occupied voxels of {self.scanned:,} scanned points)"
+                if self.scanned and self.scanned != self.total else "")
         if not self.sampled:
-            return f"point cloud: {self.total:,} points"
+            return f"point cloud: {self.total:,} points{scan}"
         return (f"point cloud: {len(self.points):,} of {self.total:,} points, voxel-sampled "
-                f"at {self.voxel * 1e3:.1f} mm")
+                f"at {self.voxel * 1e3:.1f} mm{scan}")
 
 
 def voxel_sample(points: np.ndarray, max_points: int) -> CloudSample:

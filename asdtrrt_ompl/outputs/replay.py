@@ -37,6 +37,7 @@ Layout of the viewer tree (the tests rely on it)::
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -49,6 +50,9 @@ from asdtrrt_ompl.model.scene import GRASP_PIPE, SHELL_NAMES
 from asdtrrt_ompl.model.scene_classes import CLASS_RGBA, obstacle_class
 from asdtrrt_ompl.outputs import replay_page
 from asdtrrt_ompl.outputs.cloud_sample import REPLAY_MAX_POINTS, CloudSample, voxel_sample
+
+# The least-clearance moment, shared with the ROS 2 bag (re-exported: the replay's API).
+from asdtrrt_ompl.outputs.least_clearance import clearance_from_summary, closest_points
 
 #: Root of everything this page draws in meshcat's tree.
 ROOT = "replay"
@@ -161,46 +165,6 @@ def task_phases(times, pipe_attached, tcp, key_points) -> list[tuple[float, floa
     return out
 
 
-def clearance_from_summary(summary: Mapping | None) -> dict | None:
-    """``{"time_s", "body", "obstacle", "value_m"}`` of a plan's least clearance, from its
-    ``summary.json`` (``min_clearance_m`` and ``min_clearance_at``), or None where the plan
-    does not record it (older plans) or records it malformed."""
-    at = (summary or {}).get("min_clearance_at")
-    if not isinstance(at, Mapping):
-        return None
-    try:
-        out = {"time_s": float(at["time_s"]), "body": str(at["body"]),
-               "obstacle": str(at["obstacle"]),
-               "value_m": float(summary.get("min_clearance_m", float("nan")))}
-    except (KeyError, TypeError, ValueError):
-        return None
-    return out if np.isfinite(out["time_s"]) else None
-
-
-def closest_points(robot, scene, q, body: str, obstacle: str):
-    """World points (a, b) of ``body`` and ``obstacle`` (a primitive, or ``point_cloud``)
-    closest at ``q`` (None if either is unknown to the robot or the scene)."""
-    cm = robot.collision_model
-    if body not in [g.name for g in cm.geometryObjects]:
-        return None
-    if obstacle == "point_cloud" and scene.octree is not None:
-        geometry, placement = scene.octree, pin.SE3.Identity()
-    else:
-        try:
-            other = scene.object(obstacle)
-        except KeyError:
-            return None
-        geometry, placement = other.geometry, other.placement
-    data, gdata = robot.model.createData(), cm.createData()
-    pin.forwardKinematics(robot.model, data, q)
-    pin.updateGeometryPlacements(robot.model, data, cm, gdata)
-    gid = cm.getGeometryId(body)
-    req, res = coal.DistanceRequest(), coal.DistanceResult()
-    coal.distance(cm.geometryObjects[gid].geometry, gdata.oMg[gid], geometry, placement,
-                  req, res)
-    return np.array(res.getNearestPoint1()), np.array(res.getNearestPoint2())
-
-
 def _material(color: int, opacity: float = 1.0):
     import meshcat.geometry as mg
 
@@ -278,7 +242,11 @@ def _camera(viewer, centre: np.ndarray, eye: np.ndarray) -> None:
 def replay_cloud(scene) -> CloudSample:
     """The points of ``scene``'s cloud the replay draws: at most
     :data:`~asdtrrt_ompl.outputs.cloud_sample.REPLAY_MAX_POINTS`, voxel-sampled beyond."""
-    return voxel_sample(scene.points, REPLAY_MAX_POINTS)
+    sample = voxel_sample(scene.points, REPLAY_MAX_POINTS)
+    stats = getattr(scene, "cloud", None)
+    if stats is None or stats.raw_points == sample.total:
+        return sample
+    return dataclasses.replace(sample, scanned=int(stats.raw_points))
 
 
 def replay_commands(robot, scene, times, q, pipe_attached, *,

@@ -113,12 +113,12 @@ def plan_bag_messages(robot, scene, urdf_text: str, times, q, qd, trajectory_msg
 
     ``times, q, qd`` are the control-cycle rows (``trajectory.csv``), ``trajectory_msg``
     the dict of ``joint_trajectory.json``; ``q_release`` is the configuration at the
-    release; ``clearance`` (:func:`~asdtrrt_ompl.outputs.replay.clearance_from_summary`)
+    release; ``clearance`` (:func:`~asdtrrt_ompl.outputs.least_clearance.clearance_from_summary`)
     and ``q_clearance``, the configuration at its time, add the least-clearance markers.
     """
     from asdtrrt_ompl.model.scene import GRASP_PIPE
     from asdtrrt_ompl.model.scene_io import attach_entry
-    from asdtrrt_ompl.outputs.replay import closest_points
+    from asdtrrt_ompl.outputs.least_clearance import closest_points
     from asdtrrt_ompl.outputs.ros_tf import moving_tf, static_tf, urdf_joints
 
     types = plan_typestore().types

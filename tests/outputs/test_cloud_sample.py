@@ -119,3 +119,16 @@ def test_the_replay_draws_at_most_its_cap_and_says_so(roadway_world, monkeypatch
     np.testing.assert_allclose(drawn, expected.points, atol=1e-6)
     assert legend == (f"point cloud: {len(drawn):,} of 30,000 points, voxel-sampled at "
                       f"{expected.voxel * 1e3:.1f} mm")
+
+
+def test_the_legend_names_the_scan_a_voxel_cloud_came_from():
+    from asdtrrt_ompl.outputs.cloud_sample import CloudSample
+
+    pts = np.zeros((3, 3))
+    assert CloudSample(pts, 3, 0.0).legend() == "point cloud: 3 points"
+    assert CloudSample(pts, 3, 0.0, scanned=3).legend() == "point cloud: 3 points"
+    assert CloudSample(pts, 3, 0.0, scanned=10_000_000).legend() == (
+        "point cloud: 3 points (the occupied voxels of 10,000,000 scanned points)")
+    assert CloudSample(pts, 900_000, 0.0625, scanned=30_000_000).legend() == (
+        "point cloud: 3 of 900,000 points, voxel-sampled at 62.5 mm "
+        "(the occupied voxels of 30,000,000 scanned points)")
