@@ -50,14 +50,17 @@ def say(text: str) -> None:
 
 def scan_problem(base: Path, scan: Path, out: Path) -> Path:
     """A copy of the problem file ``base`` whose ``scene.point_cloud`` is the scan file
-    ``scan`` at the base's resolution (50 mm when the base has no cloud), written to
+    ``scan`` (in mm) at the base's resolution (50 mm when the base has no cloud), written to
     ``out``.  Paths of the base that are relative stay relative to its directory."""
     data = yaml.safe_load(base.read_text(encoding="utf-8"))
     if not isinstance(data, dict) or not isinstance(data.get("scene"), dict):
         raise UsageError(f"--problem {base}: not a roadway problem (no scene section)")
     cloud = data["scene"].get("point_cloud") or {}
     resolution = cloud.get("resolution", 50) if isinstance(cloud, dict) else 50
-    data["scene"]["point_cloud"] = {"file": str(scan.resolve()), "resolution": resolution}
+    # The study's files are in mm (scans.py), stated as a user states a scan's unit: LAS's
+    # default unit is the metre.
+    data["scene"]["point_cloud"] = {"file": str(scan.resolve()), "unit": "mm",
+                                    "resolution": resolution}
     robot = data.get("robot")
     if isinstance(robot, dict) and isinstance(robot.get("urdf"), str):
         robot["urdf"] = str((base.parent / robot["urdf"]).resolve())
