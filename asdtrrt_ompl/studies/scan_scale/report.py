@@ -134,7 +134,7 @@ def summary_markdown(rows: Sequence[dict], study: ScanScaleStudy, stopped: bool)
     """``summary.md``: what was run, the table and the targets."""
     lines = ["# Scan scale: a roadway scan of any size", "",
              f"Made by `{study.command}`." if study.command else "", "",
-             f"Problem `{study.problem}`; synthetic scans (`{study.scan_format}`, seed "
+             f"Problem `{_shown(study.problem)}`; synthetic scans (`{study.scan_format}`, seed "
              f"{study.seed}) of the roadway's surfaces, its rock bulge and clutter, each "
              "given as `scene.point_cloud.file` at the problem's resolution, then `check` "
              "and `plan` each in its own process.", ""]
@@ -166,6 +166,17 @@ def summary_markdown(rows: Sequence[dict], study: ScanScaleStudy, stopped: bool)
               "`trajectory.csv` and nine configurations between each two, with the body's "
               "required distance in `scan_scale.csv`.", ""]
     return "\n".join(lines)
+
+
+def _shown(path) -> str:
+    """``path`` as the reader of ``summary.md`` would type it: relative to the working
+    directory when it lies inside it (the repository, for the committed results)."""
+    from pathlib import Path
+
+    try:
+        return str(Path(path).resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 __all__ = ["COLUMNS", "Verdict", "summary_markdown", "verdicts"]
