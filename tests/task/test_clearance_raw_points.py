@@ -40,11 +40,13 @@ def test_the_trajectory_keeps_its_clearance_from_the_raw_points(tmp_path, roadwa
     result = run_task(problem, find_planner_config("ASDTRRT"), 1, 30.0, "toppra")
     assert result.success, result.message
     plan = result.plan
-    raw = np.load(scan).astype(float) * 1e-3            # the points as the planner read them
+    raw = np.load(scan).astype(float) * 1e-3            # the file's raw points [m]
     from asdtrrt_ompl.collision.world import build_world
 
     world = build_world(problem)
-    assert len(world.scene.points) == POINTS
+    # The planner saw the occupied voxels' centres, not the raw points.
+    assert world.scene.cloud.raw_points == POINTS
+    assert len(world.scene.points) == world.scene.cloud.voxels < POINTS
     measure = RawCloudDistance(world.robot, raw)
     need = clearances_of(problem)
     traj = plan.trajectory
