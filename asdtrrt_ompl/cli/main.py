@@ -17,7 +17,7 @@ from asdtrrt_ompl.cli import argtypes
 from asdtrrt_ompl.cli.bench import add_arguments as add_bench_arguments
 from asdtrrt_ompl.cli.bench import bench_command
 from asdtrrt_ompl.cli.check import check_command
-from asdtrrt_ompl.cli.export import export_command
+from asdtrrt_ompl.cli.export_command import export_command
 from asdtrrt_ompl.cli.family import family_command
 from asdtrrt_ompl.cli.harness import BAD_INPUT, error_status, leave_after, write_failed
 from asdtrrt_ompl.cli.plan import plan_command
