@@ -56,7 +56,7 @@ def test_a_scan_is_reproducible_and_holds_what_was_asked(roadway_problem):
     assert near_slab.any()
 
 
-@pytest.mark.parametrize("fmt", ["npy", "las"])
+@pytest.mark.parametrize("fmt", ["npy", "las", "laz"])
 def test_a_scan_file_reads_back(tmp_path, roadway_problem, fmt):
     spec = roadway_problem.scene
     written = []
@@ -66,6 +66,8 @@ def test_a_scan_file_reads_back(tmp_path, roadway_problem, fmt):
     expected = np.concatenate(list(scan_chunks(spec, 3000, 2))) * 1e3
     tolerance = 1e-3 * np.abs(expected).max() * 1e-3 if fmt == "npy" else LAS_SCALE_MM
     np.testing.assert_allclose(back, expected, atol=tolerance)
+    if fmt == "laz":      # compressed: a LAZ, not a LAS under another name
+        assert path.stat().st_size < 0.8 * len(expected) * 20
 
 
 def test_the_scan_problem_loads_with_the_scan_as_its_cloud(tmp_path, roadway_path):

@@ -18,7 +18,8 @@ their normal by Gaussian noise of ``roughness``.  Every random draw comes from o
 seed always give the same scan, and no more than a chunk is ever in memory.
 
 Files are in millimetres (the problem file's unit): ``.npy`` (float32, N×3, written through
-a memory map) or ``.las`` (point format 0, scale 0.1 mm, written with laspy chunk by chunk).
+a memory map), ``.las`` (point format 0, scale 0.1 mm, written with laspy chunk by chunk) or
+``.laz`` (the same, compressed by lazrs: what survey scanners usually deliver).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from asdtrrt_ompl.problem.roadway import SceneSpec
 CHUNK = 1_000_000
 
 #: The scan file formats the study writes (``--format``).
-FORMATS = ("npy", "las")
+FORMATS = ("npy", "las", "laz")
 
 #: Surface noise [m] (standard deviation along the normal), as the problem's generated cloud.
 ROUGHNESS = 0.015
@@ -216,7 +217,7 @@ def write_scan(path: Path, spec: SceneSpec, count: int, seed: int, fmt: str,
     header = laspy.LasHeader(point_format=0, version="1.2")
     header.scales = np.full(3, LAS_SCALE_MM)
     header.offsets = np.zeros(3)
-    with laspy.open(path, mode="w", header=header) as writer:
+    with laspy.open(path, mode="w", header=header, do_compress=fmt == "laz") as writer:
         for pts in scan_chunks(spec, count, seed):
             record = laspy.ScaleAwarePointRecord.zeros(len(pts), header=header)
             record.x, record.y, record.z = (pts[:, k] * 1e3 for k in range(3))

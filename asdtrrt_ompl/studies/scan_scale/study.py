@@ -52,7 +52,7 @@ class ScanScaleStudy:
     sizes : tuple of int
         Points per scan, ascending.
     scan_format : str
-        ``npy`` or ``las`` (:data:`~asdtrrt_ompl.studies.scan_scale.scans.FORMATS`).
+        ``npy``, ``las`` or ``laz`` (:data:`~asdtrrt_ompl.studies.scan_scale.scans.FORMATS`).
     seed : int
         Seed of the scans and of every plan.
     keep_scans : bool
