@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import itertools
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -125,6 +125,28 @@ def pipe_touch_links(robot: Robot) -> list[str]:
     return [n for n in body_links(robot) if frozenset((n, "pipe")) not in checked]
 
 
+def append_group_states(root: ET.Element, joint_names: Sequence[str],
+                        group_states: Mapping[str, np.ndarray]) -> None:
+    """Append each of ``group_states`` (name -> joint values, in ``joint_names``' order) to
+    the SRDF ``root`` as a ``group_state`` of the group ``arm``.  A state with the same
+    values as an earlier one becomes a comment naming it (MoveIt keys states by name, and
+    two names for one pose would only confuse its menus)."""
+    seen: list[tuple[str, np.ndarray]] = []
+    for name, q in group_states.items():
+        q = np.asarray(q, dtype=float)
+        if q.shape != (len(joint_names),):
+            raise ValueError(f"group state {name!r}: expected {len(joint_names)} "
+                             f"joint values, got shape {q.shape}")
+        same = next((first for first, p in seen if np.array_equal(p, q)), None)
+        if same is not None:
+            root.append(ET.Comment(f" {name}: the same joint values as group state {same} "))
+            continue
+        seen.append((name, q))
+        st = ET.SubElement(root, "group_state", name=name, group=GROUP)
+        for jn, v in zip(joint_names, q, strict=True):
+            ET.SubElement(st, "joint", name=jn, value=_f(v))
+
+
 def build_srdf(robot: Robot, group_states: Mapping[str, np.ndarray],
                root_link: str = PLANNING_FRAME) -> ET.Element:
     """The SRDF of ``robot.urdf`` (see the module docstring).
@@ -150,20 +172,7 @@ def build_srdf(robot: Robot, group_states: Mapping[str, np.ndarray],
     ee = ET.SubElement(root, "group", name=EE_GROUP)
     for link in ("gripper", "tcp"):
         ET.SubElement(ee, "link", name=link)
-    seen: list[tuple[str, np.ndarray]] = []
-    for name, q in group_states.items():
-        q = np.asarray(q, dtype=float)
-        if q.shape != (len(robot.joint_names),):
-            raise ValueError(f"group state {name!r}: expected {len(robot.joint_names)} "
-                             f"joint values, got shape {q.shape}")
-        same = next((first for first, p in seen if np.array_equal(p, q)), None)
-        if same is not None:
-            root.append(ET.Comment(f" {name}: the same joint values as group state {same} "))
-            continue
-        seen.append((name, q))
-        st = ET.SubElement(root, "group_state", name=name, group=GROUP)
-        for jn, v in zip(robot.joint_names, q, strict=True):
-            ET.SubElement(st, "joint", name=jn, value=_f(v))
+    append_group_states(root, robot.joint_names, group_states)
     ET.SubElement(root, "end_effector", name=EE_GROUP, parent_link=EE_PARENT_LINK,
                   group=EE_GROUP, parent_group=GROUP)
     for a, b, reason in disabled_collision_pairs(robot):
@@ -298,7 +307,8 @@ def export_joint_limits(robot: Robot, path: str | Path, load_mass: float = 0.0) 
 
 __all__ = ["DISTRIBUTIONS", "EE_GROUP", "EE_PARENT_LINK", "GROUP", "HUMBLE",
            "HUMBLE_REQUEST_ADAPTERS", "JAZZY", "JAZZY_REQUEST_ADAPTERS",
-           "JAZZY_RESPONSE_ADAPTERS", "MOVEIT_PLANNERS", "PLANNING_FRAME", "body_links",
+           "JAZZY_RESPONSE_ADAPTERS", "MOVEIT_PLANNERS", "PLANNING_FRAME", "append_group_states",
+           "body_links",
            "build_srdf", "disabled_collision_pairs", "export_joint_limits", "export_srdf",
            "joint_limits_yaml", "kinematics_yaml", "ompl_planning_yaml", "pipe_touch_links",
            "urdf_root_link"]

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from asdtrrt_ompl.files import write_atomic
-from asdtrrt_ompl.model.moveit import GROUP
+from asdtrrt_ompl.model.moveit import GROUP, append_group_states
 from asdtrrt_ompl.problem.urdf_tree import read_robot_xml
 
 
@@ -48,17 +48,7 @@ def build_urdf_arm_srdf(robot, group_states: Mapping[str, np.ndarray]) -> ET.Ele
     group = ET.SubElement(root, "group", name=GROUP)
     ET.SubElement(group, "chain", base_link=chain_base_link(arm.urdf, robot.joint_names[0]),
                   tip_link=arm.tcp_frame)
-    seen: list[tuple[str, np.ndarray]] = []
-    for name, q in group_states.items():
-        q = np.asarray(q, dtype=float)
-        same = next((first for first, p in seen if np.array_equal(p, q)), None)
-        if same is not None:
-            root.append(ET.Comment(f" {name}: the same joint values as group state {same} "))
-            continue
-        seen.append((name, q))
-        st = ET.SubElement(root, "group_state", name=name, group=GROUP)
-        for jn, v in zip(robot.joint_names, q, strict=True):
-            ET.SubElement(st, "joint", name=jn, value=repr(float(v) + 0.0))
+    append_group_states(root, robot.joint_names, group_states)
     root.append(ET.Comment(f" self-collision matrix as MoveIt's setup assistant computes it: "
                            f"{matrix.describe()} "))
     for p in matrix.pairs:
