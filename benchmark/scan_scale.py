@@ -2,7 +2,7 @@
 """Does a roadway scan of any size plan at a cost that does not grow with its point count?
 
     python benchmark/scan_scale.py [--problem problems/roadway.yaml]
-        [--sizes 6e3,6e5,3e6,1e7,3e7] [--format npy|las] [--seed S] [--keep-scans]
+        [--sizes 6e3,6e5,3e6,1e7,3e7] [--format npy|las|laz] [--seed S] [--keep-scans]
         --out DIR [--force]
 
 For every size (:mod:`asdtrrt_ompl.studies.scan_scale.run`) a synthetic scan of the

@@ -133,28 +133,38 @@ def publish_new(src: Path, dst: Path) -> None:
     src.unlink()
 
 
-def publish_dir(tmp: Path, out: Path) -> list[Path]:
-    """Move every file of ``tmp`` into ``out`` (renaming ``tmp`` if ``out`` is new).
+def publish_dir(tmp: Path, out: Path, flag: str = "--out") -> list[Path]:
+    """Move every file under ``tmp`` to the same place under ``out`` (renaming ``tmp`` if
+    ``out`` is new); the files, sorted.  ``flag`` is the option that named ``out``.
 
-    Raises :class:`CommandError` naming the first file of ``tmp`` that already exists in
-    ``out`` (before moving any).
+    Raises :class:`CommandError` naming the first file that already exists in ``out``, or
+    a subdirectory of ``out`` that is a symlink or a file (before moving any).
     """
-    names = sorted(p.name for p in tmp.iterdir())
+    files = sorted(p.relative_to(tmp) for p in tmp.rglob("*") if p.is_file())
     if not out.exists() and not out.is_symlink():
         try:
             tmp.rename(out)
-            return [out / n for n in names]
+            return [out / f for f in files]
         except OSError:
             out.mkdir(parents=True, exist_ok=True)    # created meanwhile: merge below
     if not out.is_dir():
         raise CommandError(f"{out} exists and is not a directory")
-    clash = next((out / n for n in names if (out / n).exists()), None)
+    dirs = sorted({f.parent for f in files} - {Path(".")})
+    bad = next((out / d for d in dirs if (out / d).is_symlink()
+                or ((out / d).exists() and not (out / d).is_dir())), None)
+    if bad is not None:
+        raise CommandError(f"{bad} is a symlink or a file: this command writes only into "
+                           "directories of its own")
+    clash = next((out / f for f in files if (out / f).exists() or (out / f).is_symlink()),
+                 None)
     if clash is not None:
         raise CommandError(f"{clash} exists: this command never overwrites a file "
-                           "(choose a new --out directory)")
-    for n in names:
-        publish_new(tmp / n, out / n)
-    return [out / n for n in names]
+                           f"(choose a new {flag} directory)")
+    for d in dirs:
+        (out / d).mkdir(exist_ok=True)
+    for f in files:
+        publish_new(tmp / f, out / f)
+    return [out / f for f in files]
 
 
 def stage_export(problem, world, tmp: Path, warn) -> None:

@@ -37,8 +37,8 @@ import shutil
 import sys
 from pathlib import Path
 
-from asdtrrt_ompl.cli.export import publish_new, refuse_existing, stage_export, staging_dir
-from asdtrrt_ompl.errors import CommandError, UsageError
+from asdtrrt_ompl.cli.export import publish_dir, refuse_existing, stage_export, staging_dir
+from asdtrrt_ompl.errors import UsageError
 from asdtrrt_ompl.files import OutputWriteError, reason
 
 FLAG = "--moveit-package"
@@ -79,40 +79,6 @@ def refuse_package_dir(package: Path, files) -> None:
             raise UsageError(f"{FLAG} {package}: {place} is "
                              + ("a symlink" if place.is_symlink() else "not a directory")
                              + "; give a new directory")
-
-
-def publish_tree(tmp: Path, out: Path) -> list[Path]:
-    """Move every file under ``tmp`` to the same place under ``out`` (renaming ``tmp`` if
-    ``out`` is new); the files, sorted.
-
-    Raises :class:`CommandError` naming the first that already exists in ``out``, or a
-    subdirectory of ``out`` that is a symlink or a file (before moving any).
-    """
-    files = sorted(p.relative_to(tmp) for p in tmp.rglob("*") if p.is_file())
-    if not out.exists() and not out.is_symlink():
-        try:
-            tmp.rename(out)
-            return [out / f for f in files]
-        except OSError:
-            out.mkdir(parents=True, exist_ok=True)    # created meanwhile: merge below
-    if not out.is_dir():
-        raise CommandError(f"{out} exists and is not a directory")
-    dirs = sorted({f.parent for f in files} - {Path(".")})
-    bad = next((out / d for d in dirs if (out / d).is_symlink()
-                or ((out / d).exists() and not (out / d).is_dir())), None)
-    if bad is not None:
-        raise CommandError(f"{bad} is a symlink or a file: this command writes only into "
-                           "directories of its own")
-    clash = next((out / f for f in files if (out / f).exists() or (out / f).is_symlink()),
-                 None)
-    if clash is not None:
-        raise CommandError(f"{clash} exists: this command never overwrites a file "
-                           f"(choose a new {FLAG} directory)")
-    for d in dirs:
-        (out / d).mkdir(exist_ok=True)
-    for f in files:
-        publish_new(tmp / f, out / f)
-    return [out / f for f in files]
 
 
 def _stage_package(problem, world, tmp: Path, distribution: str, warn) -> None:
@@ -187,7 +153,7 @@ def write_moveit_package(problem, package: Path, *, distribution: str = "jazzy",
     tmp = staging_dir(package, "export")
     try:
         _stage_package(problem, world, tmp, distribution, warn)
-        return publish_tree(tmp, package)
+        return publish_dir(tmp, package, flag=FLAG)
     except (OSError, OutputWriteError) as exc:  # a full disk, say: one line naming the file
         raise _published(package, tmp, exc) from None
     finally:
@@ -207,5 +173,5 @@ def _published(package: Path, tmp: Path, exc: OSError | OutputWriteError) -> Out
     return OutputWriteError(package if rel.parts[0] == ".export" else package / rel, why)
 
 
-__all__ = ["FLAG", "SUBDIRS", "package_files", "publish_tree", "refuse_package_dir",
+__all__ = ["FLAG", "SUBDIRS", "package_files", "refuse_package_dir",
            "robot_name_of", "write_moveit_package"]
