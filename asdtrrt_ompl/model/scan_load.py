@@ -34,6 +34,7 @@ from asdtrrt_ompl.model.voxels import (
     BeyondOctree,
     TooManyVoxels,
     VoxelAccumulator,
+    voxel_downsample,
 )
 from asdtrrt_ompl.problem.point_cloud import SCAN_SUFFIXES, PointCloudSpec
 from asdtrrt_ompl.problem.roadway_rules import OCTREE_HALF_SPAN
@@ -212,10 +213,9 @@ def load_scan(cloud: PointCloudSpec, *, crop_box: tuple[np.ndarray, np.ndarray] 
 
 def generated_stats(points: np.ndarray, resolution: float, seconds: float) -> CloudStats:
     """The :class:`CloudStats` of a generated cloud (its points stay as they are)."""
-    voxels = VoxelAccumulator(resolution, limit=max(len(points), 1))
-    voxels.add(points)
-    lo, hi = _span(voxels.centres(), resolution)
-    return CloudStats(source="generated", raw_points=len(points), voxels=len(voxels.codes()),
+    centres = voxel_downsample(points, resolution)
+    lo, hi = _span(centres, resolution)
+    return CloudStats(source="generated", raw_points=len(points), voxels=len(centres),
                       resolution=resolution, load_time_s=seconds, lo=lo, hi=hi)
 
 

@@ -141,7 +141,7 @@ class VoxelAccumulator:
 
 def voxel_downsample(points: np.ndarray, resolution: float) -> np.ndarray:
     """The centres [m] of the voxels of size ``resolution`` that ``points`` [m] occupy
-    (unbounded count; for clouds already in memory, e.g. to draw a bounded sample)."""
+    (unbounded count; for a cloud already in memory, such as the generated one)."""
     acc = VoxelAccumulator(resolution, limit=max(len(points), 1))
     acc.add(np.asarray(points, dtype=float).reshape(-1, 3))
     return acc.centres()

@@ -37,9 +37,10 @@ POLL_S = 0.05
 
 
 def ompl_line(line: str, level: str) -> str | None:
-    """One line of OMPL's log file as our line (``OMPL <level>: <text>``), and the level it
-    sets for the lines that follow; None for a line that says nothing to a user (OMPL's
-    source location, an empty line)."""
+    """One line of OMPL's log file as our line (``OMPL <level>: <text>``); None for a line
+    that says nothing to a user (OMPL's source location, an empty line).  A line with
+    OMPL's level prefix carries its own level; any other is a further line of a message at
+    ``level``, the level of the last prefixed line (which the caller keeps)."""
     start = _START.match(line)
     if start:
         level, text = LEVELS[start.group(1)], start.group(2).strip()
