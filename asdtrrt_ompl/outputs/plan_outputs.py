@@ -112,7 +112,7 @@ def write_plan_bag(out_dir: Path, result: TaskResult, world: World, summary: dic
     """``rosbag/``: the control-cycle rows, ``trajectory_msg`` (``joint_trajectory.json``),
     the grasp and release and the least clearance as a ROS 2 bag
     (:mod:`asdtrrt_ompl.outputs.ros_bag`)."""
-    from asdtrrt_ompl.outputs.replay import clearance_from_summary
+    from asdtrrt_ompl.outputs.least_clearance import clearance_from_summary
     from asdtrrt_ompl.outputs.ros_bag import (
         BAG_DIR,
         plan_bag_messages,
